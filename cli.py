@@ -1,0 +1,263 @@
+"""The ``yardopt`` command line: argument parsing and printing; the work is in the API.
+
+Exit status: 0 done, 1 a checked schedule is invalid, 2 bad input (one line on
+stderr, no traceback), 130 interrupted before any result.
+"""
+
+from __future__ import annotations
+
+import argparse
+import io
+import json
+import logging
+import math
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+
+import yardopt
+from yardopt.errors import YardoptError
+from yardopt.evaluate import KPI_UNITS
+from yardopt.io import atomic_write
+
+
+class BadInput(YardoptError):
+    """A command-line argument the user must fix."""
+
+
+# ---------------------------------------------------------------- printing
+
+
+def _progress_printer(quiet: bool, every: float = 1.0) -> list[Any]:
+    """A callback printing best-so-far lines on stderr, at most one per ``every`` s."""
+    if quiet:
+        return []
+    last = [-math.inf]
+
+    def report(progress: Any) -> None:
+        now = time.perf_counter()
+        if now - last[0] >= every:
+            last[0] = now
+            print(
+                f"[{progress.solver}] {progress.time:7.2f} s  iteration {progress.iteration:>7}"
+                f"  best {progress.best:g}",
+                file=sys.stderr,
+            )
+
+    return [report]
+
+
+def _kpi_table(results: dict[str, yardopt.Result]) -> str:
+    names = list(results)
+    keys = [k for k in next(iter(results.values())).kpis or {} if k != "objective"]
+    rows = []
+    for key in keys:
+        row = {"kpi": key, "unit": KPI_UNITS.get(key, "")}
+        for name in names:
+            row[name] = results[name].kpis[key]  # type: ignore[index]
+        if len(names) == 2:
+            base, new = row[names[1]], row[names[0]]
+            row["change"] = f"{100 * (new - base) / base:+.1f} %" if base else ""
+        rows.append(row)
+    frame = pd.DataFrame(rows).set_index("kpi")
+    for name in names:
+        frame[name] = frame[name].map(lambda v: f"{v:,.1f}")
+    return frame.to_string()
+
+
+def _write_schedule(result: yardopt.Result, out: Path) -> None:
+    if result.schedule is None:
+        raise BadInput("--out: this problem has no schedule to write")
+    if out.suffix.lower() == ".json":
+        atomic_write(out, json.dumps(result.to_dict(), indent=1, default=str))
+    else:
+        buffer = io.StringIO()
+        result.schedule.to_csv(buffer, index=False)
+        atomic_write(out, buffer.getvalue())
+
+
+# ---------------------------------------------------------------- commands
+
+
+def _solve_args(args: argparse.Namespace) -> dict[str, Any]:
+    return {
+        "time_limit": args.time_limit,
+        "seed": args.seed,
+        "objective": args.objective,
+        "max_iterations": args.iterations,
+        "callbacks": _progress_printer(args.quiet or args.json),
+    }
+
+
+def cmd_solve(args: argparse.Namespace) -> int:
+    instance = yardopt.read_instance(args.instance)
+    result = yardopt.solve(instance, args.solver, **_solve_args(args))
+    results = {args.solver: result}
+    if args.compare:
+        if args.compare == args.solver:
+            raise BadInput(f"--compare: {args.compare} is the solver itself")
+        compare_args = _solve_args(args) | {"callbacks": []}
+        results[args.compare] = yardopt.solve(instance, args.compare, **compare_args)
+    if args.out:
+        _write_schedule(result, Path(args.out))
+    if args.json:
+        payload = result.to_dict()
+        payload.pop("schedule", None)
+        if args.compare:
+            payload["compare"] = results[args.compare].to_dict()
+            payload["compare"].pop("schedule", None)
+        print(json.dumps(payload, indent=1, default=str))
+        return 0
+    print(
+        f"{instance.name}: {instance.n_moves} moves, {len(instance.cranes)} crane(s); "
+        f"solver {args.solver}: {result.status} ({result.stop_reason}) in "
+        f"{result.runtime:.2f} s"
+    )
+    if result.bound is not None and result.gap is not None:
+        print(f"lower bound {result.bound * result.unit:,.1f} s, gap {100 * result.gap:.2f} %")
+    print(_kpi_table(results))
+    if args.out:
+        print(f"schedule written to {args.out}")
+    return 0
+
+
+def cmd_validate(args: argparse.Namespace) -> int:
+    instance = yardopt.read_instance(args.instance)
+    print(
+        f"{args.instance}: valid instance {instance.name!r}: {instance.n_moves} moves, "
+        f"{len(instance.cranes)} crane(s), {len(instance.terminal.tracks)} track(s), "
+        f"{len(instance.terminal.lanes)} lane(s), {len(instance.terminal.blocks)} block(s)"
+    )
+    if not args.schedule:
+        return 0
+    path = Path(args.schedule)
+    try:
+        schedule = pd.read_csv(path)
+    except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as err:
+        raise BadInput(f"{path}: cannot read the schedule: {err}".splitlines()[0]) from None
+    problems = yardopt.schedule_problems(instance, schedule)
+    if problems:
+        for line in problems:
+            print(f"{path}: {line}")
+        print(f"{path}: INVALID ({len(problems)} problem(s))")
+        return 1
+    print(f"{path}: valid schedule, makespan {schedule['end'].max():,.1f} s")
+    return 0
+
+
+def cmd_solvers(args: argparse.Namespace) -> int:
+    for name, solver in sorted(yardopt.available_solvers().items()):
+        supports = ", ".join(sorted(solver.supports)) or "-"
+        print(f"{name:<10} {solver.description}  [supports: {supports}]")
+    return 0
+
+
+def cmd_generate(args: argparse.Namespace) -> int:
+    from yardopt import generate
+
+    if args.kind == "prncs":
+        instance = generate.prncs(args.moves, args.flatcars, seed=args.seed, name=args.name)
+    else:
+        if args.flatcars is not None:
+            raise BadInput("--flatcars applies to prncs instances only")
+        instance = generate.mixed(args.moves, seed=args.seed, name=args.name)
+    yardopt.write_instance(instance, args.out, moves_csv=args.csv)
+    print(f"wrote {args.out}: {instance.n_moves} moves ({instance.description})")
+    return 0
+
+
+# ---------------------------------------------------------------- parser
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not value > 0 or not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+    return value
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {text!r}")
+    return value
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, status 2, like every bad input
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(
+        prog="yardopt", description="Crane paths and schedules for rail-mounted gantry cranes."
+    )
+    parser.add_argument("--version", action="version", version=yardopt.__version__)
+    parser.add_argument("-v", "--verbose", action="store_true", help="log to stderr")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("solve", help="optimise an instance's move order and print its KPIs")
+    p.add_argument("instance", help="instance file (.yaml or .json)")
+    p.add_argument("--solver", default="nearest", help="solver name (see 'yardopt solvers')")
+    p.add_argument("--time-limit", type=_positive_float, help="seconds")
+    p.add_argument("--iterations", type=_count, help="iteration limit")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--objective", default="makespan", choices=["makespan", "empty_travel", "makespan_waiting"]
+    )
+    p.add_argument("--compare", help="also run this solver (e.g. fcfs) and show the change")
+    p.add_argument("--out", help="write the schedule (.csv, or .json with the full result)")
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(run=cmd_solve)
+
+    p = sub.add_parser("validate", help="check an instance file (and a schedule against it)")
+    p.add_argument("instance")
+    p.add_argument("--schedule", help="schedule CSV as written by 'yardopt solve --out'")
+    p.set_defaults(run=cmd_validate)
+
+    p = sub.add_parser("solvers", help="list installed solvers")
+    p.set_defaults(run=cmd_solvers)
+
+    p = sub.add_parser("generate", help="write a seeded random instance")
+    p.add_argument("kind", choices=["prncs", "mixed"])
+    p.add_argument("--moves", type=_count, required=True)
+    p.add_argument("--flatcars", type=_count, help="wagons in the train (prncs)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--name")
+    p.add_argument("--csv", action="store_true", help="put the moves in a CSV beside the file")
+    p.add_argument("--out", required=True)
+    p.set_defaults(run=cmd_generate)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if args.verbose:
+        logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
+    try:
+        return int(args.run(args))
+    except (YardoptError, ValueError) as err:
+        print(f"yardopt: error: {err}".splitlines()[0], file=sys.stderr)
+        return 2
+    except OSError as err:
+        print(f"yardopt: error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("yardopt: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

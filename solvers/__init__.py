@@ -1,0 +1,113 @@
+"""Solvers behind one small protocol, found by name in :data:`SOLVERS`.
+
+A solver sees only a :class:`yardopt.problem.Problem` (integer matrices,
+release and due times) and returns a :class:`yardopt.result.Result`; it never
+sees the terminal or the physics. Each solver states what it supports, so
+callers can skip it with a reason rather than fail.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from typing import ClassVar, Protocol
+
+from solvers.stop import AnyOf, MaxIterations, MaxRuntime, NoImprovement, StoppingCriterion
+from yardopt.problem import Problem
+from yardopt.result import Result
+
+#: Capabilities a solver may declare in ``supports``.
+CAPABILITIES = ("release_times", "multi_crane", "warm_start", "optimality_proof")
+
+
+@dataclass(frozen=True)
+class Progress:
+    """What a callback hears on each improvement."""
+
+    solver: str
+    time: float
+    iteration: int
+    best: float
+
+
+Callback = Callable[[Progress], None]
+
+
+class Solver(Protocol):
+    """The solver protocol: a name, capabilities, and ``solve``."""
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+    supports: ClassVar[frozenset[str]]
+    stochastic: ClassVar[bool]
+
+    def solve(
+        self,
+        problem: Problem,
+        *,
+        stop: StoppingCriterion,
+        seed: int = 0,
+        warm_start: Sequence[Sequence[int]] | None = None,
+        callbacks: Sequence[Callback] = (),
+    ) -> Result: ...
+
+
+def unsupported_reason(solver: type[Solver] | Solver, problem: Problem) -> str | None:
+    """Why ``solver`` cannot take ``problem``, or ``None`` if it can."""
+    if problem.n_cranes > 1 and "multi_crane" not in solver.supports:
+        return f"{solver.name} solves one crane only; this problem has {problem.n_cranes}"
+    if problem.has_release_times and "release_times" not in solver.supports:
+        return f"{solver.name} does not handle release times"
+    return None
+
+
+class Tracker:
+    """Keeps the best cost, history and callbacks of a search in one place."""
+
+    def __init__(self, name: str, callbacks: Sequence[Callback] = ()) -> None:
+        self.name = name
+        self.callbacks = tuple(callbacks)
+        self.started = time.perf_counter()
+        self.best = float("inf")
+        self.history: list[tuple[float, int, float]] = []
+
+    def elapsed(self) -> float:
+        return time.perf_counter() - self.started
+
+    def offer(self, cost: float, iteration: int) -> bool:
+        """Record ``cost`` if it improves the best; return whether it did."""
+        if cost >= self.best:
+            return False
+        self.best = cost
+        now = self.elapsed()
+        self.history.append((now, iteration, float(cost)))
+        for callback in self.callbacks:
+            callback(Progress(self.name, now, iteration, float(cost)))
+        return True
+
+
+def _registry() -> dict[str, type[Solver]]:
+    from solvers.baselines import FCFS, NearestNeighbour
+
+    found: dict[str, type[Solver]] = {"fcfs": FCFS, "nearest": NearestNeighbour}
+    return found
+
+
+#: Installed solvers by name.
+SOLVERS: dict[str, type[Solver]] = _registry()
+
+__all__ = [
+    "CAPABILITIES",
+    "SOLVERS",
+    "AnyOf",
+    "Callback",
+    "MaxIterations",
+    "MaxRuntime",
+    "NoImprovement",
+    "Progress",
+    "Solver",
+    "StoppingCriterion",
+    "Tracker",
+    "unsupported_reason",
+]

@@ -1,0 +1,130 @@
+"""Baselines: the terminal's current practice and a greedy nearest-next rule.
+
+They set the bar every optimiser must clear and give warm starts. Both are
+deterministic and take no time limit.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from typing import ClassVar
+
+import numpy as np
+
+from solvers import Callback, StoppingCriterion, Tracker
+from yardopt.problem import Problem
+from yardopt.result import Result
+
+
+def _result(
+    name: str,
+    problem: Problem,
+    routes: tuple[tuple[int, ...], ...],
+    started: float,
+    seed: int,
+    callbacks: Sequence[Callback],
+    message: str,
+) -> Result:
+    cost = problem.objective_value(routes)
+    tracker = Tracker(name, callbacks)
+    tracker.offer(cost, 0)
+    return Result(
+        solver=name,
+        problem=problem.name,
+        routes=routes,
+        cost=cost,
+        status="feasible",
+        message=message,
+        runtime=time.perf_counter() - started,
+        iterations=1,
+        seed=seed,
+        history=tuple(tracker.history),
+        unit=problem.unit,
+        move_ids=problem.move_ids,
+        crane_ids=problem.crane_ids,
+        objective_name=problem.objective,
+    )
+
+
+class FCFS:
+    """First come, first served: moves in truck-arrival (release) order, ties in file order.
+
+    This is how a terminal works a train without an optimiser (Wang & Zhu 2014
+    compare their ACO against it). Single crane.
+    """
+
+    name: ClassVar[str] = "fcfs"
+    description: ClassVar[str] = "terminal order: by truck arrival, then file order"
+    supports: ClassVar[frozenset[str]] = frozenset({"release_times"})
+    stochastic: ClassVar[bool] = False
+
+    def solve(
+        self,
+        problem: Problem,
+        *,
+        stop: StoppingCriterion | None = None,
+        seed: int = 0,
+        warm_start: Sequence[Sequence[int]] | None = None,
+        callbacks: Sequence[Callback] = (),
+    ) -> Result:
+        started = time.perf_counter()
+        nodes = np.arange(1, problem.n_nodes)
+        order = nodes[np.argsort(problem.release[1:], kind="stable")]
+        return _result(
+            self.name,
+            problem,
+            (tuple(int(v) for v in order),),
+            started,
+            seed,
+            callbacks,
+            "moves in release order, ties in file order",
+        )
+
+
+class NearestNeighbour:
+    """Greedy: next, the move whose box the crane can pick soonest.
+
+    Without release times this is the nearest-neighbour tour on empty travel;
+    with them a truck not yet there is as far away as its wait. Ties go to
+    the shorter travel, then file order. Single crane.
+    """
+
+    name: ClassVar[str] = "nearest"
+    description: ClassVar[str] = "greedy: the move that can be picked soonest next"
+    supports: ClassVar[frozenset[str]] = frozenset({"release_times"})
+    stochastic: ClassVar[bool] = False
+
+    def solve(
+        self,
+        problem: Problem,
+        *,
+        stop: StoppingCriterion | None = None,
+        seed: int = 0,
+        warm_start: Sequence[Sequence[int]] | None = None,
+        callbacks: Sequence[Callback] = (),
+    ) -> Result:
+        started = time.perf_counter()
+        route = greedy_route(problem, crane=0)
+        return _result(
+            self.name, problem, (route,), started, seed, callbacks, "greedy earliest pick"
+        )
+
+
+def greedy_route(problem: Problem, crane: int = 0, start: int = 0) -> tuple[int, ...]:
+    """The nearest-next route from ``start`` over every node crane ``crane`` may serve."""
+    travel, service, release = problem.travel[crane], problem.service[crane], problem.release
+    open_nodes = problem.eligible[crane].copy()
+    open_nodes[0] = False
+    open_nodes[start] = False
+    current, clock, route = start, 0, []
+    while open_nodes.any():
+        candidates = np.flatnonzero(open_nodes)
+        hop = travel[current, candidates]
+        pick = np.maximum(clock + hop, release[candidates])
+        best = candidates[np.lexsort((candidates, hop, pick))[0]]
+        clock = int(max(clock + travel[current, best], release[best]) + service[best])
+        route.append(int(best))
+        open_nodes[best] = False
+        current = best
+    return tuple(route)

@@ -1,0 +1,3 @@
+# invalid: the top level is a list
+- terminal
+- cranes

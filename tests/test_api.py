@@ -1,0 +1,54 @@
+"""The public API: solve, Result, warm starts, errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import yardopt
+from yardopt import Problem, UnsupportedProblem
+
+
+def test_solve_returns_a_full_result(ten_moves):
+    r = yardopt.solve(ten_moves, "nearest")
+    assert r.solver == "nearest" and r.problem == "ten_moves"
+    assert set(r.sequences) == {"RMG1"} and len(r.routes[0]) == 10
+    assert r.kpis["makespan"] == pytest.approx(r.schedule["end"].max())
+    # integer cost and evaluated objective agree to the rounding of 0.1 s units
+    assert r.cost * r.unit == pytest.approx(r.objective, abs=0.1 * 2 * 10)
+    text = r.summary()
+    assert "nearest" in text and "makespan" in text
+    json.dumps(r.to_dict())  # JSON-ready
+    assert list(r.convergence.columns) == ["time", "iteration", "best"]
+
+
+def test_unknown_solver(ten_moves):
+    with pytest.raises(UnsupportedProblem, match="unknown solver 'magic'"):
+        yardopt.solve(ten_moves, "magic")
+
+
+def test_bad_warm_start(ten_moves):
+    with pytest.raises(UnsupportedProblem, match="unknown move"):
+        yardopt.solve(ten_moves, "nearest", warm_start=[["M01", "NOPE"]])
+    with pytest.raises(UnsupportedProblem, match="not a valid order"):
+        yardopt.solve(ten_moves, "nearest", warm_start=[["M01"]])
+
+
+def test_solve_a_bare_matrix():
+    m = np.array([[0, 1, 9], [9, 0, 2], [3, 9, 0]])
+    r = yardopt.solve(Problem.from_matrix(m, "tiny"), "nearest")
+    assert r.cost == 6 and r.schedule is None
+
+
+def test_objective_choice_is_reported(ten_moves):
+    r = yardopt.solve(ten_moves, "nearest", objective="makespan_waiting")
+    assert r.objective_name == "makespan_waiting"
+    assert r.objective == pytest.approx(r.kpis["makespan"] + r.kpis["truck_wait_total"])
+
+
+def test_callbacks_hear_progress(ten_moves):
+    heard = []
+    yardopt.solve(ten_moves, "nearest", callbacks=[heard.append])
+    assert heard and heard[-1].solver == "nearest"

@@ -1,0 +1,143 @@
+"""Instance files: reading, every invalid file rejected with a one-line message, round trips."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+
+import yardopt
+from yardopt.io import instance_to_dict, parse_instance, read_instance, write_instance
+
+from .conftest import DATA, INSTANCES
+
+# file -> (field path the message names, what it says)
+INVALID = {
+    "missing_field": ("cranes[0].gantry", "is required"),
+    "mistyped_field": ("moves[0].relase", "unknown field"),
+    "wrong_type": ("cranes[0].gantry.speed", "must be a number"),
+    "zero_speed": ("cranes[0].trolley.speed", "must be > 0"),
+    "negative_speed": ("cranes[0].hoist.speed_loaded", "must be > 0"),
+    "unknown_flatcar": ("moves[0].to", "no flatcar 'W99'"),
+    "unknown_slot": ("moves[1].to", "has no slot 'C'"),
+    "unknown_lane": ("moves[0].from", "no truck lane 'L7'"),
+    "block_out_of_range": ("moves[2].to", "tiers 1 to 2, got 9"),
+    "duplicate_drop": ("moves[1].to", "is already the drop of move M1"),
+    "same_origin_destination": ("moves[1].to", "same as the origin"),
+    "duplicate_container": ("moves[1].container", "C001 is already moved by M1"),
+    "duplicate_move_id": ("moves[1].id", "used twice"),
+    "release_after_due": ("moves[0].due", "before release"),
+    "out_of_reach": ("moves[0].from", "outside every crane's reach"),
+    "bad_yaml": ("", "not valid YAML: line 17"),
+    "bad_units": ("units.length", "yardopt works in m"),
+    "bad_place_text": ("moves[0].from", "unknown place kind 'truck'"),
+    "flatcar_off_rails": ("terminal.tracks[0].flatcars[1].x", "beyond the rails"),
+    "above_travel_height": ("moves[2].to", "above the cranes' travel height"),
+    "overweight": ("moves[1].weight", "exceeds every crane's capacity"),
+    "bad_size": ("moves[1].size_ft", "must be one of"),
+    "no_moves": ("moves", "at least one move"),
+    "start_outside_reach": ("cranes[0].start", "outside the crane's reach"),
+    "unknown_motion": ("cranes[0].motion", "unknown profile family"),
+    "not_a_mapping": ("", "must be a mapping"),
+    "missing_csv": ("moves_csv", "does not exist"),
+    "bad_csv": ("row 2.weight", "must be a number"),
+}
+
+
+def test_every_invalid_file_is_in_the_table():
+    on_disk = {p.stem for p in (DATA / "invalid").glob("*.yaml")}
+    assert on_disk == set(INVALID)
+
+
+@pytest.mark.parametrize("name", sorted(INVALID))
+def test_invalid_file_is_rejected_naming_file_field_and_problem(name):
+    field, problem = INVALID[name]
+    with pytest.raises(yardopt.ModelError) as caught:
+        read_instance(DATA / "invalid" / f"{name}.yaml")
+    message = str(caught.value)
+    assert "\n" not in message
+    assert problem in message
+    assert f"{field}:" in message if field else True
+    source = "bad_csv.moves.csv" if name == "bad_csv" else f"{name}.yaml"
+    assert message.startswith(str(DATA / "invalid" / source)), message
+
+
+def test_small_instance_reads_places_in_both_forms(small):
+    assert small.n_moves == 3
+    m3 = small.moves[2]
+    assert m3.origin.label == "flatcar W02 slot A"
+    assert m3.destination.label == "block B1 bay 4 row 3 tier 2"
+    # the list form spreads slots evenly: W01 has one slot in the middle
+    assert small.picks[1][0] == pytest.approx(70 + 1.5 * 6.5)
+    assert small.drops[0][0] == pytest.approx(10 + 14.6 / 2)
+    assert small.moves[0].kind == "truck->flatcar"
+
+
+def test_moves_from_csv(tmp_path):
+    inst = read_instance(DATA / "small_csv.yaml")
+    assert [m.id for m in inst.moves] == ["M1", "M2"]
+    assert inst.moves[0].weight == 21.5 and inst.moves[0].release == 30
+    assert inst.moves[0].truck == "TRK1"
+    assert inst.moves[1].release is None and inst.moves[1].kind == "flatcar->truck"
+
+
+@pytest.mark.parametrize("path", sorted(INSTANCES.glob("*.yaml")), ids=lambda p: p.stem)
+def test_shipped_instances_round_trip(path, tmp_path):
+    original = read_instance(path)
+    for suffix, csv in ((".yaml", False), (".yaml", True), (".json", False)):
+        out = tmp_path / f"copy{int(csv)}{suffix}"
+        write_instance(original, out, moves_csv=csv)
+        again = read_instance(out)
+        assert again.moves == original.moves
+        assert again.cranes == original.cranes
+        assert again.terminal == original.terminal
+        assert (again.picks == original.picks).all()
+
+
+def test_json_is_accepted(tmp_path):
+    data = yaml.safe_load((DATA / "small.yaml").read_text())
+    path = tmp_path / "small.json"
+    path.write_text(json.dumps(data))
+    assert read_instance(path).n_moves == 3
+
+
+def test_bad_json_names_the_line(tmp_path):
+    path = tmp_path / "broken.json"
+    path.write_text('{\n "terminal": }')
+    with pytest.raises(yardopt.ModelError, match=r"broken.json: not valid JSON: line 2"):
+        read_instance(path)
+
+
+def test_missing_file():
+    with pytest.raises(yardopt.ModelError, match="no such file"):
+        read_instance(Path("does/not/exist.yaml"))
+
+
+def test_unknown_fields_anywhere_are_rejected():
+    data = instance_to_dict(read_instance(DATA / "small.yaml"))
+    data["cranes"][0]["gantry"]["sped"] = 3
+    with pytest.raises(yardopt.ModelError, match=r"cranes\[0\]\.gantry\.sped: unknown field"):
+        parse_instance(data)
+
+
+def test_metadata_is_free_form():
+    data = instance_to_dict(read_instance(DATA / "small.yaml"))
+    data["metadata"] = {"shift": "night", "anything": [1, 2]}
+    assert parse_instance(data).metadata["shift"] == "night"
+
+
+def test_write_is_atomic_when_serialising_fails(tmp_path, monkeypatch):
+    inst = read_instance(DATA / "small.yaml")
+    out = tmp_path / "kept.yaml"
+    out.write_text("old content")
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr("yardopt.io.atomic.os.replace", broken)
+    with pytest.raises(RuntimeError):
+        write_instance(inst, out)
+    assert out.read_text() == "old content"
+    assert [p.name for p in tmp_path.iterdir()] == ["kept.yaml"]

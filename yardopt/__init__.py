@@ -1,0 +1,72 @@
+"""yardopt: crane paths and schedules for rail-mounted gantry cranes.
+
+>>> import yardopt
+>>> inst = yardopt.read_instance("instances/ten_moves.yaml")  # doctest: +SKIP
+>>> result = yardopt.solve(inst, solver="nearest")            # doctest: +SKIP
+>>> print(result.summary())                                   # doctest: +SKIP
+"""
+
+import logging
+
+from yardopt.api import attach_schedule, available_solvers, solve
+from yardopt.errors import ModelError, ScheduleError, UnsupportedProblem, YardoptError
+from yardopt.evaluate import Schedule, evaluate, kpis
+from yardopt.io import read_instance, write_instance
+from yardopt.model import (
+    AxisLimits,
+    Block,
+    Crane,
+    Flatcar,
+    HoistLimits,
+    Instance,
+    InstanceBuilder,
+    Lane,
+    Move,
+    Place,
+    Reach,
+    Slot,
+    Terminal,
+    Track,
+)
+from yardopt.problem import TIME_UNIT, Problem, build_problem
+from yardopt.result import Result
+from yardopt.validate import check_schedule, schedule_problems
+
+logging.getLogger("yardopt").addHandler(logging.NullHandler())
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "TIME_UNIT",
+    "AxisLimits",
+    "Block",
+    "Crane",
+    "Flatcar",
+    "HoistLimits",
+    "Instance",
+    "InstanceBuilder",
+    "Lane",
+    "ModelError",
+    "Move",
+    "Place",
+    "Problem",
+    "Reach",
+    "Result",
+    "Schedule",
+    "ScheduleError",
+    "Slot",
+    "Terminal",
+    "Track",
+    "UnsupportedProblem",
+    "YardoptError",
+    "attach_schedule",
+    "available_solvers",
+    "build_problem",
+    "check_schedule",
+    "evaluate",
+    "kpis",
+    "read_instance",
+    "schedule_problems",
+    "solve",
+    "write_instance",
+]

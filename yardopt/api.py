@@ -1,0 +1,141 @@
+"""The top-level call: ``yardopt.solve(instance, solver="nearest", ...)``."""
+
+from __future__ import annotations
+
+import importlib
+import logging
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
+from typing import Any
+
+from yardopt.errors import UnsupportedProblem, YardoptError
+from yardopt.evaluate import evaluate
+from yardopt.model import Instance
+from yardopt.problem import Problem, build_problem
+from yardopt.result import Result
+from yardopt.validate import schedule_problems
+
+log = logging.getLogger("yardopt")
+
+
+def _solvers() -> Any:
+    # yardopt reaches the solvers only through the registry, so the domain
+    # package never depends on a solver module (or on OR-Tools) at import time
+    return importlib.import_module("solvers")
+
+
+def available_solvers() -> dict[str, Any]:
+    """Installed solvers by name (the registry ``solvers.SOLVERS``)."""
+    return dict(_solvers().SOLVERS)
+
+
+def solve(
+    instance: Instance | Problem,
+    solver: str = "nearest",
+    *,
+    time_limit: float | None = None,
+    max_iterations: int | None = None,
+    no_improvement: int | None = None,
+    seed: int = 0,
+    objective: str = "makespan",
+    waiting_weight: float = 1.0,
+    warm_start: Sequence[Sequence[int | str]] | None = None,
+    callbacks: Sequence[Any] = (),
+    options: Mapping[str, Any] | None = None,
+) -> Result:
+    """Solve an instance (or a bare :class:`Problem`) with a registered solver.
+
+    Parameters
+    ----------
+    instance
+        A yard instance, or a problem such as a TSPLIB matrix.
+    solver
+        A name from ``solvers.SOLVERS`` (``yardopt solvers`` lists them).
+    time_limit, max_iterations, no_improvement
+        Stopping criteria; the search ends when any is met.
+    seed
+        Seed for stochastic solvers (each builds its own generator).
+    objective, waiting_weight
+        ``makespan`` (default), ``empty_travel`` or ``makespan_waiting``.
+    warm_start
+        A move order per crane (move ids or 1-based nodes) to start from.
+    options
+        Keyword arguments for the solver's constructor (its parameters).
+
+    Returns
+    -------
+    Result
+        With ``schedule`` and ``kpis`` from the independent evaluator for yard
+        instances; the schedule has passed the validator.
+    """
+    registry = _solvers()
+    if solver not in registry.SOLVERS:
+        raise UnsupportedProblem(
+            f"unknown solver {solver!r} (installed: {', '.join(sorted(registry.SOLVERS))})"
+        )
+    solver_cls = registry.SOLVERS[solver]
+    problem = (
+        instance
+        if isinstance(instance, Problem)
+        else build_problem(instance, objective=objective, waiting_weight=waiting_weight)
+    )
+    reason = registry.unsupported_reason(solver_cls, problem)
+    if reason:
+        raise UnsupportedProblem(reason)
+    start = _warm_start_nodes(problem, warm_start)
+    stop = registry.stop.make_stop(time_limit, max_iterations, no_improvement)
+    log.info(
+        "solving %s (%d moves, %d crane(s)) with %s",
+        problem.name,
+        problem.n_moves,
+        problem.n_cranes,
+        solver,
+    )
+    result = solver_cls(**dict(options or {})).solve(
+        problem, stop=stop, seed=seed, warm_start=start, callbacks=callbacks
+    )
+    problem.check_routes(result.routes)
+    if isinstance(instance, Problem):
+        return result
+    return attach_schedule(instance, result, objective=objective, waiting_weight=waiting_weight)
+
+
+def attach_schedule(
+    instance: Instance, result: Result, *, objective: str = "makespan", waiting_weight: float = 1.0
+) -> Result:
+    """Re-cost a result with the evaluator, check it with the validator, attach both."""
+    routes = [[n - 1 for n in route] for route in result.routes]
+    schedule = evaluate(instance, routes, objective=objective, waiting_weight=waiting_weight)
+    problems = schedule_problems(instance, schedule.timeline)
+    if problems:
+        raise YardoptError(f"{result.solver} produced an invalid schedule: {problems[0]}")
+    return replace(
+        result,
+        schedule=schedule.timeline,
+        kpis=dict(schedule.kpis),
+        objective=schedule.kpis["objective"],
+        objective_name=objective,
+    )
+
+
+def _warm_start_nodes(
+    problem: Problem, warm_start: Sequence[Sequence[int | str]] | None
+) -> tuple[tuple[int, ...], ...] | None:
+    if warm_start is None:
+        return None
+    index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
+    routes = []
+    for route in warm_start:
+        nodes = []
+        for m in route:
+            if isinstance(m, str):
+                if m not in index:
+                    raise UnsupportedProblem(f"warm start names unknown move {m!r}")
+                nodes.append(index[m])
+            else:
+                nodes.append(int(m))
+        routes.append(nodes)
+    try:
+        return problem.check_routes(routes)
+    except ValueError as err:
+        raise UnsupportedProblem(f"warm start is not a valid order: {err}") from None

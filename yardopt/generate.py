@@ -1,0 +1,287 @@
+"""Seeded instance generators, so benchmarks can scale to thousands of moves.
+
+``prncs`` draws the direct truck -> flatcar transshipment of Zhang et al.
+(J. Adv. Transp. 2020): a pre-manifest matches every container to one
+flatcar slot and trucks bring them. ``mixed`` draws a train being unloaded
+and loaded at once, with a yard block and trucks on both sides of it.
+Crane data are the Liebherr RMG's (domain brief, section 3); every other
+value is an assumption written into the instance.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from yardopt.model import (
+    AxisLimits,
+    Block,
+    HoistLimits,
+    Instance,
+    InstanceBuilder,
+    Place,
+    Reach,
+)
+
+#: Wagon lengths (m) and slot offsets: single 40 ft platforms and two-platform
+#: articulated wagons for two 40 ft boxes.
+SINGLE_WAGON = (14.6, {"A": 7.3})
+DOUBLE_WAGON = (26.5, {"A": 6.7, "B": 19.8})
+WAGON_GAP = 1.0
+TRACK_PITCH = 4.5
+WAGONS_PER_TRACK = 50
+MAX_TRACKS = 8
+
+LIEBHERR = {
+    "gantry": AxisLimits(1.92, 0.1),
+    "trolley": AxisLimits(1.67, 0.3),
+    "hoist": HoistLimits(0.5, 1.0, 0.2),
+}
+CRANE_ASSUMPTIONS = (
+    "crane: Liebherr RMG (Felixstowe North Rail Terminal datasheet): gantry 1.92 m/s, "
+    "trolley 1.67 m/s, hoist 0.5 m/s loaded and 1.0 m/s empty, lift 9.8 m",
+    "accelerations are assumed (no datasheet gives them): gantry 0.1, trolley 0.3, hoist 0.2 m/s^2",
+    "spreader lock and unlock take 10 s each (assumed)",
+)
+
+
+def _container_id(rng: np.random.Generator, used: set[str]) -> str:
+    while True:
+        owner = "".join(rng.choice(list("ABCDEFGHIJKLMNOPRSTUVWXYZ"), size=3))
+        ident = f"{owner}U{int(rng.integers(0, 10**7)):07d}"
+        if ident not in used:
+            used.add(ident)
+            return ident
+
+
+def _lay_train(
+    builder: InstanceBuilder,
+    n_slots: int,
+    x0: float,
+    rng: np.random.Generator,
+    first_track_y: float,
+) -> tuple[list[str], float, list[float]]:
+    """Place wagons with at least ``n_slots`` slots; return slot places, train end, track ys."""
+    # a quarter of the wagons carry two boxes, as on a mixed intermodal train
+    doubles = n_slots // 4
+    n_wagons = n_slots - doubles
+    tracks = min(MAX_TRACKS, math.ceil(n_wagons / WAGONS_PER_TRACK))
+    per_track = math.ceil(n_wagons / tracks)
+    is_double = np.zeros(n_wagons, bool)
+    is_double[rng.choice(n_wagons, size=doubles, replace=False)] = True
+    places, end, ys = [], x0, []
+    wagon = 0
+    for t in range(tracks):
+        track_id = f"T{t + 1}"
+        y = first_track_y + t * TRACK_PITCH
+        ys.append(y)
+        builder.add_track(track_id, y=y, deck_height=1.2)
+        x = x0
+        for _ in range(per_track):
+            if wagon == n_wagons:
+                break
+            length, slots = DOUBLE_WAGON if is_double[wagon] else SINGLE_WAGON
+            car_id = f"W{wagon + 1:03d}"
+            builder.add_flatcar(track_id, car_id, x=round(x, 3), length=length, slots=slots)
+            places += [f"flatcar {car_id} slot {s}" for s in slots]
+            x += length + WAGON_GAP
+            wagon += 1
+        end = max(end, x)
+    return places, end, ys
+
+
+def _crane(
+    builder: InstanceBuilder, rails: float, y_lo: float, y_hi: float, start_y: float
+) -> None:
+    builder.add_crane(
+        "RMG1",
+        start=(10.0, start_y, 9.8),
+        reach=Reach(0.0, rails, y_lo, y_hi),
+        travel_height=9.8,
+        lock_time=10.0,
+        unlock_time=10.0,
+        **LIEBHERR,
+    )
+
+
+def prncs(
+    n_containers: int = 55,
+    n_flatcars: int | None = None,
+    *,
+    seed: int = 0,
+    mean_interarrival: float = 180.0,
+    name: str | None = None,
+) -> Instance:
+    """Trucks bring ``n_containers`` 40 ft boxes straight onto their flatcars.
+
+    Parameters
+    ----------
+    n_containers
+        Boxes (moves), one per truck.
+    n_flatcars
+        Wagons in the train (default: one per box); when fewer than the boxes,
+        the difference are two-platform wagons carrying two boxes.
+    mean_interarrival
+        Mean seconds between truck arrivals (Poisson arrivals), so a queue builds
+        up when the crane is slower than the trucks.
+    """
+    if n_containers < 1:
+        raise ValueError("n_containers must be >= 1")
+    n_flatcars = n_flatcars or n_containers
+    if not n_containers / 2 <= n_flatcars <= n_containers:
+        raise ValueError("n_flatcars must lie between n_containers / 2 and n_containers")
+    rng = np.random.default_rng(seed)
+    builder = InstanceBuilder(name or f"prncs_{n_containers}", rails_length=1.0)
+    doubles = n_containers - n_flatcars
+    places: list[str] = []
+    x = 20.0
+    is_double = np.zeros(n_flatcars, bool)
+    is_double[rng.choice(n_flatcars, size=doubles, replace=False)] = True
+    builder.add_track("T1", y=4.5, deck_height=1.2)
+    for w in range(n_flatcars):
+        length, slots = DOUBLE_WAGON if is_double[w] else SINGLE_WAGON
+        builder.add_flatcar("T1", f"W{w + 1:03d}", x=round(x, 3), length=length, slots=slots)
+        places += [f"flatcar W{w + 1:03d} slot {s}" for s in slots]
+        x += length + WAGON_GAP
+    rails = math.ceil(x + 20.0)
+    builder.rails_length = rails
+    builder.add_lane("L1", y=26.0)
+    _crane(builder, rails, 0.0, 31.0, 15.0)
+    arrivals = np.cumsum(rng.exponential(mean_interarrival, n_containers))
+    arrivals -= arrivals[0]
+    manifest = rng.permutation(len(places))
+    used: set[str] = set()
+    for i in range(n_containers):
+        truck_x = float(np.clip(rng.normal(x / 2, x / 4), 5.0, rails - 5.0))
+        builder.add_move(
+            f"M{i + 1:03d}",
+            _container_id(rng, used),
+            f"lane L1 x {truck_x:.1f}",
+            places[manifest[i]],
+            size_ft=40,
+            weight=round(float(rng.uniform(8.0, 30.0)), 1),
+            release=round(float(arrivals[i]), 1),
+            truck=f"TRK{i + 1:03d}",
+        )
+    builder.description = (
+        f"PRNCS direct transshipment: {n_containers} forty-foot containers "
+        f"arrive by truck and go straight onto a train of {n_flatcars} "
+        f"flatcars (generated, seed {seed})."
+    )
+    builder.assumptions = [
+        *CRANE_ASSUMPTIONS,
+        "span 31 m (Felixstowe): loading track at y = 4.5 m, truck lane at y = 26 m",
+        f"{n_flatcars - doubles} single wagons of 14.6 m and {doubles} two-platform wagons "
+        "of 26.5 m (two 40 ft boxes), 1 m between wagons",
+        f"trucks arrive as a Poisson stream, mean {mean_interarrival:g} s apart; each "
+        "parks along the lane near the middle of the train",
+        "deck height 1.2 m, truck chassis 1.5 m, container height 2.591 m",
+    ]
+    return builder.build()
+
+
+#: Share of each move kind in :func:`mixed` (unloading, loading, truck <-> yard, reshuffles).
+MIXED_SHARES = {
+    ("flatcar", "block"): 0.35,
+    ("flatcar", "lane"): 0.10,
+    ("block", "flatcar"): 0.30,
+    ("lane", "flatcar"): 0.10,
+    ("lane", "block"): 0.08,
+    ("block", "lane"): 0.04,
+    ("block", "block"): 0.03,
+}
+
+
+def mixed(
+    n_moves: int = 150, *, seed: int = 0, horizon: float | None = None, name: str | None = None
+) -> Instance:
+    """A train unloaded and loaded at once, a yard block beside it, trucks in between.
+
+    Kinds drawn in :data:`MIXED_SHARES`. Truck moves get an arrival time
+    uniform over ``horizon`` (default 150 s a move); loading moves are due at
+    the train's cut-off, ``horizon`` plus a quarter.
+    """
+    if n_moves < 1:
+        raise ValueError("n_moves must be >= 1")
+    rng = np.random.default_rng(seed)
+    kinds = list(MIXED_SHARES)
+    shares = np.array(list(MIXED_SHARES.values()))
+    drawn = [kinds[i] for i in rng.choice(len(kinds), size=n_moves, p=shares / shares.sum())]
+    n_slots = sum((o == "flatcar") + (d == "flatcar") for o, d in drawn)
+    n_cells = sum((o == "block") + (d == "block") for o, d in drawn)
+    builder = InstanceBuilder(name or f"mixed_{n_moves}", rails_length=1.0)
+    slots, train_end, ys = _lay_train(builder, max(n_slots, 1), 20.0, rng, 3.0)
+    lane_y = ys[-1] + 6.0
+    builder.add_lane("L1", y=lane_y)
+    # the block runs alongside the train, as deep as its boxes need (a quarter spare)
+    tiers, pitch = 3, 6.5
+    bays = max(1, math.floor((train_end - 20.0) / pitch))
+    rows = min(10, max(2, math.ceil(1.25 * n_cells / (bays * tiers))))
+    bays = max(bays, math.ceil(1.25 * n_cells / (rows * tiers)))
+    block = Block("B1", x=20.0, y=lane_y + 4.0, bays=bays, rows=rows, tiers=tiers,
+                  bay_pitch=pitch)
+    builder.add_block(block)
+    rails = math.ceil(max(train_end, block.x + bays * block.bay_pitch) + 20.0)
+    builder.rails_length = rails
+    y_hi = block.y + rows * block.row_pitch + 1.0
+    _crane(builder, rails, 0.0, y_hi, lane_y)
+    slot_order = rng.permutation(len(slots))
+    cells = [
+        (b, r, t)
+        for b in range(1, bays + 1)
+        for r in range(1, rows + 1)
+        for t in range(1, tiers + 1)
+    ]
+    cell_order = rng.permutation(len(cells))
+    horizon = horizon or 150.0 * n_moves
+    cut_off = round(1.25 * horizon, 1)
+    next_slot = next_cell = 0
+    used: set[str] = set()
+    for i, (origin, dest) in enumerate(drawn):
+        ends: list[str | None] = []
+        for kind in (origin, dest):
+            if kind == "flatcar":
+                ends.append(slots[slot_order[next_slot]])
+                next_slot += 1
+            elif kind == "block":
+                b, r, t = cells[cell_order[next_cell]]
+                next_cell += 1
+                ends.append(f"block B1 bay {b} row {r} tier {t}")
+            else:
+                ends.append(None)
+        for e, kind in enumerate((origin, dest)):
+            if kind == "lane":
+                # the gate sends each truck to the lane spot beside its box's other end
+                other = builder.locate(Place.parse(ends[1 - e]))[0]
+                truck_x = float(np.clip(other + rng.normal(0.0, 5.0), 5.0, rails - 5.0))
+                ends[e] = f"lane L1 x {truck_x:.1f}"
+        options: dict[str, object] = {
+            "size_ft": 40,
+            "weight": round(float(rng.uniform(6.0, 32.0)), 1),
+        }
+        if "lane" in (origin, dest):
+            options["release"] = round(float(rng.uniform(0.0, horizon)), 1)
+            options["truck"] = f"TRK{i + 1:04d}"
+        if dest == "flatcar":
+            options["due"] = cut_off
+        builder.add_move(f"M{i + 1:04d}", _container_id(rng, used), ends[0], ends[1], **options)
+    builder.description = (
+        f"Mixed loading and unloading of a train with a yard block and "
+        f"trucks: {n_moves} moves (generated, seed {seed})."
+    )
+    builder.assumptions = [
+        *CRANE_ASSUMPTIONS,
+        f"{len(ys)} loading track(s) {TRACK_PITCH} m apart from y = 3 m, truck lane at "
+        f"y = {lane_y:g} m, yard block of {bays} bays x {rows} rows x {tiers} tiers beyond it",
+        "move kinds drawn with shares "
+        + ", ".join(f"{o}->{d} {s:.0%}" for (o, d), s in MIXED_SHARES.items()),
+        "the yard block's stacking order is not modelled: any cell can be picked or filled",
+        "each truck parks in the lane beside the flatcar or bay its box comes from or goes to",
+        f"truck arrivals uniform over {horizon:g} s; loading moves due at the cut-off "
+        f"{cut_off:g} s",
+    ]
+    return builder.build()
+
+
+GENERATORS = {"prncs": prncs, "mixed": mixed}

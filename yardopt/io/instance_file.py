@@ -1,0 +1,613 @@
+"""Reading and writing yardopt instance files (YAML or JSON, plus CSV task lists).
+
+The format is documented field by field in ``docs/instance-format.md``.
+Unknown fields are errors (a mistyped ``relase`` must not pass silently);
+free-form notes belong under ``metadata``.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import re
+from collections.abc import Callable, Mapping
+from pathlib import Path
+from typing import Any
+
+import pandas as pd
+import yaml
+
+from yardopt.errors import ModelError
+from yardopt.io.atomic import atomic_write
+from yardopt.model import (
+    AxisLimits,
+    Block,
+    Crane,
+    Flatcar,
+    HoistLimits,
+    Instance,
+    Lane,
+    Move,
+    Place,
+    Reach,
+    Slot,
+    Terminal,
+    Track,
+)
+
+FORMAT = "yardopt/1"
+#: The units every instance is in; a file may state them and must then agree.
+UNITS = {
+    "length": "m",
+    "time": "s",
+    "speed": "m/s",
+    "acceleration": "m/s^2",
+    "mass": "t",
+    "angle": "deg",
+}
+MOVE_COLUMNS = ("id", "container", "from", "to", "size_ft", "weight", "release", "due", "truck")
+
+Reader = Callable[[Any, str], Any]
+
+
+# ------------------------------------------------------------------ field readers
+
+
+def _mapping(
+    value: Any, path: str, required: tuple[str, ...], optional: tuple[str, ...] = ()
+) -> dict[str, Any]:
+    if not isinstance(value, Mapping):
+        raise ModelError(path, f"must be a mapping, got {type(value).__name__}")
+    allowed = set(required) | set(optional)
+    for key in value:
+        if key not in allowed:
+            raise ModelError(
+                f"{path}.{key}" if path else str(key),
+                f"unknown field (allowed: {', '.join(sorted(allowed))})",
+            )
+    for key in required:
+        if key not in value or value[key] is None:
+            raise ModelError(f"{path}.{key}" if path else key, "is required")
+    return dict(value)
+
+
+def _number(value: Any, path: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ModelError(path, f"must be a number, got {value!r}")
+    return float(value)
+
+
+def _integer(value: Any, path: str) -> int:
+    if isinstance(value, float) and value.is_integer():
+        value = int(value)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ModelError(path, f"must be a whole number, got {value!r}")
+    return value
+
+
+def _text(value: Any, path: str) -> str:
+    if isinstance(value, bool) or not isinstance(value, str | int | float):
+        raise ModelError(path, f"must be a text, got {value!r}")
+    return str(value)
+
+
+def _list(value: Any, path: str) -> list[Any]:
+    if not isinstance(value, list):
+        raise ModelError(path, f"must be a list, got {type(value).__name__}")
+    return value
+
+
+def _build(path: str, factory: Callable[..., Any], **kwargs: Any) -> Any:
+    try:
+        return factory(**kwargs)
+    except ModelError as err:
+        raise err.within(path) from None
+
+
+def _range(value: Any, path: str) -> tuple[float, float]:
+    pair = _list(value, path)
+    if len(pair) != 2:
+        raise ModelError(path, f"must be [min, max], got {value!r}")
+    return _number(pair[0], f"{path}[0]"), _number(pair[1], f"{path}[1]")
+
+
+# ------------------------------------------------------------------ sections
+
+
+def _terminal(data: Any) -> Terminal:
+    t = _mapping(
+        data, "terminal", ("rails_length",), ("tracks", "lanes", "blocks", "container_height")
+    )
+    tracks = []
+    for ti, raw in enumerate(_list(t.get("tracks", []), "terminal.tracks")):
+        p = f"terminal.tracks[{ti}]"
+        tr = _mapping(raw, p, ("id", "y"), ("deck_height", "flatcars"))
+        cars = []
+        for fi, rc in enumerate(_list(tr.get("flatcars", []), f"{p}.flatcars")):
+            cars.append(_flatcar(rc, f"{p}.flatcars[{fi}]"))
+        tracks.append(
+            _build(
+                p,
+                Track,
+                id=_text(tr["id"], f"{p}.id"),
+                y=_number(tr["y"], f"{p}.y"),
+                deck_height=_number(tr.get("deck_height", 1.2), f"{p}.deck_height"),
+                flatcars=tuple(cars),
+            )
+        )
+    lanes = []
+    for li, raw in enumerate(_list(t.get("lanes", []), "terminal.lanes")):
+        p = f"terminal.lanes[{li}]"
+        ln = _mapping(raw, p, ("id", "y"), ("chassis_height",))
+        lanes.append(
+            _build(
+                p,
+                Lane,
+                id=_text(ln["id"], f"{p}.id"),
+                y=_number(ln["y"], f"{p}.y"),
+                chassis_height=_number(ln.get("chassis_height", 1.5), f"{p}.chassis_height"),
+            )
+        )
+    blocks = []
+    for bi, raw in enumerate(_list(t.get("blocks", []), "terminal.blocks")):
+        p = f"terminal.blocks[{bi}]"
+        bl = _mapping(
+            raw,
+            p,
+            ("id", "x", "y", "bays", "rows", "tiers"),
+            ("bay_pitch", "row_pitch", "tier_height", "ground_height"),
+        )
+        kwargs: dict[str, Any] = {"id": _text(bl.pop("id"), f"{p}.id")}
+        for key in ("bays", "rows", "tiers"):
+            kwargs[key] = _integer(bl.pop(key), f"{p}.{key}")
+        kwargs.update({k: _number(v, f"{p}.{k}") for k, v in bl.items()})
+        blocks.append(_build(p, Block, **kwargs))
+    extra = {}
+    if "container_height" in t:
+        extra["container_height"] = _number(t["container_height"], "terminal.container_height")
+    return _build(
+        "terminal",
+        Terminal,
+        rails_length=_number(t["rails_length"], "terminal.rails_length"),
+        tracks=tuple(tracks),
+        lanes=tuple(lanes),
+        blocks=tuple(blocks),
+        **extra,
+    )
+
+
+def _flatcar(raw: Any, p: str) -> Flatcar:
+    fc = _mapping(raw, p, ("id", "x", "length", "slots"))
+    length = _number(fc["length"], f"{p}.length")
+    slots_raw = fc["slots"]
+    if isinstance(slots_raw, Mapping):
+        slots = tuple(
+            _build(
+                f"{p}.slots.{k}",
+                Slot,
+                id=_text(k, f"{p}.slots"),
+                offset=_number(v, f"{p}.slots.{k}"),
+            )
+            for k, v in slots_raw.items()
+        )
+    else:
+        names = [_text(s, f"{p}.slots[{i}]") for i, s in enumerate(_list(slots_raw, f"{p}.slots"))]
+        # a list of names spreads the slots evenly, each centred in its share of the deck
+        slots = tuple(
+            _build(f"{p}.slots[{i}]", Slot, id=s, offset=(i + 0.5) * length / len(names))
+            for i, s in enumerate(names)
+        )
+    return _build(
+        p,
+        Flatcar,
+        id=_text(fc["id"], f"{p}.id"),
+        x=_number(fc["x"], f"{p}.x"),
+        length=length,
+        slots=slots,
+    )
+
+
+_CRANE_OPTIONAL = (
+    "reach",
+    "lock_time",
+    "unlock_time",
+    "swing_limit_deg",
+    "residual_swing_deg",
+    "motion",
+    "capacity",
+    "trolley_mass",
+    "spreader_mass",
+)
+
+
+def _crane(raw: Any, p: str, terminal: Terminal) -> Crane:
+    c = _mapping(
+        raw, p, ("id", "start", "gantry", "trolley", "hoist", "travel_height"), _CRANE_OPTIONAL
+    )
+    st = _mapping(c["start"], f"{p}.start", ("x", "y"), ("z",))
+    travel_height = _number(c["travel_height"], f"{p}.travel_height")
+    start = (
+        _number(st["x"], f"{p}.start.x"),
+        _number(st["y"], f"{p}.start.y"),
+        _number(st.get("z", travel_height), f"{p}.start.z"),
+    )
+    axes = {}
+    for axis in ("gantry", "trolley"):
+        a = _mapping(c[axis], f"{p}.{axis}", ("speed", "acceleration"))
+        axes[axis] = _build(
+            f"{p}.{axis}",
+            AxisLimits,
+            speed=_number(a["speed"], f"{p}.{axis}.speed"),
+            acceleration=_number(a["acceleration"], f"{p}.{axis}.acceleration"),
+        )
+    h = _mapping(c["hoist"], f"{p}.hoist", ("speed_loaded", "speed_empty", "acceleration"))
+    hoist = _build(
+        f"{p}.hoist", HoistLimits, **{k: _number(v, f"{p}.hoist.{k}") for k, v in h.items()}
+    )
+    if "reach" in c:
+        r = _mapping(c["reach"], f"{p}.reach", ("x", "y"))
+        xr, yr = _range(r["x"], f"{p}.reach.x"), _range(r["y"], f"{p}.reach.y")
+    else:
+        ys = [t.y for t in terminal.tracks] + [ln.y for ln in terminal.lanes]
+        ys += (
+            [b.y for b in terminal.blocks]
+            + [b.y + b.rows * b.row_pitch for b in terminal.blocks]
+            + [start[1]]
+        )
+        xr, yr = (0.0, terminal.rails_length), (min(ys) - 1.0, max(ys) + 1.0)
+    reach = _build(f"{p}.reach", Reach, x_min=xr[0], x_max=xr[1], y_min=yr[0], y_max=yr[1])
+    options: dict[str, Any] = {}
+    for key in _CRANE_OPTIONAL[1:]:
+        if key in c:
+            options[key] = (
+                _text(c[key], f"{p}.{key}") if key == "motion" else _number(c[key], f"{p}.{key}")
+            )
+    return _build(
+        p,
+        Crane,
+        id=_text(c["id"], f"{p}.id"),
+        start=start,
+        gantry=axes["gantry"],
+        trolley=axes["trolley"],
+        hoist=hoist,
+        reach=reach,
+        travel_height=travel_height,
+        **options,
+    )
+
+
+def _place(value: Any, path: str) -> Place:
+    try:
+        if isinstance(value, str):
+            return Place.parse(value)
+        if isinstance(value, Mapping):
+            return Place.from_mapping(dict(value))
+    except ModelError as err:
+        raise err.within(path) from None
+    raise ModelError(path, f"must be a place like 'flatcar W07 slot A', got {value!r}")
+
+
+def _move(raw: Mapping[str, Any], p: str) -> Move:
+    m = _mapping(
+        raw, p, ("id", "container", "from", "to"), ("size_ft", "weight", "release", "due", "truck")
+    )
+    options: dict[str, Any] = {}
+    if m.get("size_ft") is not None:
+        options["size_ft"] = _integer(m["size_ft"], f"{p}.size_ft")
+    for key in ("weight", "release", "due"):
+        if m.get(key) is not None:
+            options[key] = _number(m[key], f"{p}.{key}")
+    if m.get("truck") is not None:
+        options["truck"] = _text(m["truck"], f"{p}.truck")
+    return _build(
+        p,
+        Move,
+        id=_text(m["id"], f"{p}.id"),
+        container=_text(m["container"], f"{p}.container"),
+        origin=_place(m["from"], f"{p}.from"),
+        destination=_place(m["to"], f"{p}.to"),
+        **options,
+    )
+
+
+def _csv_moves(path: Path) -> list[Move]:
+    try:
+        frame = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
+    except FileNotFoundError:
+        raise ModelError("moves_csv", f"file {path} does not exist") from None
+    except (pd.errors.ParserError, UnicodeDecodeError) as err:
+        raise ModelError("", f"not a readable CSV file: {err}".splitlines()[0], str(path)) from None
+    unknown = [c for c in frame.columns if c not in MOVE_COLUMNS]
+    if unknown:
+        raise ModelError(
+            unknown[0], f"unknown column (allowed: {', '.join(MOVE_COLUMNS)})", str(path)
+        )
+    moves = []
+    for row_no, row in enumerate(frame.to_dict("records")):
+        raw: dict[str, Any] = {}
+        for key, cell in row.items():
+            cell = cell.strip()
+            if not cell:
+                continue
+            if key in ("size_ft", "weight", "release", "due"):
+                try:
+                    raw[key] = float(cell)
+                except ValueError:
+                    raise ModelError(
+                        f"row {row_no + 2}.{key}", f"must be a number, got {cell!r}", str(path)
+                    ) from None
+            else:
+                raw[key] = cell
+        try:
+            moves.append(_move(raw, f"row {row_no + 2}"))
+        except ModelError as err:
+            raise err.in_file(str(path)) from None
+    return moves
+
+
+# ------------------------------------------------------------------ public API
+
+
+def parse_instance(data: Any, *, base: Path | None = None, name: str = "instance") -> Instance:
+    """Build an :class:`Instance` from the parsed YAML/JSON mapping.
+
+    ``base`` is the folder ``moves_csv`` is relative to.
+    """
+    try:
+        return _parse_instance(data, base, name)
+    except ModelError as err:
+        # the model says origin/destination; the file says from/to
+        field = re.sub(r"\.origin\b", ".from", err.field)
+        field = re.sub(r"\.destination\b", ".to", field)
+        raise ModelError(field, err.problem, err.source) from None
+
+
+def _parse_instance(data: Any, base: Path | None, name: str) -> Instance:
+    top = _mapping(
+        data,
+        "",
+        ("terminal", "cranes"),
+        (
+            "format",
+            "name",
+            "description",
+            "units",
+            "assumptions",
+            "best_known",
+            "moves",
+            "moves_csv",
+            "metadata",
+        ),
+    )
+    if "format" in top and top["format"] != FORMAT:
+        raise ModelError("format", f"unknown format {top['format']!r} (this is {FORMAT})")
+    for key, unit in _mapping(top.get("units", {}), "units", (), tuple(UNITS)).items():
+        if unit != UNITS[key]:
+            raise ModelError(f"units.{key}", f"yardopt works in {UNITS[key]}, got {unit!r}")
+    terminal = _terminal(top["terminal"])
+    cranes = tuple(
+        _crane(c, f"cranes[{i}]", terminal) for i, c in enumerate(_list(top["cranes"], "cranes"))
+    )
+    moves = [_move(m, f"moves[{i}]") for i, m in enumerate(_list(top.get("moves", []), "moves"))]
+    if top.get("moves_csv") is not None:
+        csv_path = Path(_text(top["moves_csv"], "moves_csv"))
+        moves += _csv_moves((base or Path(".")) / csv_path)
+    if "moves" not in top and "moves_csv" not in top:
+        raise ModelError("moves", "is required (or moves_csv)")
+    assumptions = tuple(
+        _text(a, f"assumptions[{i}]")
+        for i, a in enumerate(_list(top.get("assumptions", []), "assumptions"))
+    )
+    metadata = top.get("metadata") or {}
+    if not isinstance(metadata, Mapping):
+        raise ModelError("metadata", "must be a mapping")
+    best = top.get("best_known")
+    return Instance(
+        name=_text(top.get("name", name), "name"),
+        terminal=terminal,
+        cranes=cranes,
+        moves=tuple(moves),
+        description=_text(top.get("description", ""), "description"),
+        assumptions=assumptions,
+        best_known=None if best is None else _number(best, "best_known"),
+        metadata=dict(metadata),
+    )
+
+
+def read_instance(path: str | Path) -> Instance:
+    """Read and validate an instance file (``.yaml``, ``.yml`` or ``.json``).
+
+    Raises
+    ------
+    ModelError
+        With a one-line message naming the file, the field and the problem.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ModelError("", "no such file", str(path)) from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as err:
+        raise ModelError("", f"cannot read: {err.__class__.__name__}", str(path)) from None
+    try:
+        if path.suffix.lower() == ".json":
+            data = json.loads(text)
+        else:
+            data = yaml.safe_load(text)
+    except json.JSONDecodeError as err:
+        raise ModelError("", f"not valid JSON: line {err.lineno}: {err.msg}", str(path)) from None
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f"line {mark.line + 1}: " if mark is not None else ""
+        what = getattr(err, "problem", None) or "syntax error"
+        raise ModelError("", f"not valid YAML: {where}{what}", str(path)) from None
+    try:
+        return parse_instance(data, base=path.parent, name=path.stem)
+    except ModelError as err:
+        raise (err if err.source else err.in_file(str(path))) from None
+
+
+# ------------------------------------------------------------------ writing
+
+
+def _place_out(place: Place) -> str:
+    return place.label
+
+
+def _num(value: float) -> float | int:
+    return int(value) if float(value).is_integer() and abs(value) < 1e15 else round(value, 6)
+
+
+def instance_to_dict(instance: Instance, *, moves_csv: str | None = None) -> dict[str, Any]:
+    """The canonical mapping for an instance (what :func:`write_instance` writes)."""
+    t = instance.terminal
+    terminal: dict[str, Any] = {
+        "rails_length": _num(t.rails_length),
+        "container_height": _num(t.container_height),
+    }
+    terminal["tracks"] = [
+        {
+            "id": tr.id,
+            "y": _num(tr.y),
+            "deck_height": _num(tr.deck_height),
+            "flatcars": [
+                {
+                    "id": f.id,
+                    "x": _num(f.x),
+                    "length": _num(f.length),
+                    "slots": {s.id: _num(s.offset) for s in f.slots},
+                }
+                for f in tr.flatcars
+            ],
+        }
+        for tr in t.tracks
+    ]
+    terminal["lanes"] = [
+        {"id": ln.id, "y": _num(ln.y), "chassis_height": _num(ln.chassis_height)} for ln in t.lanes
+    ]
+    terminal["blocks"] = [
+        {
+            "id": b.id,
+            "x": _num(b.x),
+            "y": _num(b.y),
+            "bays": b.bays,
+            "rows": b.rows,
+            "tiers": b.tiers,
+            "bay_pitch": _num(b.bay_pitch),
+            "row_pitch": _num(b.row_pitch),
+            "tier_height": _num(b.tier_height),
+            "ground_height": _num(b.ground_height),
+        }
+        for b in t.blocks
+    ]
+    cranes = []
+    for c in instance.cranes:
+        cranes.append(
+            {
+                "id": c.id,
+                "start": dict(zip("xyz", map(_num, c.start), strict=True)),
+                "gantry": {
+                    "speed": _num(c.gantry.speed),
+                    "acceleration": _num(c.gantry.acceleration),
+                },
+                "trolley": {
+                    "speed": _num(c.trolley.speed),
+                    "acceleration": _num(c.trolley.acceleration),
+                },
+                "hoist": {
+                    "speed_loaded": _num(c.hoist.speed_loaded),
+                    "speed_empty": _num(c.hoist.speed_empty),
+                    "acceleration": _num(c.hoist.acceleration),
+                },
+                "reach": {
+                    "x": [_num(c.reach.x_min), _num(c.reach.x_max)],
+                    "y": [_num(c.reach.y_min), _num(c.reach.y_max)],
+                },
+                "travel_height": _num(c.travel_height),
+                "lock_time": _num(c.lock_time),
+                "unlock_time": _num(c.unlock_time),
+                "swing_limit_deg": _num(c.swing_limit_deg),
+                "residual_swing_deg": _num(c.residual_swing_deg),
+                "motion": c.motion,
+                "capacity": _num(c.capacity),
+                "trolley_mass": _num(c.trolley_mass),
+                "spreader_mass": _num(c.spreader_mass),
+            }
+        )
+    out: dict[str, Any] = {
+        "format": FORMAT,
+        "name": instance.name,
+        "description": instance.description,
+        "units": dict(UNITS),
+        "assumptions": list(instance.assumptions),
+    }
+    if instance.best_known is not None:
+        out["best_known"] = _num(instance.best_known)
+    out.update({"terminal": terminal, "cranes": cranes})
+    if moves_csv is not None:
+        out["moves_csv"] = moves_csv
+    else:
+        out["moves"] = [_move_out(m) for m in instance.moves]
+    if instance.metadata:
+        out["metadata"] = dict(instance.metadata)
+    return out
+
+
+def _move_out(m: Move) -> dict[str, Any]:
+    row: dict[str, Any] = {
+        "id": m.id,
+        "container": m.container,
+        "from": _place_out(m.origin),
+        "to": _place_out(m.destination),
+        "size_ft": m.size_ft,
+        "weight": _num(m.weight),
+    }
+    for key in ("release", "due"):
+        if getattr(m, key) is not None:
+            row[key] = _num(getattr(m, key))
+    if m.truck is not None:
+        row["truck"] = m.truck
+    return row
+
+
+class _FlowListDumper(yaml.SafeDumper):
+    """Writes each move and flatcar on one line, the rest in block style."""
+
+
+def _represent_dict(dumper: yaml.SafeDumper, data: dict[str, Any]) -> yaml.Node:
+    def flat(value: Any) -> bool:
+        return not isinstance(value, dict | list)
+
+    small = all(
+        flat(v) or (isinstance(v, dict) and all(map(flat, v.values()))) for v in data.values()
+    )
+    flow = small and len(data) <= 10 and len(str(data)) <= 240
+    return dumper.represent_mapping("tag:yaml.org,2002:map", data.items(), flow_style=flow)
+
+
+def _represent_list(dumper: yaml.SafeDumper, data: list[Any]) -> yaml.Node:
+    flow = all(not isinstance(v, dict | list | str) for v in data)
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+
+_FlowListDumper.add_representer(dict, _represent_dict)
+_FlowListDumper.add_representer(list, _represent_list)
+
+
+def write_instance(instance: Instance, path: str | Path, *, moves_csv: bool = False) -> None:
+    """Write an instance atomically; with ``moves_csv`` the moves go to a CSV beside it."""
+    path = Path(path)
+    csv_name = f"{path.stem}.moves.csv" if moves_csv else None
+    data = instance_to_dict(instance, moves_csv=csv_name)
+    if csv_name is not None:
+        frame = pd.DataFrame([_move_out(m) for m in instance.moves], columns=list(MOVE_COLUMNS))
+        buffer = io.StringIO()
+        frame.to_csv(buffer, index=False)
+        atomic_write(path.parent / csv_name, buffer.getvalue())
+    if path.suffix.lower() == ".json":
+        text = json.dumps(data, indent=1)
+    else:
+        text = yaml.dump(
+            data, Dumper=_FlowListDumper, sort_keys=False, width=250, allow_unicode=True
+        )
+    atomic_write(path, text)

@@ -1,0 +1,56 @@
+"""The travel-time seam between physics and scheduling."""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from yardopt.model import Crane
+
+#: Horizontal offsets below this (m) count as "no gantry or trolley travel".
+SAME_SPOT = 1e-3
+
+
+@runtime_checkable
+class TravelTimeModel(Protocol):
+    """Seconds a crane needs to take its spreader from one point to another.
+
+    ``duration`` broadcasts: ``frm`` and ``to`` are ``(..., 3)`` arrays of
+    (x, y, z) and the result has their broadcast shape without the last axis.
+    A move is lift to the travel height, gantry and trolley together, lower
+    ("L > XY > D", domain brief section 3); with no horizontal offset the
+    spreader only hoists. ``loaded`` selects the hoist speed with a box.
+    """
+
+    name: str
+
+    def duration(
+        self, crane: Crane, frm: ArrayLike, to: ArrayLike, *, loaded: bool
+    ) -> np.ndarray: ...
+
+
+def empty_matrix(model: TravelTimeModel, crane: Crane, frm: ArrayLike, to: ArrayLike) -> np.ndarray:
+    """``(m, n)`` seconds of empty travel from each of ``frm`` to each of ``to``."""
+    frm = np.asarray(frm, dtype=float)
+    to = np.asarray(to, dtype=float)
+    return model.duration(crane, frm[:, None, :], to[None, :, :], loaded=False)
+
+
+def loaded_times(
+    model: TravelTimeModel, crane: Crane, picks: ArrayLike, drops: ArrayLike
+) -> np.ndarray:
+    """``(n,)`` seconds of loaded travel from each pick to its own drop."""
+    return model.duration(crane, np.asarray(picks, float), np.asarray(drops, float), loaded=True)
+
+
+def model_for(crane: Crane) -> TravelTimeModel:
+    """The travel-time model a crane's ``motion`` field asks for."""
+    from yardopt.motion.kinematic import KinematicModel
+
+    if crane.motion == "kinematic":
+        return KinematicModel()
+    from yardopt.motion.swing import SwingLimitedModel
+
+    return SwingLimitedModel(crane.motion)
