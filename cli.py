@@ -32,8 +32,11 @@ class BadInput(YardoptError):
 # ---------------------------------------------------------------- printing
 
 
-def _progress_printer(quiet: bool, every: float = 1.0) -> list[Any]:
-    """A callback printing best-so-far lines on stderr, at most one per ``every`` s."""
+def _progress_printer(quiet: bool, unit: float | None = None, every: float = 1.0) -> list[Any]:
+    """A callback printing best-so-far lines on stderr, at most one per ``every`` s.
+
+    ``unit`` converts integer costs to seconds (yard problems); ``None`` prints raw costs.
+    """
     if quiet:
         return []
     last = [-math.inf]
@@ -42,9 +45,10 @@ def _progress_printer(quiet: bool, every: float = 1.0) -> list[Any]:
         now = time.perf_counter()
         if now - last[0] >= every:
             last[0] = now
+            best = f"{progress.best * unit:,.1f} s" if unit else f"{progress.best:g}"
             print(
-                f"[{progress.solver}] {progress.time:7.2f} s  iteration {progress.iteration:>7}"
-                f"  best {progress.best:g}",
+                f"[{progress.solver}] {progress.time:7.2f} s  iteration "
+                f"{progress.iteration:>7}  best {best}",
                 file=sys.stderr,
             )
 
@@ -89,7 +93,7 @@ def _solve_args(args: argparse.Namespace) -> dict[str, Any]:
         "seed": args.seed,
         "objective": args.objective,
         "max_iterations": args.iterations,
-        "callbacks": _progress_printer(args.quiet or args.json),
+        "callbacks": _progress_printer(args.quiet or args.json, yardopt.TIME_UNIT),
     }
 
 

@@ -219,8 +219,7 @@ def mixed(
     bays = max(1, math.floor((train_end - 20.0) / pitch))
     rows = min(10, max(2, math.ceil(1.25 * n_cells / (bays * tiers))))
     bays = max(bays, math.ceil(1.25 * n_cells / (rows * tiers)))
-    block = Block("B1", x=20.0, y=lane_y + 4.0, bays=bays, rows=rows, tiers=tiers,
-                  bay_pitch=pitch)
+    block = Block("B1", x=20.0, y=lane_y + 4.0, bays=bays, rows=rows, tiers=tiers, bay_pitch=pitch)
     builder.add_block(block)
     rails = math.ceil(max(train_end, block.x + bays * block.bay_pitch) + 20.0)
     builder.rails_length = rails
