@@ -23,6 +23,7 @@ import yardopt
 from yardopt.errors import YardoptError
 from yardopt.evaluate import KPI_UNITS
 from yardopt.io import atomic_write
+from yardopt.motion.profiles import FAMILIES
 
 
 class BadInput(YardoptError):
@@ -160,6 +161,50 @@ def cmd_solvers(args: argparse.Namespace) -> int:
     return 0
 
 
+#: Default axis limits for ``yardopt motion``: Liebherr RMG speeds, assumed accelerations.
+AXIS_DEFAULTS = {"trolley": (1.67, 0.3), "gantry": (1.92, 0.1)}
+
+
+def cmd_motion(args: argparse.Namespace) -> int:
+    from yardopt.motion.compare import compare_profiles
+
+    speed, accel = AXIS_DEFAULTS[args.axis]
+    speed = args.speed or speed
+    accel = args.acceleration or accel
+    table, _, runs = compare_profiles(
+        args.distance, speed, accel, args.cable_length, args.swing_limit, args.residual_limit
+    )
+    print(
+        f"{args.axis}: {args.distance:g} m at up to {speed:g} m/s and {accel:g} m/s^2, cable "
+        f"{args.cable_length:g} m, swing limit {args.swing_limit:g} deg, residual limit "
+        f"{args.residual_limit:g} deg (swing simulated non-linearly)"
+    )
+    shown = table.copy()
+    for col in ("duration", "overhead"):
+        shown[col] = shown[col].map(lambda v: f"{v:.2f} s")
+    for col in ("peak_swing", "residual_swing"):
+        shown[col] = shown[col].map(lambda v: f"{v:.3f} deg")
+    shown["ok"] = shown["ok"].map({True: "yes", False: "NO"})
+    print(shown.to_string())
+    run = runs[args.profile]
+    if args.csv:
+        buffer = io.StringIO()
+        run[["t", "x", "v", "a", "theta"]].to_csv(buffer, index=False)
+        atomic_write(args.csv, buffer.getvalue())
+        print(f"{args.profile} profile written to {args.csv}")
+    if args.plot:
+        try:
+            from yardopt.plot import plot_motion
+        except ImportError:
+            raise BadInput("--plot needs matplotlib: pip install 'yardopt[plot]'") from None
+        figure = plot_motion(runs, swing_limit_deg=args.swing_limit)
+        buffer_png = io.BytesIO()
+        figure.savefig(buffer_png, format="png", dpi=110)
+        atomic_write(args.plot, buffer_png.getvalue())
+        print(f"figure written to {args.plot}")
+    return 0
+
+
 def cmd_generate(args: argparse.Namespace) -> int:
     from yardopt import generate
 
@@ -232,6 +277,21 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("solvers", help="list installed solvers")
     p.set_defaults(run=cmd_solvers)
+
+    p = sub.add_parser("motion", help="compare swing-control profiles for one axis move")
+    p.add_argument("--distance", type=_positive_float, required=True, help="m")
+    p.add_argument("--cable-length", type=_positive_float, required=True, help="m")
+    p.add_argument("--axis", choices=["trolley", "gantry"], default="trolley")
+    p.add_argument(
+        "--profile", choices=list(FAMILIES), default="zv", help="family written by --csv"
+    )
+    p.add_argument("--swing-limit", type=_positive_float, default=2.0, help="deg")
+    p.add_argument("--residual-limit", type=_positive_float, default=0.5, help="deg")
+    p.add_argument("--speed", type=_positive_float, help="m/s (default: the axis's)")
+    p.add_argument("--acceleration", type=_positive_float, help="m/s^2")
+    p.add_argument("--csv", help="write the chosen profile's replay: t, x, v, a, theta")
+    p.add_argument("--plot", help="write a PNG of position, velocity and swing")
+    p.set_defaults(run=cmd_motion)
 
     p = sub.add_parser("generate", help="write a seeded random instance")
     p.add_argument("kind", choices=["prncs", "mixed"])

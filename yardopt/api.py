@@ -11,11 +11,14 @@ from typing import Any
 from yardopt.errors import UnsupportedProblem, YardoptError
 from yardopt.evaluate import evaluate
 from yardopt.model import Instance
+from yardopt.motion import KinematicModel
 from yardopt.problem import Problem, build_problem
 from yardopt.result import Result
 from yardopt.validate import schedule_problems
 
 log = logging.getLogger("yardopt")
+#: Motion models that do not control swing.
+PLAIN_MOTION = ("kinematic", "trapezoid")
 
 
 def _solvers() -> Any:
@@ -109,10 +112,15 @@ def attach_schedule(
     problems = schedule_problems(instance, schedule.timeline)
     if problems:
         raise YardoptError(f"{result.solver} produced an invalid schedule: {problems[0]}")
+    figures = dict(schedule.kpis)
+    if any(c.motion not in PLAIN_MOTION for c in instance.cranes):
+        # the same order timed without swing control: what the control costs
+        plain = evaluate(instance, routes, models=[KinematicModel()] * len(instance.cranes))
+        figures["swing_overhead"] = figures["makespan"] - plain.kpis["makespan"]
     return replace(
         result,
         schedule=schedule.timeline,
-        kpis=dict(schedule.kpis),
+        kpis=figures,
         objective=schedule.kpis["objective"],
         objective_name=objective,
     )

@@ -245,5 +245,6 @@ KPI_UNITS = {
     "truck_wait_max": "s",
     "due_violations": "",
     "lateness": "s",
+    "swing_overhead": "s",
     "objective": "",
 }

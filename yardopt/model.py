@@ -473,11 +473,21 @@ class Crane:
     lock_time, unlock_time
         Seconds to lower the last centimetres and (un)lock the twistlocks.
     swing_limit_deg
-        Largest payload swing angle allowed during travel (degrees).
+        Largest payload swing angle allowed during travel with a box (degrees).
+    empty_swing_limit_deg
+        The same for the empty spreader (default: ``swing_limit_deg``).
     residual_swing_deg
         Largest swing allowed on arrival, so the spreader can land (degrees).
     motion
-        Profile family the travel-time model uses (:data:`MOTION_PROFILES`).
+        Profile family the travel-time model uses (:data:`MOTION_PROFILES`):
+        ``zv`` by default, the fastest family that promises both the peak swing
+        and no residual swing on typical moves (see ``docs/motion.md``);
+        ``kinematic`` ignores swing.
+    cable_length
+        Pendulum length with the spreader at the travel height: rope sheaves to
+        the empty spreader's centre of mass (m).
+    payload_offset
+        How much lower the centre of mass hangs with a box on (m).
     capacity
         Safe working load (t); a move heavier than this is rejected.
     """
@@ -493,10 +503,13 @@ class Crane:
     unlock_time: float = 10.0
     swing_limit_deg: float = 2.0
     residual_swing_deg: float = 0.5
-    motion: str = "kinematic"
+    motion: str = "zv"
     capacity: float = 41.0
     trolley_mass: float = 30.0
     spreader_mass: float = 10.0
+    cable_length: float = 6.0
+    payload_offset: float = 1.3
+    empty_swing_limit_deg: float | None = None
 
     def __post_init__(self) -> None:
         _identifier(self.id, "id")
@@ -507,7 +520,12 @@ class Crane:
         _positive(self.travel_height, "travel_height")
         _non_negative(self.lock_time, "lock_time")
         _non_negative(self.unlock_time, "unlock_time")
-        for name in ("swing_limit_deg", "residual_swing_deg"):
+        limits = ["swing_limit_deg", "residual_swing_deg"]
+        if self.empty_swing_limit_deg is not None:
+            limits.append("empty_swing_limit_deg")
+        _positive(self.cable_length, "cable_length")
+        _non_negative(self.payload_offset, "payload_offset")
+        for name in limits:
             value = _positive(getattr(self, name), name)
             if value >= 45:
                 raise ModelError(name, f"must be below 45 degrees, got {value:g}")

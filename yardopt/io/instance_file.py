@@ -217,6 +217,9 @@ _CRANE_OPTIONAL = (
     "capacity",
     "trolley_mass",
     "spreader_mass",
+    "cable_length",
+    "payload_offset",
+    "empty_swing_limit_deg",
 )
 
 
@@ -532,8 +535,12 @@ def instance_to_dict(instance: Instance, *, moves_csv: str | None = None) -> dic
                 "capacity": _num(c.capacity),
                 "trolley_mass": _num(c.trolley_mass),
                 "spreader_mass": _num(c.spreader_mass),
+                "cable_length": _num(c.cable_length),
+                "payload_offset": _num(c.payload_offset),
             }
         )
+        if c.empty_swing_limit_deg is not None:
+            cranes[-1]["empty_swing_limit_deg"] = _num(c.empty_swing_limit_deg)
     out: dict[str, Any] = {
         "format": FORMAT,
         "name": instance.name,

@@ -45,12 +45,24 @@ def loaded_times(
     return model.duration(crane, np.asarray(picks, float), np.asarray(drops, float), loaded=True)
 
 
+_MODELS: dict[str, TravelTimeModel] = {}
+
+
 def model_for(crane: Crane) -> TravelTimeModel:
-    """The travel-time model a crane's ``motion`` field asks for."""
-    from yardopt.motion.kinematic import KinematicModel
+    """The travel-time model a crane's ``motion`` field asks for.
 
-    if crane.motion == "kinematic":
-        return KinematicModel()
-    from yardopt.motion.swing import SwingLimitedModel
+    One model per family is shared, so each crane's duration tables are built
+    once per process however often instances are solved and checked.
+    """
+    model = _MODELS.get(crane.motion)
+    if model is None:
+        if crane.motion == "kinematic":
+            from yardopt.motion.kinematic import KinematicModel
 
-    return SwingLimitedModel(crane.motion)
+            model = KinematicModel()
+        else:
+            from yardopt.motion.swing import SwingLimitedModel
+
+            model = SwingLimitedModel(crane.motion)
+        _MODELS[crane.motion] = model
+    return model
