@@ -134,8 +134,10 @@ cranes:
   unlock_time: 10
   swing_limit_deg: 2
   residual_swing_deg: 0.5
-  motion: kinematic
+  motion: zv
   capacity: 41
   trolley_mass: 30
   spreader_mass: 10
+  cable_length: 6
+  payload_offset: 1.3
 moves_csv: mixed_150.moves.csv

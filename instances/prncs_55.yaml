@@ -85,10 +85,12 @@ cranes:
   unlock_time: 10
   swing_limit_deg: 2
   residual_swing_deg: 0.5
-  motion: kinematic
+  motion: zv
   capacity: 41
   trolley_mass: 30
   spreader_mass: 10
+  cable_length: 6
+  payload_offset: 1.3
 moves:
 - {id: M001, container: KJPU7673341, from: lane L1 x 5, to: flatcar W014 slot A, size_ft: 40, weight: 24, release: 0, truck: TRK001}
 - {id: M002, container: JDKU8834290, from: lane L1 x 501.3, to: flatcar W041 slot A, size_ft: 40, weight: 21.9, release: 324, truck: TRK002}

@@ -97,3 +97,32 @@ def test_solvers_lists_the_baselines(capsys):
     assert main(["solvers"]) == 0
     out = capsys.readouterr().out
     assert "fcfs" in out and "nearest" in out
+
+
+def test_motion_compares_every_family(tmp_path, capsys):
+    csv, png = tmp_path / "zv.csv", tmp_path / "m.png"
+    args = [
+        "motion",
+        "--distance",
+        "30",
+        "--cable-length",
+        "12",
+        "--swing-limit",
+        "0.5",
+        "--csv",
+        str(csv),
+        "--plot",
+        str(png),
+    ]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    for family in ("trapezoid", "swing_limited", "period_matched", "zv", "zvd"):
+        assert family in out
+    frame = pd.read_csv(csv)
+    assert list(frame.columns) == ["t", "x", "v", "a", "theta"]
+    assert frame["x"].iloc[-1] == pytest.approx(30.0)
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_motion_rejects_bad_numbers(capsys):
+    assert main(["motion", "--distance", "-5", "--cable-length", "12"]) == 2

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 import pandas as pd
@@ -115,7 +116,7 @@ def simulate(
     dt = period / samples_per_period
     times, states = [], []
     state = np.array([theta0, omega0], dtype=float)
-    for start, stop in zip(knots[:-1], knots[1:], strict=True):
+    for start, stop in pairwise(knots):
         grid = np.arange(start, stop, dt)
         grid = np.append(grid[grid < stop], stop)
         sol = solve_ivp(
@@ -193,7 +194,7 @@ def simulate_force(
     grid_all = np.linspace(0.0, t_end, samples)
     state = np.zeros(4)
     ts, ys = [], []
-    for start, stop in zip(bounds[:-1], bounds[1:], strict=True):
+    for start, stop in pairwise(bounds):
         grid = grid_all[(grid_all >= start) & (grid_all < stop)]
         grid = np.append(grid, stop)
         sol = solve_ivp(

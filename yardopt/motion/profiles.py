@@ -303,7 +303,7 @@ def _period_matched(d: np.ndarray, v_max: float, a_lim: float, period: float) ->
 def _shaped(
     family: str, d: np.ndarray, v_max: float, a_max: float, theta: float, period: float, g: float
 ) -> Design:
-    amps, periods = SHAPERS[family]
+    _, periods = SHAPERS[family]
     length = periods[-1] * period  # the shaper's duration, T/2 (ZV) or T (ZVD)
     # design A: any timing; the peak may reach 2 theta_e, so a <= g tan(theta / 2)
     a_small = min(a_max, g * np.tan(theta / 2.0))
