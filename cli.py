@@ -161,6 +161,38 @@ def cmd_solvers(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_tsp(args: argparse.Namespace) -> int:
+    from yardopt.io.tsplib import read_tsplib, tour_cost, write_tour
+
+    instance = read_tsplib(args.file, optimum=args.optimum)
+    result = yardopt.solve(
+        instance.problem(),
+        args.solver,
+        time_limit=args.time_limit,
+        max_iterations=args.iterations,
+        seed=args.seed,
+        callbacks=_progress_printer(args.quiet),
+    )
+    tour = [0, *result.routes[0]]
+    cost = tour_cost(instance.matrix, tour)  # re-costed from the file's matrix
+    line = (
+        f"{instance.name} ({instance.kind}, {instance.dimension} nodes): {args.solver} "
+        f"tour cost {cost} in {result.runtime:.2f} s, {result.iterations} iterations"
+    )
+    if instance.optimum:
+        line += f"; optimum {instance.optimum:g}, gap {100 * (cost / instance.optimum - 1):.3f} %"
+    print(line)
+    if args.tour:
+        write_tour(
+            args.tour,
+            tour,
+            name=f"{instance.name}.{args.solver}.tour",
+            comment=f"cost {cost}, yardopt {args.solver} seed {args.seed}",
+        )
+        print(f"tour written to {args.tour}")
+    return 0
+
+
 #: Default axis limits for ``yardopt motion``: Liebherr RMG speeds, assumed accelerations.
 AXIS_DEFAULTS = {"trolley": (1.67, 0.3), "gantry": (1.92, 0.1)}
 
@@ -277,6 +309,21 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("solvers", help="list installed solvers")
     p.set_defaults(run=cmd_solvers)
+
+    p = sub.add_parser("tsp", help="solve a TSPLIB TSP/ATSP file (closed tour)")
+    p.add_argument("file", help=".tsp or .atsp file")
+    p.add_argument("--solver", default="aco")
+    p.add_argument("--time-limit", type=_positive_float, default=10.0, help="seconds")
+    p.add_argument("--iterations", type=_count)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--optimum",
+        type=_positive_float,
+        help="known optimum, for the gap (default: optima.csv beside the file)",
+    )
+    p.add_argument("--tour", help="write a TSPLIB TOUR file")
+    p.add_argument("-q", "--quiet", action="store_true")
+    p.set_defaults(run=cmd_tsp)
 
     p = sub.add_parser("motion", help="compare swing-control profiles for one axis move")
     p.add_argument("--distance", type=_positive_float, required=True, help="m")

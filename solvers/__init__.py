@@ -8,6 +8,7 @@ callers can skip it with a reason rather than fail.
 
 from __future__ import annotations
 
+import importlib
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -35,7 +36,12 @@ Callback = Callable[[Progress], None]
 
 
 class Solver(Protocol):
-    """The solver protocol: a name, capabilities, and ``solve``."""
+    """The solver protocol: a name, capabilities, and ``solve``.
+
+    ``stop`` comes started: the caller's clock includes everything ``solve`` does.
+    A solver may also define a classmethod ``prepare()`` (load or compile what it
+    needs), which :func:`yardopt.solve` calls before the clock starts.
+    """
 
     name: ClassVar[str]
     description: ClassVar[str]
@@ -91,7 +97,19 @@ def _registry() -> dict[str, type[Solver]]:
     from solvers.baselines import FCFS, NearestNeighbour
 
     found: dict[str, type[Solver]] = {"fcfs": FCFS, "nearest": NearestNeighbour}
+    for name, module, cls in (
+        ("aco", "solvers.aco", "AntColony"),
+        ("ortools", "solvers.ortools_routing", "OrToolsRouting"),
+    ):
+        try:
+            found[name] = getattr(importlib.import_module(module), cls)
+        except ImportError as err:  # a missing optional package: say so, do not fail
+            _MISSING[name] = str(err)
     return found
+
+
+#: Solvers that could not be loaded, with the reason.
+_MISSING: dict[str, str] = {}
 
 
 #: Installed solvers by name.

@@ -126,3 +126,20 @@ def test_motion_compares_every_family(tmp_path, capsys):
 
 def test_motion_rejects_bad_numbers(capsys):
     assert main(["motion", "--distance", "-5", "--cable-length", "12"]) == 2
+
+
+def test_tsp_writes_a_tour(tmp_path, capsys):
+    tour = tmp_path / "t.tour"
+    tiny = str(DATA / "tsplib" / "tiny.atsp")
+    assert (
+        main(["tsp", tiny, "--time-limit", "1", "--optimum", "10", "--tour", str(tour), "-q"]) == 0
+    )
+    out = capsys.readouterr().out
+    assert "tour cost 10" in out and "gap 0.000 %" in out
+    assert tour.read_text().splitlines()[-2:] == ["-1", "EOF"]
+
+
+def test_tsp_rejects_a_malformed_file(capsys):
+    bad = str(DATA / "tsplib" / "bad" / "short_matrix.atsp")
+    assert main(["tsp", bad]) == 2
+    assert "matrix too short" in capsys.readouterr().err

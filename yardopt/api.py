@@ -77,6 +77,12 @@ def solve(
             f"unknown solver {solver!r} (installed: {', '.join(sorted(registry.SOLVERS))})"
         )
     solver_cls = registry.SOLVERS[solver]
+    prepare = getattr(solver_cls, "prepare", None)
+    if prepare is not None:  # compiling kernels is not search time
+        prepare()
+    # the clock starts here: building the matrices counts against the time limit
+    stop = registry.stop.make_stop(time_limit, max_iterations, no_improvement)
+    stop.start()
     problem = (
         instance
         if isinstance(instance, Problem)
@@ -86,7 +92,6 @@ def solve(
     if reason:
         raise UnsupportedProblem(reason)
     start = _warm_start_nodes(problem, warm_start)
-    stop = registry.stop.make_stop(time_limit, max_iterations, no_improvement)
     log.info(
         "solving %s (%d moves, %d crane(s)) with %s",
         problem.name,

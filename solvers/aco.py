@@ -1,0 +1,315 @@
+"""Ant colony optimisation: Ant Colony System and MAX-MIN Ant System with ATSP local search.
+
+Two variants of one implementation:
+
+``acs``
+    Ant Colony System (Dorigo & Gambardella, IEEE Trans. Evol. Comput. 1(1)
+    1997): pseudo-random proportional rule (exploit with probability ``q0``),
+    local pheromone update ``tau = (1 - xi) tau + xi tau0`` on every arc taken,
+    global update by the best-so-far ant, ``tau0 = 1 / (n L_nn)``. Published
+    defaults: 10 ants, beta 2, q0 0.9, rho 0.1, xi 0.1.
+``mmas``
+    MAX-MIN Ant System (Stuetzle & Hoos, Future Gener. Comput. Syst. 16 2000):
+    random proportional rule, evaporation ``rho``, deposit by the iteration-best
+    ant (the best-so-far every fifth iteration), trails bounded to
+    ``[tau_min, tau_max]`` with ``p_best`` = 0.05, re-initialised to ``tau_max``
+    after ``restart_after`` iterations without improvement.
+
+Each ant's tour is improved by orientation-preserving 3-opt (segment moves, no
+reversal: 2-opt is wrong on an asymmetric matrix) with neighbour lists of
+``candidates`` (100: long lists cost little under the gain criterion and break
+the ties of matrices with many equal arcs, such as rbg323) and don't-look bits.
+With release times (or truck waiting in the objective) the heuristic knows the
+clock, and or-opt within a window of positions, each trial re-timed, repairs
+what the additive 3-opt cannot see.
+Change parameters with ``yardopt.solve(..., solver="aco", options={...})``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
+from typing import ClassVar
+
+import numpy as np
+
+from solvers import Callback, StoppingCriterion, Tracker
+from solvers.aco_kernels import (
+    construct_acs,
+    construct_timed,
+    or3opt,
+    timed_objective,
+    timed_oropt,
+    tour_cost,
+    warm_up,
+)
+from solvers.baselines import greedy_route
+from yardopt.errors import UnsupportedProblem
+from yardopt.problem import Problem
+from yardopt.result import Result
+
+
+@dataclass(frozen=True)
+class ACOParameters:
+    """Parameters of :class:`AntColony`; ``None`` means the variant's published default."""
+
+    variant: str = "acs"
+    ants: int = 10
+    beta: float = 2.0
+    q0: float | None = None
+    rho: float | None = None
+    xi: float = 0.1
+    candidates: int = 100
+    window: int = 25
+    local_search: bool = True
+    p_best: float = 0.05
+    restart_after: int | None = None
+    ls_passes: int = 50
+    timed_passes: int = 20
+
+    def __post_init__(self) -> None:
+        if self.variant not in ("acs", "mmas"):
+            raise UnsupportedProblem(f"aco: variant must be 'acs' or 'mmas', got {self.variant!r}")
+        if self.ants < 1 or self.candidates < 1 or self.window < 1:
+            raise UnsupportedProblem("aco: ants and candidates must be >= 1")
+        for name in ("q0", "rho", "xi", "p_best"):
+            value = getattr(self, name)
+            if value is not None and not 0 <= value <= 1:
+                raise UnsupportedProblem(f"aco: {name} must lie in [0, 1], got {value!r}")
+
+    @property
+    def exploit(self) -> float:
+        return self.q0 if self.q0 is not None else (0.9 if self.variant == "acs" else 0.0)
+
+    @property
+    def evaporation(self) -> float:
+        return self.rho if self.rho is not None else (0.1 if self.variant == "acs" else 0.2)
+
+    @property
+    def restart(self) -> int | None:
+        if self.restart_after is not None:
+            return self.restart_after or None
+        return None if self.variant == "acs" else 250
+
+
+def _neighbours(cost: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``k`` cheapest successors of each node and the ``k`` cheapest predecessors."""
+    n = cost.shape[0]
+    k = min(k, n - 1)
+    masked = cost.astype(np.float64)
+    np.fill_diagonal(masked, np.inf)
+    out = np.argsort(masked, axis=1, kind="stable")[:, :k]
+    into = np.argsort(masked.T, axis=1, kind="stable")[:, :k]
+    return np.ascontiguousarray(out, np.int64), np.ascontiguousarray(into, np.int64)
+
+
+class AntColony:
+    """The ``aco`` solver; see the module docstring for the two variants."""
+
+    name: ClassVar[str] = "aco"
+    description: ClassVar[str] = "ant colony (ACS / MAX-MIN) with orientation-preserving 3-opt"
+    supports: ClassVar[frozenset[str]] = frozenset({"release_times", "warm_start"})
+    stochastic: ClassVar[bool] = True
+
+    def __init__(self, **parameters: object) -> None:
+        known = {f.name for f in fields(ACOParameters)}
+        unknown = sorted(set(parameters) - known)
+        if unknown:
+            raise UnsupportedProblem(
+                f"aco: unknown option {unknown[0]!r} (known: {', '.join(sorted(known))})"
+            )
+        self.parameters = ACOParameters(**parameters)  # type: ignore[arg-type]
+
+    @classmethod
+    def prepare(cls) -> None:
+        """Compile the kernels (seconds, once per installation; cached after)."""
+        warm_up()
+
+    # ------------------------------------------------------------------ setup
+    def _matrices(self, problem: Problem) -> tuple[np.ndarray, bool]:
+        timed = problem.has_release_times or problem.objective == "makespan_waiting"
+        if problem.objective == "empty_travel":
+            cost = problem.travel[0].copy()
+            if not problem.closed:
+                cost[:, 0] = 0
+            return cost, False
+        return np.asarray(problem.cost(0)), timed
+
+    def solve(
+        self,
+        problem: Problem,
+        *,
+        stop: StoppingCriterion,
+        seed: int = 0,
+        warm_start: Sequence[Sequence[int]] | None = None,
+        callbacks: Sequence[Callback] = (),
+    ) -> Result:
+        started = time.perf_counter()
+        if problem.n_cranes > 1:
+            raise UnsupportedProblem("aco solves one crane only")
+        p = self.parameters
+        rng = np.random.default_rng(seed)
+        cost, timed = self._matrices(problem)
+        n = cost.shape[0]
+        travel = np.asarray(problem.travel[0])
+        service = np.asarray(problem.service[0])
+        release = np.asarray(problem.release)
+        truck = np.asarray(problem.truck_moves, dtype=np.int64)
+        weight = float(problem.waiting_weight if problem.objective == "makespan_waiting" else 0)
+        cand_out, cand_in = _neighbours(cost, p.candidates)
+        # a timed problem's neighbours: who is near, counting the wait for the truck
+        cand_timed = (
+            _neighbours(
+                np.maximum(travel, release[None, :]) + service[None, :], min(p.candidates, 20)
+            )[0]
+            if timed
+            else cand_out
+        )
+        eta = (1.0 / (cost.astype(np.float64) + 1.0)) ** p.beta
+
+        def value(tour: np.ndarray) -> float:
+            if timed:
+                return float(timed_objective(travel, service, release, truck, tour, weight))
+            return float(tour_cost(cost, tour))
+
+        def improve(tour: np.ndarray) -> np.ndarray:
+            if not p.local_search or n < 4:
+                return tour
+            if not timed:
+                or3opt(cost, tour, cand_out, cand_in, p.ls_passes)
+                return tour
+            # the additive 3-opt is exact while the crane never waits for a truck, and
+            # fast: keep what it finds only if the re-timed objective agrees
+            trial = tour.copy()
+            or3opt(cost, trial, cand_out, cand_in, p.ls_passes)
+            if value(trial) < value(tour):
+                tour = trial
+            # one pass per call, so the clock is looked at between passes (a pass over
+            # thousands of moves can take a second)
+            current = value(tour)
+            for _ in range(p.timed_passes):
+                after = timed_oropt(travel, service, release, truck, tour, weight, p.window, 3, 1)
+                left = stop.time_left()
+                if after >= current or (left is not None and left <= 0):
+                    break
+                current = after
+            return tour
+
+        greedy = np.array([0, *greedy_route(problem)], dtype=np.int64)
+        l_nn = max(value(greedy), 1.0)
+        rho = p.evaporation
+        if p.variant == "acs":
+            tau0 = 1.0 / (n * l_nn)
+        else:
+            tau0 = 1.0 / (rho * l_nn)
+        tau = np.full((n, n), tau0)
+        tracker = Tracker(self.name, callbacks)
+        # elitist start: the planner's order, else the greedy tour, is the first
+        # best-so-far, so the colony never returns worse than it
+        best_tour = greedy
+        if warm_start is not None:
+            best_tour = np.array([0, *warm_start[0]], dtype=np.int64)
+        best = value(best_tour)
+        tracker.offer(best, 0)
+        iteration, stale, reason = 0, 0, "completed"
+        try:
+            while not stop(best):
+                iteration_best, iteration_tour = np.inf, None
+                uniforms = rng.random((p.ants, 2 * n))
+                for ant in range(p.ants):
+                    if timed:
+                        tour = construct_timed(
+                            travel,
+                            service,
+                            release,
+                            tau,
+                            cand_timed,
+                            p.beta,
+                            p.exploit,
+                            p.xi,
+                            tau0,
+                            p.variant == "acs",
+                            uniforms[ant],
+                        )
+                    else:
+                        tour = construct_acs(
+                            eta,
+                            tau,
+                            cand_out,
+                            p.exploit,
+                            p.xi,
+                            tau0,
+                            p.variant == "acs",
+                            uniforms[ant],
+                        )
+                    tour = improve(tour)
+                    cost_now = value(tour)
+                    if cost_now < iteration_best:
+                        iteration_best, iteration_tour = cost_now, tour
+                    left = stop.time_left()
+                    if left is not None and left <= 0:
+                        break
+                assert iteration_tour is not None
+                iteration += 1
+                if iteration_best < best:
+                    best, best_tour, stale = iteration_best, iteration_tour.copy(), 0
+                    tracker.offer(best, iteration)
+                else:
+                    stale += 1
+                assert best_tour is not None
+                if p.variant == "acs":
+                    self._acs_update(tau, best_tour, best, rho)
+                else:
+                    use_best = iteration % 5 == 0
+                    self._mmas_update(
+                        tau,
+                        best_tour if use_best else iteration_tour,
+                        best if use_best else iteration_best,
+                        best,
+                        rho,
+                        p.p_best,
+                    )
+                if p.restart is not None and stale >= p.restart:
+                    tau.fill(1.0 / (rho * max(best, 1.0)) if p.variant == "mmas" else tau0)
+                    stale = 0
+            reason = getattr(stop, "reason", "completed")
+        except KeyboardInterrupt:
+            reason = "interrupted"
+        routes = (tuple(int(v) for v in best_tour[1:]),)
+        checked = problem.objective_value(routes)
+        return Result(
+            solver=self.name,
+            problem=problem.name,
+            routes=routes,
+            cost=checked,
+            status="feasible",
+            stop_reason=reason,  # type: ignore[arg-type]
+            message=f"{p.variant}, {p.ants} ants, seed {seed}",
+            runtime=time.perf_counter() - started,
+            iterations=iteration,
+            seed=seed,
+            history=tuple(tracker.history),
+            unit=problem.unit,
+            move_ids=problem.move_ids,
+            crane_ids=problem.crane_ids,
+            objective_name=problem.objective,
+        )
+
+    # -------------------------------------------------------------- pheromone
+    @staticmethod
+    def _acs_update(tau: np.ndarray, tour: np.ndarray, length: float, rho: float) -> None:
+        src, dst = tour, np.roll(tour, -1)
+        tau[src, dst] = (1.0 - rho) * tau[src, dst] + rho / max(length, 1.0)
+
+    @staticmethod
+    def _mmas_update(
+        tau: np.ndarray, tour: np.ndarray, length: float, best: float, rho: float, p_best: float
+    ) -> None:
+        n = tau.shape[0]
+        tau *= 1.0 - rho
+        tau[tour, np.roll(tour, -1)] += 1.0 / max(length, 1.0)
+        tau_max = 1.0 / (rho * max(best, 1.0))
+        root = p_best ** (1.0 / n)
+        tau_min = tau_max * (1.0 - root) / ((n / 2.0 - 1.0) * root) if n > 2 else tau_max / 10
+        np.clip(tau, min(tau_min, tau_max), tau_max, out=tau)
