@@ -11,6 +11,7 @@ import io
 import json
 import logging
 import math
+import os
 import sys
 import time
 from collections.abc import Sequence
@@ -365,6 +366,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except (YardoptError, ValueError) as err:
         print(f"yardopt: error: {err}".splitlines()[0], file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader (e.g. head) closed the pipe: not an error
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - silence the final flush
+        return 0
     except OSError as err:
         print(f"yardopt: error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
         return 2

@@ -100,6 +100,8 @@ def _registry() -> dict[str, type[Solver]]:
     for name, module, cls in (
         ("aco", "solvers.aco", "AntColony"),
         ("ortools", "solvers.ortools_routing", "OrToolsRouting"),
+        ("exact", "solvers.exact", "CpSatExact"),
+        ("held_karp", "solvers.exact", "HeldKarp"),
     ):
         try:
             found[name] = getattr(importlib.import_module(module), cls)

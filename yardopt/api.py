@@ -103,9 +103,20 @@ def solve(
         problem, stop=stop, seed=seed, warm_start=start, callbacks=callbacks
     )
     problem.check_routes(result.routes)
+    result = _with_bound(problem, result)
     if isinstance(instance, Problem):
         return result
     return attach_schedule(instance, result, objective=objective, waiting_weight=waiting_weight)
+
+
+def _with_bound(problem: Problem, result: Result) -> Result:
+    """The best of the assignment bound and the solver's own, capped at the cost."""
+    from yardopt.bounds import lower_bound
+
+    bounds = [lower_bound(problem)]
+    if result.bound is not None:
+        bounds.append(result.bound)
+    return replace(result, bound=min(max(bounds), float(result.cost)))
 
 
 def attach_schedule(

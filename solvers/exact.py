@@ -1,0 +1,387 @@
+"""Exact solvers: CP-SAT (the only module importing ``ortools.sat``) and Held-Karp.
+
+``exact``
+    A circuit over the move graph (node 0 is the crane's fixed start; the
+    return arc is free, so the circuit is the open path), minimising the arc
+    costs; with release times, pick-time variables chained along the chosen
+    arcs make the makespan exact. Before solving, arcs are dropped whose
+    assignment reduced cost proves they lie in no tour better than the hint
+    (Balas & Toth's reduced-cost fixing), and a hint from a short ant colony
+    run seeds the search. Multi-threaded on the available cores.
+``held_karp``
+    Bellman-Held-Karp dynamic programming over subsets (Held & Karp, J. SIAM
+    10 1962), exact for tours and for the makespan with release times (an
+    earlier finish at the same last move always dominates); for up to about 15
+    moves, and an independent oracle for testing ``exact``.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from collections.abc import Sequence
+from typing import ClassVar
+
+import numpy as np
+from ortools.sat.python import cp_model
+
+from solvers import Callback, StoppingCriterion, Tracker
+from yardopt.bounds import assignment_duals
+from yardopt.errors import UnsupportedProblem
+from yardopt.problem import Problem
+from yardopt.result import Result
+
+#: Seconds ``exact`` runs when no time limit is given.
+DEFAULT_TIME_LIMIT = 60.0
+#: Largest problem Held-Karp takes (2^n states).
+HELD_KARP_LIMIT = 16
+
+
+def _result(
+    solver: str,
+    problem: Problem,
+    route: Sequence[int],
+    status: str,
+    reason: str,
+    started: float,
+    message: str,
+    iterations: int,
+    seed: int,
+    bound: float | None,
+    history: Sequence[tuple[float, int, float]],
+) -> Result:
+    routes = (tuple(int(v) for v in route),)
+    return Result(
+        solver=solver,
+        problem=problem.name,
+        routes=routes,
+        cost=problem.objective_value(routes),
+        status=status,  # type: ignore[arg-type]
+        stop_reason=reason,
+        message=message,  # type: ignore[arg-type]
+        runtime=time.perf_counter() - started,
+        iterations=iterations,
+        seed=seed,
+        history=tuple(history),
+        bound=bound,
+        unit=problem.unit,
+        move_ids=problem.move_ids,
+        crane_ids=problem.crane_ids,
+        objective_name=problem.objective,
+    )
+
+
+class _Progress(cp_model.CpSolverSolutionCallback):
+    def __init__(self, tracker: Tracker) -> None:
+        super().__init__()
+        self.tracker = tracker
+        self.count = 0
+
+    def on_solution_callback(self) -> None:
+        self.count += 1
+        self.tracker.offer(float(self.ObjectiveValue()), self.count)
+
+
+class CpSatExact:
+    """The ``exact`` solver (CP-SAT circuit model); see the module docstring.
+
+    Parameters
+    ----------
+    prune
+        Drop arcs by assignment reduced costs against the hint's cost.
+    hint_seconds
+        Time for the ``aco`` run that provides the hint (0: no hint, unless a
+        warm start is given).
+    workers
+        CP-SAT search workers (default: the machine's cores).
+    """
+
+    name: ClassVar[str] = "exact"
+    description: ClassVar[str] = "CP-SAT circuit model: proven optimum or bound"
+    supports: ClassVar[frozenset[str]] = frozenset(
+        {"release_times", "warm_start", "optimality_proof"}
+    )
+    stochastic: ClassVar[bool] = False
+
+    def __init__(
+        self, prune: bool = True, hint_seconds: float = 1.0, workers: int | None = None
+    ) -> None:
+        self.prune = prune
+        self.hint_seconds = hint_seconds
+        self.workers = workers or os.cpu_count() or 1
+
+    def _hint(
+        self, problem: Problem, warm_start: Sequence[Sequence[int]] | None, seed: int, budget: float
+    ) -> tuple[int, ...] | None:
+        if warm_start is not None:
+            return tuple(int(v) for v in warm_start[0])
+        if self.hint_seconds <= 0 or budget <= 0:
+            return None
+        from solvers.aco import AntColony
+        from solvers.stop import MaxRuntime
+
+        AntColony.prepare()
+        found = AntColony().solve(
+            problem, stop=MaxRuntime(min(self.hint_seconds, budget)), seed=seed
+        )
+        return found.routes[0]
+
+    def solve(
+        self,
+        problem: Problem,
+        *,
+        stop: StoppingCriterion,
+        seed: int = 0,
+        warm_start: Sequence[Sequence[int]] | None = None,
+        callbacks: Sequence[Callback] = (),
+    ) -> Result:
+        started = time.perf_counter()
+        if problem.n_cranes > 1:
+            raise UnsupportedProblem("exact: several cranes are not modelled yet")
+        left = stop.time_left()
+        budget = DEFAULT_TIME_LIMIT if left is None else max(left, 0.0)
+        n = problem.n_nodes
+        timed = problem.has_release_times or problem.objective == "makespan_waiting"
+        cost = np.asarray(
+            problem.travel[0] if problem.objective == "empty_travel" else problem.cost(0),
+            dtype=np.int64,
+        ).copy()
+        if not problem.closed:
+            cost[:, 0] = 0
+        hint = self._hint(problem, warm_start, seed, budget / 4)
+        keep = ~np.eye(n, dtype=bool)
+        message = []
+        if self.prune and hint is not None and not timed:
+            tour = np.array([0, *hint])
+            upper = int(cost[tour, np.roll(tour, -1)].sum())
+            value, u, v = assignment_duals(cost)
+            reduced = cost - u[:, None] - v[None, :]
+            keep &= value + reduced <= upper + 1e-6
+            keep[tour, np.roll(tour, -1)] = True
+            message.append(f"{int(keep.sum())} of {n * (n - 1)} arcs kept by reduced costs")
+        model = cp_model.CpModel()
+        arcs = {}
+        for i, j in zip(*np.nonzero(keep), strict=True):
+            arcs[int(i), int(j)] = model.NewBoolVar(f"x{i}_{j}")
+        model.AddCircuit([(i, j, lit) for (i, j), lit in arcs.items()])
+        if timed:
+            objective = self._timing(model, problem, arcs)
+        else:
+            objective = sum(int(cost[i, j]) * lit for (i, j), lit in arcs.items())
+        model.Minimize(objective)
+        if hint is not None:
+            successor = dict(zip([0, *hint], [*hint, 0], strict=True))
+            for (i, j), lit in arcs.items():
+                model.AddHint(lit, successor[i] == j)
+        solver = cp_model.CpSolver()
+        remaining = budget - (time.perf_counter() - started)
+        solver.parameters.max_time_in_seconds = max(remaining, 0.05)
+        solver.parameters.num_workers = self.workers
+        solver.parameters.random_seed = seed
+        tracker = Tracker(self.name, callbacks)
+        progress = _Progress(tracker)
+        status, interrupted = self._run(solver, model, progress)
+        name = solver.StatusName(status)
+        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            successor = {i: j for (i, j), lit in arcs.items() if solver.BooleanValue(lit)}
+            route, node = [], successor[0]
+            while node != 0:
+                route.append(node)
+                node = successor[node]
+            state = "optimal" if status == cp_model.OPTIMAL else "feasible"
+        elif status == cp_model.INFEASIBLE:
+            raise UnsupportedProblem("exact: the model is infeasible")
+        elif hint is not None:
+            route, state = list(hint), "feasible"
+        else:
+            raise UnsupportedProblem(f"exact: no solution within the time limit ({name})")
+        bound = float(solver.BestObjectiveBound()) if status != cp_model.UNKNOWN else None
+        reason = (
+            "interrupted"
+            if interrupted
+            else ("completed" if status == cp_model.OPTIMAL else "time_limit")
+        )
+        message.append(f"CP-SAT {name}, {self.workers} workers")
+        result = _result(
+            self.name,
+            problem,
+            route,
+            state,
+            reason,
+            started,
+            "; ".join(message),
+            progress.count,
+            seed,
+            bound,
+            tracker.history,
+        )
+        if hint is not None:  # never worse than the hint
+            hinted = problem.objective_value((tuple(hint),))
+            if hinted < result.cost:
+                result = _result(
+                    self.name,
+                    problem,
+                    hint,
+                    "feasible",
+                    reason,
+                    started,
+                    "; ".join(message),
+                    progress.count,
+                    seed,
+                    bound,
+                    tracker.history,
+                )
+        return result
+
+    @staticmethod
+    def _timing(
+        model: cp_model.CpModel, problem: Problem, arcs: dict[tuple[int, int], cp_model.IntVar]
+    ) -> cp_model.LinearExprT:
+        travel, service, release = problem.travel[0], problem.service[0], problem.release
+        horizon = int(release.max() + service.sum() + travel.max(axis=0).sum() + 1)
+        pick = [model.NewIntVar(0, 0, "t0")] + [
+            model.NewIntVar(int(release[j]), horizon, f"t{j}") for j in range(1, problem.n_nodes)
+        ]
+        for (i, j), lit in arcs.items():
+            if j == 0:
+                continue
+            # arriving from i, the pick can start no earlier than i's end plus the trip
+            ready = int(service[i]) + int(travel[i, j])
+            model.Add(pick[j] >= pick[i] + ready).OnlyEnforceIf(lit)
+        makespan = model.NewIntVar(0, horizon + int(service.max()), "makespan")
+        for j in range(1, problem.n_nodes):
+            model.Add(makespan >= pick[j] + int(service[j]))
+        # redundant but strong: waiting is never negative, so the makespan is at least the
+        # chosen arcs' cost; the LP relaxation then knows the assignment bound
+        cost = problem.cost(0)
+        model.Add(makespan >= sum(int(cost[i, j]) * lit for (i, j), lit in arcs.items()))
+        if problem.objective != "makespan_waiting":
+            return makespan
+        waiting = []
+        for j in range(1, problem.n_nodes):
+            role = int(problem.truck_moves[j])
+            if role == 1:
+                waiting.append(pick[j] - int(release[j]))
+            elif role == 2:
+                waiting.append(pick[j] + int(service[j]) - int(release[j]))
+        weight = problem.waiting_weight
+        scale = 1 if float(weight).is_integer() else 100
+        return scale * makespan + round(scale * weight) * sum(waiting)
+
+    @staticmethod
+    def _run(
+        solver: cp_model.CpSolver, model: cp_model.CpModel, progress: _Progress
+    ) -> tuple[int, bool]:
+        """Solve in a thread, so Ctrl-C in the main thread can stop the search."""
+        outcome: list[int] = []
+        worker = threading.Thread(target=lambda: outcome.append(solver.Solve(model, progress)))
+        worker.start()
+        interrupted = False
+        while worker.is_alive():
+            try:
+                worker.join(0.1)
+            except KeyboardInterrupt:
+                interrupted = True
+                solver.StopSearch()
+        return outcome[0], interrupted
+
+
+class HeldKarp:
+    """The ``held_karp`` solver: exact dynamic programming for small problems."""
+
+    name: ClassVar[str] = "held_karp"
+    description: ClassVar[str] = (
+        f"Held-Karp dynamic programming (exact, <= {HELD_KARP_LIMIT} nodes)"
+    )
+    supports: ClassVar[frozenset[str]] = frozenset({"release_times", "optimality_proof"})
+    stochastic: ClassVar[bool] = False
+
+    def solve(
+        self,
+        problem: Problem,
+        *,
+        stop: StoppingCriterion | None = None,
+        seed: int = 0,
+        warm_start: Sequence[Sequence[int]] | None = None,
+        callbacks: Sequence[Callback] = (),
+    ) -> Result:
+        started = time.perf_counter()
+        if problem.n_cranes > 1:
+            raise UnsupportedProblem("held_karp solves one crane only")
+        if problem.n_nodes > HELD_KARP_LIMIT:
+            raise UnsupportedProblem(
+                f"held_karp takes at most {HELD_KARP_LIMIT} nodes, this "
+                f"problem has {problem.n_nodes}"
+            )
+        if problem.objective == "makespan_waiting":
+            raise UnsupportedProblem("held_karp: truck waiting breaks the dominance it needs")
+        route = held_karp_route(problem)
+        result = _result(
+            self.name,
+            problem,
+            route,
+            "optimal",
+            "completed",
+            started,
+            "dynamic programming over subsets",
+            1,
+            seed,
+            None,
+            (),
+        )
+        tracker = Tracker(self.name, callbacks)
+        tracker.offer(result.cost, 1)
+        return result
+
+
+def held_karp_route(problem: Problem) -> list[int]:
+    """The optimal order by dynamic programming over (visited set, last node).
+
+    Values are finishing times when release times apply (max-plus recursion),
+    path costs otherwise; both are minimised per state.
+    """
+    n = problem.n_nodes
+    m = n - 1  # nodes 1..m, bit b stands for node b + 1
+    timed = problem.has_release_times and problem.objective == "makespan"
+    if problem.objective == "empty_travel":
+        arc = np.asarray(problem.travel[0], dtype=np.int64).copy()
+        step = np.zeros(n, dtype=np.int64)
+    else:
+        arc = np.asarray(problem.travel[0], dtype=np.int64)
+        step = np.asarray(problem.service[0], dtype=np.int64)
+    if problem.objective == "tour":
+        arc = np.asarray(problem.cost(0), dtype=np.int64)
+        step = np.zeros(n, dtype=np.int64)
+    release = np.asarray(problem.release, dtype=np.int64) if timed else np.zeros(n, np.int64)
+    inf = np.iinfo(np.int64).max // 4
+    value = np.full((1 << m, m), inf, dtype=np.int64)
+    parent = np.full((1 << m, m), -1, dtype=np.int64)
+    for b in range(m):
+        j = b + 1
+        value[1 << b, b] = max(arc[0, j], release[j]) + step[j]
+    nodes = np.arange(1, n)
+    for subset in range(1, 1 << m):
+        row = value[subset]
+        if (row >= inf).all():
+            continue
+        inside = (subset >> np.arange(m)) & 1
+        for b in np.flatnonzero(inside == 0):
+            j = b + 1
+            ends = np.maximum(row + arc[nodes, j], release[j]) + step[j]
+            ends[row >= inf] = inf
+            best = int(np.argmin(ends))
+            target = subset | (1 << b)
+            if ends[best] < value[target, b]:
+                value[target, b] = ends[best]
+                parent[target, b] = best
+    full = (1 << m) - 1
+    closing = arc[nodes, 0] if problem.closed else np.zeros(m, dtype=np.int64)
+    last = int(np.argmin(value[full] + closing))
+    route, subset = [], full
+    while last >= 0:
+        route.append(last + 1)
+        previous = int(parent[subset, last])
+        subset &= ~(1 << last)
+        last = previous
+    return route[::-1]
