@@ -367,7 +367,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"yardopt: error: {err}".splitlines()[0], file=sys.stderr)
         return 2
     except BrokenPipeError:  # the reader (e.g. head) closed the pipe: not an error
-        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - silence the final flush
+        sys.stdout = open(os.devnull, "w")
         return 0
     except OSError as err:
         print(f"yardopt: error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
