@@ -162,6 +162,89 @@ def cmd_solvers(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bench(args: argparse.Namespace) -> int:
+    from yardopt.bench import instance_paths, run_sweep, specs_for, summarise
+    from yardopt.io.markdown import markdown_table
+
+    paths = instance_paths(args.instances)
+    if not paths:
+        raise BadInput("bench: no instance files found")
+    for path in paths:
+        if not Path(path).exists():
+            raise BadInput(f"{path}: no such file")
+    installed = yardopt.available_solvers()
+    solvers = [s.strip() for s in args.solvers.split(",") if s.strip()]
+    unknown = [s for s in solvers if s not in installed]
+    if unknown:
+        raise BadInput(
+            f"--solvers: unknown solver {unknown[0]!r} (installed: {', '.join(sorted(installed))})"
+        )
+    cluster = args.cluster or os.environ.get("YARDOPT_DASK_SCHEDULER")
+    cores = max(1, (os.cpu_count() or 1) // max(1, args.workers)) if not cluster else 1
+    specs = specs_for(
+        paths,
+        solvers,
+        list(range(args.seeds)),
+        args.time_limit,
+        iterations=args.iterations,
+        deterministic_runs=args.deterministic_runs,
+        cores=cores,
+    )
+    where = f"Dask cluster {cluster}" if cluster else f"{args.workers} worker process(es)"
+    if not args.quiet:
+        print(f"bench: {len(specs)} runs on {where}, {cores} core(s) per run", file=sys.stderr)
+    started = time.perf_counter()
+
+    def progress(row: dict[str, Any], done: int, total: int) -> None:
+        if args.quiet:
+            return
+        gap = row.get("gap")
+        shown = f"{100 * gap:.3f} %" if isinstance(gap, float) and gap == gap else row["status"]
+        filled = int(30 * done / max(total, 1))
+        print(
+            f"[{'#' * filled}{'.' * (30 - filled)}] {done}/{total} "
+            f"{time.perf_counter() - started:6.0f} s  {row['instance']} {row['solver']} "
+            f"seed {row['seed']}: {shown}",
+            file=sys.stderr,
+        )
+
+    runs = run_sweep(specs, workers=args.workers, out=args.out, cluster=cluster, progress=progress)
+    table = summarise(runs)
+    columns = [
+        "instance",
+        "n",
+        "solver",
+        "runs",
+        "valid",
+        "mean_cost",
+        "mean_gap",
+        "best_gap",
+        "worst_gap",
+        "gap_to",
+        "hits",
+        "mean_time_to_best",
+        "mean_wall",
+    ]
+    text = markdown_table(table[columns])
+    skipped = runs[runs["status"] == "skipped"].drop_duplicates(["instance", "solver"])
+    notes = [f"- {r.solver} skipped {r.instance}: {r.message}" for r in skipped.itertuples()]
+    if "lkh" in solvers:
+        notes.append("- lkh is LKH-3 through elkai: non-commercial licence, a peer only")
+    text += ("\n\n" + "\n".join(notes)) if notes else ""
+    print(text)
+    if args.markdown:
+        atomic_write(args.markdown, text + "\n")
+    if args.plot:
+        try:
+            from yardopt.plot import plot_bench
+        except ImportError:
+            raise BadInput("--plot needs matplotlib: pip install 'yardopt[plot]'") from None
+        buffer = io.BytesIO()
+        plot_bench(runs).savefig(buffer, format="png", dpi=110)
+        atomic_write(args.plot, buffer.getvalue())
+    return 0
+
+
 def cmd_tsp(args: argparse.Namespace) -> int:
     from yardopt.io.tsplib import read_tsplib, tour_cost, write_tour
 
@@ -310,6 +393,23 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("solvers", help="list installed solvers")
     p.set_defaults(run=cmd_solvers)
+
+    p = sub.add_parser("bench", help="benchmark solvers on instance files or folders")
+    p.add_argument("instances", nargs="+", help="yard instances and/or TSPLIB files, or folders")
+    p.add_argument("--solvers", default="aco,ortools,nearest,fcfs")
+    p.add_argument("--seeds", type=_count, default=10)
+    p.add_argument(
+        "--deterministic-runs", type=_count, default=1, help="runs of solvers that ignore the seed"
+    )
+    p.add_argument("--time-limit", type=_positive_float, default=10.0, help="seconds per run")
+    p.add_argument("--iterations", type=_count, help="iteration limit per run")
+    p.add_argument("--workers", type=_count, default=1, help="parallel runs on this machine")
+    p.add_argument("--cluster", help="Dask scheduler address (or YARDOPT_DASK_SCHEDULER)")
+    p.add_argument("--out", default="bench_runs.csv", help="run table; resumed if it exists")
+    p.add_argument("--markdown", help="write the summary table")
+    p.add_argument("--plot", help="write gap-vs-time and convergence figures (PNG)")
+    p.add_argument("-q", "--quiet", action="store_true")
+    p.set_defaults(run=cmd_bench)
 
     p = sub.add_parser("tsp", help="solve a TSPLIB TSP/ATSP file (closed tour)")
     p.add_argument("file", help=".tsp or .atsp file")

@@ -9,6 +9,7 @@ callers can skip it with a reason rather than fail.
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -107,6 +108,14 @@ def _registry() -> dict[str, type[Solver]]:
             found[name] = getattr(importlib.import_module(module), cls)
         except ImportError as err:  # a missing optional package: say so, do not fail
             _MISSING[name] = str(err)
+    # peers register only when their package is installed (yardopt[peers])
+    from solvers.peers import Lkh, PyVrp
+
+    for peer, package in ((Lkh, "elkai"), (PyVrp, "pyvrp")):
+        if importlib.util.find_spec(package) is not None:
+            found[peer.name] = peer
+        else:
+            _MISSING[peer.name] = f"pip install {package}"
     return found
 
 

@@ -2,18 +2,23 @@
 
 Every run is re-checked independently before it counts: a TSPLIB tour must be a
 permutation and is re-costed from the file's matrix; a yard schedule goes
-through :func:`yardopt.validate.schedule_problems`. Runs go to worker
-processes (one core each), so independent runs use the machine in parallel.
+through :func:`yardopt.validate.schedule_problems`. A solver that does not
+support an instance gives a ``skipped`` row with the reason. Runs go to worker
+processes (``workers``, each with a stated share of the cores) or to a Dask
+cluster; the CSV is rewritten atomically after every run, so an interrupted
+sweep resumes where it stopped.
 """
 
 from __future__ import annotations
 
+import io
+import json
 import os
 import resource
 import time
-from collections.abc import Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict, dataclass
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -22,32 +27,74 @@ import pandas as pd
 
 ROW_COLUMNS = (
     "instance",
+    "path",
     "n",
     "solver",
     "seed",
     "time_limit",
+    "iterations_limit",
     "cost",
     "optimum",
+    "bound",
     "gap",
+    "gap_to",
     "valid",
     "status",
     "wall",
     "time_to_best",
     "iterations",
     "worker_rss_mib",
+    "makespan",
+    "empty_travel",
+    "truck_wait_mean",
     "message",
+    "history",
 )
+KEY = ("path", "solver", "seed", "time_limit", "iterations_limit")
+INSTANCE_SUFFIXES = (".yaml", ".yml", ".json", ".tsp", ".atsp")
+#: Solvers whose ``workers`` option takes the run's share of cores.
+THREADED = {"exact": "workers"}
 
 
 @dataclass(frozen=True)
 class RunSpec:
-    """One run: an instance file, a solver, a seed, a time limit and solver options."""
+    """One run: an instance file, a solver, a seed, its limits and solver options."""
 
     path: str
     solver: str
     seed: int
-    time_limit: float
+    time_limit: float | None = 10.0
+    iterations: int | None = None
     options: tuple[tuple[str, Any], ...] = ()
+    cores: int = 1
+
+    def key(self) -> tuple[str, str, int, float, float]:
+        return (self.path, self.solver, self.seed, _limit(self.time_limit), _limit(self.iterations))
+
+
+def _num(value: float | None) -> float:
+    return float("nan") if value is None else float(value)
+
+
+def _limit(value: float | None) -> float:
+    """A limit as a dictionary key: no limit (None, or NaN read back from CSV) is -1."""
+    return -1.0 if value is None or value != value else float(value)
+
+
+def instance_paths(items: Iterable[str | Path]) -> list[str]:
+    """Instance files named directly, or found (recursively) in named folders."""
+    found: list[str] = []
+    for item in items:
+        path = Path(item)
+        if path.is_dir():
+            found += sorted(
+                str(p)
+                for p in path.rglob("*")
+                if p.suffix.lower() in INSTANCE_SUFFIXES and p.is_file()
+            )
+        else:
+            found.append(str(path))
+    return found
 
 
 def _load(path: str) -> tuple[Any, Any, float | None]:
@@ -62,28 +109,51 @@ def _load(path: str) -> tuple[Any, Any, float | None]:
 
 
 def run_one(spec: RunSpec) -> dict[str, Any]:
-    """Solve once and check the answer; never raises for a solver's failure."""
+    """Solve once and check the answer; a solver's failure is a row, never a raise."""
     import yardopt
     from yardopt.io.tsplib import TsplibInstance, tour_cost
+    from yardopt.problem import build_problem
 
-    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
-    source, problem, optimum = _load(spec.path)
+    os.environ.setdefault("NUMBA_NUM_THREADS", str(spec.cores))
     row: dict[str, Any] = {
         "instance": Path(spec.path).stem,
+        "path": spec.path,
         "solver": spec.solver,
         "seed": spec.seed,
-        "time_limit": spec.time_limit,
-        "optimum": optimum,
+        "time_limit": _num(spec.time_limit),
+        "iterations_limit": _num(spec.iterations),
     }
+    try:
+        source, problem, optimum = _load(spec.path)
+    except yardopt.YardoptError as err:
+        row.update(valid=False, status="error", message=str(err))
+        return row
+    row["optimum"] = optimum
+    row["n"] = source.dimension if isinstance(source, TsplibInstance) else source.n_moves
+    solvers = yardopt.available_solvers()
+    if spec.solver not in solvers:
+        row.update(valid=False, status="error", message=f"unknown solver {spec.solver!r}")
+        return row
+    from solvers import unsupported_reason
+
+    reason = unsupported_reason(
+        solvers[spec.solver], problem if problem is not None else build_problem(source)
+    )
+    if reason:
+        row.update(valid=False, status="skipped", message=reason)
+        return row
+    options = dict(spec.options)
+    if spec.solver in THREADED:
+        options.setdefault(THREADED[spec.solver], spec.cores)
     started = time.perf_counter()
     try:
-        target = problem if problem is not None else source
         result = yardopt.solve(
-            target,
+            problem if problem is not None else source,
             spec.solver,
             time_limit=spec.time_limit,
+            max_iterations=spec.iterations,
             seed=spec.seed,
-            options=dict(spec.options),
+            options=options,
         )
     except Exception as err:  # a failing solver is a row, not a crashed sweep
         row.update(
@@ -99,23 +169,33 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         valid = sorted(tour) == list(range(source.dimension))
         cost = float(tour_cost(source.matrix, tour)) if valid else np.nan
         valid = valid and cost == result.cost
-        row["n"] = source.dimension
+        bound = result.bound
     else:
-        valid = result.schedule is not None  # solve() has validated it
+        valid = result.schedule is not None  # yardopt.solve ran the validator on it
         cost = float(result.objective) if result.objective is not None else np.nan
-        row["n"] = source.n_moves
-    gap = (cost - optimum) / optimum if optimum and valid else np.nan
-    best_time = result.history[-1][0] if result.history else np.nan
+        bound = result.bound * result.unit if result.bound is not None else None
+        row.update(
+            makespan=result.kpis["makespan"],
+            empty_travel=result.kpis["empty_travel"],
+            truck_wait_mean=result.kpis["truck_wait_mean"],
+        )
+    reference, gap_to = (optimum, "optimum") if optimum else (bound, "bound")
+    gap = (cost - reference) / reference if reference and valid else np.nan
+    # histories in the reported cost's units (seconds for yard instances)
+    history = [[round(t, 4), int(i), float(c) * result.unit] for t, i, c in result.history]
     row.update(
         cost=cost,
+        bound=bound,
         gap=gap,
+        gap_to=gap_to,
         valid=valid,
         status=result.status,
         wall=wall,
-        time_to_best=best_time,
+        time_to_best=result.history[-1][0] if result.history else np.nan,
         iterations=result.iterations,
         worker_rss_mib=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         message=result.message,
+        history=json.dumps(history),
     )
     return row
 
@@ -128,29 +208,106 @@ def warm_up() -> None:
     tiny = Problem.from_matrix(
         np.array([[0, 2, 9, 4], [1, 0, 6, 3], [5, 8, 0, 7], [6, 3, 2, 0]]), "warm-up"
     )
-    for name in yardopt.available_solvers():
+    for name, solver in yardopt.available_solvers().items():
+        prepare = getattr(solver, "prepare", None)
+        if prepare is not None:
+            prepare()
         try:
             yardopt.solve(tiny, name, time_limit=0.05, max_iterations=2)
         except Exception:  # a solver that cannot take the toy problem warms up on its run
             pass
 
 
-def run_sweep(specs: Sequence[RunSpec], *, workers: int = 1, progress: Any = None) -> pd.DataFrame:
-    """Run every spec, ``workers`` at a time, in a process pool; one row each."""
-    rows: list[dict[str, Any]] = []
-    if workers <= 1:
+def _write(frame: pd.DataFrame, out: Path) -> None:
+    from yardopt.io.atomic import atomic_write
+
+    buffer = io.StringIO()
+    frame.to_csv(buffer, index=False)
+    atomic_write(out, buffer.getvalue())
+
+
+def _done(out: Path | None) -> pd.DataFrame:
+    if out is None or not out.exists():
+        return pd.DataFrame(columns=list(ROW_COLUMNS))
+    return pd.read_csv(out).reindex(columns=list(ROW_COLUMNS))
+
+
+def run_sweep(
+    specs: Sequence[RunSpec],
+    *,
+    workers: int = 1,
+    out: str | Path | None = None,
+    cluster: str | Any | None = None,
+    progress: Callable[[dict[str, Any], int, int], None] | None = None,
+) -> pd.DataFrame:
+    """Run every spec not already in ``out``; return all rows (old and new).
+
+    Parameters
+    ----------
+    workers
+        Local worker processes (ignored with ``cluster``).
+    out
+        CSV to resume from and to rewrite atomically after each run.
+    cluster
+        A Dask scheduler address (or a ``distributed.Client``) to send the runs to.
+    """
+    out = Path(out) if out is not None else None
+    previous = _done(out)
+    seen = {
+        (r.path, r.solver, int(r.seed), _limit(r.time_limit), _limit(r.iterations_limit))
+        for r in previous.itertuples()
+    }
+    todo = [s for s in specs if s.key() not in seen]
+    rows: list[dict[str, Any]] = previous.to_dict("records")
+
+    def record(row: dict[str, Any]) -> None:
+        rows.append(row)
+        if out is not None:
+            _write(pd.DataFrame(rows).reindex(columns=list(ROW_COLUMNS)), out)
+        if progress:
+            progress(row, len(rows) - len(previous), len(todo))
+
+    if cluster is not None:
+        _on_dask(todo, cluster, record)
+    elif workers <= 1:
         warm_up()
-        for spec in specs:
-            rows.append(run_one(spec))
-            if progress:
-                progress(rows[-1], len(rows), len(specs))
+        for spec in todo:
+            record(run_one(spec))
     else:
         with ProcessPoolExecutor(max_workers=workers, initializer=warm_up) as pool:
-            for row in pool.map(run_one, specs):
-                rows.append(row)
-                if progress:
-                    progress(row, len(rows), len(specs))
-    return pd.DataFrame(rows).reindex(columns=list(ROW_COLUMNS))
+            futures = [pool.submit(run_one, spec) for spec in todo]
+            for future in as_completed(futures):
+                record(future.result())
+    frame = pd.DataFrame(rows).reindex(columns=list(ROW_COLUMNS))
+    order = {s.key(): i for i, s in enumerate(specs)}
+    frame["_order"] = [
+        order.get(
+            (r.path, r.solver, int(r.seed), _limit(r.time_limit), _limit(r.iterations_limit)),
+            len(order),
+        )
+        for r in frame.itertuples()
+    ]
+    return frame.sort_values("_order", kind="stable").drop(columns="_order").reset_index(drop=True)
+
+
+def _on_dask(
+    specs: Sequence[RunSpec], cluster: str | Any, record: Callable[[dict[str, Any]], None]
+) -> None:
+    try:
+        from distributed import Client, as_completed as dask_completed
+    except ImportError:
+        from yardopt.errors import UnsupportedProblem
+
+        raise UnsupportedProblem("--cluster needs Dask: pip install 'yardopt[cluster]'") from None
+    client = cluster if hasattr(cluster, "submit") else Client(cluster)
+    try:
+        client.run(warm_up)
+        futures = client.map(run_one, list(specs), pure=False)
+        for future in dask_completed(futures):
+            record(future.result())
+    finally:
+        if client is not cluster:
+            client.close()
 
 
 def summarise(runs: pd.DataFrame) -> pd.DataFrame:
@@ -159,7 +316,8 @@ def summarise(runs: pd.DataFrame) -> pd.DataFrame:
     def hits(gaps: pd.Series) -> int:
         return int((gaps.fillna(np.inf) <= 1e-12).sum())
 
-    grouped = runs.groupby(["instance", "solver"], sort=False)
+    done = runs[runs["status"] != "skipped"]
+    grouped = done.groupby(["instance", "solver"], sort=False)
     table = grouped.agg(
         n=("n", "first"),
         runs=("seed", "count"),
@@ -169,6 +327,7 @@ def summarise(runs: pd.DataFrame) -> pd.DataFrame:
         mean_gap=("gap", "mean"),
         best_gap=("gap", "min"),
         worst_gap=("gap", "max"),
+        gap_to=("gap_to", "first"),
         hits=("gap", hits),
         mean_wall=("wall", "mean"),
         mean_time_to_best=("time_to_best", "mean"),
@@ -180,9 +339,38 @@ def summarise(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def specs_for(
-    paths: Iterable[str], solvers: Iterable[str], seeds: Sequence[int], time_limit: float
+    paths: Iterable[str],
+    solvers: Iterable[str],
+    seeds: Sequence[int],
+    time_limit: float | None,
+    *,
+    iterations: int | None = None,
+    deterministic_runs: int = 1,
+    cores: int = 1,
 ) -> list[RunSpec]:
-    return [RunSpec(str(p), s, seed, time_limit) for p in paths for s in solvers for seed in seeds]
+    """Every (instance, solver, seed); solvers that ignore the seed run ``deterministic_runs``."""
+    import yardopt
+
+    installed = yardopt.available_solvers()
+    specs = []
+    for path in paths:
+        for solver in solvers:
+            stochastic = getattr(installed.get(solver), "stochastic", True)
+            chosen = seeds if stochastic else list(range(min(deterministic_runs, len(seeds))))
+            specs += [
+                RunSpec(str(path), solver, seed, time_limit, iterations, cores=cores)
+                for seed in chosen
+            ]
+    return specs
 
 
-__all__ = ["ROW_COLUMNS", "RunSpec", "asdict", "run_one", "run_sweep", "specs_for", "summarise"]
+__all__ = [
+    "ROW_COLUMNS",
+    "RunSpec",
+    "instance_paths",
+    "run_one",
+    "run_sweep",
+    "specs_for",
+    "summarise",
+    "warm_up",
+]
