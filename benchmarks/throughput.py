@@ -40,7 +40,7 @@ def main() -> None:
     print("| solver | ants | iterations | seconds | tours/s | best cost | gap % |")
     print("|---|---:|---:|---:|---:|---:|---:|")
     if not hasattr(np, "int"):
-        np.int = int  # type: ignore[attr-defined]  # scikit-opt 0.6.6 predates NumPy 1.24
+        np.int = int  # type: ignore[attr-defined]  # noqa: NPY001 - scikit-opt 0.6.6 needs it
     try:
         from sko.ACA import ACA_TSP
     except ImportError:

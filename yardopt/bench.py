@@ -294,7 +294,8 @@ def _on_dask(
     specs: Sequence[RunSpec], cluster: str | Any, record: Callable[[dict[str, Any]], None]
 ) -> None:
     try:
-        from distributed import Client, as_completed as dask_completed
+        from distributed import Client
+        from distributed import as_completed as dask_completed
     except ImportError:
         from yardopt.errors import UnsupportedProblem
 
