@@ -43,19 +43,48 @@ def main() -> None:
         if not path.exists():
             write_instance(mixed(size, seed=size), path, moves_csv=True)
         paths.append(str(path))
-    specs = specs_for(paths, args.solvers.split(","), list(range(args.seeds)), args.time_limit,
-                      cores=max(1, 2 // args.workers))
+    specs = specs_for(
+        paths,
+        args.solvers.split(","),
+        list(range(args.seeds)),
+        args.time_limit,
+        cores=max(1, 2 // args.workers),
+    )
     started = time.perf_counter()
-    runs = run_sweep(specs, workers=args.workers, out=args.out,
-                     progress=lambda r, d, t: print(f"[{d}/{t}] {r['instance']} {r['solver']} "
-                                                    f"{r.get('gap')}", file=sys.stderr))
-    print(f"# {len(runs)} runs, {args.time_limit:g} s each, {args.workers} worker(s), "
-          f"{time.perf_counter() - started:.0f} s; {platform.machine()}, python "
-          f"{platform.python_version()}, numpy {np.__version__}\n")
+    runs = run_sweep(
+        specs,
+        workers=args.workers,
+        out=args.out,
+        progress=lambda r, d, t: print(
+            f"[{d}/{t}] {r['instance']} {r['solver']} {r.get('gap')}", file=sys.stderr
+        ),
+    )
+    print(
+        f"# {len(runs)} runs, {args.time_limit:g} s each, {args.workers} worker(s), "
+        f"{time.perf_counter() - started:.0f} s; {platform.machine()}, python "
+        f"{platform.python_version()}, numpy {np.__version__}\n"
+    )
     table = summarise(runs)
-    print(markdown_table(table[["instance", "n", "solver", "runs", "valid", "mean_cost",
-                                "mean_gap", "best_gap", "gap_to", "mean_time_to_best",
-                                "mean_wall", "worker_rss_mib"]]))
+    print(
+        markdown_table(
+            table[
+                [
+                    "instance",
+                    "n",
+                    "solver",
+                    "runs",
+                    "valid",
+                    "mean_cost",
+                    "mean_gap",
+                    "best_gap",
+                    "gap_to",
+                    "mean_time_to_best",
+                    "mean_wall",
+                    "worker_rss_mib",
+                ]
+            ]
+        )
+    )
 
 
 if __name__ == "__main__":

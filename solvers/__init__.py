@@ -94,6 +94,37 @@ class Tracker:
         return True
 
 
+def finish(
+    solver: str,
+    problem: Problem,
+    routes: Sequence[Sequence[int]],
+    started: float,
+    tracker: Tracker,
+    **fields: object,
+) -> Result:
+    """The common :class:`Result` of a search: routes re-costed on the problem.
+
+    ``fields`` are the remaining :class:`Result` attributes (status, stop_reason,
+    message, iterations, seed, bound); the cost comes from
+    :meth:`Problem.objective_value`, never from the solver's own bookkeeping.
+    """
+    checked = tuple(tuple(int(v) for v in route) for route in routes)
+    fields.setdefault("status", "feasible")
+    return Result(
+        solver=solver,
+        problem=problem.name,
+        routes=checked,
+        cost=problem.objective_value(checked),
+        runtime=time.perf_counter() - started,
+        history=tuple(tracker.history),
+        unit=problem.unit,
+        move_ids=problem.move_ids,
+        crane_ids=problem.crane_ids,
+        objective_name=problem.objective,
+        **fields,
+    )  # type: ignore[arg-type]
+
+
 def _registry() -> dict[str, type[Solver]]:
     from solvers.baselines import FCFS, NearestNeighbour
 
@@ -138,5 +169,6 @@ __all__ = [
     "Solver",
     "StoppingCriterion",
     "Tracker",
+    "finish",
     "unsupported_reason",
 ]

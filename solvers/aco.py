@@ -34,7 +34,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from solvers import Callback, StoppingCriterion, Tracker
+from solvers import Callback, StoppingCriterion, Tracker, finish
 from solvers.aco_kernels import (
     construct_acs,
     construct_timed,
@@ -277,23 +277,16 @@ class AntColony:
         except KeyboardInterrupt:
             reason = "interrupted"
         routes = (tuple(int(v) for v in best_tour[1:]),)
-        checked = problem.objective_value(routes)
-        return Result(
-            solver=self.name,
-            problem=problem.name,
-            routes=routes,
-            cost=checked,
-            status="feasible",
-            stop_reason=reason,  # type: ignore[arg-type]
+        return finish(
+            self.name,
+            problem,
+            routes,
+            started,
+            tracker,
+            stop_reason=reason,
             message=f"{p.variant}, {p.ants} ants, seed {seed}",
-            runtime=time.perf_counter() - started,
             iterations=iteration,
             seed=seed,
-            history=tuple(tracker.history),
-            unit=problem.unit,
-            move_ids=problem.move_ids,
-            crane_ids=problem.crane_ids,
-            objective_name=problem.objective,
         )
 
     # -------------------------------------------------------------- pheromone

@@ -14,6 +14,22 @@ from numba import njit
 
 
 @njit(cache=True)
+def _pick(weights, candidates, best_j, total, u_exploit, u_sample, q0):
+    """The pseudo-random proportional rule: the best candidate with probability q0,
+    else one drawn in proportion to its weight (roulette wheel)."""
+    if u_exploit < q0 or total <= 0.0:
+        return best_j
+    target = u_sample * total
+    acc = 0.0
+    for c in range(weights.shape[0]):
+        if weights[c] > 0.0:
+            acc += weights[c]
+            if acc >= target:
+                return candidates[c]
+    return best_j
+
+
+@njit(cache=True)
 def construct_acs(cost_weight, tau, cand, q0, xi, tau0, local_update, uniforms):
     """One ant's tour by the pseudo-random proportional rule (Dorigo & Gambardella 1997).
 
@@ -53,18 +69,16 @@ def construct_acs(cost_weight, tau, cand, q0, xi, tau0, local_update, uniforms):
                         best_w = w
                         best_j = j
             chosen = best_j
-        elif uniforms[2 * step] < q0 or total <= 0.0:
-            chosen = best_j
         else:
-            target = uniforms[2 * step + 1] * total
-            acc = 0.0
-            chosen = best_j
-            for c in range(k):
-                if weights[c] > 0.0:
-                    acc += weights[c]
-                    if acc >= target:
-                        chosen = cand[current, c]
-                        break
+            chosen = _pick(
+                weights,
+                cand[current],
+                best_j,
+                total,
+                uniforms[2 * step],
+                uniforms[2 * step + 1],
+                q0,
+            )
         if local_update:
             tau[current, chosen] = (1.0 - xi) * tau[current, chosen] + xi * tau0
         tour[step] = chosen
@@ -116,18 +130,16 @@ def construct_timed(
                         best_w = w
                         best_j = j
             chosen = best_j
-        elif uniforms[2 * step] < q0 or total <= 0.0:
-            chosen = best_j
         else:
-            target = uniforms[2 * step + 1] * total
-            acc = 0.0
-            chosen = best_j
-            for c in range(k):
-                if weights[c] > 0.0:
-                    acc += weights[c]
-                    if acc >= target:
-                        chosen = cand[current, c]
-                        break
+            chosen = _pick(
+                weights,
+                cand[current],
+                best_j,
+                total,
+                uniforms[2 * step],
+                uniforms[2 * step + 1],
+                q0,
+            )
         if local_update:
             tau[current, chosen] = (1.0 - xi) * tau[current, chosen] + xi * tau0
         clock = max(clock + travel[current, chosen], release[chosen]) + service[chosen]

@@ -12,7 +12,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from solvers import Callback, StoppingCriterion, Tracker
+from solvers import Callback, StoppingCriterion, Tracker, finish
 from yardopt.problem import Problem
 from yardopt.result import Result
 
@@ -26,25 +26,9 @@ def _result(
     callbacks: Sequence[Callback],
     message: str,
 ) -> Result:
-    cost = problem.objective_value(routes)
     tracker = Tracker(name, callbacks)
-    tracker.offer(cost, 0)
-    return Result(
-        solver=name,
-        problem=problem.name,
-        routes=routes,
-        cost=cost,
-        status="feasible",
-        message=message,
-        runtime=time.perf_counter() - started,
-        iterations=1,
-        seed=seed,
-        history=tuple(tracker.history),
-        unit=problem.unit,
-        move_ids=problem.move_ids,
-        crane_ids=problem.crane_ids,
-        objective_name=problem.objective,
-    )
+    tracker.offer(problem.objective_value(routes), 0)
+    return finish(name, problem, routes, started, tracker, message=message, iterations=1, seed=seed)
 
 
 class FCFS:

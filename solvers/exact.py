@@ -26,7 +26,7 @@ from typing import ClassVar
 import numpy as np
 from ortools.sat.python import cp_model
 
-from solvers import Callback, StoppingCriterion, Tracker
+from solvers import Callback, StoppingCriterion, Tracker, finish
 from yardopt.bounds import assignment_duals
 from yardopt.errors import UnsupportedProblem
 from yardopt.problem import Problem
@@ -49,26 +49,20 @@ def _result(
     iterations: int,
     seed: int,
     bound: float | None,
-    history: Sequence[tuple[float, int, float]],
+    tracker: Tracker,
 ) -> Result:
-    routes = (tuple(int(v) for v in route),)
-    return Result(
-        solver=solver,
-        problem=problem.name,
-        routes=routes,
-        cost=problem.objective_value(routes),
-        status=status,  # type: ignore[arg-type]
+    return finish(
+        solver,
+        problem,
+        (tuple(route),),
+        started,
+        tracker,
+        status=status,
         stop_reason=reason,
-        message=message,  # type: ignore[arg-type]
-        runtime=time.perf_counter() - started,
+        message=message,
         iterations=iterations,
         seed=seed,
-        history=tuple(history),
         bound=bound,
-        unit=problem.unit,
-        move_ids=problem.move_ids,
-        crane_ids=problem.crane_ids,
-        objective_name=problem.objective,
     )
 
 
@@ -214,7 +208,7 @@ class CpSatExact:
             progress.count,
             seed,
             bound,
-            tracker.history,
+            tracker,
         )
         if hint is not None:  # never worse than the hint
             hinted = problem.objective_value((tuple(hint),))
@@ -230,7 +224,7 @@ class CpSatExact:
                     progress.count,
                     seed,
                     bound,
-                    tracker.history,
+                    tracker,
                 )
         return result
 
@@ -317,7 +311,9 @@ class HeldKarp:
         if problem.objective == "makespan_waiting":
             raise UnsupportedProblem("held_karp: truck waiting breaks the dominance it needs")
         route = held_karp_route(problem)
-        result = _result(
+        tracker = Tracker(self.name, callbacks)
+        tracker.offer(problem.objective_value((tuple(route),)), 1)
+        return _result(
             self.name,
             problem,
             route,
@@ -328,11 +324,8 @@ class HeldKarp:
             1,
             seed,
             None,
-            (),
+            tracker,
         )
-        tracker = Tracker(self.name, callbacks)
-        tracker.offer(result.cost, 1)
-        return result
 
 
 def held_karp_route(problem: Problem) -> list[int]:

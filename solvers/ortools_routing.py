@@ -19,7 +19,7 @@ from typing import Any, ClassVar
 import numpy as np
 from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
-from solvers import Callback, StoppingCriterion, Tracker
+from solvers import Callback, StoppingCriterion, Tracker, finish
 from yardopt.errors import UnsupportedProblem
 from yardopt.problem import Problem
 from yardopt.result import Result
@@ -105,8 +105,17 @@ class OrToolsRouting:
         found = [0]
 
         def on_solution() -> None:
+            # record yardopt's objective of the routes, not OR-Tools' (arcs plus span)
             found[0] += 1
-            tracker.offer(float(routing.CostVar().Value()), found[0])
+            current = []
+            for crane in range(k):
+                index, route = routing.Start(crane), []
+                index = routing.NextVar(index).Value()
+                while not routing.IsEnd(index):
+                    route.append(manager.IndexToNode(index))
+                    index = routing.NextVar(index).Value()
+                current.append(route)
+            tracker.offer(float(problem.objective_value(current)), found[0])
             if interrupted[0]:
                 routing.solver().FinishCurrentSearch()
 
@@ -139,28 +148,22 @@ class OrToolsRouting:
                 raise UnsupportedProblem(f"ortools found no solution ({status_name})")
         else:
             routes = self._routes(problem, manager, routing, solution)
-        cost = problem.objective_value(routes)
         if warm_start is not None:  # never worse than the planner's order
             start_routes = tuple(tuple(int(v) for v in r) for r in warm_start)
-            if problem.objective_value(start_routes) < cost:
-                routes, cost = start_routes, problem.objective_value(start_routes)
+            if problem.objective_value(start_routes) < problem.objective_value(routes):
+                routes = start_routes
         reason = "interrupted" if interrupted[0] else "time_limit"
-        return Result(
-            solver=self.name,
-            problem=problem.name,
-            routes=routes,
-            cost=cost,
-            status=_STATUS.get(status_name, "feasible"),  # type: ignore[arg-type]
-            stop_reason=reason,  # type: ignore[arg-type]
+        return finish(
+            self.name,
+            problem,
+            routes,
+            started,
+            tracker,
+            status=_STATUS.get(status_name, "feasible"),
+            stop_reason=reason,
             message=f"{self.strategy}; {status_name}",
-            runtime=time.perf_counter() - started,
             iterations=found[0],
             seed=seed,
-            history=tuple(tracker.history),
-            unit=problem.unit,
-            move_ids=problem.move_ids,
-            crane_ids=problem.crane_ids,
-            objective_name=problem.objective,
         )
 
     @staticmethod

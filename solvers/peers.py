@@ -22,7 +22,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from solvers import Callback, StoppingCriterion, Tracker
+from solvers import Callback, StoppingCriterion, Tracker, finish
 from yardopt.problem import Problem
 from yardopt.result import Result
 
@@ -47,25 +47,18 @@ def _result(
     reason: str,
 ) -> Result:
     routes = (tuple(int(v) for v in route),)
-    cost = problem.objective_value(routes)
     tracker = Tracker(name, callbacks)
-    tracker.offer(cost, 1)
-    return Result(
-        solver=name,
-        problem=problem.name,
-        routes=routes,
-        cost=cost,
-        status="feasible",
+    tracker.offer(problem.objective_value(routes), 1)
+    return finish(
+        name,
+        problem,
+        routes,
+        started,
+        tracker,
         stop_reason=reason,
-        message=message,  # type: ignore[arg-type]
-        runtime=time.perf_counter() - started,
+        message=message,
         iterations=1,
         seed=seed,
-        history=tuple(tracker.history),
-        unit=problem.unit,
-        move_ids=problem.move_ids,
-        crane_ids=problem.crane_ids,
-        objective_name=problem.objective,
     )
 
 
