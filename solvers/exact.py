@@ -4,10 +4,12 @@
     A circuit over the move graph (node 0 is the crane's fixed start; the
     return arc is free, so the circuit is the open path), minimising the arc
     costs; with release times, pick-time variables chained along the chosen
-    arcs make the makespan exact. Before solving, arcs are dropped whose
-    assignment reduced cost proves they lie in no tour better than the hint
-    (Balas & Toth's reduced-cost fixing), and a hint from a short ant colony
-    run seeds the search. Multi-threaded on the available cores.
+    arcs make the makespan exact. Before solving, a short ant colony run gives
+    a hint and the subtour-elimination LP (Dantzig, Fulkerson & Johnson cuts)
+    a bound; arcs whose reduced cost proves they lie in no tour better than
+    the hint are dropped (reduced-cost fixing, Balas & Toth 1985), and the
+    bound is handed to CP-SAT. A hint whose cost meets the bound is optimal.
+    Multi-threaded on the available cores.
 ``held_karp``
     Bellman-Held-Karp dynamic programming over subsets (Held & Karp, J. SIAM
     10 1962), exact for tours and for the makespan with release times (an
@@ -27,7 +29,7 @@ import numpy as np
 from ortools.sat.python import cp_model
 
 from solvers import Callback, StoppingCriterion, Tracker, finish
-from yardopt.bounds import assignment_duals
+from yardopt.bounds import subtour_lp
 from yardopt.errors import UnsupportedProblem
 from yardopt.problem import Problem
 from yardopt.result import Result
@@ -89,6 +91,12 @@ class CpSatExact:
         warm start is given).
     workers
         CP-SAT search workers (default: the machine's cores).
+    lp_seconds
+        Time for the subtour LP whose reduced costs prune arcs (at most a sixth of
+        the budget).
+    linearization
+        CP-SAT's ``linearization_level`` (1, its default; 2 adds the circuit's cuts to
+        the LP, which measured slower here on 2 workers).
     """
 
     name: ClassVar[str] = "exact"
@@ -99,8 +107,15 @@ class CpSatExact:
     stochastic: ClassVar[bool] = False
 
     def __init__(
-        self, prune: bool = True, hint_seconds: float = 1.0, workers: int | None = None
+        self,
+        prune: bool = True,
+        hint_seconds: float = 1.0,
+        workers: int | None = None,
+        linearization: int = 1,
+        lp_seconds: float = 10.0,
     ) -> None:
+        self.linearization = linearization
+        self.lp_seconds = lp_seconds
         self.prune = prune
         self.hint_seconds = hint_seconds
         self.workers = workers or os.cpu_count() or 1
@@ -113,12 +128,13 @@ class CpSatExact:
         if self.hint_seconds <= 0 or budget <= 0:
             return None
         from solvers.aco import AntColony
-        from solvers.stop import MaxRuntime
+        from solvers.stop import MaxRuntime, NoImprovement
 
         AntColony.prepare()
-        found = AntColony().solve(
-            problem, stop=MaxRuntime(min(self.hint_seconds, budget)), seed=seed
-        )
+        # the colony usually has its best tour within a few dozen iterations: stop there
+        stop = MaxRuntime(min(self.hint_seconds, budget)) | NoImprovement(30)
+        stop.start()
+        found = AntColony().solve(problem, stop=stop, seed=seed)
         return found.routes[0]
 
     def solve(
@@ -146,14 +162,21 @@ class CpSatExact:
         hint = self._hint(problem, warm_start, seed, budget / 4)
         keep = ~np.eye(n, dtype=bool)
         message = []
+        lp_bound = None
         if self.prune and hint is not None and not timed:
             tour = np.array([0, *hint])
             upper = int(cost[tour, np.roll(tour, -1)].sum())
-            value, u, v = assignment_duals(cost)
-            reduced = cost - u[:, None] - v[None, :]
+            lp_time = min(self.lp_seconds, budget / 6)
+            value, reduced, cuts = subtour_lp(cost, time_limit=lp_time, stop_at=upper)
+            lp_bound = int(np.ceil(value - 1e-6))  # costs are integers
+            if lp_bound >= upper:
+                return self._proved_by_lp(problem, hint, upper, cuts, started, seed, callbacks)
             keep &= value + reduced <= upper + 1e-6
             keep[tour, np.roll(tour, -1)] = True
-            message.append(f"{int(keep.sum())} of {n * (n - 1)} arcs kept by reduced costs")
+            message.append(
+                f"subtour LP bound {lp_bound} ({cuts} cuts); {int(keep.sum())} of "
+                f"{n * (n - 1)} arcs kept by reduced costs"
+            )
         model = cp_model.CpModel()
         arcs = {}
         for i, j in zip(*np.nonzero(keep), strict=True):
@@ -163,6 +186,9 @@ class CpSatExact:
             objective = self._timing(model, problem, arcs)
         else:
             objective = sum(int(cost[i, j]) * lit for (i, j), lit in arcs.items())
+        if lp_bound is not None:  # the LP's bound, handed to CP-SAT's search
+            # (adding the cuts themselves measured slower: CP-SAT's own LP gets heavy)
+            model.Add(objective >= lp_bound)
         model.Minimize(objective)
         if hint is not None:
             successor = dict(zip([0, *hint], [*hint, 0], strict=True))
@@ -172,6 +198,7 @@ class CpSatExact:
         remaining = budget - (time.perf_counter() - started)
         solver.parameters.max_time_in_seconds = max(remaining, 0.05)
         solver.parameters.num_workers = self.workers
+        solver.parameters.linearization_level = self.linearization
         solver.parameters.random_seed = seed
         tracker = Tracker(self.name, callbacks)
         progress = _Progress(tracker)
@@ -227,6 +254,32 @@ class CpSatExact:
                     tracker,
                 )
         return result
+
+    def _proved_by_lp(
+        self,
+        problem: Problem,
+        hint: Sequence[int],
+        upper: int,
+        cuts: int,
+        started: float,
+        seed: int,
+        callbacks: Sequence[Callback],
+    ) -> Result:
+        tracker = Tracker(self.name, callbacks)
+        tracker.offer(float(upper), 0)
+        return _result(
+            self.name,
+            problem,
+            hint,
+            "optimal",
+            "completed",
+            started,
+            f"the hint's cost {upper} equals the subtour LP bound ({cuts} cuts)",
+            0,
+            seed,
+            float(upper),
+            tracker,
+        )
 
     @staticmethod
     def _timing(

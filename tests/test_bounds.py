@@ -50,3 +50,30 @@ def test_solve_reports_bound_and_gap(prncs_55):
     result = yardopt.solve(prncs_55, "nearest")
     assert 0 < result.bound <= result.cost and result.gap is not None
     assert "lower bound" in result.summary()
+
+
+@pytest.mark.skipif(not ATSP.exists(), reason="../shared is not beside the repo")
+@pytest.mark.parametrize(("name", "at_least"), [("p43", 5611), ("ft53", 6905)])
+def test_subtour_lp_is_far_stronger_than_the_assignment(name, at_least):
+    from yardopt.bounds import subtour_lp
+
+    inst = read_tsplib(ATSP / f"{name}.atsp")
+    value, reduced, cuts = subtour_lp(inst.matrix, time_limit=20)
+    assert at_least - 1e-6 <= value <= inst.optimum + 1e-6
+    assert value > assignment_bound(inst.problem()) and cuts
+    assert (reduced[~np.eye(inst.dimension, dtype=bool)] >= 0).all()
+
+
+@settings(max_examples=15, deadline=None)
+@given(st.integers(3, 9), st.integers(0, 2**32 - 1))
+def test_subtour_lp_below_held_karp(n, seed):
+    from yardopt.bounds import subtour_lp
+
+    matrix = np.random.default_rng(seed).integers(0, 100, (n, n))
+    value, reduced, _ = subtour_lp(matrix)
+    optimum = yardopt.solve(Problem.from_matrix(matrix), "held_karp").cost
+    assert value <= optimum + 1e-6
+    # reduced-cost fixing is safe: the optimal tour's arcs all pass the test
+    tour = [0, *yardopt.solve(Problem.from_matrix(matrix), "held_karp").routes[0]]
+    assert all(value + reduced[a, b] <= optimum + 1e-6
+               for a, b in zip(tour, tour[1:] + tour[:1], strict=True))

@@ -3,12 +3,16 @@
 The assignment relaxation drops the "one cycle" condition from the ATSP: every
 node keeps one successor and one predecessor (Held & Karp's classic bound for
 the ATSP; Balas & Toth 1985). It is solved exactly by
-:func:`scipy.optimize.linear_sum_assignment`, and :func:`assignment_duals`
-gives the LP's dual prices, whose reduced costs let an exact solver drop arcs
-that no tour better than a known one can use.
+:func:`scipy.optimize.linear_sum_assignment`. :func:`subtour_lp` tightens it
+with subtour cuts (the Held-Karp LP bound, Dantzig-Fulkerson-Johnson cuts);
+its dual prices give reduced costs that let an exact solver drop arcs no tour
+better than a known one can use.
 """
 
 from __future__ import annotations
+
+import time
+from typing import Any
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment, linprog
@@ -55,6 +59,21 @@ def lower_bound(problem: Problem) -> float:
     return assignment_bound(problem)
 
 
+def _degree_rows(n: int) -> tuple[np.ndarray, np.ndarray, Any]:
+    from scipy.sparse import coo_matrix
+
+    rows, cols = np.nonzero(~np.eye(n, dtype=bool))
+    m = rows.size
+    a_eq = coo_matrix(
+        (
+            np.ones(2 * m),
+            (np.concatenate([rows, n + cols]), np.concatenate([np.arange(m), np.arange(m)])),
+        ),
+        shape=(2 * n, m),
+    ).tocsr()
+    return rows, cols, a_eq
+
+
 def assignment_duals(cost: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
     """The assignment LP's value and dual prices ``u`` (rows), ``v`` (columns).
 
@@ -62,22 +81,103 @@ def assignment_duals(cost: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
     cost ``r`` lies only in tours costing at least ``value + r``.
     """
     n = cost.shape[0]
-    big = np.asarray(cost, dtype=float).copy()
-    np.fill_diagonal(big, FORBIDDEN)
-    mask = ~np.eye(n, dtype=bool)
-    rows, cols = np.nonzero(mask)
-    m = rows.size
-    # sum_j x_ij = 1 and sum_i x_ij = 1 as sparse equality rows
-    from scipy.sparse import coo_matrix
-
-    data = np.ones(2 * m)
-    eq_rows = np.concatenate([rows, n + cols])
-    eq_cols = np.concatenate([np.arange(m), np.arange(m)])
-    a_eq = coo_matrix((data, (eq_rows, eq_cols)), shape=(2 * n, m)).tocsr()
+    rows, cols, a_eq = _degree_rows(n)
     result = linprog(
-        big[rows, cols], A_eq=a_eq, b_eq=np.ones(2 * n), bounds=(0, None), method="highs"
+        np.asarray(cost, float)[rows, cols],
+        A_eq=a_eq,
+        b_eq=np.ones(2 * n),
+        bounds=(0, None),
+        method="highs",
     )
     if result.status != 0:  # pragma: no cover - the assignment LP is always feasible
         raise RuntimeError(f"assignment LP failed: {result.message}")
     duals = result.eqlin.marginals
     return float(result.fun), duals[:n], duals[n:]
+
+
+def _violated_cuts(
+    n: int, rows: np.ndarray, cols: np.ndarray, x: np.ndarray, known: set[frozenset[int]]
+) -> list[frozenset[int]]:
+    """Node sets ``S`` (with node 0) whose outgoing flow ``x(delta+(S))`` is below 1."""
+    import networkx as nx
+
+    support = nx.DiGraph()
+    support.add_nodes_from(range(n))
+    used = x > 1e-9
+    for i, j, value in zip(rows[used], cols[used], x[used], strict=True):
+        support.add_edge(int(i), int(j), capacity=float(value))
+    found: list[frozenset[int]] = []
+    components = list(nx.strongly_connected_components(support))
+    if len(components) > 1:  # integral subtours: each component is a cut
+        for part in components:
+            side = frozenset(part) if 0 in part else frozenset(range(n)) - frozenset(part)
+            if side not in known and side not in found:
+                found.append(side)
+        return found
+    for target in range(1, n):
+        value, (source_side, _) = nx.minimum_cut(support, 0, target)
+        side = frozenset(source_side)
+        if value < 1.0 - 1e-6 and side not in known and side not in found:
+            found.append(side)
+    return found
+
+
+def subtour_lp(
+    cost: np.ndarray, *, time_limit: float = 5.0, stop_at: float | None = None
+) -> tuple[float, np.ndarray, int]:
+    """The subtour-elimination LP of the ATSP (Dantzig, Fulkerson & Johnson 1954), by cuts.
+
+    Starting from the assignment LP, violated cuts ``x(delta+(S)) >= 1`` are found
+    (strong components of the support, then minimum 0-t cuts with networkx) and added
+    until none is violated, ``time_limit`` passes, or the value reaches ``stop_at``
+    (a known tour's cost: the tour is then proven optimal).
+
+    Returns
+    -------
+    value, reduced, cuts
+        The LP value (a lower bound on every tour), the ``(n, n)`` reduced costs
+        (``inf`` on the diagonal; a tour using arc ``(i, j)`` costs at least
+        ``value + reduced[i, j]``), and the cuts' node sets ``S`` (each tour leaves
+        every ``S`` at least once).
+    """
+    from scipy.sparse import csr_matrix, vstack
+
+    started = time.perf_counter()
+    n = cost.shape[0]
+    rows, cols, a_eq = _degree_rows(n)
+    c = np.asarray(cost, float)[rows, cols]
+    cuts: list[frozenset[int]] = []
+    cut_rows: list[Any] = []
+    while True:
+        a_ub = vstack(cut_rows).tocsr() if cut_rows else None
+        b_ub = -np.ones(len(cut_rows)) if cut_rows else None
+        result = linprog(
+            c,
+            A_ub=a_ub,
+            b_ub=b_ub,
+            A_eq=a_eq,
+            b_eq=np.ones(2 * n),
+            bounds=(0, None),
+            method="highs",
+        )
+        if result.status != 0:  # pragma: no cover - the LP stays feasible
+            raise RuntimeError(f"subtour LP failed: {result.message}")
+        if stop_at is not None and result.fun >= stop_at - 1e-6:
+            break
+        if time.perf_counter() - started > time_limit:
+            break
+        new = _violated_cuts(n, rows, cols, result.x, set(cuts))
+        if not new:
+            break
+        for side in new:
+            members = np.zeros(n, dtype=bool)
+            members[list(side)] = True
+            leaving = (members[rows] & ~members[cols]).astype(float)
+            cut_rows.append(csr_matrix(-leaving))
+            cuts.append(side)
+    reduced_arcs = c - a_eq.T @ result.eqlin.marginals
+    if cut_rows:
+        reduced_arcs -= vstack(cut_rows).tocsr().T @ result.ineqlin.marginals
+    reduced = np.full((n, n), np.inf)
+    reduced[rows, cols] = np.maximum(reduced_arcs, 0.0)
+    return float(result.fun), reduced, cuts
