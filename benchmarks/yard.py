@@ -39,9 +39,9 @@ def main() -> None:
     folder.mkdir(exist_ok=True)
     paths = instance_paths([ROOT / "instances"])
     for size in SIZES:
-        path = folder / f"mixed_{size}.yaml"
+        path = folder / f"gen_mixed_{size}.yaml"  # not to be confused with shipped ones
         if not path.exists():
-            write_instance(mixed(size, seed=size), path, moves_csv=True)
+            write_instance(mixed(size, seed=size, name=f"gen_mixed_{size}"), path, moves_csv=True)
         paths.append(str(path))
     specs = specs_for(
         paths,

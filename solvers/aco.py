@@ -212,6 +212,14 @@ class AntColony:
             best_tour = np.array([0, *warm_start[0]], dtype=np.int64)
         best = value(best_tour)
         tracker.offer(best, 0)
+        left = stop.time_left()
+        if warm_start is None and (left is None or left > 0):
+            # the greedy tour, locally optimised, is a strong first best-so-far: on large
+            # timed instances few ants finish in the time given
+            polished = improve(greedy.copy())
+            if value(polished) < best:
+                best_tour, best = polished, value(polished)
+                tracker.offer(best, 0)
         iteration, stale, reason = 0, 0, "completed"
         try:
             while not stop(best):

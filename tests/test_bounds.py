@@ -75,5 +75,7 @@ def test_subtour_lp_below_held_karp(n, seed):
     assert value <= optimum + 1e-6
     # reduced-cost fixing is safe: the optimal tour's arcs all pass the test
     tour = [0, *yardopt.solve(Problem.from_matrix(matrix), "held_karp").routes[0]]
-    assert all(value + reduced[a, b] <= optimum + 1e-6
-               for a, b in zip(tour, tour[1:] + tour[:1], strict=True))
+    assert all(
+        value + reduced[a, b] <= optimum + 1e-6
+        for a, b in zip(tour, tour[1:] + tour[:1], strict=True)
+    )

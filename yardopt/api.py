@@ -92,6 +92,10 @@ def solve(
     if reason:
         raise UnsupportedProblem(reason)
     start = _warm_start_nodes(problem, warm_start)
+    from yardopt.bounds import lower_bound
+
+    # inside the clock: the time limit is the call's wall time, bound included
+    bound = lower_bound(problem)
     log.info(
         "solving %s (%d moves, %d crane(s)) with %s",
         problem.name,
@@ -103,17 +107,15 @@ def solve(
         problem, stop=stop, seed=seed, warm_start=start, callbacks=callbacks
     )
     problem.check_routes(result.routes)
-    result = _with_bound(problem, result)
+    result = _with_bound(problem, result, bound)
     if isinstance(instance, Problem):
         return result
     return attach_schedule(instance, result, objective=objective, waiting_weight=waiting_weight)
 
 
-def _with_bound(problem: Problem, result: Result) -> Result:
+def _with_bound(problem: Problem, result: Result, bound: float) -> Result:
     """The best of the assignment bound and the solver's own, capped at the cost."""
-    from yardopt.bounds import lower_bound
-
-    bounds = [lower_bound(problem)]
+    bounds = [bound]
     if result.bound is not None:
         bounds.append(result.bound)
     return replace(result, bound=min(max(bounds), float(result.cost)))
