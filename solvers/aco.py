@@ -36,8 +36,7 @@ import numpy as np
 
 from solvers import Callback, StoppingCriterion, Tracker, finish
 from solvers.aco_kernels import (
-    construct_acs,
-    construct_timed,
+    construct,
     or3opt,
     timed_objective,
     timed_oropt,
@@ -226,31 +225,21 @@ class AntColony:
                 iteration_best, iteration_tour = np.inf, None
                 uniforms = rng.random((p.ants, 2 * n))
                 for ant in range(p.ants):
-                    if timed:
-                        tour = construct_timed(
-                            travel,
-                            service,
-                            release,
-                            tau,
-                            cand_timed,
-                            p.beta,
-                            p.exploit,
-                            p.xi,
-                            tau0,
-                            p.variant == "acs",
-                            uniforms[ant],
-                        )
-                    else:
-                        tour = construct_acs(
-                            eta,
-                            tau,
-                            cand_out,
-                            p.exploit,
-                            p.xi,
-                            tau0,
-                            p.variant == "acs",
-                            uniforms[ant],
-                        )
+                    tour = construct(
+                        tau,
+                        cand_timed if timed else cand_out,
+                        eta,
+                        travel,
+                        service,
+                        release,
+                        p.beta,
+                        timed,
+                        p.exploit,
+                        p.xi,
+                        tau0,
+                        p.variant == "acs",
+                        uniforms[ant],
+                    )
                     tour = improve(tour)
                     cost_now = value(tour)
                     if cost_now < iteration_best:

@@ -30,72 +30,28 @@ def _pick(weights, candidates, best_j, total, u_exploit, u_sample, q0):
 
 
 @njit(cache=True)
-def construct_acs(cost_weight, tau, cand, q0, xi, tau0, local_update, uniforms):
-    """One ant's tour by the pseudo-random proportional rule (Dorigo & Gambardella 1997).
-
-    ``cost_weight[i, j]`` is the heuristic ``eta^beta``; with probability ``q0`` the ant
-    takes the best ``tau * eta^beta`` among its candidates, otherwise it samples them in
-    proportion. With no unvisited candidate it takes the best of all unvisited nodes.
-    ``local_update`` applies ACS's ``tau = (1 - xi) tau + xi tau0`` to each arc taken.
-    """
-    n = tau.shape[0]
-    k = cand.shape[1]
-    tour = np.empty(n, dtype=np.int64)
-    visited = np.zeros(n, dtype=np.bool_)
-    weights = np.empty(k, dtype=np.float64)
-    tour[0] = 0
-    visited[0] = True
-    current = 0
-    for step in range(1, n):
-        total = 0.0
-        best_w = -1.0
-        best_j = -1
-        for c in range(k):
-            j = cand[current, c]
-            if visited[j]:
-                weights[c] = 0.0
-                continue
-            w = tau[current, j] * cost_weight[current, j]
-            weights[c] = w
-            total += w
-            if w > best_w:
-                best_w = w
-                best_j = j
-        if best_j < 0:
-            for j in range(n):
-                if not visited[j]:
-                    w = tau[current, j] * cost_weight[current, j]
-                    if w > best_w:
-                        best_w = w
-                        best_j = j
-            chosen = best_j
-        else:
-            chosen = _pick(
-                weights,
-                cand[current],
-                best_j,
-                total,
-                uniforms[2 * step],
-                uniforms[2 * step + 1],
-                q0,
-            )
-        if local_update:
-            tau[current, chosen] = (1.0 - xi) * tau[current, chosen] + xi * tau0
-        tour[step] = chosen
-        visited[chosen] = True
-        current = chosen
-    if local_update:
-        tau[current, 0] = (1.0 - xi) * tau[current, 0] + xi * tau0
-    return tour
+def _weight(tau, eta, travel, service, release, beta, timed, clock, i, j):
+    """``tau * eta^beta`` for the arc ``i -> j``; a timed heuristic counts the wait for
+    the truck: ``eta = 1 / (max(travel, release - now) + service + 1)``."""
+    if timed:
+        ready = max(travel[i, j], release[j] - clock)
+        return tau[i, j] * (1.0 / (ready + service[j] + 1.0)) ** beta
+    return tau[i, j] * eta[i, j]
 
 
 @njit(cache=True)
-def construct_timed(
-    travel, service, release, tau, cand, beta, q0, xi, tau0, local_update, uniforms
+def construct(
+    tau, cand, eta, travel, service, release, beta, timed, q0, xi, tau0, local_update, uniforms
 ):
-    """As :func:`construct_acs`, but the heuristic knows the clock: a move whose truck
-    is not there yet is as far away as the wait (``eta = 1 / (max(travel, release -
-    now) + service)``)."""
+    """One ant's tour by the pseudo-random proportional rule (Dorigo & Gambardella 1997).
+
+    ``eta[i, j]`` is the static heuristic ``eta^beta`` (used unless ``timed``); with
+    probability ``q0`` the ant takes the best ``tau * eta^beta`` among its candidates,
+    otherwise it samples them in proportion. With no unvisited candidate it takes the
+    best of all unvisited nodes. ``local_update`` applies ACS's
+    ``tau = (1 - xi) tau + xi tau0`` to each arc taken. With ``timed`` the ant keeps the
+    clock (release times) and the heuristic is :func:`_weight`'s timed form.
+    """
     n = tau.shape[0]
     k = cand.shape[1]
     tour = np.empty(n, dtype=np.int64)
@@ -114,8 +70,7 @@ def construct_timed(
             if visited[j]:
                 weights[c] = 0.0
                 continue
-            ready = max(travel[current, j], release[j] - clock)
-            w = tau[current, j] * (1.0 / (ready + service[j] + 1.0)) ** beta
+            w = _weight(tau, eta, travel, service, release, beta, timed, clock, current, j)
             weights[c] = w
             total += w
             if w > best_w:
@@ -124,8 +79,7 @@ def construct_timed(
         if best_j < 0:
             for j in range(n):
                 if not visited[j]:
-                    ready = max(travel[current, j], release[j] - clock)
-                    w = tau[current, j] * (1.0 / (ready + service[j] + 1.0)) ** beta
+                    w = _weight(tau, eta, travel, service, release, beta, timed, clock, current, j)
                     if w > best_w:
                         best_w = w
                         best_j = j
@@ -142,10 +96,13 @@ def construct_timed(
             )
         if local_update:
             tau[current, chosen] = (1.0 - xi) * tau[current, chosen] + xi * tau0
-        clock = max(clock + travel[current, chosen], release[chosen]) + service[chosen]
+        if timed:
+            clock = max(clock + travel[current, chosen], release[chosen]) + service[chosen]
         tour[step] = chosen
         visited[chosen] = True
         current = chosen
+    if local_update and not timed:  # the closing arc of a tour
+        tau[current, 0] = (1.0 - xi) * tau[current, 0] + xi * tau0
     return tour
 
 
@@ -475,8 +432,10 @@ def warm_up() -> None:
     release = np.zeros(n, dtype=np.int64)
     service = np.ones(n, dtype=np.int64)
     truck = np.zeros(n, dtype=np.int64)
-    tour = construct_acs(tau, tau, cand, 0.9, 0.1, 1.0, True, uniforms)
-    construct_timed(cost, service, release, tau, cand, 2.0, 0.9, 0.1, 1.0, True, uniforms)
+    tour = construct(
+        tau, cand, tau, cost, service, release, 2.0, False, 0.9, 0.1, 1.0, True, uniforms
+    )
+    construct(tau, cand, tau, cost, service, release, 2.0, True, 0.9, 0.1, 1.0, True, uniforms)
     or3opt(cost, tour, cand, cand, 1)
     tour_cost(cost, tour)
     timed_objectives(cost, service, release, truck, tour[None, :], 0.0)
