@@ -183,9 +183,9 @@ class CpSatExact:
             arcs[int(i), int(j)] = model.NewBoolVar(f"x{i}_{j}")
         model.AddCircuit([(i, j, lit) for (i, j), lit in arcs.items()])
         if timed:
-            objective = self._timing(model, problem, arcs)
+            objective, scale = self._timing(model, problem, arcs)
         else:
-            objective = sum(int(cost[i, j]) * lit for (i, j), lit in arcs.items())
+            objective, scale = sum(int(cost[i, j]) * lit for (i, j), lit in arcs.items()), 1
         if lp_bound is not None:  # the LP's bound, handed to CP-SAT's search
             # (adding the cuts themselves measured slower: CP-SAT's own LP gets heavy)
             model.Add(objective >= lp_bound)
@@ -217,7 +217,7 @@ class CpSatExact:
             route, state = list(hint), "feasible"
         else:
             raise UnsupportedProblem(f"exact: no solution within the time limit ({name})")
-        bound = float(solver.BestObjectiveBound()) if status != cp_model.UNKNOWN else None
+        bound = float(solver.BestObjectiveBound()) / scale if status != cp_model.UNKNOWN else None
         reason = (
             "interrupted"
             if interrupted
@@ -284,7 +284,7 @@ class CpSatExact:
     @staticmethod
     def _timing(
         model: cp_model.CpModel, problem: Problem, arcs: dict[tuple[int, int], cp_model.IntVar]
-    ) -> cp_model.LinearExprT:
+    ) -> tuple[cp_model.LinearExprT, int]:
         travel, service, release = problem.travel[0], problem.service[0], problem.release
         horizon = int(release.max() + service.sum() + travel.max(axis=0).sum() + 1)
         pick = [model.NewIntVar(0, 0, "t0")] + [
@@ -304,7 +304,7 @@ class CpSatExact:
         cost = problem.cost(0)
         model.Add(makespan >= sum(int(cost[i, j]) * lit for (i, j), lit in arcs.items()))
         if problem.objective != "makespan_waiting":
-            return makespan
+            return makespan, 1
         waiting = []
         for j in range(1, problem.n_nodes):
             role = int(problem.truck_moves[j])
@@ -313,8 +313,9 @@ class CpSatExact:
             elif role == 2:
                 waiting.append(pick[j] + int(service[j]) - int(release[j]))
         weight = problem.waiting_weight
+        # CP-SAT needs integer coefficients: a fractional weight scales the objective
         scale = 1 if float(weight).is_integer() else 100
-        return scale * makespan + round(scale * weight) * sum(waiting)
+        return scale * makespan + round(scale * weight) * sum(waiting), scale
 
     @staticmethod
     def _run(

@@ -87,3 +87,17 @@ def test_warm_start_hint_is_never_worse(ten_moves):
 def test_held_karp_refuses_large_problems():
     with pytest.raises(UnsupportedProblem, match="at most"):
         yardopt.solve(Problem.from_matrix(np.ones((20, 20))), "held_karp")
+
+
+@pytest.mark.parametrize("weight", [1.0, 0.5])
+def test_truck_waiting_objective_with_any_weight(ten_moves, weight):
+    # a fractional weight scales CP-SAT's objective: the bound must come back unscaled
+    result = yardopt.solve(
+        ten_moves, "exact", objective="makespan_waiting", waiting_weight=weight, options=ONE_WORKER
+    )
+    assert result.status == "optimal" and result.bound == pytest.approx(result.cost)
+    assert result.objective == pytest.approx(
+        result.kpis["makespan"] + weight * result.kpis["truck_wait_total"]
+    )
+    other = yardopt.solve(ten_moves, "nearest", objective="makespan_waiting", waiting_weight=weight)
+    assert result.cost <= other.cost

@@ -118,7 +118,16 @@ def _with_bound(problem: Problem, result: Result, bound: float) -> Result:
     bounds = [bound]
     if result.bound is not None:
         bounds.append(result.bound)
-    return replace(result, bound=min(max(bounds), float(result.cost)))
+    best = max(bounds)
+    if best > result.cost + 1e-6:  # a bound above a feasible cost is a bug: say so
+        log.warning(
+            "%s: lower bound %g exceeds the cost %g of %s's solution",
+            problem.name,
+            best,
+            result.cost,
+            result.solver,
+        )
+    return replace(result, bound=min(best, float(result.cost)))
 
 
 def attach_schedule(
