@@ -163,8 +163,7 @@ def cmd_solvers(args: argparse.Namespace) -> int:
 
 
 def cmd_bench(args: argparse.Namespace) -> int:
-    from yardopt.bench import instance_paths, run_sweep, specs_for, summarise
-    from yardopt.io.markdown import markdown_table
+    from yardopt.bench import instance_paths, run_sweep, specs_for, summary_markdown
 
     paths = instance_paths(args.instances)
     if not paths:
@@ -209,28 +208,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         )
 
     runs = run_sweep(specs, workers=args.workers, out=args.out, cluster=cluster, progress=progress)
-    table = summarise(runs)
-    columns = [
-        "instance",
-        "n",
-        "solver",
-        "runs",
-        "valid",
-        "mean_cost",
-        "mean_gap",
-        "best_gap",
-        "worst_gap",
-        "gap_to",
-        "hits",
-        "mean_time_to_best",
-        "mean_wall",
-    ]
-    text = markdown_table(table[columns])
-    skipped = runs[runs["status"] == "skipped"].drop_duplicates(["instance", "solver"])
-    notes = [f"- {r.solver} skipped {r.instance}: {r.message}" for r in skipped.itertuples()]
-    if "lkh" in solvers:
-        notes.append("- lkh is LKH-3 through elkai: non-commercial licence, a peer only")
-    text += ("\n\n" + "\n".join(notes)) if notes else ""
+    text = summary_markdown(runs)
     print(text)
     if args.markdown:
         atomic_write(args.markdown, text + "\n")

@@ -19,11 +19,9 @@ from pathlib import Path
 
 import numpy as np
 
-from yardopt.bench import RunSpec, run_sweep, summarise
-from yardopt.io.markdown import markdown_table
+from yardopt.bench import run_sweep, specs_for, summary_markdown
 
 SHARED = Path(__file__).resolve().parent.parent.parent / "shared" / "data" / "tsplib"
-DETERMINISTIC = {"ortools"}
 
 
 def main() -> None:
@@ -39,51 +37,38 @@ def main() -> None:
     parser.add_argument("--only", help="comma-separated instance names")
     parser.add_argument("--out", default="tsplib_runs.csv")
     args = parser.parse_args()
-    paths = sorted((SHARED / "atsp").glob("*.atsp"))
+    paths: list[Path] = sorted((SHARED / "atsp").glob("*.atsp"))
     if args.symmetric:
         paths += sorted((SHARED / "tsp").glob("*.tsp"))
     if args.only:
         keep = set(args.only.split(","))
         paths = [p for p in paths if p.stem in keep]
-    specs = []
-    for path in paths:
-        for solver in args.solvers.split(","):
-            runs = args.deterministic_runs if solver in DETERMINISTIC else args.seeds
-            specs += [RunSpec(str(path), solver, seed, args.time_limit) for seed in range(runs)]
+    # seeded solvers run --seeds times, the others --deterministic-runs (their flag)
+    specs = specs_for(
+        paths,
+        args.solvers.split(","),
+        list(range(args.seeds)),
+        args.time_limit,
+        deterministic_runs=args.deterministic_runs,
+    )
     started = time.perf_counter()
 
     def progress(row, done, total):
         gap = row.get("gap")
-        shown = f"{100 * gap:.3f} %" if gap == gap and gap is not None else "-"
+        shown = f"{100 * gap:.3f} %" if isinstance(gap, float) and gap == gap else row["status"]
         print(
-            f"[{done}/{total}] {row['instance']} {row['solver']} seed {row['seed']}: gap {shown}",
+            f"[{done}/{total}] {row['instance']} {row['solver']} seed {row['seed']}: {shown}",
             file=sys.stderr,
         )
 
-    runs = run_sweep(specs, workers=args.workers, progress=progress)
-    runs.to_csv(args.out, index=False)
+    # written atomically after every run: an interrupted sweep resumes from --out
+    runs = run_sweep(specs, workers=args.workers, out=args.out, progress=progress)
     print(
         f"# {len(runs)} runs, {args.time_limit:g} s each, {args.workers} worker(s), "
         f"{time.perf_counter() - started:.0f} s; machine {platform.machine()}, "
         f"{platform.python_version()}, numpy {np.__version__}\n"
     )
-    table = summarise(runs)
-    cols = [
-        "instance",
-        "n",
-        "solver",
-        "runs",
-        "valid",
-        "mean_cost",
-        "mean_gap",
-        "best_gap",
-        "worst_gap",
-        "hits",
-        "mean_time_to_best",
-        "mean_wall",
-        "worker_rss_mib",
-    ]
-    print(markdown_table(table[cols]))
+    print(summary_markdown(runs))
 
 
 if __name__ == "__main__":

@@ -17,10 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-from yardopt.bench import instance_paths, run_sweep, specs_for, summarise
+from yardopt.bench import instance_paths, run_sweep, specs_for, summary_markdown
 from yardopt.generate import mixed
 from yardopt.io import write_instance
-from yardopt.io.markdown import markdown_table
 
 ROOT = Path(__file__).resolve().parent.parent
 SIZES = (50, 150, 500, 2000)
@@ -64,27 +63,7 @@ def main() -> None:
         f"{time.perf_counter() - started:.0f} s; {platform.machine()}, python "
         f"{platform.python_version()}, numpy {np.__version__}\n"
     )
-    table = summarise(runs)
-    print(
-        markdown_table(
-            table[
-                [
-                    "instance",
-                    "n",
-                    "solver",
-                    "runs",
-                    "valid",
-                    "mean_cost",
-                    "mean_gap",
-                    "best_gap",
-                    "gap_to",
-                    "mean_time_to_best",
-                    "mean_wall",
-                    "worker_rss_mib",
-                ]
-            ]
-        )
-    )
+    print(summary_markdown(runs))
 
 
 if __name__ == "__main__":

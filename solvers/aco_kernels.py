@@ -137,15 +137,6 @@ def timed_objective(travel, service, release, truck, tour, weight):
     return clock + weight * waiting
 
 
-@njit(cache=True)
-def timed_objectives(travel, service, release, truck, tours, weight):
-    """:func:`timed_objective` for every ant's tour (rows of ``tours``)."""
-    out = np.empty(tours.shape[0], dtype=np.float64)
-    for a in range(tours.shape[0]):
-        out[a] = timed_objective(travel, service, release, truck, tours[a], weight)
-    return out
-
-
 # --------------------------------------------------------------------------- local search
 
 
@@ -438,6 +429,6 @@ def warm_up() -> None:
     construct(tau, cand, tau, cost, service, release, 2.0, True, 0.9, 0.1, 1.0, True, uniforms)
     or3opt(cost, tour, cand, cand, 1)
     tour_cost(cost, tour)
-    timed_objectives(cost, service, release, truck, tour[None, :], 0.0)
+    timed_objective(cost, service, release, truck, tour, 0.0)
     timed_oropt(cost, service, release, truck, tour, 0.0, 2, 2, 1)
     timed_oropt(cost, service, release, truck, tour, 1.0, 2, 2, 1)

@@ -50,7 +50,6 @@ ROW_COLUMNS = (
     "message",
     "history",
 )
-KEY = ("path", "solver", "seed", "time_limit", "iterations_limit")
 INSTANCE_SUFFIXES = (".yaml", ".yml", ".json", ".tsp", ".atsp")
 #: Solvers whose ``workers`` option takes the run's share of cores.
 THREADED = {"exact": "workers"}
@@ -339,6 +338,37 @@ def summarise(runs: pd.DataFrame) -> pd.DataFrame:
     return table.reset_index()
 
 
+#: Columns of the Markdown summary (:func:`summary_markdown`).
+SUMMARY_COLUMNS = (
+    "instance",
+    "n",
+    "solver",
+    "runs",
+    "valid",
+    "mean_cost",
+    "mean_gap",
+    "best_gap",
+    "worst_gap",
+    "gap_to",
+    "hits",
+    "mean_time_to_best",
+    "mean_wall",
+    "worker_rss_mib",
+)
+
+
+def summary_markdown(runs: pd.DataFrame) -> str:
+    """The per-instance, per-solver summary as a Markdown table, with skip reasons."""
+    from yardopt.io.markdown import markdown_table
+
+    text = markdown_table(summarise(runs)[list(SUMMARY_COLUMNS)])
+    skipped = runs[runs["status"] == "skipped"].drop_duplicates(["instance", "solver"])
+    notes = [f"- {r.solver} skipped {r.instance}: {r.message}" for r in skipped.itertuples()]
+    if (runs["solver"] == "lkh").any():
+        notes.append("- lkh is LKH-3 through elkai: non-commercial licence, a peer only")
+    return text + ("\n\n" + "\n".join(notes) if notes else "")
+
+
 def specs_for(
     paths: Iterable[str],
     solvers: Iterable[str],
@@ -367,11 +397,13 @@ def specs_for(
 
 __all__ = [
     "ROW_COLUMNS",
+    "SUMMARY_COLUMNS",
     "RunSpec",
     "instance_paths",
     "run_one",
     "run_sweep",
     "specs_for",
     "summarise",
+    "summary_markdown",
     "warm_up",
 ]
