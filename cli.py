@@ -25,6 +25,7 @@ from yardopt.errors import YardoptError
 from yardopt.evaluate import KPI_UNITS
 from yardopt.io import atomic_write
 from yardopt.motion.profiles import FAMILIES
+from yardopt.problem import OBJECTIVES
 
 
 class BadInput(YardoptError):
@@ -84,6 +85,14 @@ def _write_schedule(result: yardopt.Result, out: Path) -> None:
         buffer = io.StringIO()
         result.schedule.to_csv(buffer, index=False)
         atomic_write(out, buffer.getvalue())
+        if result.trajectories is not None:  # several cranes: their gantry paths beside it
+            buffer = io.StringIO()
+            result.trajectories.to_csv(buffer, index=False)
+            atomic_write(_trajectory_path(out), buffer.getvalue())
+
+
+def _trajectory_path(schedule: Path) -> Path:
+    return schedule.with_name(schedule.stem + ".trajectories.csv")
 
 
 # ---------------------------------------------------------------- commands
@@ -99,8 +108,23 @@ def _solve_args(args: argparse.Namespace) -> dict[str, Any]:
     }
 
 
+def _read(path: str) -> Any:
+    """A yard instance file, or a GCSPET ``.dat``/``.sched`` file."""
+    from yardopt.io.gcspet import is_gcspet, read_gcspet
+
+    return read_gcspet(path) if is_gcspet(path) else yardopt.read_instance(path)
+
+
 def cmd_solve(args: argparse.Namespace) -> int:
-    instance = yardopt.read_instance(args.instance)
+    from yardopt.io.gcspet import GcspetInstance
+
+    instance = _read(args.instance)
+    if isinstance(instance, GcspetInstance):
+        return _solve_gcspet(args, instance)
+    if args.cranes:
+        from yardopt.generate import with_cranes
+
+        instance = with_cranes(instance, args.cranes)
     result = yardopt.solve(instance, args.solver, **_solve_args(args))
     results = {args.solver: result}
     if args.compare:
@@ -131,7 +155,51 @@ def cmd_solve(args: argparse.Namespace) -> int:
     return 0
 
 
+def _solve_gcspet(args: argparse.Namespace, instance: Any) -> int:
+    from yardopt.io.gcspet import trajectories_of, write_sched
+
+    if args.cranes:
+        raise BadInput("--cranes applies to yard instances; a GCSPET file names its cranes")
+    solve_args = _solve_args(args) | {"callbacks": _progress_printer(args.quiet or args.json)}
+    result = yardopt.solve(instance, args.solver, **solve_args)
+    results = {args.solver: result}
+    if args.compare:
+        if args.compare == args.solver:
+            raise BadInput(f"--compare: {args.compare} is the solver itself")
+        results[args.compare] = yardopt.solve(
+            instance, args.compare, **(solve_args | {"callbacks": []})
+        )
+    if args.out:
+        out = Path(args.out)
+        if out.suffix.lower() == ".sched":
+            problem = instance.problem(result.objective_name, 1.0)
+            timing = problem.interference_timing(result.routes, result.order)
+            write_sched(out, instance, trajectories_of(instance, timing.trajectories))
+        else:
+            _write_schedule(result, out)
+    if args.json:
+        print(json.dumps(result.to_dict(), indent=1, default=str))
+        return 0
+    print(
+        f"{instance.name}: {instance.n_jobs} jobs, {instance.n_cranes} cranes (GCSPET); solver "
+        f"{args.solver}: {result.status} ({result.stop_reason}) in {result.runtime:.2f} s"
+    )
+    line = f"objective ({result.objective_name}) {result.cost:g}"
+    if result.bound is not None and result.gap is not None:
+        line += f", lower bound {result.bound:g}, gap {100 * result.gap:.2f} %"
+    print(line)
+    print(_kpi_table(results))
+    if args.out:
+        print(f"schedule written to {args.out}")
+    return 0
+
+
 def cmd_validate(args: argparse.Namespace) -> int:
+    from yardopt.io.gcspet import GcspetInstance
+
+    instance = _read(args.instance)
+    if isinstance(instance, GcspetInstance):
+        return _validate_gcspet(args, instance)
     instance = yardopt.read_instance(args.instance)
     print(
         f"{args.instance}: valid instance {instance.name!r}: {instance.n_moves} moves, "
@@ -145,13 +213,59 @@ def cmd_validate(args: argparse.Namespace) -> int:
         schedule = pd.read_csv(path)
     except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as err:
         raise BadInput(f"{path}: cannot read the schedule: {err}".splitlines()[0]) from None
-    problems = yardopt.schedule_problems(instance, schedule)
+    trajectories = None
+    if len(instance.cranes) > 1:
+        beside = _trajectory_path(path)
+        try:
+            trajectories = pd.read_csv(beside, keep_default_na=False, dtype={"move": str})
+        except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError):
+            raise BadInput(
+                f"{beside}: several cranes: the trajectories written beside the schedule "
+                "are needed"
+            ) from None
+    problems = yardopt.schedule_problems(instance, schedule, trajectories=trajectories)
     if problems:
         for line in problems:
             print(f"{path}: {line}")
         print(f"{path}: INVALID ({len(problems)} problem(s))")
         return 1
     print(f"{path}: valid schedule, makespan {schedule['end'].max():,.1f} s")
+    return 0
+
+
+def _validate_gcspet(args: argparse.Namespace, instance: Any) -> int:
+    from yardopt.io.gcspet import read_sched
+    from yardopt.validate import gcspet_problems
+
+    print(
+        f"{args.instance}: valid GCSPET instance: {instance.n_jobs} jobs, "
+        f"{instance.n_cranes} cranes, {int(instance.truck.sum())} truck jobs"
+    )
+    if not args.schedule:
+        return 0
+    path = Path(args.schedule)
+    claimed, paths = read_sched(path)
+    fields = ("positions", "truck", "processing", "loading", "arrival")
+    same = claimed.n_jobs == instance.n_jobs and claimed.n_cranes == instance.n_cranes
+    if same:  # the schedule's copy of the instance: the same columns, or the .dat's by id
+        by_id = {int(i): c for c, i in enumerate(claimed.ids)}
+        orders = [list(range(instance.n_jobs)), [by_id.get(c, -1) for c in range(instance.n_jobs)]]
+        same = (claimed.crane_starts == instance.crane_starts).all() and any(
+            -1 not in cols and all((getattr(claimed, f)[cols] == getattr(instance, f)).all()
+                                   for f in fields)
+            for cols in orders
+        )  # fmt: skip
+    if not same:
+        print(f"{path}: INVALID (its instance lines are not {args.instance})")
+        return 1
+    problems = gcspet_problems(claimed, paths)
+    if problems:
+        for line in problems:
+            print(f"{path}: {line}")
+        print(f"{path}: INVALID ({len(problems)} problem(s))")
+        return 1
+    ends = max(float(t.max()) for _, t, _ in paths.values())
+    print(f"{path}: valid schedule, last trajectory point at t = {ends:g}")
     return 0
 
 
@@ -302,12 +416,25 @@ def cmd_motion(args: argparse.Namespace) -> int:
 def cmd_generate(args: argparse.Namespace) -> int:
     from yardopt import generate
 
+    if args.kind == "gcspet":
+        from yardopt.io.gcspet import write_dat
+
+        if args.flatcars is not None or args.csv:
+            raise BadInput("--flatcars and --csv apply to yard instances only")
+        inst = generate.gcspet(
+            args.moves, args.cranes or 2, args.truck_share, seed=args.seed, name=args.name
+        )
+        write_dat(args.out, inst)
+        print(f"wrote {args.out}: GCSPET {inst.n_jobs} jobs, {inst.n_cranes} cranes")
+        return 0
     if args.kind == "prncs":
         instance = generate.prncs(args.moves, args.flatcars, seed=args.seed, name=args.name)
     else:
         if args.flatcars is not None:
             raise BadInput("--flatcars applies to prncs instances only")
         instance = generate.mixed(args.moves, seed=args.seed, name=args.name)
+    if args.cranes:
+        instance = generate.with_cranes(instance, args.cranes)
     yardopt.write_instance(instance, args.out, moves_csv=args.csv)
     print(f"wrote {args.out}: {instance.n_moves} moves ({instance.description})")
     return 0
@@ -350,23 +477,30 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("solve", help="optimise an instance's move order and print its KPIs")
-    p.add_argument("instance", help="instance file (.yaml or .json)")
+    p.add_argument("instance", help="instance file (.yaml, .json, or GCSPET .dat)")
     p.add_argument("--solver", default="nearest", help="solver name (see 'yardopt solvers')")
     p.add_argument("--time-limit", type=_positive_float, help="seconds")
     p.add_argument("--iterations", type=_count, help="iteration limit")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument(
-        "--objective", default="makespan", choices=["makespan", "empty_travel", "makespan_waiting"]
+        "--objective",
+        choices=list(OBJECTIVES),
+        help="default: makespan (yard), makespan_waiting (GCSPET: makespan + truck sojourn)",
     )
+    p.add_argument("--cranes", type=_count, help="work a yard instance with this many cranes")
     p.add_argument("--compare", help="also run this solver (e.g. fcfs) and show the change")
-    p.add_argument("--out", help="write the schedule (.csv, or .json with the full result)")
+    p.add_argument(
+        "--out", help="write the schedule (.csv, .json with the full result, .sched for GCSPET)"
+    )
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(run=cmd_solve)
 
     p = sub.add_parser("validate", help="check an instance file (and a schedule against it)")
     p.add_argument("instance")
-    p.add_argument("--schedule", help="schedule CSV as written by 'yardopt solve --out'")
+    p.add_argument(
+        "--schedule", help="schedule CSV (or GCSPET .sched) as written by 'yardopt solve --out'"
+    )
     p.set_defaults(run=cmd_validate)
 
     p = sub.add_parser("solvers", help="list installed solvers")
@@ -420,8 +554,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=cmd_motion)
 
     p = sub.add_parser("generate", help="write a seeded random instance")
-    p.add_argument("kind", choices=["prncs", "mixed"])
-    p.add_argument("--moves", type=_count, required=True)
+    p.add_argument("kind", choices=["prncs", "mixed", "gcspet"])
+    p.add_argument("--moves", type=_count, required=True, help="moves (GCSPET: jobs)")
+    p.add_argument("--cranes", type=_count, help="cranes sharing the rails")
+    p.add_argument(
+        "--truck-share", type=float, default=0.3, help="GCSPET: share of truck jobs (0.1-0.5)"
+    )
     p.add_argument("--flatcars", type=_count, help="wagons in the train (prncs)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--name")

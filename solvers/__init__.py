@@ -20,7 +20,16 @@ from yardopt.problem import Problem
 from yardopt.result import Result
 
 #: Capabilities a solver may declare in ``supports``.
-CAPABILITIES = ("release_times", "multi_crane", "warm_start", "optimality_proof")
+CAPABILITIES = (
+    "release_times",
+    "multi_crane",
+    "interference",
+    "precedence",
+    "warm_start",
+    "optimality_proof",
+)
+#: Objectives a solver handles unless it says otherwise (``objectives``).
+DEFAULT_OBJECTIVES = ("tour", "makespan", "empty_travel", "makespan_waiting")
 
 
 @dataclass(frozen=True)
@@ -66,6 +75,13 @@ def unsupported_reason(solver: type[Solver] | Solver, problem: Problem) -> str |
         return f"{solver.name} solves one crane only; this problem has {problem.n_cranes}"
     if problem.has_release_times and "release_times" not in solver.supports:
         return f"{solver.name} does not handle release times"
+    if problem.interference and problem.n_cranes > 1 and "interference" not in solver.supports:
+        return f"{solver.name} does not time cranes sharing the rails"
+    if problem.precedence.size and "precedence" not in solver.supports:
+        return f"{solver.name} does not handle precedences between moves"
+    objectives = getattr(solver, "objectives", DEFAULT_OBJECTIVES)
+    if problem.objective not in objectives:
+        return f"{solver.name} does not optimise {problem.objective}"
     return None
 
 
@@ -110,11 +126,15 @@ def finish(
     """
     checked = tuple(tuple(int(v) for v in route) for route in routes)
     fields.setdefault("status", "feasible")
+    order = fields.pop("order", None)
+    if order is not None:
+        order = tuple(int(v) for v in order)  # type: ignore[union-attr]
     return Result(
         solver=solver,
         problem=problem.name,
         routes=checked,
-        cost=problem.objective_value(checked),
+        cost=problem.objective_value(checked, order),
+        order=order,
         runtime=time.perf_counter() - started,
         history=tuple(tracker.history),
         unit=problem.unit,
@@ -131,6 +151,7 @@ def _registry() -> dict[str, type[Solver]]:
     found: dict[str, type[Solver]] = {"fcfs": FCFS, "nearest": NearestNeighbour}
     for name, module, cls in (
         ("aco", "solvers.aco", "AntColony"),
+        ("fleet", "solvers.fleet", "Fleet"),
         ("ortools", "solvers.ortools_routing", "OrToolsRouting"),
         ("exact", "solvers.exact", "CpSatExact"),
         ("held_karp", "solvers.exact", "HeldKarp"),

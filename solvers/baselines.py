@@ -17,6 +17,11 @@ from yardopt.problem import Problem
 from yardopt.result import Result
 
 
+#: What both baselines handle (several cranes through zones).
+_FLEET = frozenset({"release_times", "multi_crane", "interference", "precedence"})
+_OBJECTIVES = ("tour", "makespan", "empty_travel", "makespan_waiting", "truck_waiting", "lateness")
+
+
 def _result(
     name: str,
     problem: Problem,
@@ -35,12 +40,14 @@ class FCFS:
     """First come, first served: moves in truck-arrival (release) order, ties in file order.
 
     This is how a terminal works a train without an optimiser (Wang & Zhu 2014
-    compare their ACO against it). Single crane.
+    compare their ACO against it). With several cranes each works its own zone
+    of the rails (:func:`solvers.fleet.zones`) in arrival order, ties by position.
     """
 
     name: ClassVar[str] = "fcfs"
     description: ClassVar[str] = "terminal order: by truck arrival, then file order"
-    supports: ClassVar[frozenset[str]] = frozenset({"release_times"})
+    supports: ClassVar[frozenset[str]] = _FLEET
+    objectives: ClassVar[tuple[str, ...]] = _OBJECTIVES
     stochastic: ClassVar[bool] = False
 
     def solve(
@@ -53,6 +60,17 @@ class FCFS:
         callbacks: Sequence[Callback] = (),
     ) -> Result:
         started = time.perf_counter()
+        if problem.n_cranes > 1 or problem.precedence.size:
+            from solvers.fleet import arrival_order, respect_precedence, zones
+
+            routes = tuple(
+                tuple(respect_precedence(arrival_order(problem, nodes), problem.precedence))
+                for nodes in zones(problem)
+            )
+            return _result(
+                self.name, problem, routes, started, seed, callbacks,
+                "each crane its zone, moves in release order",
+            )  # fmt: skip
         nodes = np.arange(1, problem.n_nodes)
         order = nodes[np.argsort(problem.release[1:], kind="stable")]
         return _result(
@@ -71,12 +89,14 @@ class NearestNeighbour:
 
     Without release times this is the nearest-neighbour tour on empty travel;
     with them a truck not yet there is as far away as its wait. Ties go to
-    the shorter travel, then file order. Single crane.
+    the shorter travel, then file order. With several cranes, each crane orders
+    its own zone of the rails this way.
     """
 
     name: ClassVar[str] = "nearest"
     description: ClassVar[str] = "greedy: the move that can be picked soonest next"
-    supports: ClassVar[frozenset[str]] = frozenset({"release_times"})
+    supports: ClassVar[frozenset[str]] = _FLEET
+    objectives: ClassVar[tuple[str, ...]] = _OBJECTIVES
     stochastic: ClassVar[bool] = False
 
     def solve(
@@ -89,6 +109,17 @@ class NearestNeighbour:
         callbacks: Sequence[Callback] = (),
     ) -> Result:
         started = time.perf_counter()
+        if problem.n_cranes > 1 or problem.precedence.size:
+            from solvers.fleet import greedy_order, respect_precedence, zones
+
+            routes = tuple(
+                tuple(respect_precedence(greedy_order(problem, k, nodes), problem.precedence))
+                for k, nodes in enumerate(zones(problem))
+            )
+            return _result(
+                self.name, problem, routes, started, seed, callbacks,
+                "each crane its zone, greedy earliest pick",
+            )  # fmt: skip
         route = greedy_route(problem, crane=0)
         return _result(
             self.name, problem, (route,), started, seed, callbacks, "greedy earliest pick"

@@ -10,6 +10,19 @@
     the hint are dropped (reduced-cost fixing, Balas & Toth 1985), and the
     bound is handed to CP-SAT. A hint whose cost meets the bound is optimal.
     Multi-threaded on the available cores.
+``exact`` with several cranes on the rails
+    Assignment, sequence, timing and non-crossing in one CP-SAT model: per
+    crane an optional circuit from its start over the moves it takes; start
+    times chained along the chosen arcs; precedences; and for every pair of
+    moves whose bodies would come too close on two cranes, a disjunction
+    "one ends, and both cranes clear, before the other starts" with the
+    travel-dependent clearance time of :mod:`yardopt.interference` (the
+    formulation of Guo, Cheng, Wang & Boysen 2018, IJPR 56(16)). These are
+    necessary conditions for non-crossing trajectories, so the model's
+    optimum is a lower bound; its plan, dispatched in its start-time order
+    and realised by the same dispatch the evaluator uses, is proven optimal
+    when its realised cost meets that bound. A short ``fleet`` run gives
+    the hint.
 ``held_karp``
     Bellman-Held-Karp dynamic programming over subsets (Held & Karp, J. SIAM
     10 1962), exact for tours and for the makespan with release times (an
@@ -31,7 +44,7 @@ from ortools.sat.python import cp_model
 from solvers import Callback, StoppingCriterion, Tracker, finish
 from yardopt.bounds import subtour_lp
 from yardopt.errors import UnsupportedProblem
-from yardopt.problem import Problem
+from yardopt.problem import NO_DUE, Problem
 from yardopt.result import Result
 
 #: Seconds ``exact`` runs when no time limit is given.
@@ -102,7 +115,22 @@ class CpSatExact:
     name: ClassVar[str] = "exact"
     description: ClassVar[str] = "CP-SAT circuit model: proven optimum or bound"
     supports: ClassVar[frozenset[str]] = frozenset(
-        {"release_times", "warm_start", "optimality_proof"}
+        {
+            "release_times",
+            "warm_start",
+            "optimality_proof",
+            "multi_crane",
+            "interference",
+            "precedence",
+        }
+    )
+    objectives: ClassVar[tuple[str, ...]] = (
+        "tour",
+        "makespan",
+        "empty_travel",
+        "makespan_waiting",
+        "truck_waiting",
+        "lateness",
     )
     stochastic: ClassVar[bool] = False
 
@@ -147,8 +175,10 @@ class CpSatExact:
         callbacks: Sequence[Callback] = (),
     ) -> Result:
         started = time.perf_counter()
-        if problem.n_cranes > 1:
-            raise UnsupportedProblem("exact: several cranes are not modelled yet")
+        if problem.n_cranes > 1 or problem.interference:
+            return self._solve_fleet(problem, stop, seed, warm_start, callbacks, started)
+        if problem.objective in ("truck_waiting", "lateness"):
+            raise UnsupportedProblem(f"exact: {problem.objective} needs rails (GCSPET or several cranes)")
         left = stop.time_left()
         budget = DEFAULT_TIME_LIMIT if left is None else max(left, 0.0)
         n = problem.n_nodes
@@ -316,6 +346,222 @@ class CpSatExact:
         # CP-SAT needs integer coefficients: a fractional weight scales the objective
         scale = 1 if float(weight).is_integer() else 100
         return scale * makespan + round(scale * weight) * sum(waiting), scale
+
+    # ------------------------------------------------------------ several cranes
+    def _solve_fleet(
+        self,
+        problem: Problem,
+        stop: StoppingCriterion,
+        seed: int,
+        warm_start: Sequence[Sequence[int]] | None,
+        callbacks: Sequence[Callback],
+        started: float,
+    ) -> Result:
+        from solvers.fleet import Fleet
+        from solvers.stop import MaxRuntime, NoImprovement
+        from yardopt.interference import _clearance, _ticks
+
+        if problem.rails is None:
+            raise UnsupportedProblem("exact: several cranes need rails to be timed on")
+        left = stop.time_left()
+        budget = DEFAULT_TIME_LIMIT if left is None else max(left, 0.0)
+        hint = warm_start
+        if hint is None and self.hint_seconds > 0:
+            Fleet.prepare()
+            quick = MaxRuntime(min(self.hint_seconds, budget / 4)) | NoImprovement(50)
+            quick.start()
+            hint = Fleet().solve(problem, stop=quick, seed=seed).routes
+        rails = problem.rails
+        k, n = problem.n_cranes, problem.n_nodes
+        travel, service, release = problem.travel, problem.service, problem.release
+        pick, drop = problem.pick_x, problem.drop_x
+        lo, hi = np.minimum(pick, drop), np.maximum(pick, drop)
+        eligible = problem.eligible
+
+        def clearance(u: int, i: int, w: int, j: int) -> int:
+            d = _clearance(u, w, drop[i], lo[i], hi[i], pick[j], lo[j], hi[j], rails.safety)
+            return -1 if d < 0 else int(_ticks(d, rails.speed))
+
+        pairs = []
+        worst = 0
+        for i in range(1, n):
+            for j in range(i + 1, n):
+                for u in range(k):
+                    for w in range(k):
+                        if u == w or not (eligible[u, i] and eligible[w, j]):
+                            continue
+                        first, second = clearance(u, i, w, j), clearance(w, j, u, i)
+                        if first >= 0:
+                            pairs.append((i, j, u, w, first, second))
+                            worst = max(worst, first, second)
+        longest = service.max(axis=0)[1:] + travel.max(axis=(0, 1))[1:]
+        horizon = int(release.max() + longest.sum() + worst * (n - 1) + 1)
+        model = cp_model.CpModel()
+        begin = [model.NewIntVar(0, 0, "s0")] + [
+            model.NewIntVar(int(release[j]), horizon, f"s{j}") for j in range(1, n)
+        ]
+        finish_at = [model.NewIntVar(0, 0, "e0")] + [
+            model.NewIntVar(0, horizon + int(service.max()), f"e{j}") for j in range(1, n)
+        ]
+        takes = {}
+        arcs: dict[tuple[int, int, int], cp_model.IntVar] = {}
+        makespan = model.NewIntVar(0, horizon + int(service.max()), "makespan")
+        for c in range(k):
+            nodes = [j for j in range(1, n) if eligible[c, j]]
+            idle = model.NewBoolVar(f"idle{c}")
+            circuit = [(0, 0, idle)]
+            for j in nodes:
+                takes[c, j] = model.NewBoolVar(f"a{c}_{j}")
+                circuit.append((j, j, takes[c, j].Not()))
+                model.AddImplication(takes[c, j], idle.Not())
+                model.Add(finish_at[j] == begin[j] + int(service[c, j])).OnlyEnforceIf(takes[c, j])
+                # the crane's start may still be in the way of the others' moves
+                for u in range(k):
+                    if u != c:
+                        d = _clearance(u, c, rails.start_x[u], rails.start_x[u],
+                                       rails.start_x[u], pick[j], lo[j], hi[j], rails.safety)  # fmt: skip
+                        if d >= 0:
+                            ticks = int(_ticks(d, rails.speed))
+                            model.Add(begin[j] >= ticks).OnlyEnforceIf(takes[c, j])
+            model.AddBoolOr([idle, *[takes[c, j] for j in nodes]])
+            for i in [0, *nodes]:
+                for j in [0, *nodes]:
+                    if i == j:
+                        continue
+                    lit = model.NewBoolVar(f"x{c}_{i}_{j}")
+                    arcs[c, i, j] = lit
+                    circuit.append((i, j, lit))
+                    if j:
+                        gap = int(travel[c, i, j])
+                        model.Add(begin[j] >= finish_at[i] + gap).OnlyEnforceIf(lit)
+            model.AddCircuit(circuit)
+            # redundant: a crane's chosen arcs and services fit before the makespan
+            model.Add(
+                makespan
+                >= sum(
+                    (int(travel[c, i, j]) + int(service[c, j])) * lit
+                    for (cc, i, j), lit in arcs.items()
+                    if cc == c and j
+                )
+            )
+        for j in range(1, n):
+            model.AddExactlyOne([takes[c, j] for c in range(k) if (c, j) in takes])
+            model.Add(makespan >= finish_at[j])
+        for first, second in problem.precedence.tolist():
+            model.Add(begin[second] >= finish_at[first])
+        order_of: dict[tuple[int, int], cp_model.IntVar] = {}
+        for i, j, u, w, first, second in pairs:
+            if (i, j) not in order_of:
+                order_of[i, j] = model.NewBoolVar(f"b{i}_{j}")
+            before = order_of[i, j]
+            both = [takes[u, i], takes[w, j]]
+            model.Add(begin[j] >= finish_at[i] + first).OnlyEnforceIf([before, *both])
+            model.Add(begin[i] >= finish_at[j] + second).OnlyEnforceIf([before.Not(), *both])
+        objective, scale = self._fleet_objective(model, problem, begin, finish_at, makespan, arcs)
+        model.Minimize(objective)
+        if hint is not None:
+            self._fleet_hint(model, problem, hint, takes, arcs, begin)
+        solver = cp_model.CpSolver()
+        remaining = budget - (time.perf_counter() - started)
+        solver.parameters.max_time_in_seconds = max(remaining, 0.05)
+        solver.parameters.num_workers = self.workers
+        solver.parameters.random_seed = seed
+        tracker = Tracker(self.name, callbacks)
+        progress = _Progress(tracker)
+        status, interrupted = self._run(solver, model, progress)
+        name = solver.StatusName(status)
+        reason = "interrupted" if interrupted else (
+            "completed" if status == cp_model.OPTIMAL else "time_limit"
+        )  # fmt: skip
+        bound = (
+            float(solver.BestObjectiveBound()) / scale
+            if status in (cp_model.OPTIMAL, cp_model.FEASIBLE)
+            else None
+        )
+        message = [f"CP-SAT {name}, {len(pairs)} crane-pair conflicts, {self.workers} workers"]
+        candidates = []
+        if status in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            routes = []
+            for c in range(k):
+                successor = {i: j for (cc, i, j), lit in arcs.items()
+                             if cc == c and solver.BooleanValue(lit)}  # fmt: skip
+                route, node = [], successor.get(0, 0)
+                while node != 0:
+                    route.append(node)
+                    node = successor[node]
+                routes.append(tuple(route))
+            times = [(solver.Value(begin[j]), solver.Value(finish_at[j]), j) for j in range(1, n)]
+            order = tuple(j for _, _, j in sorted(times))
+            candidates.append((tuple(routes), order))
+        elif status == cp_model.INFEASIBLE:
+            raise UnsupportedProblem("exact: the model is infeasible")
+        if hint is not None:
+            candidates.append((tuple(tuple(r) for r in hint), None))
+        if not candidates:
+            raise UnsupportedProblem(f"exact: no solution within the time limit ({name})")
+        scored = [(problem.objective_value(r, o), i) for i, (r, o) in enumerate(candidates)]
+        value, pick_i = min(scored)
+        routes, order = candidates[pick_i]
+        proven = status == cp_model.OPTIMAL and bound is not None and value <= bound + 1e-9
+        if status == cp_model.OPTIMAL and not proven:
+            message.append(f"the model's optimum {bound:g} needs {value:g} once realised")
+        return finish(
+            self.name,
+            problem,
+            routes,
+            started,
+            tracker,
+            status="optimal" if proven else "feasible",
+            stop_reason=reason,
+            message="; ".join(message),
+            iterations=progress.count,
+            seed=seed,
+            bound=bound,
+            order=order,
+        )
+
+    @staticmethod
+    def _fleet_objective(model, problem, begin, finish_at, makespan, arcs):
+        """The problem's objective over the fleet model's variables (and its scale)."""
+        if problem.objective == "empty_travel":
+            travel = problem.travel
+            return sum(int(travel[c, i, j]) * lit for (c, i, j), lit in arcs.items() if j), 1
+        release, due = problem.release, problem.due
+        waiting, late = [], []
+        for j in range(1, problem.n_nodes):
+            role = int(problem.truck_moves[j])
+            if role == 1:
+                waiting.append(begin[j] - int(release[j]))
+            elif role == 2:
+                waiting.append(finish_at[j] - int(release[j]))
+            if problem.objective == "lateness" and due[j] < NO_DUE:
+                over = model.NewIntVar(0, NO_DUE, f"late{j}")
+                model.Add(over >= finish_at[j] - int(due[j]))
+                late.append(over)
+        if problem.objective == "truck_waiting":
+            return sum(waiting), 1
+        if problem.objective == "lateness":
+            return sum(late), 1
+        if problem.objective == "makespan_waiting":
+            weight = problem.waiting_weight
+            scale = 1 if float(weight).is_integer() else 100
+            return scale * makespan + round(scale * weight) * sum(waiting), scale
+        return makespan, 1
+
+    @staticmethod
+    def _fleet_hint(model, problem, hint, takes, arcs, begin) -> None:
+        timing = problem.interference_timing(hint, realise=False)
+        for c, route in enumerate(hint):
+            chain = [0, *route, 0]
+            nxt = dict(zip(chain[:-1], chain[1:], strict=True))
+            for (cc, i, j), lit in arcs.items():
+                if cc == c:
+                    model.AddHint(lit, nxt.get(i) == j and (i in nxt))
+            for (cc, j), lit in takes.items():
+                if cc == c:
+                    model.AddHint(lit, j in route)
+        for j in range(1, problem.n_nodes):
+            model.AddHint(begin[j], int(timing.start[j]))
 
     @staticmethod
     def _run(

@@ -43,6 +43,12 @@ def _enum(group: Any, name: str) -> int:
 class OrToolsRouting:
     """The ``ortools`` solver: OR-Tools routing, guided local search by default.
 
+    With several cranes on the rails each crane is a vehicle; OR-Tools sees
+    no interference, and the plan it returns is then timed (repaired) by the
+    non-crossing dispatch of :mod:`yardopt.interference`, as is every
+    solution its callback reports. Precedences become constraints between the
+    time dimension's cumuls.
+
     Parameters
     ----------
     first_solution
@@ -53,7 +59,9 @@ class OrToolsRouting:
 
     name: ClassVar[str] = "ortools"
     description: ClassVar[str] = "OR-Tools routing (guided local search), time windows"
-    supports: ClassVar[frozenset[str]] = frozenset({"release_times", "multi_crane", "warm_start"})
+    supports: ClassVar[frozenset[str]] = frozenset(
+        {"release_times", "multi_crane", "interference", "precedence", "warm_start"}
+    )
     stochastic: ClassVar[bool] = False
 
     def __init__(
@@ -86,13 +94,21 @@ class OrToolsRouting:
                 matrix[:, 0] = 0
             index = routing.RegisterTransitMatrix(matrix.astype(np.int64).tolist())
             routing.SetArcCostEvaluatorOfVehicle(index, crane)
-        timed = problem.has_release_times or k > 1 or problem.objective == "makespan_waiting"
-        if timed and problem.objective != "empty_travel":
+        timed = (
+            problem.has_release_times
+            or k > 1
+            or problem.objective == "makespan_waiting"
+            or problem.precedence.size > 0
+        )
+        if timed and (problem.objective != "empty_travel" or problem.precedence.size):
             self._time_dimension(problem, manager, routing)
         for node in range(1, n):
             allowed = [c for c in range(k) if problem.eligible[c, node]]
             if len(allowed) < k:
-                routing.SetAllowedVehiclesForIndex(allowed, manager.NodeToIndex(node))
+                # SetAllowedVehiclesForIndex's span argument does not bind in 9.15: remove
+                # the other vehicles from the node's vehicle variable instead
+                barred = [c for c in range(k) if c not in allowed]
+                routing.VehicleVar(manager.NodeToIndex(node)).RemoveValues(barred)
         params = pywrapcp.DefaultRoutingSearchParameters()
         params.first_solution_strategy = self.first_solution
         params.local_search_metaheuristic = self.metaheuristic
@@ -128,6 +144,12 @@ class OrToolsRouting:
         in_main = _in_main_thread()
         if in_main:
             signal.signal(signal.SIGINT, on_interrupt)
+        if warm_start is None and (k > 1 or problem.precedence.size):
+            # with precedences and crane ranges the first-solution heuristics can
+            # fail; start from the zones-and-arrival plan instead
+            from solvers.baselines import FCFS
+
+            warm_start = FCFS().solve(problem).routes
         try:
             if warm_start is not None:
                 routing.CloseModelWithParameters(params)
@@ -198,6 +220,12 @@ class OrToolsRouting:
                 dimension.SetCumulVarSoftUpperBound(
                     index, max(bound, 0), max(1, round(problem.waiting_weight))
                 )
+        service = problem.service.min(axis=0)
+        for first, second in problem.precedence.tolist():
+            routing.solver().Add(
+                dimension.CumulVar(manager.NodeToIndex(second))
+                >= dimension.CumulVar(manager.NodeToIndex(first)) + int(service[first])
+            )
         if problem.objective != "empty_travel":
             dimension.SetGlobalSpanCostCoefficient(1)
 

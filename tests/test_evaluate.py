@@ -10,6 +10,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from yardopt import InstanceBuilder, UnsupportedProblem, evaluate, schedule_problems
+from yardopt.errors import ModelError
 
 # ten_moves crane: gantry 2 m/s, 0.5 m/s^2 (full speed after 8 m); trolley 1 m/s, 0.5
 # (after 2 m); hoist 1 m/s empty (after 2 m), 0.5 m/s loaded (after 0.5 m), 0.5 m/s^2;
@@ -140,15 +141,57 @@ def test_loaded_travel_does_not_depend_on_order(case):
     assert a["handling"] == pytest.approx(b["handling"])
 
 
-def test_several_cranes_with_moves_are_refused(small):
-    b = InstanceBuilder("two", rails_length=200)
+def _two_cranes():
+    b = InstanceBuilder("two", rails_length=200, safety_distance=30)
     b.add_track("T1", y=3.0)
     b.add_flatcar("T1", "W1", x=10, length=14.6, slots={"A": 7.3})
-    b.add_flatcar("T1", "W2", x=100, length=14.6, slots={"A": 7.3})
+    b.add_flatcar("T1", "W2", x=60, length=14.6, slots={"A": 7.3})
+    b.add_flatcar("T1", "W3", x=150, length=14.6, slots={"A": 7.3})
+    b.add_flatcar("T1", "W4", x=85, length=14.6, slots={"A": 7.3})
     b.add_lane("L1", y=20)
     b.add_crane("C1", start=(0, 10, 12))
     b.add_crane("C2", start=(150, 10, 12))
-    b.add_move("M1", "B1", "lane L1 x 10", "flatcar W1 slot A")
-    b.add_move("M2", "B2", "lane L1 x 100", "flatcar W2 slot A")
-    with pytest.raises(UnsupportedProblem, match="interference"):
-        evaluate(b.build(), [["M1"], ["M2"]])
+    b.add_move("M1", "B1", "lane L1 x 17", "flatcar W1 slot A")
+    b.add_move("M2", "B2", "lane L1 x 67", "flatcar W2 slot A")
+    b.add_move("M3", "B3", "lane L1 x 157", "flatcar W3 slot A")
+    b.add_move("M4", "B4", "lane L1 x 92", "flatcar W4 slot A")
+    return b.build()
+
+
+def test_two_cranes_are_timed_without_crossing():
+    inst = _two_cranes()
+    # M2 (x = 67) and M4 (x = 92) are 25 m apart, closer than the 30 m the cranes
+    # keep: whoever comes second waits for the first to finish and make room
+    s = evaluate(inst, [["M2", "M1"], ["M4", "M3"]])
+    assert schedule_problems(inst, s.timeline, trajectories=s.trajectories) == []
+    t = s.timeline.set_index("move")
+    first, second = sorted(["M2", "M4"], key=lambda m: t.loc[m, "pick"])
+    assert t.loc[second, "interference_wait"] > 0
+    assert t.loc[second, "pick"] >= t.loc[first, "end"]
+    assert set(s.trajectories["crane"]) == {"C1", "C2"}
+    apart = evaluate(inst, [["M1", "M2"], ["M4", "M3"]])
+    assert schedule_problems(inst, apart.timeline, trajectories=apart.trajectories) == []
+    assert apart.kpis["interference_wait"] <= s.kpis["interference_wait"]
+    # the trajectories are required, and a shifted one is caught
+    with pytest.raises(UnsupportedProblem, match="trajectories"):
+        schedule_problems(inst, s.timeline)
+    bent = s.trajectories.copy()
+    bent.loc[bent["crane"] == "C2", "x"] = 40.0
+    assert schedule_problems(inst, s.timeline, trajectories=bent)
+
+
+def test_two_crane_instances_need_a_safety_distance_and_rail_order():
+    with pytest.raises(ModelError, match="safety_distance"):
+        b = InstanceBuilder("two", rails_length=200)
+        b.add_track("T1", y=3.0)
+        b.add_flatcar("T1", "W1", x=10, length=14.6, slots={"A": 7.3})
+        b.add_crane("C1", start=(0, 10, 12))
+        b.add_crane("C2", start=(150, 10, 12))
+        b.add_move("M1", "B1", "lane L1 x 17", "flatcar W1 slot A")
+        b.add_lane("L1", y=20)
+        b.build()
+    inst = _two_cranes()
+    import dataclasses
+
+    with pytest.raises(ModelError, match="rail order"):
+        dataclasses.replace(inst, cranes=inst.cranes[::-1])

@@ -9,7 +9,10 @@ from dataclasses import replace
 from typing import Any
 
 from yardopt.errors import UnsupportedProblem, YardoptError
+import pandas as pd
+
 from yardopt.evaluate import evaluate
+from yardopt.io.gcspet import GcspetInstance
 from yardopt.model import Instance
 from yardopt.motion import KinematicModel
 from yardopt.problem import Problem, build_problem
@@ -33,14 +36,14 @@ def available_solvers() -> dict[str, Any]:
 
 
 def solve(
-    instance: Instance | Problem,
+    instance: Instance | Problem | GcspetInstance,
     solver: str = "nearest",
     *,
     time_limit: float | None = None,
     max_iterations: int | None = None,
     no_improvement: int | None = None,
     seed: int = 0,
-    objective: str = "makespan",
+    objective: str | None = None,
     waiting_weight: float = 1.0,
     warm_start: Sequence[Sequence[int | str]] | None = None,
     callbacks: Sequence[Any] = (),
@@ -51,7 +54,8 @@ def solve(
     Parameters
     ----------
     instance
-        A yard instance, or a problem such as a TSPLIB matrix.
+        A yard instance, a GCSPET instance (:func:`yardopt.io.gcspet.read_gcspet`),
+        or a problem such as a TSPLIB matrix.
     solver
         A name from ``solvers.SOLVERS`` (``yardopt solvers`` lists them).
     time_limit, max_iterations, no_improvement
@@ -59,7 +63,8 @@ def solve(
     seed
         Seed for stochastic solvers (each builds its own generator).
     objective, waiting_weight
-        ``makespan`` (default), ``empty_travel`` or ``makespan_waiting``.
+        One of :data:`yardopt.problem.OBJECTIVES`; by default ``makespan``, and for a
+        GCSPET instance Guo et al.'s ``makespan_waiting`` (makespan + truck sojourn).
     warm_start
         A move order per crane (move ids or 1-based nodes) to start from.
     options
@@ -83,11 +88,13 @@ def solve(
     # the clock starts here: building the matrices counts against the time limit
     stop = registry.stop.make_stop(time_limit, max_iterations, no_improvement)
     stop.start()
-    problem = (
-        instance
-        if isinstance(instance, Problem)
-        else build_problem(instance, objective=objective, waiting_weight=waiting_weight)
-    )
+    if isinstance(instance, GcspetInstance):
+        problem = instance.problem(objective or "makespan_waiting", waiting_weight)
+    elif isinstance(instance, Problem):
+        problem = instance
+    else:
+        objective = objective or "makespan"
+        problem = build_problem(instance, objective=objective, waiting_weight=waiting_weight)
     reason = registry.unsupported_reason(solver_cls, problem)
     if reason:
         raise UnsupportedProblem(reason)
@@ -110,7 +117,70 @@ def solve(
     result = _with_bound(problem, result, bound)
     if isinstance(instance, Problem):
         return result
-    return attach_schedule(instance, result, objective=objective, waiting_weight=waiting_weight)
+    if isinstance(instance, GcspetInstance):
+        return attach_gcspet(instance, problem, result)
+    return attach_schedule(
+        instance, result, objective=problem.objective, waiting_weight=waiting_weight
+    )
+
+
+def gcspet_timing(instance: GcspetInstance, problem: Problem, result: Result) -> pd.DataFrame:
+    """One row per job of a GCSPET result (from the problem's interference timing)."""
+    timing = problem.interference_timing(result.routes, result.order)
+    rows = []
+    for k, route in enumerate(result.routes):
+        for seq, node in enumerate(route):
+            c = node - 1
+            start, end = int(timing.start[node]), int(timing.end[node])
+            rows.append(
+                {
+                    "crane": problem.crane_ids[k],
+                    "seq": seq,
+                    "job": str(instance.ids[c]),
+                    "position": int(instance.positions[c]),
+                    "kind": ("truck" if instance.truck[c] else "train")
+                    + (" load" if instance.loading[c] else " unload"),
+                    "arrival": int(instance.arrival[c]),
+                    "start": start,
+                    "end": end,
+                    "interference_wait": int(timing.interference_wait[node]),
+                    "sojourn": end - int(instance.arrival[c]) if instance.truck[c] else None,
+                }
+            )
+    return pd.DataFrame(rows), timing
+
+
+def attach_gcspet(instance: GcspetInstance, problem: Problem, result: Result) -> Result:
+    """Time a GCSPET result, check it with the independent validator, attach KPIs."""
+    from yardopt.io.gcspet import trajectories_of
+    from yardopt.validate import gcspet_problems
+
+    table, timing = gcspet_timing(instance, problem, result)
+    paths = trajectories_of(instance, timing.trajectories)
+    problems = gcspet_problems(instance, paths)
+    if problems:
+        raise YardoptError(f"{result.solver} produced an invalid schedule: {problems[0]}")
+    sojourn = table["sojourn"].dropna()
+    figures = {
+        "makespan": float(table["end"].max()),
+        "moves": float(len(table)),
+        "truck_sojourn_total": float(sojourn.sum()),
+        "truck_sojourn_mean": float(sojourn.mean()) if len(sojourn) else 0.0,
+        "interference_wait": float(table["interference_wait"].sum()),
+        "objective": float(result.cost),
+    }
+    frames = [
+        pd.DataFrame({"crane": str(c), "t": t, "x": x, "move": [str(v) if v >= 0 else "" for v in j]})
+        for c, (x, t, j) in paths.items()
+    ]
+    return replace(
+        result,
+        schedule=table,
+        trajectories=pd.concat(frames, ignore_index=True),
+        kpis=figures,
+        objective=float(result.cost),
+        objective_name=problem.objective,
+    )
 
 
 def _with_bound(problem: Problem, result: Result, bound: float) -> Result:
@@ -135,18 +205,24 @@ def attach_schedule(
 ) -> Result:
     """Re-cost a result with the evaluator, check it with the validator, attach both."""
     routes = [[n - 1 for n in route] for route in result.routes]
-    schedule = evaluate(instance, routes, objective=objective, waiting_weight=waiting_weight)
-    problems = schedule_problems(instance, schedule.timeline)
+    order = None if result.order is None else [n - 1 for n in result.order]
+    schedule = evaluate(
+        instance, routes, objective=objective, waiting_weight=waiting_weight, order=order
+    )
+    problems = schedule_problems(instance, schedule.timeline, trajectories=schedule.trajectories)
     if problems:
         raise YardoptError(f"{result.solver} produced an invalid schedule: {problems[0]}")
     figures = dict(schedule.kpis)
     if any(c.motion not in PLAIN_MOTION for c in instance.cranes):
         # the same order timed without swing control: what the control costs
-        plain = evaluate(instance, routes, models=[KinematicModel()] * len(instance.cranes))
+        plain = evaluate(
+            instance, routes, models=[KinematicModel()] * len(instance.cranes), order=order
+        )
         figures["swing_overhead"] = figures["makespan"] - plain.kpis["makespan"]
     return replace(
         result,
         schedule=schedule.timeline,
+        trajectories=schedule.trajectories,
         kpis=figures,
         objective=schedule.kpis["objective"],
         objective_name=objective,

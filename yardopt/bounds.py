@@ -51,12 +51,72 @@ def assignment_bound(problem: Problem, crane: int = 0) -> float:
 
 
 def lower_bound(problem: Problem) -> float:
-    """A lower bound on the problem's objective (single crane; integer units)."""
-    if problem.n_cranes > 1:
-        # every move is done by some crane: the cheapest crane's bound, shared, is not
-        # valid for the makespan; stay safe with the release bound
-        return float((problem.release[1:] + problem.service.min(axis=0)[1:]).max())
+    """A lower bound on the problem's objective (integer units).
+
+    One crane without precedences: :func:`assignment_bound`; otherwise
+    :func:`fleet_bound`.
+    """
+    if problem.n_cranes > 1 or problem.precedence.size or problem.objective in (
+        "truck_waiting",
+        "lateness",
+    ):
+        return fleet_bound(problem)
     return assignment_bound(problem)
+
+
+def earliest_completion(problem: Problem) -> np.ndarray:
+    """``(N,)`` a lower bound on each node's completion: release, the nearest crane's
+    reach from its start, the precedence chain, and the fastest service."""
+    import networkx as nx
+
+    n = problem.n_nodes
+    eligible = problem.eligible
+    big = np.iinfo(np.int64).max // 4
+    reach = np.where(eligible, problem.travel[:, 0, :], big).min(axis=0)
+    service = np.where(eligible, problem.service, big).min(axis=0)
+    start = np.maximum(problem.release, reach)
+    done = start + service
+    graph = nx.DiGraph()
+    graph.add_nodes_from(range(1, n))
+    graph.add_edges_from(map(tuple, problem.precedence.tolist()))
+    for node in nx.topological_sort(graph):  # a cycle raises: no schedule exists
+        preds = list(graph.predecessors(node))
+        if preds:
+            done[node] = max(start[node], max(done[p] for p in preds)) + service[node]
+    done[0] = 0
+    return done
+
+
+def fleet_bound(problem: Problem) -> float:
+    """A lower bound for several cranes (and precedences), after GCSPET.jl's bounds.
+
+    Makespan: the latest earliest completion (:func:`earliest_completion`), and the
+    total work shared by the cranes, each move costing its cheapest service plus its
+    cheapest incoming travel. Truck waiting: each truck's wait from its earliest
+    completion. Empty travel: each move's cheapest incoming travel.
+    """
+    eligible = problem.eligible
+    big = np.iinfo(np.int64).max // 4
+    incoming = problem.travel.astype(np.int64).copy()
+    k, n, _ = incoming.shape
+    incoming[:, np.arange(n), np.arange(n)] = big
+    cheapest_in = np.where(eligible, incoming.min(axis=1), big).min(axis=0)[1:]
+    if problem.objective == "empty_travel":
+        return float(cheapest_in.sum())
+    done = earliest_completion(problem)
+    service = np.where(eligible, problem.service, big).min(axis=0)
+    work = float((cheapest_in + service[1:]).sum())
+    makespan = max(float(done[1:].max()), float(np.ceil(work / k)))
+    nodes = np.arange(1, n)
+    kind = problem.truck_moves[nodes]
+    release = problem.release[nodes]
+    starts = done[nodes] - service[nodes]
+    waiting = float(
+        np.maximum(starts - release, 0)[kind == 1].sum()
+        + np.maximum(done[nodes] - release, 0)[kind == 2].sum()
+    )
+    late = float(np.maximum(done[nodes] - problem.due[nodes], 0).sum())
+    return float(problem.score(makespan, waiting, late))
 
 
 def _degree_rows(n: int) -> tuple[np.ndarray, np.ndarray, Any]:

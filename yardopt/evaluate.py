@@ -14,6 +14,13 @@ The crane waits at the pick point when it arrives before the move's release
 time (the truck is not there yet). A delivering truck waits from its arrival
 (``release``, or 0 when none is given) to the pick; a collecting truck until
 the drop is finished.
+
+Several cranes on one pair of rails are timed by
+:func:`yardopt.interference.schedule` on a 0.1 s grid (each duration from the
+travel-time model rounded up), so they never cross nor come closer than the
+terminal's safety distance; ``interference_wait`` is the part of a crane's
+wait caused by the others, and the schedule carries every crane's gantry
+trajectory.
 """
 
 from __future__ import annotations
@@ -24,7 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from yardopt.errors import UnsupportedProblem
+from yardopt.interference import schedule as time_on_rails
 from yardopt.model import Instance
 from yardopt.motion import model_for
 from yardopt.motion.travel import TravelTimeModel
@@ -51,6 +58,7 @@ SCHEDULE_COLUMNS = (
     "end",
     "truck_wait",
     "lateness",
+    "interference_wait",
     "from_x",
     "from_y",
     "from_z",
@@ -65,10 +73,16 @@ SCHEDULE_COLUMNS = (
 
 @dataclass(frozen=True)
 class Schedule:
-    """A timed plan: ``timeline`` (one row per move) and its ``kpis``."""
+    """A timed plan: ``timeline`` (one row per move) and its ``kpis``.
+
+    ``trajectories`` (several cranes only): columns crane, t (s), x (m) and move
+    (the move in progress, empty when none) at each breakpoint of each crane's
+    gantry path, linear in between.
+    """
 
     timeline: pd.DataFrame
     kpis: Mapping[str, float]
+    trajectories: pd.DataFrame | None = None
 
 
 def _as_indices(instance: Instance, route: Sequence[int | str]) -> list[int]:
@@ -82,6 +96,7 @@ def evaluate(
     models: Sequence[TravelTimeModel] | None = None,
     objective: str = "makespan",
     waiting_weight: float = 1.0,
+    order: Sequence[int | str] | None = None,
 ) -> Schedule:
     """Time each crane's move order and compute the plan's KPIs.
 
@@ -95,53 +110,135 @@ def evaluate(
         Travel-time model per crane; by default from each crane's ``motion``.
     objective, waiting_weight
         Which KPI is reported as ``objective`` (see :data:`yardopt.problem.OBJECTIVES`).
+    order
+        With several cranes: the order moves are dispatched in (move ids or 0-based
+        indices), e.g. from an exact model; by default the next move that can
+        start first goes first.
 
     Raises
     ------
-    UnsupportedProblem
-        If more than one crane has moves: interference between cranes on the
-        same rails is not modelled by this evaluator.
     ValueError
         If the routes do not cover every move exactly once.
     """
     if len(routes) != len(instance.cranes):
         raise ValueError(f"expected {len(instance.cranes)} route(s), got {len(routes)}")
     orders = [_as_indices(instance, r) for r in routes]
-    if sum(1 for r in orders if r) > 1:
-        raise UnsupportedProblem(
-            "several cranes with moves: interference-aware timing of "
-            "cranes sharing the rails is not implemented yet"
-        )
     flat = sorted(i for r in orders for i in r)
     if flat != list(range(instance.n_moves)):
         raise ValueError("routes must name every move exactly once")
     models = list(models) if models is not None else [model_for(c) for c in instance.cranes]
-    frames = [_time_route(instance, k, order, models[k]) for k, order in enumerate(orders) if order]
-    timeline = pd.concat(frames, ignore_index=True)[list(SCHEDULE_COLUMNS)]
-    return Schedule(timeline, kpis(timeline, objective=objective, waiting_weight=waiting_weight))
+    legs = [_legs(instance, k, order, models[k]) for k, order in enumerate(orders)]
+    paths = None
+    if len(instance.cranes) > 1:
+        frames, paths = _time_on_rails(instance, orders, legs, order)
+    else:
+        frames = [_time_route(instance, legs[0])] if orders[0] else []
+    timeline = pd.concat([f for f in frames if len(f)], ignore_index=True)
+    timeline = timeline[list(SCHEDULE_COLUMNS)]
+    figures = kpis(timeline, objective=objective, waiting_weight=waiting_weight)
+    return Schedule(timeline, figures, paths)
 
 
-def _time_route(
-    instance: Instance, k: int, order: list[int], model: TravelTimeModel
-) -> pd.DataFrame:
+@dataclass(frozen=True)
+class _Legs:
+    """One crane's moves in order with their places and untimed durations (s)."""
+
+    k: int
+    order: list[int]
+    origins: np.ndarray
+    picks: np.ndarray
+    drops: np.ndarray
+    empty: np.ndarray
+    loaded: np.ndarray
+
+
+def _legs(instance: Instance, k: int, order: list[int], model: TravelTimeModel) -> _Legs:
     crane = instance.cranes[k]
     idx = np.asarray(order, dtype=np.int64)
     picks, drops = instance.picks[idx], instance.drops[idx]
     origins = np.vstack([instance.crane_starts[k][None, :], drops[:-1]])
+    if not order:
+        return _Legs(k, order, origins[:0], picks, drops, np.zeros(0), np.zeros(0))
     empty = model.duration(crane, origins, picks, loaded=False)
     loaded = model.duration(crane, picks, drops, loaded=True)
-    moves = [instance.moves[i] for i in order]
+    return _Legs(k, order, origins, picks, drops, np.atleast_1d(empty), np.atleast_1d(loaded))
+
+
+def _time_route(instance: Instance, legs: _Legs) -> pd.DataFrame:
+    crane = instance.cranes[legs.k]
+    moves = [instance.moves[i] for i in legs.order]
     release = np.array([m.release if m.release is not None else 0.0 for m in moves])
-    due = np.array([m.due if m.due is not None else np.inf for m in moves])
-    n = len(order)
-    start, arrive, pick, drop, end = (np.empty(n) for _ in range(5))
+    n = len(moves)
+    pick, end = np.empty(n), np.empty(n)
     clock = 0.0
     for pos in range(n):  # the max() makes this a recursion, not a cumsum
-        start[pos] = clock
-        arrive[pos] = clock + empty[pos]
-        pick[pos] = max(arrive[pos], release[pos])
-        drop[pos] = pick[pos] + crane.lock_time + loaded[pos]
-        end[pos] = clock = drop[pos] + crane.unlock_time
+        pick[pos] = max(clock + legs.empty[pos], release[pos])
+        end[pos] = clock = pick[pos] + crane.lock_time + legs.loaded[pos] + crane.unlock_time
+    return _frame(instance, legs, pick, end, np.zeros(n))
+
+
+def _time_on_rails(
+    instance: Instance,
+    orders: list[list[int]],
+    legs: list[_Legs],
+    order: Sequence[int | str] | None,
+) -> tuple[list[pd.DataFrame], pd.DataFrame]:
+    from yardopt.problem import TIME_UNIT, instance_rails
+
+    unit = TIME_UNIT
+
+    def ticks(seconds: np.ndarray) -> list[int]:  # round up: never faster than the model
+        return [int(v) for v in np.ceil(np.asarray(seconds, float) / unit - 1e-9)]
+
+    travel, service = [], []
+    for lg in legs:
+        crane = instance.cranes[lg.k]
+        travel.append(ticks(lg.empty))
+        service.append(ticks(lg.loaded + crane.lock_time + crane.unlock_time))
+    release = np.zeros(instance.n_moves + 1, np.int64)
+    release[1:] = ticks([m.release or 0.0 for m in instance.moves])
+    x = np.concatenate([[0.0], instance.picks[:, 0]]), np.concatenate([[0.0], instance.drops[:, 0]])
+    dispatch = None if order is None else [i + 1 for i in _as_indices(instance, order)]
+    timing = time_on_rails(
+        [[i + 1 for i in o] for o in orders],
+        arc_travel=travel,
+        arc_service=service,
+        release=release,
+        precedence=np.zeros((0, 2), np.int64),
+        pick_x=x[0],
+        drop_x=x[1],
+        rails=instance_rails(instance),
+        order=dispatch,
+    )
+    frames = []
+    for lg in legs:
+        nodes = np.asarray(lg.order, np.int64) + 1
+        pick, end = timing.start[nodes] * unit, timing.end[nodes] * unit
+        wait = timing.interference_wait[nodes] * unit
+        frames.append(_frame(instance, lg, pick, end, wait))
+    rows = []
+    for lg, (t, xs, node) in zip(legs, timing.trajectories, strict=True):
+        crane = instance.cranes[lg.k].id
+        for ti, xi, ni in zip(t, xs, node, strict=True):
+            rows.append((crane, ti * unit, float(xi), instance.moves[ni - 1].id if ni > 0 else ""))
+    paths = pd.DataFrame(rows, columns=["crane", "t", "x", "move"])
+    return frames, paths
+
+
+def _frame(
+    instance: Instance, legs: _Legs, pick: np.ndarray, end: np.ndarray, interference: np.ndarray
+) -> pd.DataFrame:
+    """The timeline rows of one crane from its pick and end times."""
+    crane = instance.cranes[legs.k]
+    moves = [instance.moves[i] for i in legs.order]
+    n = len(moves)
+    release = np.array([m.release if m.release is not None else 0.0 for m in moves])
+    due = np.array([m.due if m.due is not None else np.inf for m in moves])
+    start = np.concatenate([[0.0], end[:-1]]) if n else np.zeros(0)
+    empty, loaded = legs.empty, legs.loaded
+    arrive = start + empty
+    drop = pick + crane.lock_time + loaded
+    origins, picks, drops = legs.origins, legs.picks, legs.drops
     role = np.array(
         [1 if m.origin.kind == "lane" else 2 if m.destination.kind == "lane" else 0 for m in moves]
     )
@@ -168,6 +265,7 @@ def _time_route(
             "end": end,
             "truck_wait": np.where(role > 0, truck_wait, np.nan),
             "lateness": np.maximum(end - due, 0.0),
+            "interference_wait": interference,
             "from_x": origins[:, 0],
             "from_y": origins[:, 1],
             "from_z": origins[:, 2],
@@ -208,6 +306,7 @@ def kpis(
             ).sum()
         ),
         "crane_wait": float(timeline["crane_wait"].sum()),
+        "interference_wait": float(timeline["interference_wait"].sum()),
         "truck_wait_total": float(truck.sum()) if len(truck) else 0.0,
         "truck_wait_mean": float(truck.mean()) if len(truck) else 0.0,
         "truck_wait_max": float(truck.max()) if len(truck) else 0.0,
@@ -226,6 +325,10 @@ def objective_of(figures: Mapping[str, float], objective: str, waiting_weight: f
         return figures["empty_travel"]
     if objective == "makespan_waiting":
         return figures["makespan"] + waiting_weight * figures["truck_wait_total"]
+    if objective == "truck_waiting":
+        return figures["truck_wait_total"]
+    if objective == "lateness":
+        return figures["lateness"]
     raise ValueError(f"unknown objective {objective!r}")
 
 
@@ -240,6 +343,9 @@ KPI_UNITS = {
     "loaded_travel": "s",
     "handling": "s",
     "crane_wait": "s",
+    "interference_wait": "s",
+    "truck_sojourn_total": "",
+    "truck_sojourn_mean": "",
     "truck_wait_total": "s",
     "truck_wait_mean": "s",
     "truck_wait_max": "s",

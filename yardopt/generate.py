@@ -10,6 +10,7 @@ value is an assumption written into the instance.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -283,4 +284,120 @@ def mixed(
     return builder.build()
 
 
+#: Gantry-to-gantry distance (m) two RMGs keep: a portal about 20 m long along the
+#: rails plus 5 m of safety gap (an assumption, stated in files that use it).
+RMG_SAFETY_DISTANCE = 25.0
+
+
+def with_cranes(
+    instance: Instance, n_cranes: int, *, safety_distance: float = RMG_SAFETY_DISTANCE
+) -> Instance:
+    """The instance worked by ``n_cranes`` copies of its first crane on the same rails.
+
+    The rails run on ``(n_cranes - 1) * safety_distance`` past the far end, where
+    the other cranes park while the first works there, so any crane can take any
+    move. The cranes start evenly spread over the original rails (crane ``k`` at
+    the middle of the ``k``-th equal stretch), in rail order, named ``RMG1``, ...
+    """
+    if n_cranes < 1:
+        raise ValueError("n_cranes must be >= 1")
+    if n_cranes == 1:
+        return instance
+    first = instance.cranes[0]
+    length = instance.terminal.rails_length
+    if (n_cranes - 1) * safety_distance > length:
+        raise ValueError(f"{n_cranes} cranes do not fit {safety_distance:g} m apart on the rails")
+    rails = length + (n_cranes - 1) * safety_distance
+    cranes = []
+    for k in range(n_cranes):
+        x = (k + 0.5) * length / n_cranes
+        reach = dataclasses.replace(first.reach, x_max=max(first.reach.x_max, rails)) if (
+            first.reach.x_max >= length
+        ) else first.reach  # fmt: skip
+        cranes.append(
+            dataclasses.replace(
+                first, id=f"RMG{k + 1}", start=(x, first.start[1], first.start[2]), reach=reach
+            )
+        )
+    terminal = dataclasses.replace(
+        instance.terminal, safety_distance=safety_distance, rails_length=rails
+    )
+    note = (
+        f"{n_cranes} identical cranes share the rails, starting evenly spread; adjacent "
+        f"gantries keep {safety_distance:g} m apart (portal plus safety gap); the rails run "
+        f"on {rails - length:g} m past the far end for parking"
+    )
+    return dataclasses.replace(
+        instance,
+        name=f"{instance.name}_{n_cranes}rmg",
+        terminal=terminal,
+        cranes=tuple(cranes),
+        assumptions=(*instance.assumptions, note),
+        best_known=None,
+    )
+
+
 GENERATORS = {"prncs": prncs, "mixed": mixed}
+
+
+#: Guo et al.'s instance sizes (jobs x cranes), small and large sets.
+GCSPET_SMALL = tuple((j, q) for j in (10, 15, 20, 25) for q in (2, 3, 4))
+GCSPET_LARGE = tuple((j, q) for j in (40, 60, 80, 100) for q in (4, 5, 6))
+
+
+def gcspet(
+    n_jobs: int = 10,
+    n_cranes: int = 2,
+    truck_share: float = 0.3,
+    *,
+    seed: int = 0,
+    name: str | None = None,
+):  # -> GcspetInstance
+    """A GCSPET instance drawn from Guo et al.'s published distributions.
+
+    Processing times ~ U{3..10}; truck jobs (``round(truck_share * n)`` of them)
+    arrive ~ U{1, sum(p) / cranes}, train jobs at 0; positions ~ U{1..n}, at most
+    two jobs a position (the first unloads, the second loads); cranes start
+    evenly spaced (``step = round(n / cranes)``, the first at U{1..step-1});
+    one bay of safety, one bay per time unit (domain brief, section 5;
+    Guo, Cheng, Wang & Boysen 2018).
+    """
+    from yardopt.io.gcspet import GcspetInstance
+
+    if n_jobs < 1 or n_cranes < 1:
+        raise ValueError("n_jobs and n_cranes must be >= 1")
+    if not 0 <= truck_share <= 1:
+        raise ValueError("truck_share must lie in [0, 1]")
+    step = round(n_jobs / n_cranes)
+    if n_cranes > 1 and step < 2:
+        raise ValueError(f"{n_cranes} cranes do not fit two bays apart over {n_jobs} positions")
+    rng = np.random.default_rng(seed)
+    n_truck = round(truck_share * n_jobs)
+    processing = rng.integers(3, 11, size=n_jobs)
+    latest = max(1, int(processing.sum()) // n_cranes)
+    truck = np.arange(n_jobs) >= n_jobs - n_truck
+    arrival = np.where(truck, rng.integers(1, latest + 1, size=n_jobs), 0)
+    positions = np.zeros(n_jobs, np.int64)
+    loading = np.zeros(n_jobs, bool)
+    count: dict[int, int] = {}
+    for j in range(n_jobs):
+        while True:
+            bay = int(rng.integers(1, n_jobs + 1))
+            if count.get(bay, 0) < 2:
+                break
+        loading[j] = count.get(bay, 0) == 1
+        count[bay] = count.get(bay, 0) + 1
+        positions[j] = bay
+    first = int(rng.integers(1, max(step - 1, 1) + 1))
+    starts = np.array([first + c * step for c in range(n_cranes)], np.int64)
+    label = name or f"{n_jobs}_{n_cranes}_{truck_share:g}_{seed}"
+    return GcspetInstance(
+        name=label,
+        crane_starts=starts,
+        ids=np.arange(n_jobs, dtype=np.int64),
+        positions=positions,
+        truck=truck,
+        processing=processing.astype(np.int64),
+        loading=loading,
+        arrival=arrival.astype(np.int64),
+    )

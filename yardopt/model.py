@@ -183,16 +183,26 @@ class Block:
 
 @dataclass(frozen=True)
 class Terminal:
-    """The rails (``0 <= x <= rails_length``), tracks, truck lanes and yard blocks."""
+    """The rails (``0 <= x <= rails_length``), tracks, truck lanes and yard blocks.
+
+    ``safety_distance`` is the least distance (m) between the gantry positions
+    of two adjacent cranes on the rails: the portal's width plus the safety gap.
+    It is required when several cranes share the rails.
+    """
 
     rails_length: float
     tracks: tuple[Track, ...] = ()
     lanes: tuple[Lane, ...] = ()
     blocks: tuple[Block, ...] = ()
     container_height: float = CONTAINER_HEIGHT
+    safety_distance: float | None = None
 
     def __post_init__(self) -> None:
         _positive(self.rails_length, "rails_length")
+        if self.safety_distance is not None:
+            _finite(self.safety_distance, "safety_distance")
+            if self.safety_distance < 0:
+                raise ModelError("safety_distance", "must be >= 0")
         _positive(self.container_height, "container_height")
         _unique((t.id for t in self.tracks), "tracks")
         _unique((lane.id for lane in self.lanes), "lanes")
@@ -635,6 +645,8 @@ class Instance:
                     f"cranes[{i}].reach.x",
                     f"extends beyond the rails (0 to {self.terminal.rails_length:g} m)",
                 )
+        if len(self.cranes) > 1:
+            self._check_rail_order()
         picks, drops = self._resolve()
         dropped: dict[Place, int] = {}
         for i, move in enumerate(self.moves):
@@ -676,6 +688,21 @@ class Instance:
                         f"{point[2]:g} m is above the cranes' travel height",
                     )
         object.__setattr__(self, "assumptions", tuple(self.assumptions))
+
+    def _check_rail_order(self) -> None:
+        gap = self.terminal.safety_distance
+        if gap is None:
+            raise ModelError(
+                "terminal.safety_distance", "is required when several cranes share the rails"
+            )
+        for i in range(1, len(self.cranes)):
+            left, right = self.cranes[i - 1], self.cranes[i]
+            if right.start[0] - left.start[0] < gap - 1e-9:
+                raise ModelError(
+                    f"cranes[{i}].start",
+                    f"x {right.start[0]:g} m is not {gap:g} m (the safety distance) right of "
+                    f"crane {left.id} at {left.start[0]:g} m; list cranes in rail order",
+                )
 
     def _resolve(self) -> tuple[np.ndarray, np.ndarray]:
         picks = np.empty((len(self.moves), 3))
@@ -762,9 +789,11 @@ class InstanceBuilder:
         *,
         description: str = "",
         container_height: float = CONTAINER_HEIGHT,
+        safety_distance: float | None = None,
     ) -> None:
         self.name = name
         self.rails_length = rails_length
+        self.safety_distance = safety_distance
         self.description = description
         self.container_height = container_height
         self.assumptions: list[str] = []
@@ -849,6 +878,7 @@ class InstanceBuilder:
             lanes=tuple(self._lanes),
             blocks=tuple(self._blocks),
             container_height=self.container_height,
+            safety_distance=self.safety_distance,
         )
 
     def build(self) -> Instance:

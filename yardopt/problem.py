@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from yardopt.errors import ModelError
+from yardopt.interference import Rails, Timing, schedule
 from yardopt.model import Instance, Move
 from yardopt.motion import empty_matrix, loaded_times, model_for
 from yardopt.motion.travel import TravelTimeModel
@@ -31,8 +32,10 @@ from yardopt.motion.travel import TravelTimeModel
 TIME_UNIT = 0.1
 #: The "no due time" value in integer units.
 NO_DUE = np.iinfo(np.int64).max // 4
-#: Objectives a yard problem may ask for.
-OBJECTIVES = ("makespan", "empty_travel", "makespan_waiting")
+#: Objectives a yard problem may ask for: makespan; empty travel; makespan plus
+#: ``waiting_weight`` x total truck waiting (sojourn, Guo et al. 2018); total truck
+#: waiting; total lateness past due times.
+OBJECTIVES = ("makespan", "empty_travel", "makespan_waiting", "truck_waiting", "lateness")
 
 Routes = tuple[tuple[int, ...], ...]
 
@@ -60,8 +63,14 @@ class Problem:
     closed
         Whether the tour's return to node 0 is paid (TSPLIB); yard paths are open.
     objective
-        ``makespan``, ``empty_travel`` or ``makespan_waiting`` (makespan plus
-        ``waiting_weight`` times the total truck waiting).
+        One of :data:`OBJECTIVES` (or ``tour`` for a TSPLIB matrix).
+    rails
+        For cranes sharing the rails: start positions, safety distance, ranges.
+        With rails, plans are timed interference-free (:mod:`yardopt.interference`).
+    pick_x, drop_x
+        ``(N,)`` gantry position where each move starts and ends (with ``rails``).
+    precedence
+        ``(P, 2)`` node pairs: the first move ends before the second starts.
     """
 
     name: str
@@ -78,6 +87,10 @@ class Problem:
     crane_ids: tuple[str, ...] = ("crane",)
     truck_moves: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
     optimum: float | None = None
+    rails: Rails | None = None
+    pick_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    drop_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    precedence: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.int64))
 
     def __post_init__(self) -> None:
         if self.travel.ndim != 3 or self.travel.shape[1] != self.travel.shape[2]:
@@ -100,6 +113,18 @@ class Problem:
             )
         if (self.travel < 0).any() or (self.service < 0).any():
             raise ModelError("travel", "costs must be >= 0")
+        pairs = np.asarray(self.precedence, np.int64).reshape(-1, 2)
+        if pairs.size and ((pairs < 1).any() or (pairs >= n).any() or (pairs[:, 0] == pairs[:, 1]).any()):
+            raise ModelError("precedence", "pairs must name two different moves 1..n")
+        object.__setattr__(self, "precedence", _frozen(pairs))
+        if self.rails is not None:
+            if self.rails.n_cranes != k:
+                raise ModelError("rails", f"describes {self.rails.n_cranes} cranes, not {k}")
+            for name in ("pick_x", "drop_x"):
+                value = np.asarray(getattr(self, name), float)
+                if value.shape != (n,):
+                    raise ModelError(name, f"must have shape {(n,)} with rails")
+                object.__setattr__(self, name, _frozen(value))
         truck = self.truck_moves if self.truck_moves.size else np.zeros(n, dtype=np.int8)
         object.__setattr__(self, "truck_moves", _frozen(np.asarray(truck, np.int8)))
         if not self.move_ids:
@@ -130,6 +155,15 @@ class Problem:
     @property
     def has_release_times(self) -> bool:
         return bool((self.release[1:] > 0).any())
+
+    @property
+    def interference(self) -> bool:
+        """Whether plans are timed with cranes sharing the rails (and precedences)."""
+        return self.rails is not None
+
+    @property
+    def has_due_times(self) -> bool:
+        return bool((self.due[1:] < NO_DUE).any())
 
     def cost(self, crane: int = 0) -> np.ndarray:
         """``(N, N)`` arc costs ``travel + service`` (return to node 0 free unless closed)."""
@@ -179,8 +213,67 @@ class Problem:
         release = self.release[nodes]
         return int((picks - release)[kind == 1].sum() + (ends - release)[kind == 2].sum())
 
-    def objective_value(self, routes: Sequence[Sequence[int]]) -> int | float:
-        """The objective of complete routes, in integer units (``check_routes`` first)."""
+    def interference_timing(
+        self,
+        routes: Sequence[Sequence[int]],
+        order: Sequence[int] | None = None,
+        *,
+        realise: bool = True,
+    ) -> Timing:
+        """Interference-free timing of routes on the rails (:func:`yardopt.interference.schedule`)."""
+        if self.rails is None:
+            raise ModelError("rails", "this problem has no rails to time cranes on")
+        travel, service = [], []
+        for k, route in enumerate(routes):
+            nodes = np.asarray([0, *route], np.int64)
+            travel.append(self.travel[k][nodes[:-1], nodes[1:]])
+            service.append(self.service[k][nodes[1:]])
+        return schedule(
+            routes,
+            arc_travel=travel,
+            arc_service=service,
+            release=self.release,
+            precedence=self.precedence,
+            pick_x=self.pick_x,
+            drop_x=self.drop_x,
+            rails=self.rails,
+            order=order,
+            realise=realise,
+        )
+
+    def score(self, makespan: float, waiting: float, lateness: float) -> float:
+        """The objective from its three timed ingredients (integer units)."""
+        if self.objective == "makespan_waiting":
+            return makespan + self.waiting_weight * waiting
+        if self.objective == "truck_waiting":
+            return waiting
+        if self.objective == "lateness":
+            return lateness
+        return makespan
+
+    def timed_value(self, start: np.ndarray, end: np.ndarray) -> float:
+        """The objective of per-node start/end times (every node 1..n served)."""
+        nodes = np.arange(1, self.n_nodes)
+        kind = self.truck_moves[nodes]
+        release = self.release[nodes]
+        waiting = float(
+            (start[nodes] - release)[kind == 1].sum() + (end[nodes] - release)[kind == 2].sum()
+        )
+        late = float(np.maximum(end[nodes] - self.due[nodes], 0).sum())
+        return self.score(float(end[nodes].max()), waiting, late)
+
+    def objective_value(
+        self, routes: Sequence[Sequence[int]], order: Sequence[int] | None = None
+    ) -> int | float:
+        """The objective of complete routes, in integer units (``check_routes`` first).
+
+        With rails, the routes are timed interference-free, dispatched in ``order``
+        if given (see :meth:`interference_timing`).
+        """
+        if self.interference and self.objective != "empty_travel":
+            timing = self.interference_timing(routes, order)
+            value = self.timed_value(timing.start, timing.end)
+            return int(value) if float(value).is_integer() else value
         if self.objective == "tour" or self.objective == "empty_travel":
             total = 0
             for k, route in enumerate(routes):
@@ -190,7 +283,7 @@ class Problem:
                 else:
                     total += int(self.travel[k][nodes[:-1], nodes[1:]].sum())
             return total
-        makespan, waiting = 0, 0
+        makespan, waiting, late = 0, 0, 0
         for k, route in enumerate(routes):
             if not route:
                 continue
@@ -201,9 +294,9 @@ class Problem:
             picks, ends = self.timeline(route, k)
             makespan = max(makespan, int(ends[-1]))
             waiting += self.truck_waiting(route, picks, ends)
-        if self.objective == "makespan_waiting":
-            return makespan + self.waiting_weight * waiting
-        return makespan
+            late += int(np.maximum(ends - self.due[np.asarray(route, np.int64)], 0).sum())
+        value = self.score(makespan, waiting, late)
+        return int(value) if float(value).is_integer() else value
 
     # ------------------------------------------------------------ construction
     @classmethod
@@ -295,6 +388,20 @@ def build_problem(
     for k, crane in enumerate(cranes):
         eligible[k, 1:] = [instance.crane_can_serve(crane, i) for i in range(n)]
     trucks = np.array([0] + [truck_role(m) for m in instance.moves], np.int8)
+    rails, pick_x, drop_x = None, np.zeros(0), np.zeros(0)
+    if len(cranes) > 1:
+        rails = instance_rails(instance)
+        pick_x = np.concatenate([[0.0], instance.picks[:, 0]])
+        drop_x = np.concatenate([[0.0], instance.drops[:, 0]])
+        body = np.minimum(pick_x, drop_x), np.maximum(pick_x, drop_x)
+        for k in range(len(cranes)):
+            eligible[k, 1:] &= [rails.can_hold(k, body[0][j], body[1][j]) for j in range(1, n + 1)]
+        orphans = np.flatnonzero(~eligible[:, 1:].any(axis=0))
+        if orphans.size:
+            raise ModelError(
+                f"moves[{orphans[0]}]",
+                "no crane can serve it and leave room for the cranes beside it",
+            )
     return Problem(
         name=instance.name,
         travel=travel,
@@ -310,4 +417,23 @@ def build_problem(
         crane_ids=tuple(c.id for c in cranes),
         truck_moves=trucks,
         optimum=instance.best_known / TIME_UNIT if instance.best_known else None,
+        rails=rails,
+        pick_x=pick_x,
+        drop_x=drop_x,
+    )
+
+
+def instance_rails(instance: Instance, unit: float = TIME_UNIT) -> Rails:
+    """The rails of a multi-crane instance, speeds in metres per time unit.
+
+    Clearance moves (a crane making room) are timed at the slowest crane's top
+    gantry speed.
+    """
+    cranes = instance.cranes
+    return Rails(
+        start_x=np.array([c.start[0] for c in cranes], float),
+        safety=float(instance.terminal.safety_distance or 0.0),
+        speed=min(c.gantry.speed for c in cranes) * unit,
+        x_min=np.array([c.reach.x_min for c in cranes], float),
+        x_max=np.array([c.reach.x_max for c in cranes], float),
     )

@@ -32,6 +32,11 @@ class Result:
     objective, kpis, schedule
         Filled by :func:`yardopt.solve` from the independent evaluator
         (seconds); ``None`` for bare-matrix problems such as TSPLIB files.
+    order
+        With several cranes on the rails: the order the moves were dispatched in
+        (1-based nodes), which with ``routes`` fixes the timing.
+    trajectories
+        With several cranes: each crane's gantry path (crane, t, x, move).
     """
 
     solver: str
@@ -53,6 +58,8 @@ class Result:
     objective_name: str = "tour"
     kpis: Mapping[str, float] | None = None
     schedule: pd.DataFrame | None = field(default=None, compare=False, repr=False)
+    order: tuple[int, ...] | None = None
+    trajectories: pd.DataFrame | None = field(default=None, compare=False, repr=False)
 
     @property
     def sequences(self) -> dict[str, list[str]]:
@@ -126,8 +133,8 @@ class Result:
             "kpis": dict(self.kpis) if self.kpis else None,
             "history": [list(h) for h in self.history],
         }
-        if self.schedule is not None:
-            out["schedule"] = (
-                self.schedule.astype(object).where(self.schedule.notna(), None).to_dict("records")
-            )
+        for name in ("schedule", "trajectories"):
+            frame = getattr(self, name)
+            if frame is not None:
+                out[name] = frame.astype(object).where(frame.notna(), None).to_dict("records")
         return out

@@ -1,11 +1,18 @@
 """Independent schedule checker.
 
 It shares no code with any solver nor with :mod:`yardopt.evaluate`'s timing
-loop: it reads a schedule table (a DataFrame, or the CSV ``yardopt solve
---out`` wrote) and re-derives from the instance alone that every move is done
-once by a crane that can reach it, at the places the instance names, in a
-feasible order, never before its release, and no faster than the travel-time
-model allows. Waiting is allowed; time travel is not.
+loop or :mod:`yardopt.interference`: it reads a schedule table (a DataFrame,
+or the CSV ``yardopt solve --out`` wrote) and re-derives from the instance
+alone that every move is done once by a crane that can reach it, at the places
+the instance names, in a feasible order, never before its release, and no
+faster than the travel-time model allows. Waiting is allowed; time travel is not.
+
+With several cranes on the rails it also reads their gantry trajectories
+(:func:`trajectory_problems`): piecewise linear between breakpoints, the whole
+pick-to-drop range occupied while a move is in progress. It checks the
+safety distance between neighbours over every interval between breakpoints
+(not only at events), the speed of every free stretch, each crane's part of
+the rails, and that each move is at its positions at its times.
 """
 
 from __future__ import annotations
@@ -46,9 +53,14 @@ def schedule_problems(
     schedule: pd.DataFrame,
     *,
     models: Sequence[TravelTimeModel] | None = None,
+    trajectories: pd.DataFrame | None = None,
     tolerance: float = TOLERANCE,
 ) -> list[str]:
-    """Every constraint the schedule breaks, as one line each (empty if valid)."""
+    """Every constraint the schedule breaks, as one line each (empty if valid).
+
+    ``trajectories`` (columns crane, t, x, move; ``move`` empty when none) are
+    needed when the instance has several cranes.
+    """
     missing = [c for c in REQUIRED if c not in schedule.columns]
     if missing:
         return [f"schedule lacks column(s) {', '.join(missing)}"]
@@ -62,12 +74,14 @@ def schedule_problems(
     cranes = {c.id: k for k, c in enumerate(instance.cranes)}
     used = sorted(set(map(str, schedule["crane"])))
     problems += [f"unknown crane {c}" for c in used if c not in cranes]
-    if len([c for c in used if c in cranes]) > 1:
-        raise UnsupportedProblem(
-            "checking several cranes on shared rails (non-crossing) is not implemented yet"
-        )
     if problems:
         return problems
+    if len(instance.cranes) > 1:
+        if trajectories is None:
+            raise UnsupportedProblem(
+                "several cranes share the rails: checking needs their trajectories"
+            )
+        problems += _rail_problems(instance, schedule, trajectories, tolerance)
     models = list(models) if models is not None else [model_for(c) for c in instance.cranes]
     for crane_id, rows in schedule.groupby(schedule["crane"].astype(str), sort=False):
         problems += _check_crane(
@@ -137,9 +151,227 @@ def _check_crane(
     return problems
 
 
+def _rail_problems(
+    instance: Instance, schedule: pd.DataFrame, trajectories: pd.DataFrame, tol: float
+) -> list[str]:
+    """The yard schedule's trajectories against the instance's rails."""
+    moves = []
+    for m in instance.moves:
+        pick = instance.terminal.locate(m.origin)
+        drop = instance.terminal.locate(m.destination)
+        moves.append((m.id, float(pick[0]), float(drop[0]), float(m.release or 0.0)))
+    jobs = pd.DataFrame(moves, columns=["job", "pick_x", "drop_x", "release"])
+    planned = schedule.set_index(schedule["move"].astype(str))
+    jobs["start"] = [float(planned.loc[j, "pick"]) for j in jobs["job"]]
+    jobs["end"] = [float(planned.loc[j, "end"]) for j in jobs["job"]]
+    jobs["crane"] = [str(planned.loc[j, "crane"]) for j in jobs["job"]]
+    paths = {}
+    for c in instance.cranes:
+        rows = trajectories[trajectories["crane"].astype(str) == c.id]
+        paths[c.id] = (
+            rows["t"].to_numpy(float),
+            rows["x"].to_numpy(float),
+            rows["move"].fillna("").astype(str).to_numpy(),
+        )
+    return trajectory_problems(
+        jobs,
+        paths,
+        starts=[float(c.start[0]) for c in instance.cranes],
+        safety=instance.terminal.safety_distance,
+        speeds=[c.gantry.speed for c in instance.cranes],
+        ranges=[(c.reach.x_min, c.reach.x_max) for c in instance.cranes],
+        tolerance=tol,
+    )
+
+
+def trajectory_problems(
+    jobs: pd.DataFrame,
+    paths: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]],
+    *,
+    starts: Sequence[float],
+    safety: float,
+    speeds: Sequence[float],
+    ranges: Sequence[tuple[float, float]],
+    precedence: Sequence[tuple[str, str]] = (),
+    durations: dict[str, float] | None = None,
+    exact_durations: bool = False,
+    tolerance: float = TOLERANCE,
+) -> list[str]:
+    """Every way crane trajectories on shared rails break the rules.
+
+    Parameters
+    ----------
+    jobs
+        One row per job: ``job`` (id), ``pick_x``, ``drop_x``, ``release`` and,
+        when the schedule has them elsewhere, the claimed ``start``/``end``/``crane``.
+    paths
+        Per crane, in rail order: breakpoint times, positions and the job in
+        progress (``""`` or ``"-1"`` for none). A job is two consecutive points.
+    durations
+        Least (or, with ``exact_durations``, exact) time each job takes.
+    """
+    problems: list[str] = []
+    tol = tolerance
+    ids = [str(j) for j in jobs["job"]]
+    info = {str(r.job): r for r in jobs.itertuples(index=False)}
+    order = list(paths)
+    seen: dict[str, tuple[str, float, float]] = {}
+    for k, crane in enumerate(order):
+        t, x, node = paths[crane]
+        node = np.array([str(v) for v in node], dtype=object)
+        tag = f"crane {crane}"
+        if t.size == 0:
+            problems.append(f"{tag}: empty trajectory")
+            continue
+        if abs(t[0]) > tol or abs(x[0] - starts[k]) > tol:
+            problems.append(f"{tag}: must start at x={starts[k]:g} at t=0")
+        if (np.diff(t) < -tol).any():
+            problems.append(f"{tag}: times go backwards")
+            continue
+        lo, hi = ranges[k]
+        if x.min() < lo - tol or x.max() > hi + tol:
+            problems.append(f"{tag}: leaves its part of the rails [{lo:g}, {hi:g}]")
+        busy = (node[:-1] == node[1:]) & ~np.isin(node[:-1], ("", "-1", "nan"))
+        for p in np.flatnonzero(busy):
+            job = str(node[p])
+            if job in seen:
+                problems.append(f"job {job} is done twice")
+                continue
+            seen[job] = (crane, float(t[p]), float(t[p + 1]))
+            if job not in info:
+                problems.append(f"{tag}: unknown job {job}")
+                continue
+            row = info[job]
+            if abs(x[p] - row.pick_x) > tol or abs(x[p + 1] - row.drop_x) > tol:
+                problems.append(
+                    f"{tag} job {job}: runs from x={x[p]:g} to {x[p + 1]:g}, "
+                    f"not {row.pick_x:g} to {row.drop_x:g}"
+                )
+            if t[p] < row.release - tol:
+                problems.append(f"{tag} job {job}: starts at {t[p]:g}, before its release {row.release:g}")
+            if durations is not None:
+                took, need = t[p + 1] - t[p], durations[job]
+                if took < need - tol or (exact_durations and took > need + tol):
+                    problems.append(f"{tag} job {job}: takes {took:g}, needs {need:g}")
+            for name, value in (("start", t[p]), ("end", t[p + 1]), ("crane", crane)):
+                claimed = getattr(row, name, None)
+                if claimed is None or (isinstance(claimed, float) and math.isnan(claimed)):
+                    continue
+                same = claimed == value if name == "crane" else abs(float(claimed) - value) <= tol
+                if not same:
+                    problems.append(f"{tag} job {job}: the schedule says {name} {claimed}, the trajectory {value}")
+        free = ~busy
+        dt = np.diff(t)
+        dx = np.abs(np.diff(x))
+        fast = free & (dx > speeds[k] * dt + tol)
+        for p in np.flatnonzero(fast):
+            problems.append(
+                f"{tag}: moves {dx[p]:g} in {dt[p]:g} between t={t[p]:g} and {t[p + 1]:g}, "
+                f"faster than {speeds[k]:g} per time unit"
+            )
+    problems += [f"job {j} is never done" for j in ids if j not in seen]
+    for first, second in precedence:
+        if first in seen and second in seen and seen[second][1] < seen[first][2] - tol:
+            problems.append(f"job {second} starts before job {first} ends (precedence)")
+    problems += _crossing_problems(paths, order, safety, tol)
+    return problems
+
+
+def _crossing_problems(paths, order, safety, tol) -> list[str]:
+    """Neighbours closer than the safety distance on any interval between breakpoints."""
+    every = np.unique(np.concatenate([np.asarray(paths[c][0], float) for c in order]))
+    if every.size < 2:
+        every = np.array([every[0] if every.size else 0.0, (every[0] if every.size else 0.0) + 1])
+    a, b = every[:-1], every[1:]
+    mids = (a + b) / 2
+    bodies = []
+    for crane in order:
+        t, x, node = paths[crane]
+        t, x = np.asarray(t, float), np.asarray(x, float)
+        node = np.array([str(v) for v in node], dtype=object)
+        p = np.clip(np.searchsorted(t, mids, side="right") - 1, 0, max(t.size - 2, 0))
+        q = np.minimum(p + 1, t.size - 1)
+        after = mids > t[-1]
+        span = np.where(t[q] > t[p], t[q] - t[p], 1.0)
+
+        def at(tau, p=p, q=q, span=span, t=t, x=x, after=after):
+            value = x[p] + (x[q] - x[p]) * np.clip((tau - t[p]) / span, 0.0, 1.0)
+            return np.where(after, x[-1], value)
+
+        busy = (node[p] == node[q]) & ~np.isin(node[p], ("", "-1", "nan")) & (p != q) & ~after
+        lo_body, hi_body = np.minimum(x[p], x[q]), np.maximum(x[p], x[q])
+        ends = []
+        for tau in (a, b):
+            pos = at(tau)
+            ends.append((np.where(busy, lo_body, pos), np.where(busy, hi_body, pos)))
+        bodies.append(ends)
+    problems = []
+    for k in range(len(order) - 1):
+        for side in range(2):
+            gap = bodies[k + 1][side][0] - bodies[k][side][1]
+            bad = np.flatnonzero(gap < safety - tol)
+            if bad.size:
+                i = int(bad[0])
+                when = (a if side == 0 else b)[i]
+                problems.append(
+                    f"cranes {order[k]} and {order[k + 1]} are {gap[i]:g} apart at t={when:g} "
+                    f"(safety distance {safety:g}) in [{a[i]:g}, {b[i]:g}]"
+                )
+                break
+    return problems
+
+
 def check_schedule(instance: Instance, schedule: pd.DataFrame, **options: object) -> None:
     """Raise :class:`ScheduleError` naming the first broken constraint, if any."""
     problems = schedule_problems(instance, schedule, **options)  # type: ignore[arg-type]
     if problems:
         more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
         raise ScheduleError(problems[0] + more)
+
+
+def gcspet_problems(instance, trajectories: dict, *, tolerance: float = TOLERANCE) -> list[str]:
+    """Every rule a GCSPET schedule breaks (GCSPET.jl's conventions).
+
+    ``instance`` is a :class:`yardopt.io.gcspet.GcspetInstance`, ``trajectories``
+    maps crane id (in rail order) to its ``(x, t, j)`` lines. Jobs take exactly
+    their processing time at their position, no earlier than their arrival; at
+    one position truck jobs go before train jobs and unloading before loading;
+    cranes move at most ``speed`` bays per time unit and keep ``safety`` free
+    bays between them.
+    """
+    ids = [str(int(v)) for v in instance.ids]
+    jobs = pd.DataFrame(
+        {
+            "job": ids,
+            "pick_x": instance.positions.astype(float),
+            "drop_x": instance.positions.astype(float),
+            "release": instance.arrival.astype(float),
+        }
+    )
+    durations = dict(zip(ids, instance.processing.astype(float), strict=True))
+    # the order at one position, derived here again rather than taken from the reader
+    key = {
+        ids[c]: (0 if instance.truck[c] else 1, 1 if instance.loading[c] else 0)
+        for c in range(len(ids))
+    }
+    where = dict(zip(ids, instance.positions.tolist(), strict=True))
+    precedence = [(a, b) for a in ids for b in ids if a != b and where[a] == where[b] and key[a] < key[b]]
+    paths = {
+        str(crane): (np.asarray(t, float), np.asarray(x, float), np.asarray(j).astype(str))
+        for crane, (x, t, j) in trajectories.items()
+    }
+    k = len(paths)
+    if k != instance.n_cranes:
+        return [f"the schedule has {k} cranes, the instance {instance.n_cranes}"]
+    return trajectory_problems(
+        jobs,
+        paths,
+        starts=[float(v) for v in instance.crane_starts],
+        safety=float(instance.safety + 1),
+        speeds=[float(instance.speed)] * k,
+        ranges=[(-np.inf, np.inf)] * k,
+        precedence=precedence,
+        durations=durations,
+        exact_durations=True,
+        tolerance=tolerance,
+    )

@@ -116,7 +116,10 @@ def _range(value: Any, path: str) -> tuple[float, float]:
 
 def _terminal(data: Any) -> Terminal:
     t = _mapping(
-        data, "terminal", ("rails_length",), ("tracks", "lanes", "blocks", "container_height")
+        data,
+        "terminal",
+        ("rails_length",),
+        ("tracks", "lanes", "blocks", "container_height", "safety_distance"),
     )
     tracks = []
     for ti, raw in enumerate(_list(t.get("tracks", []), "terminal.tracks")):
@@ -165,6 +168,8 @@ def _terminal(data: Any) -> Terminal:
     extra = {}
     if "container_height" in t:
         extra["container_height"] = _number(t["container_height"], "terminal.container_height")
+    if "safety_distance" in t:
+        extra["safety_distance"] = _number(t["safety_distance"], "terminal.safety_distance")
     return _build(
         "terminal",
         Terminal,
@@ -468,6 +473,8 @@ def instance_to_dict(instance: Instance, *, moves_csv: str | None = None) -> dic
         "rails_length": _num(t.rails_length),
         "container_height": _num(t.container_height),
     }
+    if t.safety_distance is not None:
+        terminal["safety_distance"] = _num(t.safety_distance)
     terminal["tracks"] = [
         {
             "id": tr.id,

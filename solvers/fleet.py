@@ -1,0 +1,299 @@
+"""Several cranes on one pair of rails: zones, greedy sequences, late acceptance.
+
+The ``fleet`` solver decides which crane takes which move and in what order,
+and times the plan interference-free (:mod:`yardopt.interference`).
+
+1. Zones. The rails are cut into one contiguous zone per crane with equal
+   work (service plus cheapest travel), in rail order, so neighbours rarely
+   meet: the zone partition terminals use for yard cranes (Ng 2005, EJOR 164)
+   and the classic start for quay crane scheduling (Bierwirth & Meisel 2009).
+   Moves at one position stay together, so their precedences stay on one crane.
+2. Sequences. Each crane orders its zone greedily (the move it can start
+   soonest next, release times counted), repaired to respect precedences;
+   the terminal's arrival order is the other start, and the better one is kept.
+3. Late-acceptance hill climbing (Burke & Bykov 2017, EJOR 258) over the whole
+   plan: relocate a move to any crane and position (this is what moves zone
+   borders), swap two moves, or reverse a short stretch; every candidate is
+   timed by the same dispatch that the evaluator realises. Late acceptance has
+   one parameter, the history length, and is robust to it.
+
+Zones alone are interference-free only when cranes never need each other's
+space; the search, timing every plan with the non-crossing dispatch, decides
+when crossing a border pays for the waiting it causes.
+"""
+
+from __future__ import annotations
+
+import heapq
+import time
+from collections.abc import Sequence
+from typing import ClassVar
+
+import numpy as np
+
+from solvers import Callback, StoppingCriterion, Tracker, finish
+from solvers.stop import MaxIterations
+from solvers.fleet_kernels import (
+    EMPTY_TRAVEL,
+    INFEASIBLE,
+    LATENESS,
+    MAKESPAN,
+    MAKESPAN_WAITING,
+    TRUCK_WAITING,
+    late_acceptance,
+    plan_cost,
+)
+from yardopt.errors import UnsupportedProblem
+from yardopt.interference import precedence_csr
+from yardopt.problem import Problem
+from yardopt.result import Result
+
+_CODES = {
+    "makespan": MAKESPAN,
+    "makespan_waiting": MAKESPAN_WAITING,
+    "truck_waiting": TRUCK_WAITING,
+    "lateness": LATENESS,
+    "empty_travel": EMPTY_TRAVEL,
+}
+Routes = tuple[tuple[int, ...], ...]
+
+
+def zones(problem: Problem) -> list[list[int]]:
+    """Moves per crane: contiguous stretches of the rails with equal work.
+
+    Moves are sorted by the middle of their pick-to-drop range; cuts fall only
+    between different positions, and a move goes to its zone's crane if that
+    crane can serve it, else to the nearest crane that can.
+    """
+    k = problem.n_cranes
+    nodes = np.arange(1, problem.n_nodes)
+    if problem.pick_x.size:
+        centre = (problem.pick_x[1:] + problem.drop_x[1:]) / 2
+    else:
+        centre = nodes.astype(float)
+    travel = problem.travel.astype(float)
+    travel[:, np.arange(problem.n_nodes), np.arange(problem.n_nodes)] = np.inf
+    work = problem.service.min(axis=0)[1:] + travel[:, :, 1:].min(axis=1).min(axis=0)
+    order = nodes[np.argsort(centre, kind="stable")]
+    share = work[order - 1].cumsum() / max(work.sum(), 1e-9)
+    zone = np.minimum((share * k - 1e-9).astype(int), k - 1)
+    # a position is never split: every move there joins the first one's zone
+    pos = centre[order - 1]
+    for i in range(1, order.size):
+        if pos[i] == pos[i - 1]:
+            zone[i] = zone[i - 1]
+    out: list[list[int]] = [[] for _ in range(k)]
+    for node, z in zip(order, zone, strict=True):
+        able = np.flatnonzero(problem.eligible[:, node])
+        crane = int(z) if problem.eligible[z, node] else int(able[np.argmin(np.abs(able - z))])
+        out[crane].append(int(node))
+    return out
+
+
+def respect_precedence(route: Sequence[int], pairs: np.ndarray) -> list[int]:
+    """``route`` reordered as little as needed so its own precedences hold (a stable
+    topological sort keyed by position)."""
+    rank = {node: i for i, node in enumerate(route)}
+    preds: dict[int, set[int]] = {node: set() for node in route}
+    succs: dict[int, list[int]] = {node: [] for node in route}
+    for a, b in pairs.tolist():
+        if a in rank and b in rank:
+            preds[b].add(a)
+            succs[a].append(b)
+    ready = [(rank[v], v) for v in route if not preds[v]]
+    heapq.heapify(ready)
+    out = []
+    while ready:
+        _, v = heapq.heappop(ready)
+        out.append(v)
+        for w in succs[v]:
+            preds[w].discard(v)
+            if not preds[w]:
+                heapq.heappush(ready, (rank[w], w))
+    if len(out) != len(route):
+        raise UnsupportedProblem("the precedences between moves contain a cycle")
+    return out
+
+
+def greedy_order(problem: Problem, crane: int, nodes: Sequence[int]) -> list[int]:
+    """The crane's moves, next always the one it can start soonest (release counted)."""
+    travel, service, release = problem.travel[crane], problem.service[crane], problem.release
+    todo = list(nodes)
+    current, clock, out = 0, 0, []
+    while todo:
+        cand = np.asarray(todo)
+        pick = np.maximum(clock + travel[current, cand], release[cand])
+        best = int(cand[np.lexsort((cand, travel[current, cand], pick))[0]])
+        clock = int(max(clock + travel[current, best], release[best]) + service[best])
+        out.append(best)
+        todo.remove(best)
+        current = best
+    return out
+
+
+def arrival_order(problem: Problem, nodes: Sequence[int]) -> list[int]:
+    """The moves by release time, ties by position along the rails, then file order."""
+    nodes = np.asarray(nodes, np.int64)
+    if nodes.size == 0:
+        return []
+    x = problem.pick_x[nodes] if problem.pick_x.size else nodes.astype(float)
+    return [int(v) for v in nodes[np.lexsort((nodes, x, problem.release[nodes]))]]
+
+
+class _Plan:
+    """The arrays the kernels need for one problem."""
+
+    def __init__(self, problem: Problem) -> None:
+        if problem.rails is None:
+            raise UnsupportedProblem("fleet needs a problem with rails (several cranes)")
+        rails = problem.rails
+        self.problem = problem
+        self.ptr, self.idx = precedence_csr(problem.n_nodes, problem.precedence)
+        self.objective = _CODES[problem.objective]
+        self.args = (
+            problem.travel,
+            problem.service,
+            problem.release,
+            problem.due,
+            problem.truck_moves.astype(np.int64),
+            self.ptr,
+            self.idx,
+            np.asarray(problem.pick_x, float),
+            np.asarray(problem.drop_x, float),
+            np.asarray(rails.start_x, float),
+            float(rails.safety),
+            float(rails.speed),
+            self.objective,
+            float(problem.waiting_weight),
+        )
+        self.width = problem.n_moves + 1
+
+    def pack(self, routes: Sequence[Sequence[int]]) -> tuple[np.ndarray, np.ndarray]:
+        packed = np.zeros((self.problem.n_cranes, self.width), np.int64)
+        lengths = np.zeros(self.problem.n_cranes, np.int64)
+        for k, route in enumerate(routes):
+            packed[k, : len(route)] = route
+            lengths[k] = len(route)
+        return packed, lengths
+
+    def cost(self, routes: Sequence[Sequence[int]]) -> float:
+        packed, lengths = self.pack(routes)
+        scratch = np.zeros_like(packed), np.zeros_like(packed)
+        return float(plan_cost(packed, lengths, *self.args, *scratch))
+
+
+def _unpack(routes: np.ndarray, lengths: np.ndarray) -> Routes:
+    return tuple(tuple(int(v) for v in routes[k, : lengths[k]]) for k in range(routes.shape[0]))
+
+
+class Fleet:
+    """The ``fleet`` solver; see the module docstring.
+
+    Parameters
+    ----------
+    history
+        Late acceptance's history length (default: ``max(50, 5 n)``).
+    chunk
+        Steps per compiled call; the clock and Ctrl-C are looked at between calls
+        (``max_iterations`` counts these calls).
+    """
+
+    name: ClassVar[str] = "fleet"
+    description: ClassVar[str] = (
+        "several cranes: zones, greedy orders, late acceptance, interference-aware timing"
+    )
+    supports: ClassVar[frozenset[str]] = frozenset(
+        {"release_times", "multi_crane", "interference", "precedence", "warm_start"}
+    )
+    objectives: ClassVar[tuple[str, ...]] = tuple(_CODES)
+    stochastic: ClassVar[bool] = True
+
+    def __init__(self, history: int | None = None, chunk: int = 2000) -> None:
+        if history is not None and history < 1:
+            raise UnsupportedProblem("fleet: history must be >= 1")
+        if chunk < 1:
+            raise UnsupportedProblem("fleet: chunk must be >= 1")
+        self.history = history
+        self.chunk = chunk
+
+    @classmethod
+    def prepare(cls) -> None:
+        """Compile the kernels on a tiny problem (cached on disk by numba)."""
+        from yardopt.io.gcspet import GcspetInstance
+
+        tiny = GcspetInstance(
+            "warm-up", np.array([1, 4]), np.arange(3), np.array([1, 3, 5]),
+            np.array([True, False, False]), np.array([3, 4, 5]), np.array([False, True, False]),
+            np.array([2, 0, 0]),
+        ).problem()  # fmt: skip
+        stop = MaxIterations(1)
+        stop.start()
+        cls(chunk=10).solve(tiny, stop=stop, seed=0)
+
+    def initial(self, problem: Problem) -> Routes:
+        """The better of zones + greedy orders and zones + arrival order."""
+        plan = _Plan(problem)
+        split = zones(problem)
+        best, best_cost = None, INFEASIBLE
+        for build in (
+            lambda k, nodes: greedy_order(problem, k, nodes),
+            lambda k, nodes: arrival_order(problem, nodes),
+        ):
+            routes = tuple(
+                tuple(respect_precedence(build(k, nodes), problem.precedence))
+                for k, nodes in enumerate(split)
+            )
+            cost = plan.cost(routes)
+            if cost < best_cost:
+                best, best_cost = routes, cost
+        if best is None:
+            raise UnsupportedProblem("fleet: no starting plan respects the precedences")
+        return best
+
+    def solve(
+        self,
+        problem: Problem,
+        *,
+        stop: StoppingCriterion,
+        seed: int = 0,
+        warm_start: Sequence[Sequence[int]] | None = None,
+        callbacks: Sequence[Callback] = (),
+    ) -> Result:
+        started = time.perf_counter()
+        rng = np.random.default_rng(seed)
+        plan = _Plan(problem)
+        tracker = Tracker(self.name, callbacks)
+        start = self.initial(problem)
+        if warm_start is not None and plan.cost(warm_start) < plan.cost(start):
+            start = tuple(tuple(r) for r in warm_start)
+        routes, lengths = plan.pack(start)
+        best = plan.cost(start)
+        best_routes = start
+        tracker.offer(best, 0)
+        size = self.history or max(50, 5 * problem.n_moves)
+        history = np.full(size, best)
+        cursor, steps, reason = 0, 0, "completed"
+        try:
+            while problem.n_moves > 1 and not stop(best):
+                uniforms = rng.random((self.chunk, 4))
+                _, found, b_routes, b_lengths, cursor = late_acceptance(
+                    routes, lengths, history, cursor, uniforms, problem.eligible, *plan.args
+                )
+                steps += self.chunk
+                if found < best:
+                    best, best_routes = found, _unpack(b_routes, b_lengths)
+                    tracker.offer(best, steps)
+            reason = getattr(stop, "reason", "completed")
+        except KeyboardInterrupt:
+            reason = "interrupted"
+        return finish(
+            self.name,
+            problem,
+            best_routes,
+            started,
+            tracker,
+            stop_reason=reason,
+            message=f"late acceptance, history {size}, {steps} steps",
+            iterations=steps,
+            seed=seed,
+        )

@@ -1,0 +1,174 @@
+"""Compiled kernels of the multi-crane search (numba): scoring and late acceptance.
+
+Plans are ``(K, n)`` arrays of 1-based nodes with a length per crane. The
+timing is :func:`yardopt.interference.dispatch_kernel`, the same list
+scheduling the evaluator realises, so the search optimises what is reported.
+Random numbers come in as arrays from the caller's seeded generator.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from yardopt.interference import dispatch_kernel
+
+#: Objective codes shared with :mod:`solvers.fleet`.
+MAKESPAN, MAKESPAN_WAITING, TRUCK_WAITING, LATENESS, EMPTY_TRAVEL = range(5)
+INFEASIBLE = 1e300
+
+
+@njit(cache=True)
+def _arcs(routes, lengths, travel, service, arc_travel, arc_service):
+    for k in range(routes.shape[0]):
+        prev = 0
+        for p in range(lengths[k]):
+            j = routes[k, p]
+            arc_travel[k, p] = travel[k, prev, j]
+            arc_service[k, p] = service[k, j]
+            prev = j
+
+
+@njit(cache=True)
+def plan_cost(
+    routes, lengths, travel, service, release, due, truck, pred_ptr, pred_idx,
+    pick_x, drop_x, start_x, safety, speed, objective, weight, arc_travel, arc_service,
+):  # fmt: skip
+    """The objective of a plan under the interference-aware dispatch (``INFEASIBLE``
+    when its orders contradict the precedences)."""
+    _arcs(routes, lengths, travel, service, arc_travel, arc_service)
+    if objective == EMPTY_TRAVEL:
+        total = 0.0
+        for k in range(routes.shape[0]):
+            for p in range(lengths[k]):
+                total += arc_travel[k, p]
+        return total
+    empty = np.zeros(0, np.int64)
+    start, end, _, _, _, ok = dispatch_kernel(
+        routes, lengths, arc_travel, arc_service, release, release, pred_ptr, pred_idx,
+        pick_x, drop_x, start_x, safety, speed, empty,
+    )  # fmt: skip
+    if not ok:
+        return INFEASIBLE
+    makespan, waiting, late = 0.0, 0.0, 0.0
+    for j in range(1, release.shape[0]):
+        makespan = max(makespan, end[j])
+        if truck[j] == 1:
+            waiting += start[j] - release[j]
+        elif truck[j] == 2:
+            waiting += end[j] - release[j]
+        late += max(end[j] - due[j], 0)
+    if objective == MAKESPAN_WAITING:
+        return makespan + weight * waiting
+    if objective == TRUCK_WAITING:
+        return waiting
+    if objective == LATENESS:
+        return late
+    return makespan
+
+
+@njit(cache=True)
+def _remove(routes, lengths, k, p):
+    node = routes[k, p]
+    for q in range(p, lengths[k] - 1):
+        routes[k, q] = routes[k, q + 1]
+    lengths[k] -= 1
+    return node
+
+
+@njit(cache=True)
+def _insert(routes, lengths, k, p, node):
+    for q in range(lengths[k], p, -1):
+        routes[k, q] = routes[k, q - 1]
+    routes[k, p] = node
+    lengths[k] += 1
+
+
+@njit(cache=True)
+def late_acceptance(
+    routes, lengths, history, cursor, uniforms, eligible,
+    travel, service, release, due, truck, pred_ptr, pred_idx,
+    pick_x, drop_x, start_x, safety, speed, objective, weight,
+):  # fmt: skip
+    """``uniforms.shape[0]`` steps of late-acceptance hill climbing (Burke & Bykov 2017).
+
+    A step relocates one move (to any eligible crane and position), swaps two moves,
+    or reverses a stretch of one crane's order; the result is kept when it is no
+    worse than the current plan or than the plan ``len(history)`` steps ago. Works
+    in place on ``routes``/``lengths``; returns the current cost, the best cost,
+    the best plan and the history cursor.
+    """
+    n_cranes, width = routes.shape
+    arc_travel = np.zeros((n_cranes, width), np.int64)
+    arc_service = np.zeros((n_cranes, width), np.int64)
+    args = (travel, service, release, due, truck, pred_ptr, pred_idx, pick_x, drop_x,
+            start_x, safety, speed, objective, weight, arc_travel, arc_service)  # fmt: skip
+    current = plan_cost(routes, lengths, *args)
+    best = current
+    best_routes = routes.copy()
+    best_lengths = lengths.copy()
+    trial = routes.copy()
+    trial_len = lengths.copy()
+    total = 0
+    for k in range(n_cranes):
+        total += lengths[k]
+    cranes = np.empty(n_cranes, np.int64)
+    for step in range(uniforms.shape[0]):
+        u = uniforms[step]
+        trial[:, :] = routes
+        trial_len[:] = lengths
+        # the move's crane and position, uniformly over all moves
+        flat = min(int(u[1] * total), total - 1)
+        a = 0
+        while flat >= trial_len[a]:
+            flat -= trial_len[a]
+            a += 1
+        p = flat
+        kind = u[0]
+        if kind < 0.5:
+            node = _remove(trial, trial_len, a, p)
+            count = 0
+            for k in range(n_cranes):
+                if eligible[k, node]:
+                    cranes[count] = k
+                    count += 1
+            b = cranes[min(int(u[2] * count), count - 1)]
+            q = min(int(u[3] * (trial_len[b] + 1)), trial_len[b])
+            if b == a and q == p:
+                continue
+            _insert(trial, trial_len, b, q, node)
+        elif kind < 0.8:
+            other = min(int(u[2] * total), total - 1)
+            b = 0
+            while other >= trial_len[b]:
+                other -= trial_len[b]
+                b += 1
+            q = other
+            x, y = trial[a, p], trial[b, q]
+            if x == y or not eligible[a, y] or not eligible[b, x]:
+                continue
+            trial[a, p], trial[b, q] = y, x
+        else:
+            if trial_len[a] < 2:
+                continue
+            q = min(int(u[2] * trial_len[a]), trial_len[a] - 1)
+            lo, hi = min(p, q), max(p, q)
+            if hi - lo > 12:  # short stretches: sweeps turn, they are not rebuilt
+                hi = lo + 12
+            while lo < hi:
+                trial[a, lo], trial[a, hi] = trial[a, hi], trial[a, lo]
+                lo += 1
+                hi -= 1
+        cost = plan_cost(trial, trial_len, *args)
+        slot = cursor % history.shape[0]
+        if cost <= current or cost <= history[slot]:
+            routes[:, :] = trial
+            lengths[:] = trial_len
+            current = cost
+            if cost < best:
+                best = cost
+                best_routes[:, :] = trial
+                best_lengths[:] = trial_len
+        history[slot] = current
+        cursor += 1
+    return current, best, best_routes, best_lengths, cursor

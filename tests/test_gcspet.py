@@ -1,0 +1,121 @@
+"""GCSPET files: reading, writing, the generator, and the CLI on them."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import cli
+from tests.conftest import DATA
+from yardopt.errors import ModelError
+from yardopt.generate import GCSPET_LARGE, GCSPET_SMALL, gcspet
+from yardopt.io.gcspet import read_gcspet, read_sched, sched_text, write_dat, write_sched
+from yardopt.validate import gcspet_problems
+
+GCSPET = DATA / "gcspet"
+
+
+def test_the_brief_example_round_trips(tmp_path):
+    inst, paths = read_sched(GCSPET / "example.sched")
+    assert sched_text(inst, paths) == (GCSPET / "example.sched").read_text()
+    write_sched(tmp_path / "again.sched", inst, paths)
+    again, paths_again = read_sched(tmp_path / "again.sched")
+    assert (again.ids == inst.ids).all() and list(paths_again) == [0, 1, 2, 3]
+    assert gcspet_problems(inst, paths) == []
+
+
+def test_dat_and_sched_describe_the_same_jobs():
+    dat = read_gcspet(GCSPET / "example.dat")
+    sched, _ = read_sched(GCSPET / "example.sched")
+    # the same columns; the .sched adds ids, the .dat numbers its columns from 0
+    for field in ("positions", "processing", "truck", "loading", "arrival"):
+        assert (getattr(dat, field) == getattr(sched, field)).all()
+    assert dat.ids.tolist() == list(range(10)) and not dat.has_ids and sched.has_ids
+
+
+def test_problem_from_the_example():
+    inst = read_gcspet(GCSPET / "example.dat")
+    p = inst.problem()
+    assert p.n_cranes == 4 and p.n_moves == 10 and p.objective == "makespan_waiting"
+    assert p.rails.safety == 2 and p.rails.speed == 1
+    # the rails run on past the bays: every crane can reach every bay
+    assert p.eligible.all()
+    assert p.rails.low[0] == 1 - 6 and p.rails.high[-1] == 10 + 6
+    # job at bay 9: truck unload (5) before train unload (8) before train load (9)
+    pairs = {tuple(v) for v in p.precedence.tolist()}
+    assert {(8, 9), (8, 10), (9, 10)} <= pairs and (10, 9) not in pairs
+    assert p.travel[0, 0, 3] == abs(2 - 3)
+
+
+@pytest.mark.parametrize(
+    "name, message",
+    [
+        ("short_row", "line 4 (job positions): has 2 values, expected 3"),
+        ("not_integer", "line 4 (job positions): expected comma-separated integers"),
+        ("bad_type", "line 5 (job types): values must be 1 or 2"),
+        ("zero_processing", "processing times: must be > 0"),
+        ("truncated", "too few lines"),
+        ("crane_count", "line 3 (crane start positions): has 1 values, expected 2"),
+        ("cranes_too_close", "crane start positions: cranes must be listed in rail order"),
+    ],
+)
+def test_bad_files_are_named_with_the_line(name, message, capsys):
+    path = GCSPET / "bad" / f"{name}.dat"
+    with pytest.raises(ModelError) as err:
+        read_gcspet(path)
+    assert str(path) in str(err.value) and message in str(err.value)
+    assert cli.main(["solve", str(path)]) == 2
+    out = capsys.readouterr()
+    assert "Traceback" not in out.err and len(out.err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("jobs, cranes", [GCSPET_SMALL[0], GCSPET_SMALL[-1], GCSPET_LARGE[-1]])
+def test_generator_follows_the_published_distributions(jobs, cranes):
+    inst = gcspet(jobs, cranes, 0.4, seed=3)
+    again = gcspet(jobs, cranes, 0.4, seed=3)
+    assert (inst.positions == again.positions).all() and (inst.arrival == again.arrival).all()
+    assert inst.n_jobs == jobs and inst.n_cranes == cranes
+    assert inst.processing.min() >= 3 and inst.processing.max() <= 10
+    assert int(inst.truck.sum()) == round(0.4 * jobs)
+    assert (inst.arrival[~inst.truck] == 0).all()
+    latest = inst.processing.sum() // cranes
+    assert inst.arrival[inst.truck].min() >= 1 and inst.arrival[inst.truck].max() <= latest
+    assert np.bincount(inst.positions).max() <= 2 and inst.positions.min() >= 1
+    assert inst.positions.max() <= jobs
+    step = round(jobs / cranes)
+    assert (np.diff(inst.crane_starts) == step).all()
+    # a second job at a position loads, after the first unloads
+    for bay in np.flatnonzero(np.bincount(inst.positions) == 2):
+        at = np.flatnonzero(inst.positions == bay)
+        assert inst.loading[at].tolist() == [False, True]
+    assert gcspet(jobs, cranes, 0.4, seed=4).positions.tolist() != inst.positions.tolist()
+
+
+def test_cli_solves_a_dat_into_a_valid_sched(tmp_path, capsys):
+    dat, sched = tmp_path / "g.dat", tmp_path / "g.sched"
+    assert cli.main(["generate", "gcspet", "--moves", "12", "--cranes", "3", "--out", str(dat)]) == 0
+    assert read_gcspet(dat).n_cranes == 3
+    args = ["solve", str(dat), "--solver", "fleet", "--time-limit", "1", "--out", str(sched), "-q"]
+    assert cli.main(args) == 0
+    assert cli.main(["validate", str(dat), "--schedule", str(sched)]) == 0
+    assert "valid schedule" in capsys.readouterr().out
+    # move one job's processing point by a bay: the validator must say so
+    inst, paths = read_sched(sched)
+    crane = next(c for c, (_, _, j) in paths.items() if (j >= 0).any())
+    x, t, j = paths[crane]
+    busy = int(np.flatnonzero(j >= 0)[0])
+    x = x.copy()
+    x[busy] += 1
+    paths[crane] = (x, t, j)
+    write_sched(sched, inst, paths)
+    assert cli.main(["validate", str(dat), "--schedule", str(sched)]) == 1
+    assert "INVALID" in capsys.readouterr().out
+
+
+def test_sched_of_another_instance_is_refused(tmp_path, capsys):
+    other = gcspet(10, 4, 0.5, seed=9)
+    write_dat(tmp_path / "other.dat", other)
+    code = cli.main(
+        ["validate", str(tmp_path / "other.dat"), "--schedule", str(GCSPET / "example.sched")]
+    )
+    assert code == 1 and "not" in capsys.readouterr().out

@@ -1,0 +1,595 @@
+"""Several cranes on one pair of rails: non-crossing timing with a safety distance.
+
+Cranes are numbered in their order along the rails (x). Adjacent cranes keep
+at least ``Rails.safety`` between their gantry positions at every instant; so
+cranes ``u < w`` keep ``safety * (w - u)``. While it serves a move a crane's
+gantry sweeps from the move's pick x to its drop x; its *body* for that time
+is the whole range ``[min, max]`` (the real path within it depends on the
+motion profile, so the check is conservative). Between moves a crane moves
+freely at up to ``Rails.speed`` and can be pushed out of the way.
+
+Timing a plan (routes per crane) happens in two stages, both exact in integer
+time units:
+
+1. :func:`dispatch` (list scheduling). Moves are started one at a time, each
+   as early as its crane, its release time, its predecessors and every move
+   already started on another crane allow. For such a pair ``i`` (first, crane
+   ``u``) and ``j`` (crane ``w``) whose bodies would come closer than
+   ``safety * |u - w|``, ``j`` may start only once both cranes can have made
+   room: ``s_j >= e_i + d / speed``, where ``d`` is the larger of the two
+   cranes' clearance distances. This pairwise condition is necessary for any
+   trajectory (Guo, Cheng, Wang & Boysen 2018, IJPR 56(16), Sec. 3; the same
+   travel-time-dependent conflicts as Bierwirth & Meisel 2009 for quay cranes),
+   so the CP-SAT model built on it gives valid lower bounds.
+2. :func:`realise` (trajectories). Given the start times, the pointwise lowest
+   trajectory of each crane, left to right, is the smallest speed-limited
+   function above its left neighbour's body plus the safety distance that
+   passes through its own moves: a forward and a backward pass on the time
+   grid (a distance transform). It exists exactly when the timing can be
+   carried out. Cranes then move, right to left, as directly as they can
+   toward their next move inside that corridor. When a timing cannot be
+   realised (a push cascading over three cranes), the move that would be
+   squeezed is delayed and the plan re-timed.
+
+The result is a :class:`Timing`: start/end per node, the interference wait of
+each move, and piecewise-linear trajectories (``t``, ``x``, ``node``) per crane.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from yardopt.errors import ModelError, ScheduleError
+
+#: Rounding slack for positions (metres or bays).
+EPS = 1e-6
+#: How many delay-and-retime rounds :func:`schedule` tries before giving up.
+MAX_REPAIRS = 500
+
+
+@dataclass(frozen=True, eq=False)
+class Rails:
+    """Where the cranes may be: the rails' reach per crane and the safety distance.
+
+    Parameters
+    ----------
+    start_x
+        ``(K,)`` gantry position of each crane at time 0, increasing.
+    safety
+        Least distance between the gantry positions of adjacent cranes.
+    speed
+        Gantry speed for clearance moves, in x units per time unit.
+    x_min, x_max
+        ``(K,)`` the part of the rails each crane may use. The effective ranges
+        (:attr:`low`, :attr:`high`) also leave room for the cranes beside it.
+    """
+
+    start_x: np.ndarray
+    safety: float
+    speed: float
+    x_min: np.ndarray
+    x_max: np.ndarray
+
+    def __post_init__(self) -> None:
+        start = np.asarray(self.start_x, float)
+        k = start.size
+        lo = np.broadcast_to(np.asarray(self.x_min, float), (k,)).copy()
+        hi = np.broadcast_to(np.asarray(self.x_max, float), (k,)).copy()
+        if not np.isfinite(self.safety) or self.safety < 0:
+            raise ModelError("safety_distance", f"must be >= 0, got {self.safety}")
+        if not np.isfinite(self.speed) or self.speed <= 0:
+            raise ModelError("speed", f"must be > 0, got {self.speed}")
+        if k > 1 and (np.diff(start) < self.safety - EPS).any():
+            bad = int(np.flatnonzero(np.diff(start) < self.safety - EPS)[0])
+            raise ModelError(
+                f"cranes[{bad + 1}].start",
+                f"x {start[bad + 1]:g} is closer than the safety distance {self.safety:g} "
+                f"to crane {bad} at {start[bad]:g} (cranes are listed in rail order)",
+            )
+        for c in range(1, k):  # room for the neighbours on each side
+            lo[c] = max(lo[c], lo[c - 1] + self.safety)
+        for c in range(k - 2, -1, -1):
+            hi[c] = min(hi[c], hi[c + 1] - self.safety)
+        if ((start < lo - EPS) | (start > hi + EPS)).any():
+            bad = int(np.flatnonzero((start < lo - EPS) | (start > hi + EPS))[0])
+            raise ModelError(
+                f"cranes[{bad}].start",
+                f"x {start[bad]:g} is outside the crane's usable rails "
+                f"[{lo[bad]:g}, {hi[bad]:g}]",
+            )
+        for name, value in (("start_x", start), ("low", lo), ("high", hi)):
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+
+    @property
+    def n_cranes(self) -> int:
+        return int(self.start_x.size)
+
+    def can_hold(self, crane: int, lo: float, hi: float) -> bool:
+        """Whether ``crane`` can sweep ``[lo, hi]`` with room for its neighbours."""
+        return self.low[crane] - EPS <= lo and hi <= self.high[crane] + EPS  # type: ignore[attr-defined]
+
+
+@dataclass(frozen=True, eq=False)
+class Timing:
+    """An interference-free timing of a multi-crane plan (integer time units).
+
+    Attributes
+    ----------
+    start, end
+        ``(N,)`` when each node's move starts (the pick) and ends; node 0 unused.
+    free_start
+        ``(N,)`` the start the crane, release and precedence alone would allow:
+        ``start - free_start`` is the move's interference wait.
+    order
+        Nodes in the order they were dispatched.
+    trajectories
+        Per crane, arrays ``(t, x, node)``: the gantry position at breakpoints,
+        linear in between; ``node`` is the move in progress (-1 none).
+    repairs
+        How many delay-and-retime rounds realisation needed.
+    """
+
+    start: np.ndarray
+    end: np.ndarray
+    free_start: np.ndarray
+    crane: np.ndarray
+    order: np.ndarray
+    trajectories: tuple[tuple[np.ndarray, np.ndarray, np.ndarray], ...]
+    repairs: int = 0
+
+    @property
+    def makespan(self) -> int:
+        return int(self.end[1:].max()) if self.end.size > 1 else 0
+
+    @property
+    def interference_wait(self) -> np.ndarray:
+        return self.start - self.free_start
+
+
+# --------------------------------------------------------------------------- kernels
+
+
+@njit(cache=True)
+def _clearance(u, w, exit_i, lo_i, hi_i, entry_j, lo_j, hi_j, safety):
+    """Distance the cranes must cover between ``i`` ending on ``u`` and ``j`` starting
+    on ``w``, or -1 when their bodies never come too close."""
+    gap = safety * abs(w - u)
+    if u < w:
+        if hi_i + gap <= lo_j + 1e-9:
+            return -1.0
+        d = max(exit_i - (lo_j - gap), (hi_i + gap) - entry_j, 0.0)
+        if w - u > 1:  # a crane in between must get from right of i to left of j
+            d = max(d, hi_i + gap - lo_j)
+        return d
+    if hi_j + gap <= lo_i + 1e-9:
+        return -1.0
+    d = max((hi_j + gap) - exit_i, entry_j - (lo_i - gap), 0.0)
+    if u - w > 1:
+        d = max(d, hi_j + gap - lo_i)
+    return d
+
+
+@njit(cache=True)
+def _ticks(distance, speed):
+    if distance <= 1e-9:
+        return 0
+    return int(np.ceil(distance / speed - 1e-9))
+
+
+@njit(cache=True)
+def dispatch_kernel(
+    routes,
+    lengths,
+    arc_travel,
+    arc_service,
+    release,
+    true_release,
+    pred_ptr,
+    pred_idx,
+    pick_x,
+    drop_x,
+    start_x,
+    safety,
+    speed,
+    order,
+):
+    """List scheduling of :func:`dispatch` (see the module docstring).
+
+    ``release`` may include repair delays over ``true_release``, which alone counts
+    toward ``free_start``. ``order`` (length 0 for greedy) fixes the dispatch order; greedily, the crane
+    whose next move can start first goes next (ties to the lower crane index).
+    Returns ``start, end, free_start, crane, dispatched, ok``; ``ok`` is False when
+    the routes contradict the precedences (a deadlock).
+    """
+    n_cranes = routes.shape[0]
+    n = release.shape[0]
+    start = np.zeros(n, np.int64)
+    end = np.zeros(n, np.int64)
+    free = np.zeros(n, np.int64)
+    crane_of = np.full(n, -1, np.int64)
+    pos_of = np.zeros(n, np.int64)
+    for k in range(n_cranes):
+        for p in range(lengths[k]):
+            crane_of[routes[k, p]] = k
+            pos_of[routes[k, p]] = p
+    lo = np.minimum(pick_x, drop_x)
+    hi = np.maximum(pick_x, drop_x)
+    span = max(hi[1:].max(), start_x.max()) - min(lo[1:].min(), start_x.min())
+    horizon = _ticks(span + safety * n_cranes, speed) + 1  # the longest clearance
+    done = np.zeros(n, np.bool_)
+    ptr = np.zeros(n_cranes, np.int64)
+    ready = np.zeros(n_cranes, np.int64)
+    est = np.full(n_cranes, -1, np.int64)  # cached earliest start of the next move
+    dispatched = np.empty(n - 1, np.int64)
+    total = 0
+    for k in range(n_cranes):
+        total += lengths[k]
+    for step in range(total):
+        forced = -1
+        if order.shape[0] > 0:
+            j = order[step]
+            forced = crane_of[j]
+            if forced < 0 or ptr[forced] >= lengths[forced] or routes[forced, ptr[forced]] != j:
+                return start, end, free, crane_of, dispatched[:step], False
+        chosen = -1
+        best = np.iinfo(np.int64).max
+        for k in range(n_cranes):
+            if ptr[k] >= lengths[k] or (forced >= 0 and k != forced):
+                continue
+            j = routes[k, ptr[k]]
+            blocked = False
+            b = max(ready[k] + arc_travel[k, ptr[k]], true_release[j])
+            for q in range(pred_ptr[j], pred_ptr[j + 1]):
+                if not done[pred_idx[q]]:
+                    blocked = True
+                    break
+                b = max(b, end[pred_idx[q]])
+            if blocked:
+                continue
+            free[j] = b
+            b = max(b, release[j])  # a repair delay, not a free start
+            if est[k] < 0:  # a new next move: check it against everything so far
+                e = b
+                for u in range(n_cranes):
+                    if u != k:
+                        d = _clearance(
+                            u, k, start_x[u], start_x[u], start_x[u], pick_x[j], lo[j], hi[j],
+                            safety,
+                        )
+                        if d >= 0:
+                            e = max(e, _ticks(d, speed))
+                for u in range(n_cranes):
+                    if u == k:
+                        continue
+                    # a crane's moves end in route order; none that ended a full rail
+                    # crossing ago can bind, so scan back from the latest
+                    for p in range(ptr[u] - 1, -1, -1):
+                        i = routes[u, p]
+                        if end[i] + horizon <= e:
+                            break
+                        d = _clearance(
+                            u, k, drop_x[i], lo[i], hi[i], pick_x[j], lo[j], hi[j], safety
+                        )
+                        if d >= 0:
+                            e = max(e, end[i] + _ticks(d, speed))
+                est[k] = e
+            value = max(est[k], b)
+            if value < best:
+                best = value
+                chosen = k
+        if chosen < 0 or best == np.iinfo(np.int64).max:
+            return start, end, free, crane_of, dispatched[:step], False
+        k = chosen
+        j = routes[k, ptr[k]]
+        start[j] = best
+        end[j] = best + arc_service[k, ptr[k]]
+        done[j] = True
+        dispatched[step] = j
+        ready[k] = end[j]
+        ptr[k] += 1
+        est[k] = -1
+        for w in range(n_cranes):  # the new move constrains every other crane's next one
+            if w == k or ptr[w] >= lengths[w] or est[w] < 0:
+                continue
+            m = routes[w, ptr[w]]
+            d = _clearance(k, w, drop_x[j], lo[j], hi[j], pick_x[m], lo[m], hi[m], safety)
+            if d >= 0:
+                est[w] = max(est[w], end[j] + _ticks(d, speed))
+    return start, end, free, crane_of, dispatched, True
+
+
+@njit(cache=True)
+def _extent(leg, x, t, horizon, side):
+    """Crane body toward a neighbour at grid point ``t`` on the interval before
+    (``side`` 0) or after (1) it: the leg's range edge while a move is in
+    progress there, else the position at ``t``. NaN when there is no interval."""
+    iv = t - 1 if side == 0 else t
+    if iv < 0 or iv >= horizon:
+        return np.nan
+    if not np.isnan(leg[iv]):
+        return leg[iv]
+    return x[t]
+
+
+@njit(cache=True)
+def realise_kernel(routes, lengths, start, end, pick_x, drop_x, start_x, low, high, safety, speed):
+    """Trajectories on the integer time grid for a fixed timing (:func:`realise`).
+
+    Positions live on grid points; a move in progress occupies its whole range
+    on the open unit intervals it spans, so two cranes may hand over a place at
+    the same instant. Returns ``(x, failed_crane, failed_time, forward)``; ``x``
+    is ``(K, T + 1)`` and ``failed_crane`` is -1 when the timing is realisable.
+    """
+    n_cranes = routes.shape[0]
+    horizon = 1
+    for k in range(n_cranes):
+        if lengths[k] > 0:
+            horizon = max(horizon, end[routes[k, lengths[k] - 1]])
+    pin = np.full((n_cranes, horizon + 1), np.nan)
+    leg_lo = np.full((n_cranes, horizon), np.nan)  # per unit interval (t, t + 1)
+    leg_hi = np.full((n_cranes, horizon), np.nan)
+    lower = np.empty((n_cranes, horizon + 1))
+    x = np.empty((n_cranes, horizon + 1))
+    for k in range(n_cranes):
+        pin[k, 0] = start_x[k]
+        for p in range(lengths[k]):
+            j = routes[k, p]
+            s, e = start[j], end[j]
+            for t in range(s, e + 1):
+                frac = 0.0 if e == s else (t - s) / (e - s)
+                pin[k, t] = pick_x[j] + (drop_x[j] - pick_x[j]) * frac
+            for t in range(s, e):
+                leg_lo[k, t] = min(pick_x[j], drop_x[j])
+                leg_hi[k, t] = max(pick_x[j], drop_x[j])
+    tol = 1e-7
+    # left to right: the lowest trajectory clear of the left neighbour
+    for k in range(n_cranes):
+        g = lower[k]
+        for t in range(horizon + 1):
+            bound = low[k]
+            ok = True
+            if k > 0:
+                for side in range(2):
+                    other = _extent(leg_hi[k - 1], lower[k - 1], t, horizon, side)
+                    if np.isnan(other):
+                        continue
+                    iv = t - 1 if side == 0 else t
+                    if not np.isnan(leg_lo[k, iv]):  # in a move: its range must clear
+                        if leg_lo[k, iv] < other + safety - tol:
+                            ok = False
+                    else:
+                        bound = max(bound, other + safety)
+            if not np.isnan(pin[k, t]):
+                if not ok or bound > pin[k, t] + tol:
+                    return x, k, t, True
+                if t > 0 and g[t - 1] - speed > pin[k, t] + tol:
+                    return x, k, t, True
+                g[t] = pin[k, t]
+            else:
+                if not ok:
+                    return x, k, t, True
+                g[t] = bound if t == 0 else max(bound, g[t - 1] - speed)
+        for t in range(horizon - 1, -1, -1):
+            reach = g[t + 1] - speed
+            if np.isnan(pin[k, t]):
+                g[t] = max(g[t], reach)
+            elif reach > pin[k, t] + tol:
+                return x, k, t, False
+        for t in range(horizon + 1):
+            if np.isnan(pin[k, t]) and g[t] > high[k] + tol:
+                return x, k, t, True
+    # right to left: move toward the next move, inside [lowest, room left by the right]
+    upper = np.empty(horizon + 1)
+    target = np.empty(horizon + 1)
+    neg_lo = np.empty(horizon)
+    neg_x = np.empty(horizon + 1)
+    for k in range(n_cranes - 1, -1, -1):
+        if k < n_cranes - 1:  # mirrored, so _extent gives the right neighbour's low edge
+            for iv in range(horizon):
+                neg_lo[iv] = -leg_lo[k + 1, iv]
+            for t in range(horizon + 1):
+                neg_x[t] = -x[k + 1, t]
+        for t in range(horizon + 1):
+            upper[t] = high[k]
+            if k < n_cranes - 1:
+                for side in range(2):
+                    iv = t - 1 if side == 0 else t
+                    if iv < 0 or iv >= horizon or not np.isnan(leg_lo[k, iv]):
+                        continue
+                    other = -_extent(neg_lo, neg_x, t, horizon, side)
+                    upper[t] = min(upper[t], other - safety)
+            if not np.isnan(pin[k, t]):
+                upper[t] = pin[k, t]
+        for t in range(1, horizon + 1):
+            if np.isnan(pin[k, t]):
+                upper[t] = min(upper[t], upper[t - 1] + speed)
+        for t in range(horizon - 1, -1, -1):
+            if np.isnan(pin[k, t]):
+                upper[t] = min(upper[t], upper[t + 1] + speed)
+        nxt = np.nan  # after its last move a crane stays where it is
+        for t in range(horizon, -1, -1):
+            if not np.isnan(pin[k, t]):
+                nxt = pin[k, t]
+            target[t] = nxt
+        x[k, 0] = start_x[k]
+        for t in range(1, horizon + 1):
+            if not np.isnan(pin[k, t]):
+                x[k, t] = pin[k, t]
+            else:
+                goal = x[k, t - 1] if np.isnan(target[t]) else target[t]
+                step = min(max(goal - x[k, t - 1], -speed), speed)
+                x[k, t] = min(max(x[k, t - 1] + step, lower[k, t]), upper[t])
+    return x, -1, -1, True
+
+
+# --------------------------------------------------------------------------- python side
+
+
+def _pack(routes: Sequence[Sequence[int]], n_cranes: int) -> tuple[np.ndarray, np.ndarray]:
+    lengths = np.array([len(r) for r in routes], np.int64)
+    packed = np.zeros((n_cranes, max(1, int(lengths.max(initial=0)))), np.int64)
+    for k, route in enumerate(routes):
+        packed[k, : len(route)] = route
+    return packed, lengths
+
+
+def precedence_csr(n_nodes: int, pairs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Predecessors of each node in CSR form (``pairs[:, 0]`` before ``pairs[:, 1]``)."""
+    pairs = np.asarray(pairs, np.int64).reshape(-1, 2)
+    order = np.argsort(pairs[:, 1], kind="stable")
+    ptr = np.zeros(n_nodes + 1, np.int64)
+    np.add.at(ptr, pairs[:, 1] + 1, 1)
+    return np.cumsum(ptr), pairs[order, 0].copy()
+
+
+def _compress(x: np.ndarray, routes: Sequence[int], start: np.ndarray, end: np.ndarray):
+    """Breakpoints of one crane's grid trajectory, with each move's start and end."""
+    horizon = x.size - 1
+    times: list[int] = [0]
+    xs: list[float] = [float(x[0])]
+    nodes: list[int] = [-1]
+    cursor = 0
+    spans = [(int(start[j]), int(end[j]), int(j)) for j in routes] + [(horizon, horizon, -1)]
+    for s, e, j in spans:
+        if s > cursor:  # free motion: the points where the slope changes
+            seg = x[cursor : s + 1]
+            slopes = np.diff(seg)
+            turns = np.flatnonzero(np.abs(np.diff(slopes)) > 1e-9) + 1
+            for t in turns:
+                times.append(cursor + int(t))
+                xs.append(float(seg[t]))
+                nodes.append(-1)
+            if j < 0:
+                times.append(s)
+                xs.append(float(x[s]))
+                nodes.append(-1)
+        if j >= 0:
+            times += [s, e]
+            xs += [float(x[s]), float(x[e])]
+            nodes += [j, j]
+            cursor = e
+    return np.array(times, np.int64), np.array(xs), np.array(nodes, np.int64)
+
+
+def schedule(
+    routes: Sequence[Sequence[int]],
+    *,
+    arc_travel: Sequence[Sequence[int]],
+    arc_service: Sequence[Sequence[int]],
+    release: np.ndarray,
+    precedence: np.ndarray,
+    pick_x: np.ndarray,
+    drop_x: np.ndarray,
+    rails: Rails,
+    order: Sequence[int] | None = None,
+    realise: bool = True,
+) -> Timing:
+    """Time a multi-crane plan interference-free (see the module docstring).
+
+    Parameters
+    ----------
+    routes
+        Per crane, its nodes (1-based) in order.
+    arc_travel, arc_service
+        Per crane, per position in its route: the empty travel before the move
+        and the move's own duration (integer units).
+    release
+        ``(N,)`` earliest start per node.
+    precedence
+        ``(P, 2)`` node pairs: the first must end before the second starts.
+    pick_x, drop_x
+        ``(N,)`` gantry position where each move starts and ends.
+    order
+        A dispatch order to replay (e.g. from an exact model); greedy by default.
+    realise
+        Also build trajectories (and repair timings they cannot carry out).
+
+    Raises
+    ------
+    ScheduleError
+        If the routes contradict the precedences, or a timing cannot be repaired.
+    """
+    k = rails.n_cranes
+    packed, lengths = _pack(routes, k)
+    travel, _ = _pack(arc_travel, k)
+    service, _ = _pack(arc_service, k)
+    ptr, idx = precedence_csr(release.size, precedence)
+    base = np.asarray(release, np.int64)
+    rel = base.copy()
+    fixed = np.asarray(order if order is not None else [], np.int64)
+    pick = np.asarray(pick_x, float)
+    drop = np.asarray(drop_x, float)
+    delays: dict[int, int] = {}
+    for repairs in range(MAX_REPAIRS + 1):
+        start, end, free, crane, dispatched, ok = dispatch_kernel(
+            packed, lengths, travel, service, rel, base, ptr, idx, pick, drop,
+            rails.start_x, float(rails.safety), float(rails.speed), fixed,
+        )  # fmt: skip
+        if not ok:
+            raise ScheduleError(
+                "the move orders contradict the precedences (or the dispatch order): "
+                "no crane can start its next move"
+            )
+        if not realise:
+            return Timing(start, end, free, crane, dispatched, (), 0)
+        x, bad_crane, bad_time, forward = realise_kernel(
+            packed, lengths, start, end, pick, drop, rails.start_x,
+            rails.low, rails.high, float(rails.safety), float(rails.speed),
+        )  # fmt: skip
+        if bad_crane < 0:
+            break
+        node = _culprit(packed, lengths, start, end, bad_crane, bad_time, forward)
+        # double the delay on each repeat, but never beyond a full rail crossing
+        delays[node] = min(max(1, 2 * delays.get(node, 0)), _crossing(rails, pick, drop))
+        rel[node] = start[node] + delays[node]
+        fixed = dispatched  # keep the decisions; only the squeezed move moves
+    else:
+        raise ScheduleError(f"could not realise a non-crossing timing in {MAX_REPAIRS} repairs")
+    trajectories = tuple(
+        _compress(x[c], [int(v) for v in routes[c]], start, end) for c in range(k)
+    )
+    return Timing(start, end, free, crane, dispatched, trajectories, repairs)
+
+
+def _crossing(rails: Rails, pick: np.ndarray, drop: np.ndarray) -> int:
+    span = max(pick[1:].max(), drop[1:].max(), rails.start_x.max()) - min(
+        pick[1:].min(), drop[1:].min(), rails.start_x.min()
+    )
+    return max(1, int(np.ceil((span + rails.safety * rails.n_cranes) / rails.speed)))
+
+
+def _culprit(routes, lengths, start, end, crane, t, forward) -> int:
+    """The move to delay when crane ``crane`` is squeezed at time ``t``.
+
+    If its left neighbour is in a move at ``t``, the squeezed crane's own move
+    waits for it to finish; otherwise the neighbour is being pushed by a move
+    still to come on its left, and that move (the soonest one) waits.
+    """
+    def busy(c: int) -> bool:
+        return any(start[j] <= t and end[j] >= t for j in routes[c, : lengths[c]])
+
+    def own() -> int:
+        for p in range(lengths[crane]):
+            j = routes[crane, p]
+            if end[j] >= t:
+                return int(j)
+        return -1
+
+    if forward and crane > 0 and busy(crane - 1) and own() >= 0:
+        return own()
+    best, node = None, -1
+    for c in range(crane):
+        for p in range(lengths[c]):
+            j = routes[c, p]
+            if start[j] >= t and (best is None or start[j] < best):
+                best, node = start[j], int(j)
+    if node < 0:
+        node = own()
+    if node < 0:
+        raise ScheduleError(f"crane {crane} is squeezed at t={t} with no move to delay")
+    return node

@@ -1,0 +1,306 @@
+"""GCSPET files: Guo et al.'s gantry crane instances (``.dat``) and schedules (``.sched``).
+
+The format is the one published with the Julia package GCSPET.jl for Guo,
+Cheng, Wang & Boysen, "Gantry crane scheduling in intermodal rail-road
+container terminals", IJPR 56(16) 2018. An instance is eight lines of
+comma-separated integers::
+
+    jobs / cranes / crane start positions / job positions /
+    job type (1 train, 2 truck) / processing times /
+    move type (1 unloading, 2 loading) / arrival times
+
+A schedule repeats them with a line of job ids after the crane starts (so the
+columns may come in any order), then per crane its id and three trajectory
+lines ``x,...``, ``t,...`` and ``j,...`` (the job in progress, -1 none); the
+crane moves linearly between consecutive points, and a job occupies two
+consecutive points, its start and end. Cranes move one bay per time unit and
+keep one free bay between them (``safety``).
+
+At one position, jobs keep GCSPET.jl's order: truck jobs before train jobs,
+and unloading before loading. The rails are taken to run on past the end
+bays, so any crane can serve any bay while the others park beyond it.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from yardopt.errors import ModelError
+from yardopt.interference import Rails
+from yardopt.io.atomic import atomic_write
+from yardopt.problem import NO_DUE, Problem
+
+#: Number of instance lines after the two counts (without / with the ids line).
+_LINES = ("crane start positions", "job positions", "job types", "processing times",
+          "move types", "arrival times")  # fmt: skip
+#: Suffixes recognised as GCSPET files.
+SUFFIXES = (".dat", ".sched")
+
+Trajectory = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+@dataclass(frozen=True, eq=False)
+class GcspetInstance:
+    """One GCSPET instance: jobs on a line of bays served by non-crossing cranes.
+
+    Attributes
+    ----------
+    ids
+        Job ids in column order (0-based when the file gives none).
+    truck, loading
+        Per job: a truck job (else train), a loading move (else unloading).
+    safety
+        Free bays kept between adjacent cranes (gantry distance ``safety + 1``).
+    """
+
+    name: str
+    crane_starts: np.ndarray
+    ids: np.ndarray
+    positions: np.ndarray
+    truck: np.ndarray
+    processing: np.ndarray
+    loading: np.ndarray
+    arrival: np.ndarray
+    safety: int = 1
+    speed: int = 1
+    has_ids: bool = False
+    crane_ids: tuple[int, ...] = field(default=())
+
+    def __post_init__(self) -> None:
+        n = self.ids.size
+        for name in ("positions", "truck", "processing", "loading", "arrival"):
+            if getattr(self, name).size != n:
+                raise ModelError(name, f"has {getattr(self, name).size} values, expected {n}")
+        if len(set(self.ids.tolist())) != n:
+            raise ModelError("ids", "job ids must be unique")
+        if (self.processing <= 0).any():
+            raise ModelError("processing times", "must be > 0")
+        if (self.arrival < 0).any():
+            raise ModelError("arrival times", "must be >= 0")
+        if (np.diff(self.crane_starts) < self.safety + 1).any():
+            raise ModelError(
+                "crane start positions",
+                f"cranes must be listed in rail order, {self.safety + 1} bays apart or more",
+            )
+        if not self.crane_ids:
+            object.__setattr__(self, "crane_ids", tuple(range(self.crane_starts.size)))
+
+    @property
+    def n_jobs(self) -> int:
+        return int(self.ids.size)
+
+    @property
+    def n_cranes(self) -> int:
+        return int(self.crane_starts.size)
+
+    def precedence(self) -> np.ndarray:
+        """``(P, 2)`` column pairs (0-based) at one position: the first goes first."""
+        pairs = []
+        rank = 2 * (~self.truck).astype(int) + self.loading.astype(int)
+        for i in range(self.n_jobs):
+            for j in range(self.n_jobs):
+                if i != j and self.positions[i] == self.positions[j] and rank[i] < rank[j]:
+                    pairs.append((i, j))
+        return np.array(pairs, np.int64).reshape(-1, 2)
+
+    def problem(self, objective: str = "makespan_waiting", waiting_weight: float = 1.0) -> Problem:
+        """The routing problem: node ``c + 1`` is column ``c``; unit time per bay.
+
+        The default objective is Guo et al.'s: makespan plus total truck sojourn.
+        """
+        k, n = self.n_cranes, self.n_jobs
+        pos = np.concatenate([[0.0], self.positions.astype(float)])
+        travel = np.zeros((k, n + 1, n + 1), np.int64)
+        for c in range(k):
+            origin = pos.copy()
+            origin[0] = self.crane_starts[c]
+            travel[c] = np.abs(origin[:, None] - pos[None, :]) / self.speed
+            travel[c, :, 0] = 0
+        service = np.zeros((k, n + 1), np.int64)
+        service[:, 1:] = self.processing
+        gap = float(self.safety + 1)
+        # the rails run on past the end bays, so every crane can reach every bay while
+        # the others park beyond it
+        room = gap * (k - 1)
+        low = float(min(1, self.positions.min(), self.crane_starts.min())) - room
+        high = float(max(n, self.positions.max(), self.crane_starts.max())) + room
+        rails = Rails(self.crane_starts.astype(float), gap, float(self.speed),
+                      np.full(k, low), np.full(k, high))  # fmt: skip
+        eligible = np.ones((k, n + 1), bool)
+        for c in range(k):
+            eligible[c, 1:] = (pos[1:] >= rails.low[c] - 1e-9) & (pos[1:] <= rails.high[c] + 1e-9)
+        return Problem(
+            name=self.name,
+            travel=travel,
+            service=service,
+            release=np.concatenate([[0], self.arrival]).astype(np.int64),
+            due=np.full(n + 1, NO_DUE, np.int64),
+            eligible=eligible,
+            objective=objective,
+            waiting_weight=waiting_weight,
+            unit=1.0,
+            move_ids=tuple(str(i) for i in self.ids),
+            crane_ids=tuple(str(c) for c in self.crane_ids),
+            truck_moves=np.concatenate([[0], np.where(self.truck, 2, 0)]).astype(np.int8),
+            rails=rails,
+            pick_x=pos,
+            drop_x=pos,
+            precedence=self.precedence() + 1,
+        )
+
+    def lines(self, *, with_ids: bool | None = None) -> list[str]:
+        """The instance lines of a ``.dat`` file (or of a ``.sched``, with ids)."""
+        def row(values: np.ndarray) -> str:
+            return ",".join(str(int(v)) for v in values)
+
+        out = [str(self.n_jobs), str(self.n_cranes), row(self.crane_starts)]
+        if self.has_ids if with_ids is None else with_ids:
+            out.append(row(self.ids))
+        out += [
+            row(self.positions),
+            row(np.where(self.truck, 2, 1)),
+            row(self.processing),
+            row(np.where(self.loading, 2, 1)),
+            row(self.arrival),
+        ]
+        return out
+
+
+def is_gcspet(path: str | Path) -> bool:
+    return Path(path).suffix.lower() in SUFFIXES
+
+
+def _ints(text: str, where: str, *, strip_label: str | None = None) -> np.ndarray:
+    body = text.strip()
+    if strip_label is not None:
+        if not body.startswith(strip_label):
+            raise ModelError(where, f"expected a line starting with {strip_label!r}")
+        body = body[len(strip_label) :].lstrip(",")
+    try:
+        return np.array([int(v) for v in body.split(",") if v.strip() != ""], np.int64)
+    except ValueError:
+        raise ModelError(where, f"expected comma-separated integers, got {text.strip()!r}") from None
+
+
+def _coded(values: np.ndarray, where: str) -> np.ndarray:
+    if not np.isin(values, (1, 2)).all():
+        raise ModelError(where, "values must be 1 or 2")
+    return values == 2
+
+
+def _split(path: Path) -> list[str]:
+    try:
+        text = path.read_text()
+    except OSError as err:
+        raise ModelError("file", f"cannot read: {err.strerror}").in_file(str(path)) from None
+    lines = [re.sub(r"#.*", "", line).strip() for line in text.splitlines()]
+    return [line for line in lines if line]
+
+
+def _instance(lines: list[str], name: str, with_ids: bool) -> tuple[GcspetInstance, int]:
+    if len(lines) < 2 + len(_LINES) + with_ids:
+        raise ModelError("file", "too few lines for a GCSPET instance")
+    n = int(_ints(lines[0], "line 1 (jobs)")[0])
+    k = int(_ints(lines[1], "line 2 (cranes)")[0])
+    if n < 1 or k < 1:
+        raise ModelError("line 1-2", "needs at least one job and one crane")
+    starts = _ints(lines[2], "line 3 (crane start positions)")
+    if starts.size != k:
+        raise ModelError("line 3 (crane start positions)", f"has {starts.size} values, expected {k}")
+    at = 3
+    ids = np.arange(n, dtype=np.int64)
+    if with_ids:
+        ids = _ints(lines[at], "line 4 (job ids)")
+        at += 1
+    cols = []
+    for offset, label in enumerate(_LINES[1:]):
+        line_no = at + offset + 1
+        values = _ints(lines[at + offset], f"line {line_no} ({label})")
+        if values.size != n:
+            raise ModelError(f"line {line_no} ({label})", f"has {values.size} values, expected {n}")
+        cols.append(values)
+    positions, jtype, processing, mtype, arrival = cols
+    where = at + 2
+    inst = GcspetInstance(
+        name=name,
+        crane_starts=starts,
+        ids=ids,
+        positions=positions,
+        truck=_coded(jtype, f"line {where} (job types)"),
+        processing=processing,
+        loading=_coded(mtype, f"line {where + 2} (move types)"),
+        arrival=arrival,
+        has_ids=with_ids,
+    )
+    return inst, at + len(_LINES) - 1
+
+
+def read_gcspet(path: str | Path) -> GcspetInstance:
+    """Read a ``.dat`` instance (or the instance part of a ``.sched``)."""
+    path = Path(path)
+    lines = _split(path)
+    try:
+        return _instance(lines, path.stem, path.suffix.lower() == ".sched")[0]
+    except ModelError as err:
+        raise err.in_file(str(path)) from None
+
+
+def read_sched(path: str | Path) -> tuple[GcspetInstance, dict[int, Trajectory]]:
+    """Read a ``.sched`` schedule: the instance and ``crane id -> (x, t, j)``."""
+    path = Path(path)
+    lines = _split(path)
+    try:
+        inst, at = _instance(lines, path.stem, True)
+        trajectories: dict[int, Trajectory] = {}
+        crane_ids = []
+        for c in range(inst.n_cranes):
+            if at + 4 > len(lines):
+                raise ModelError("trajectories", f"missing the trajectory of crane {c + 1}")
+            crane = int(_ints(lines[at], f"line {at + 1} (crane id)")[0])
+            x = _ints(lines[at + 1], f"line {at + 2} (x)", strip_label="x")
+            t = _ints(lines[at + 2], f"line {at + 3} (t)", strip_label="t")
+            j = _ints(lines[at + 3], f"line {at + 4} (j)", strip_label="j")
+            if not x.size == t.size == j.size:
+                raise ModelError(f"line {at + 2}-{at + 4}", "x, t and j must have equal lengths")
+            trajectories[crane] = (x, t, j)
+            crane_ids.append(crane)
+            at += 4
+    except ModelError as err:
+        raise err.in_file(str(path)) from None
+    object.__setattr__(inst, "crane_ids", tuple(crane_ids))
+    return inst, trajectories
+
+
+def sched_text(inst: GcspetInstance, trajectories: dict[int, Trajectory]) -> str:
+    """The text of a ``.sched`` file (trajectories keyed by crane id, in rail order)."""
+    def row(label: str, values: np.ndarray) -> str:
+        cells = [str(int(v)) if float(v).is_integer() else f"{float(v):g}" for v in values]
+        return ",".join([label, *cells])
+
+    out = inst.lines(with_ids=True)
+    for crane, (x, t, j) in trajectories.items():
+        out += [str(crane), row("x", x), row("t", t), row("j", j)]
+    return "\n".join(out) + "\n"
+
+
+def write_sched(path: str | Path, inst: GcspetInstance, trajectories: dict[int, Trajectory]) -> None:
+    """Write a ``.sched`` file atomically."""
+    atomic_write(path, sched_text(inst, trajectories))
+
+
+def write_dat(path: str | Path, inst: GcspetInstance) -> None:
+    """Write a ``.dat`` instance atomically."""
+    atomic_write(path, "\n".join(inst.lines(with_ids=False)) + "\n")
+
+
+def trajectories_of(inst: GcspetInstance, timing_trajectories) -> dict[int, Trajectory]:
+    """Solver trajectories (node numbers) as GCSPET's (job ids), keyed by crane id."""
+    out = {}
+    for crane, (t, x, node) in zip(inst.crane_ids, timing_trajectories, strict=True):
+        jobs = np.where(node > 0, inst.ids[np.maximum(node, 1) - 1], -1)
+        out[crane] = (x, t, jobs)
+    return out
