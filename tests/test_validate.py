@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 
+from tests.conftest import DATA
 from yardopt import ScheduleError, check_schedule, evaluate, schedule_problems
+from yardopt.io.gcspet import read_sched
+from yardopt.validate import gcspet_problems, trajectory_problems
 
 
 @pytest.fixture
@@ -67,3 +71,84 @@ def test_reads_the_csv_solve_writes(ten_moves, good, tmp_path):
     path = tmp_path / "s.csv"
     good.to_csv(path, index=False)
     assert schedule_problems(ten_moves, pd.read_csv(path)) == []
+
+
+# ------------------------------------------------------------------ several cranes
+
+
+EXAMPLE = DATA / "gcspet" / "example.sched"
+
+
+def _paths(**cranes):
+    return {
+        name: (np.array(t, float), np.array(x, float), np.array([str(v) for v in j]))
+        for name, (t, x, j) in cranes.items()
+    }
+
+
+def _check(paths, jobs, **options):
+    table = pd.DataFrame(jobs, columns=["job", "pick_x", "drop_x", "release"])
+    options.setdefault("starts", [float(p[1][0]) for p in paths.values()])
+    options.setdefault("safety", 2.0)
+    options.setdefault("speeds", [1.0] * len(paths))
+    options.setdefault("ranges", [(-np.inf, np.inf)] * len(paths))
+    return trajectory_problems(table, paths, **options)
+
+
+def _mutate(crane, fn):
+    inst, paths = read_sched(EXAMPLE)
+    x, t, j = (a.copy() for a in paths[crane])
+    fn(x, t, j)
+    paths[crane] = (x, t, j)
+    return gcspet_problems(inst, paths)
+
+
+@pytest.mark.parametrize(
+    "crane, change, expected",
+    [
+        # crane 1 ends its last job at bay 1, where crane 0 is: they cross
+        (1, lambda x, t, j: x.__setitem__(slice(-2, None), 1), "apart at"),
+        # crane 3 does job 4 (bay 9) twice
+        (3, lambda x, t, j: j.__setitem__(slice(2, 4), 4), "done twice"),
+        # crane 2 starts job 6 (arrives at 14) at t = 10
+        (2, lambda x, t, j: t.__setitem__(slice(2, 4), [10, 20]), "before its release"),
+        # crane 0's job 3 takes 5 instead of 7
+        (0, lambda x, t, j: t.__setitem__(5, 30), "takes 5, needs 7"),
+        # crane 3 reaches bay 9 from 8 in no time
+        (3, lambda x, t, j: t.__setitem__(1, 0), "faster than"),
+        # crane 3 does job 4 (a load) before job 2 (an unload) at bay 9
+        (3, lambda x, t, j: j.__setitem__(slice(4, 8), [4, 4, 2, 2]), "precedence"),
+    ],
+)
+def test_broken_multi_crane_schedules_are_caught(crane, change, expected):
+    problems = _mutate(crane, change)
+    assert any(expected in p for p in problems), problems
+
+
+def test_a_job_left_out_is_caught():
+    inst, paths = read_sched(EXAMPLE)
+    x, t, j = paths[2]
+    paths[2] = (x[:2], t[:2], j[:2])
+    assert "job 6 is never done" in gcspet_problems(inst, paths)
+
+
+def test_the_gap_is_checked_between_events_not_only_at_them():
+    # crane b sweeps 12 -> 8 during a move over [3, 20]; crane a runs out to 7 and back,
+    # only at t = 10 (not an event of either move) is it closer than 2 to b's range
+    jobs = [("m", 12.0, 8.0, 0.0)]
+    paths = _paths(a=([0, 10, 17, 20], [2, 7, 2, 2], ["", "", "", ""]),
+                   b=([0, 3, 20], [12, 12, 8], ["", "m", "m"]))  # fmt: skip
+    problems = _check(paths, jobs)
+    assert any("apart at t=10" in p for p in problems), problems
+    # at positions alone (b treated as moving linearly) the plan would look fine
+    paths_far = _paths(a=([0, 10, 17, 20], [2, 5.5, 2, 2], ["", "", "", ""]),
+                       b=([0, 3, 20], [12, 12, 8], ["", "m", "m"]))  # fmt: skip
+    assert _check(paths_far, jobs) == []
+
+
+def test_a_crane_outside_its_part_of_the_rails_is_caught():
+    jobs = [("m", 3.0, 3.0, 0.0)]
+    paths = _paths(a=([0, 1, 4], [2, 3, 3], ["", "m", "m"]), b=([0, 4], [9, 9], ["", ""]))
+    assert _check(paths, jobs) == []
+    problems = _check(paths, jobs, ranges=[(0, 2.5), (4, 10)])
+    assert any("leaves its part of the rails" in p for p in problems)

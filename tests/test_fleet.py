@@ -1,0 +1,104 @@
+"""The multi-crane solvers: fleet heuristic, baselines, OR-Tools and exact on the rails."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+import yardopt
+from solvers.fleet import Fleet, respect_precedence, zones
+from yardopt.generate import gcspet, with_cranes
+from yardopt.io.gcspet import trajectories_of
+from yardopt.validate import gcspet_problems
+
+SOLVERS = ("fcfs", "nearest", "fleet", "ortools", "exact")
+
+
+@pytest.fixture(scope="module")
+def small():
+    return gcspet(12, 3, 0.4, seed=5)
+
+
+def test_zones_follow_the_rails_and_keep_positions_together(small):
+    p = small.problem()
+    split = zones(p)
+    assert sorted(v for z in split for v in z) == list(range(1, p.n_nodes))
+    centres = [[p.pick_x[v] for v in z] for z in split if z]
+    for left, right in zip(centres, centres[1:], strict=False):
+        assert max(left) < min(right)  # contiguous, in rail order, no position split
+
+
+def test_respect_precedence_moves_as_little_as_needed():
+    pairs = np.array([[3, 1]])
+    assert respect_precedence([1, 2, 3, 4], pairs) == [2, 3, 1, 4]
+    with pytest.raises(yardopt.UnsupportedProblem, match="cycle"):
+        respect_precedence([1, 2], np.array([[1, 2], [2, 1]]))
+
+
+@pytest.mark.parametrize("solver", SOLVERS)
+def test_every_solver_gives_valid_schedules(solver, small):
+    # solve() itself re-checks with the independent validator; check again here
+    result = yardopt.solve(small, solver, time_limit=2, seed=1)
+    p = small.problem()
+    timing = p.interference_timing(result.routes, result.order)
+    assert gcspet_problems(small, trajectories_of(small, timing.trajectories)) == []
+    assert result.cost == p.objective_value(result.routes, result.order)
+    assert result.bound is not None and result.bound <= result.cost
+
+
+def test_fleet_is_deterministic_per_seed(small):
+    runs = [yardopt.solve(small, "fleet", max_iterations=20, seed=s) for s in (3, 3, 4)]
+    assert runs[0].routes == runs[1].routes and runs[0].cost == runs[1].cost
+    assert runs[0].history == runs[1].history or runs[0].cost == runs[1].cost
+
+
+def test_fleet_keeps_its_time_limit():
+    big = gcspet(100, 6, 0.3, seed=1)
+    Fleet.prepare()
+    started = time.perf_counter()
+    result = yardopt.solve(big, "fleet", time_limit=2, seed=0)
+    assert time.perf_counter() - started < 3.5
+    assert result.stop_reason == "time_limit"
+    first = yardopt.solve(big, "fcfs")
+    assert result.cost <= first.cost
+
+
+def test_fleet_stops_cleanly_on_interrupt(small):
+    def interrupt(progress):
+        if progress.iteration > 0:
+            raise KeyboardInterrupt
+
+    result = yardopt.solve(small, "fleet", time_limit=5, callbacks=[interrupt])
+    assert result.stop_reason == "interrupted" and result.runtime < 5
+
+
+def test_exact_proves_small_instances_and_fleet_matches_it():
+    inst = gcspet(10, 2, 0.3, seed=2)
+    exact = yardopt.solve(inst, "exact", time_limit=30)
+    assert exact.status == "optimal" and exact.cost == exact.bound
+    fleet = yardopt.solve(inst, "fleet", time_limit=2, seed=0)
+    assert exact.cost <= fleet.cost <= 1.05 * exact.cost
+
+
+def test_single_crane_solvers_are_refused_on_the_rails(small):
+    with pytest.raises(yardopt.UnsupportedProblem, match="one crane only"):
+        yardopt.solve(small, "aco", time_limit=1)
+
+
+def test_two_cranes_beat_one_on_a_yard_instance(ten_moves):
+    two = with_cranes(ten_moves, 2)
+    assert two.terminal.safety_distance == 25 and len(two.cranes) == 2
+    one = yardopt.solve(ten_moves, "nearest")
+    both = yardopt.solve(two, "fleet", time_limit=2, seed=0)
+    assert both.kpis["makespan"] < one.kpis["makespan"]
+    assert both.trajectories is not None and set(both.trajectories["crane"]) == {"RMG1", "RMG2"}
+    assert "interference_wait" in both.kpis
+
+
+@pytest.mark.parametrize("objective", ["makespan", "truck_waiting", "lateness", "empty_travel"])
+def test_fleet_optimises_each_objective(objective, small):
+    result = yardopt.solve(small, "fleet", objective=objective, time_limit=1, seed=0)
+    start = yardopt.solve(small, "fcfs", objective=objective)
+    assert result.objective_name == objective and result.cost <= start.cost
