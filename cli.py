@@ -134,6 +134,7 @@ def cmd_solve(args: argparse.Namespace) -> int:
         results[args.compare] = yardopt.solve(instance, args.compare, **compare_args)
     if args.out:
         _write_schedule(result, Path(args.out))
+    written = _write_figures(instance, results, Path(args.plot)) if args.plot else []
     if args.json:
         payload = result.to_dict()
         payload.pop("schedule", None)
@@ -152,6 +153,63 @@ def cmd_solve(args: argparse.Namespace) -> int:
     print(_kpi_table(results))
     if args.out:
         print(f"schedule written to {args.out}")
+    for path in written:
+        print(f"figure written to {path}")
+    return 0
+
+
+def _plotting() -> Any:
+    try:
+        import yardopt.plot as plot
+    except ImportError:
+        raise BadInput("plots need matplotlib: pip install 'yardopt[plot]'") from None
+    return plot
+
+
+def _write_figures(instance: Any, results: dict[str, Any], folder: Path) -> list[Path]:
+    """The plan's figures as PNG files in ``folder`` (atomically, one by one)."""
+    plot = _plotting()
+    import matplotlib.pyplot as plt
+
+    main = next(iter(results.values()))
+    safety = instance.terminal.safety_distance if len(instance.cranes) > 1 else None
+    figures = {
+        "gantt.png": plot.plot_gantt(main),
+        "time_space.png": plot.plot_time_space(main, safety_distance=safety),
+        "yard_map.png": plot.plot_yard_compare(instance, dict(reversed(list(results.items()))))
+        if len(results) > 1
+        else plot.plot_yard_map(instance, main),
+    }
+    written = []
+    for name, fig in figures.items():
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=110)
+        plt.close(fig)
+        atomic_write(folder / name, buffer.getvalue())
+        written.append(folder / name)
+    return written
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    from yardopt.io.gcspet import is_gcspet
+    from yardopt.report import write_report
+
+    if is_gcspet(args.instance):
+        raise BadInput("report: GCSPET files have no yard layout; solve them with --out .sched")
+    _plotting()
+    instance = yardopt.read_instance(args.instance)
+    if args.cranes:
+        from yardopt.generate import with_cranes
+
+        instance = with_cranes(instance, args.cranes)
+    result = yardopt.solve(instance, args.solver, **_solve_args(args))
+    compare = None
+    if args.compare:
+        if args.compare == args.solver:
+            raise BadInput(f"--compare: {args.compare} is the solver itself")
+        compare = yardopt.solve(instance, args.compare, **(_solve_args(args) | {"callbacks": []}))
+    write_report(args.out, instance, result, compare)
+    print(f"report written to {args.out}")
     return 0
 
 
@@ -220,8 +278,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
             trajectories = pd.read_csv(beside, keep_default_na=False, dtype={"move": str})
         except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError):
             raise BadInput(
-                f"{beside}: several cranes: the trajectories written beside the schedule "
-                "are needed"
+                f"{beside}: several cranes: the trajectories written beside the schedule are needed"
             ) from None
     problems = yardopt.schedule_problems(instance, schedule, trajectories=trajectories)
     if problems:
@@ -493,8 +550,22 @@ def build_parser() -> argparse.ArgumentParser:
         "--out", help="write the schedule (.csv, .json with the full result, .sched for GCSPET)"
     )
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--plot", help="write gantt.png, time_space.png and yard_map.png here")
     p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(run=cmd_solve)
+
+    p = sub.add_parser("report", help="write a self-contained HTML plan with work orders")
+    p.add_argument("instance", help="instance file (.yaml or .json)")
+    p.add_argument("--solver", default="auto", help="default: aco (one crane), fleet (several)")
+    p.add_argument("--compare", default="fcfs", help="baseline to compare with ('' for none)")
+    p.add_argument("--time-limit", type=_positive_float, default=10.0, help="seconds")
+    p.add_argument("--iterations", type=_count, help="iteration limit")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--objective", choices=list(OBJECTIVES))
+    p.add_argument("--cranes", type=_count, help="work the instance with this many cranes")
+    p.add_argument("--out", required=True, help="HTML file to write")
+    p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(run=cmd_report, json=False)
 
     p = sub.add_parser("validate", help="check an instance file (and a schedule against it)")
     p.add_argument("instance")

@@ -16,7 +16,6 @@ from solvers import Callback, StoppingCriterion, Tracker, finish
 from yardopt.problem import Problem
 from yardopt.result import Result
 
-
 #: What both baselines handle (several cranes through zones).
 _FLEET = frozenset({"release_times", "multi_crane", "interference", "precedence"})
 _OBJECTIVES = ("tour", "makespan", "empty_travel", "makespan_waiting", "truck_waiting", "lateness")

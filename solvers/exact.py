@@ -32,6 +32,7 @@
 
 from __future__ import annotations
 
+import itertools
 import os
 import threading
 import time
@@ -178,7 +179,9 @@ class CpSatExact:
         if problem.n_cranes > 1 or problem.interference:
             return self._solve_fleet(problem, stop, seed, warm_start, callbacks, started)
         if problem.objective in ("truck_waiting", "lateness"):
-            raise UnsupportedProblem(f"exact: {problem.objective} needs rails (GCSPET or several cranes)")
+            raise UnsupportedProblem(
+                f"exact: {problem.objective} needs rails (GCSPET or several cranes)"
+            )
         left = stop.time_left()
         budget = DEFAULT_TIME_LIMIT if left is None else max(left, 0.0)
         n = problem.n_nodes
@@ -418,8 +421,8 @@ class CpSatExact:
                 # the crane's start may still be in the way of the others' moves
                 for u in range(k):
                     if u != c:
-                        d = _clearance(u, c, rails.start_x[u], rails.start_x[u],
-                                       rails.start_x[u], pick[j], lo[j], hi[j], rails.safety)  # fmt: skip
+                        x0 = rails.start_x[u]
+                        d = _clearance(u, c, x0, x0, x0, pick[j], lo[j], hi[j], rails.safety)
                         if d >= 0:
                             ticks = int(_ticks(d, rails.speed))
                             model.Add(begin[j] >= ticks).OnlyEnforceIf(takes[c, j])
@@ -553,7 +556,7 @@ class CpSatExact:
         timing = problem.interference_timing(hint, realise=False)
         for c, route in enumerate(hint):
             chain = [0, *route, 0]
-            nxt = dict(zip(chain[:-1], chain[1:], strict=True))
+            nxt = dict(itertools.pairwise(chain))
             for (cc, i, j), lit in arcs.items():
                 if cc == c:
                     model.AddHint(lit, nxt.get(i) == j and (i in nxt))

@@ -32,7 +32,6 @@ from typing import ClassVar
 import numpy as np
 
 from solvers import Callback, StoppingCriterion, Tracker, finish
-from solvers.stop import MaxIterations
 from solvers.fleet_kernels import (
     EMPTY_TRAVEL,
     INFEASIBLE,
@@ -43,6 +42,7 @@ from solvers.fleet_kernels import (
     late_acceptance,
     plan_cost,
 )
+from solvers.stop import MaxIterations
 from yardopt.errors import UnsupportedProblem
 from yardopt.interference import precedence_csr
 from yardopt.problem import Problem

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import time
 
 import numpy as np
@@ -26,7 +27,7 @@ def test_zones_follow_the_rails_and_keep_positions_together(small):
     split = zones(p)
     assert sorted(v for z in split for v in z) == list(range(1, p.n_nodes))
     centres = [[p.pick_x[v] for v in z] for z in split if z]
-    for left, right in zip(centres, centres[1:], strict=False):
+    for left, right in itertools.pairwise(centres):
         assert max(left) < min(right)  # contiguous, in rail order, no position split
 
 

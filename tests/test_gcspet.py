@@ -93,7 +93,9 @@ def test_generator_follows_the_published_distributions(jobs, cranes):
 
 def test_cli_solves_a_dat_into_a_valid_sched(tmp_path, capsys):
     dat, sched = tmp_path / "g.dat", tmp_path / "g.sched"
-    assert cli.main(["generate", "gcspet", "--moves", "12", "--cranes", "3", "--out", str(dat)]) == 0
+    assert (
+        cli.main(["generate", "gcspet", "--moves", "12", "--cranes", "3", "--out", str(dat)]) == 0
+    )
     assert read_gcspet(dat).n_cranes == 3
     args = ["solve", str(dat), "--solver", "fleet", "--time-limit", "1", "--out", str(sched), "-q"]
     assert cli.main(args) == 0

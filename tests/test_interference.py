@@ -119,7 +119,7 @@ def test_every_timing_passes_the_independent_check(case):
         precedence=np.zeros((0, 2), np.int64), pick_x=pick, drop_x=drop, rails=rails,
     )  # fmt: skip
     jobs = []
-    for k, r in enumerate(routes):
+    for r in routes:
         for j in r:
             jobs.append((str(j), pick[j], drop[j], float(release[j])))
     import pandas as pd
@@ -129,10 +129,14 @@ def test_every_timing_passes_the_independent_check(case):
         str(k): (t.astype(float), x, np.array([str(v) if v > 0 else "" for v in node]))
         for k, (t, x, node) in enumerate(timing.trajectories)
     }
-    durations = {str(j): float(service[k][p]) for k, r in enumerate(routes) for p, j in enumerate(r)}
+    durations = {
+        str(j): float(service[k][p]) for k, r in enumerate(routes) for p, j in enumerate(r)
+    }
     problems = trajectory_problems(
-        table, paths, starts=list(rails.start_x), safety=rails.safety, speeds=[rails.speed] * len(routes),
-        ranges=list(zip(rails.low, rails.high, strict=True)), durations=durations, exact_durations=True,
+        table, paths, starts=list(rails.start_x), safety=rails.safety,
+        speeds=[rails.speed] * len(routes),
+        ranges=list(zip(rails.low, rails.high, strict=True)), durations=durations,
+        exact_durations=True,
     )  # fmt: skip
     assert problems == []
     # replaying the dispatch order gives the same timing

@@ -8,9 +8,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
-from yardopt.errors import UnsupportedProblem, YardoptError
 import pandas as pd
 
+from yardopt.errors import UnsupportedProblem, YardoptError
 from yardopt.evaluate import evaluate
 from yardopt.io.gcspet import GcspetInstance
 from yardopt.model import Instance
@@ -57,7 +57,8 @@ def solve(
         A yard instance, a GCSPET instance (:func:`yardopt.io.gcspet.read_gcspet`),
         or a problem such as a TSPLIB matrix.
     solver
-        A name from ``solvers.SOLVERS`` (``yardopt solvers`` lists them).
+        A name from ``solvers.SOLVERS`` (``yardopt solvers`` lists them), or ``auto``:
+        ``aco`` for one crane, ``fleet`` for several.
     time_limit, max_iterations, no_improvement
         Stopping criteria; the search ends when any is met.
     seed
@@ -77,6 +78,11 @@ def solve(
         instances; the schedule has passed the validator.
     """
     registry = _solvers()
+    if solver == "auto":  # the ant colony for one crane, the fleet search for several
+        several = isinstance(instance, GcspetInstance) or (
+            len(instance.cranes) > 1 if isinstance(instance, Instance) else instance.interference
+        )
+        solver = "fleet" if several else "aco"
     if solver not in registry.SOLVERS:
         raise UnsupportedProblem(
             f"unknown solver {solver!r} (installed: {', '.join(sorted(registry.SOLVERS))})"
@@ -170,7 +176,9 @@ def attach_gcspet(instance: GcspetInstance, problem: Problem, result: Result) ->
         "objective": float(result.cost),
     }
     frames = [
-        pd.DataFrame({"crane": str(c), "t": t, "x": x, "move": [str(v) if v >= 0 else "" for v in j]})
+        pd.DataFrame(
+            {"crane": str(c), "t": t, "x": x, "move": [str(v) if v >= 0 else "" for v in j]}
+        )
         for c, (x, t, j) in paths.items()
     ]
     return replace(

@@ -50,7 +50,7 @@ ROW_COLUMNS = (
     "message",
     "history",
 )
-INSTANCE_SUFFIXES = (".yaml", ".yml", ".json", ".tsp", ".atsp")
+INSTANCE_SUFFIXES = (".yaml", ".yml", ".json", ".tsp", ".atsp", ".dat")
 #: Solvers whose ``workers`` option takes the run's share of cores.
 THREADED = {"exact": "workers"}
 
@@ -98,11 +98,14 @@ def instance_paths(items: Iterable[str | Path]) -> list[str]:
 
 def _load(path: str) -> tuple[Any, Any, float | None]:
     from yardopt.io import read_instance
+    from yardopt.io.gcspet import is_gcspet, read_gcspet
     from yardopt.io.tsplib import is_tsplib, read_tsplib
 
     if is_tsplib(path):
         inst = read_tsplib(path)
         return inst, inst.problem(), inst.optimum
+    if is_gcspet(path):
+        return read_gcspet(path), None, None
     instance = read_instance(path)
     return instance, None, instance.best_known
 
@@ -135,9 +138,13 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         return row
     from solvers import unsupported_reason
 
-    reason = unsupported_reason(
-        solvers[spec.solver], problem if problem is not None else build_problem(source)
-    )
+    if problem is not None:
+        checked = problem
+    elif hasattr(source, "problem"):  # GCSPET
+        checked = source.problem()
+    else:
+        checked = build_problem(source)
+    reason = unsupported_reason(solvers[spec.solver], checked)
     if reason:
         row.update(valid=False, status="skipped", message=reason)
         return row
@@ -175,8 +182,8 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         bound = result.bound * result.unit if result.bound is not None else None
         row.update(
             makespan=result.kpis["makespan"],
-            empty_travel=result.kpis["empty_travel"],
-            truck_wait_mean=result.kpis["truck_wait_mean"],
+            empty_travel=result.kpis.get("empty_travel", np.nan),
+            truck_wait_mean=result.kpis.get("truck_wait_mean", np.nan),
         )
     reference, gap_to = (optimum, "optimum") if optimum else (bound, "bound")
     gap = (cost - reference) / reference if reference and valid else np.nan

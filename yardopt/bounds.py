@@ -56,9 +56,14 @@ def lower_bound(problem: Problem) -> float:
     One crane without precedences: :func:`assignment_bound`; otherwise
     :func:`fleet_bound`.
     """
-    if problem.n_cranes > 1 or problem.precedence.size or problem.objective in (
-        "truck_waiting",
-        "lateness",
+    if (
+        problem.n_cranes > 1
+        or problem.precedence.size
+        or problem.objective
+        in (
+            "truck_waiting",
+            "lateness",
+        )
     ):
         return fleet_bound(problem)
     return assignment_bound(problem)

@@ -59,6 +59,10 @@ SCHEDULE_COLUMNS = (
     "truck_wait",
     "lateness",
     "interference_wait",
+    "empty_lift",
+    "empty_lower",
+    "loaded_lift",
+    "loaded_lower",
     "from_x",
     "from_y",
     "from_z",
@@ -150,6 +154,25 @@ class _Legs:
     drops: np.ndarray
     empty: np.ndarray
     loaded: np.ndarray
+
+    def hoisting(self, crane) -> dict[str, np.ndarray]:
+        """Seconds of each leg spent lifting at its start and lowering at its end
+        (the whole leg when pick and drop share a spot: a straight hoist)."""
+        from yardopt.motion.kinematic import hoist_legs
+        from yardopt.motion.travel import SAME_SPOT
+
+        out = {}
+        for name, frm, to, speed in (
+            ("empty", self.origins, self.picks, crane.hoist.speed_empty),
+            ("loaded", self.picks, self.drops, crane.hoist.speed_loaded),
+        ):
+            lift, lower, direct = hoist_legs(crane, frm, to, speed)
+            same = (np.abs(to[:, 0] - frm[:, 0]) < SAME_SPOT) & (
+                np.abs(to[:, 1] - frm[:, 1]) < SAME_SPOT
+            )
+            out[f"{name}_lift"] = np.where(same, direct, lift)
+            out[f"{name}_lower"] = np.where(same, 0.0, lower)
+        return out
 
 
 def _legs(instance: Instance, k: int, order: list[int], model: TravelTimeModel) -> _Legs:
@@ -266,6 +289,7 @@ def _frame(
             "truck_wait": np.where(role > 0, truck_wait, np.nan),
             "lateness": np.maximum(end - due, 0.0),
             "interference_wait": interference,
+            **legs.hoisting(crane),
             "from_x": origins[:, 0],
             "from_y": origins[:, 1],
             "from_z": origins[:, 2],

@@ -98,8 +98,7 @@ class Rails:
             bad = int(np.flatnonzero((start < lo - EPS) | (start > hi + EPS))[0])
             raise ModelError(
                 f"cranes[{bad}].start",
-                f"x {start[bad]:g} is outside the crane's usable rails "
-                f"[{lo[bad]:g}, {hi[bad]:g}]",
+                f"x {start[bad]:g} is outside the crane's usable rails [{lo[bad]:g}, {hi[bad]:g}]",
             )
         for name, value in (("start_x", start), ("low", lo), ("high", hi)):
             value.setflags(write=False)
@@ -201,7 +200,8 @@ def dispatch_kernel(
     """List scheduling of :func:`dispatch` (see the module docstring).
 
     ``release`` may include repair delays over ``true_release``, which alone counts
-    toward ``free_start``. ``order`` (length 0 for greedy) fixes the dispatch order; greedily, the crane
+    toward ``free_start``. ``order`` (length 0 for greedy) fixes the dispatch order;
+    greedily, the crane
     whose next move can start first goes next (ties to the lower crane index).
     Returns ``start, end, free_start, crane, dispatched, ok``; ``ok`` is False when
     the routes contradict the precedences (a deadlock).
@@ -258,7 +258,14 @@ def dispatch_kernel(
                 for u in range(n_cranes):
                     if u != k:
                         d = _clearance(
-                            u, k, start_x[u], start_x[u], start_x[u], pick_x[j], lo[j], hi[j],
+                            u,
+                            k,
+                            start_x[u],
+                            start_x[u],
+                            start_x[u],
+                            pick_x[j],
+                            lo[j],
+                            hi[j],
                             safety,
                         )
                         if d >= 0:
@@ -525,7 +532,8 @@ def schedule(
     pick = np.asarray(pick_x, float)
     drop = np.asarray(drop_x, float)
     delays: dict[int, int] = {}
-    for repairs in range(MAX_REPAIRS + 1):
+    repairs = 0
+    for repairs in range(MAX_REPAIRS + 1):  # noqa: B007 - the count is reported
         start, end, free, crane, dispatched, ok = dispatch_kernel(
             packed, lengths, travel, service, rel, base, ptr, idx, pick, drop,
             rails.start_x, float(rails.safety), float(rails.speed), fixed,
@@ -550,9 +558,7 @@ def schedule(
         fixed = dispatched  # keep the decisions; only the squeezed move moves
     else:
         raise ScheduleError(f"could not realise a non-crossing timing in {MAX_REPAIRS} repairs")
-    trajectories = tuple(
-        _compress(x[c], [int(v) for v in routes[c]], start, end) for c in range(k)
-    )
+    trajectories = tuple(_compress(x[c], [int(v) for v in routes[c]], start, end) for c in range(k))
     return Timing(start, end, free, crane, dispatched, trajectories, repairs)
 
 
@@ -570,6 +576,7 @@ def _culprit(routes, lengths, start, end, crane, t, forward) -> int:
     waits for it to finish; otherwise the neighbour is being pushed by a move
     still to come on its left, and that move (the soonest one) waits.
     """
+
     def busy(c: int) -> bool:
         return any(start[j] <= t and end[j] >= t for j in routes[c, : lengths[c]])
 

@@ -114,7 +114,9 @@ class Problem:
         if (self.travel < 0).any() or (self.service < 0).any():
             raise ModelError("travel", "costs must be >= 0")
         pairs = np.asarray(self.precedence, np.int64).reshape(-1, 2)
-        if pairs.size and ((pairs < 1).any() or (pairs >= n).any() or (pairs[:, 0] == pairs[:, 1]).any()):
+        if pairs.size and (
+            (pairs < 1).any() or (pairs >= n).any() or (pairs[:, 0] == pairs[:, 1]).any()
+        ):
             raise ModelError("precedence", "pairs must name two different moves 1..n")
         object.__setattr__(self, "precedence", _frozen(pairs))
         if self.rails is not None:
@@ -220,7 +222,10 @@ class Problem:
         *,
         realise: bool = True,
     ) -> Timing:
-        """Interference-free timing of routes on the rails (:func:`yardopt.interference.schedule`)."""
+        """Interference-free timing of routes on the rails.
+
+        See :func:`yardopt.interference.schedule`.
+        """
         if self.rails is None:
             raise ModelError("rails", "this problem has no rails to time cranes on")
         travel, service = [], []

@@ -248,7 +248,9 @@ def trajectory_problems(
                     f"not {row.pick_x:g} to {row.drop_x:g}"
                 )
             if t[p] < row.release - tol:
-                problems.append(f"{tag} job {job}: starts at {t[p]:g}, before its release {row.release:g}")
+                problems.append(
+                    f"{tag} job {job}: starts at {t[p]:g}, before its release {row.release:g}"
+                )
             if durations is not None:
                 took, need = t[p + 1] - t[p], durations[job]
                 if took < need - tol or (exact_durations and took > need + tol):
@@ -259,7 +261,10 @@ def trajectory_problems(
                     continue
                 same = claimed == value if name == "crane" else abs(float(claimed) - value) <= tol
                 if not same:
-                    problems.append(f"{tag} job {job}: the schedule says {name} {claimed}, the trajectory {value}")
+                    problems.append(
+                        f"{tag} job {job}: the schedule says {name} {claimed}, "
+                        f"the trajectory {value}"
+                    )
         free = ~busy
         dt = np.diff(t)
         dx = np.abs(np.diff(x))
@@ -355,7 +360,9 @@ def gcspet_problems(instance, trajectories: dict, *, tolerance: float = TOLERANC
         for c in range(len(ids))
     }
     where = dict(zip(ids, instance.positions.tolist(), strict=True))
-    precedence = [(a, b) for a in ids for b in ids if a != b and where[a] == where[b] and key[a] < key[b]]
+    precedence = [
+        (a, b) for a in ids for b in ids if a != b and where[a] == where[b] and key[a] < key[b]
+    ]
     paths = {
         str(crane): (np.asarray(t, float), np.asarray(x, float), np.asarray(j).astype(str))
         for crane, (x, t, j) in trajectories.items()

@@ -97,6 +97,11 @@ class GcspetInstance:
     def n_cranes(self) -> int:
         return int(self.crane_starts.size)
 
+    @property
+    def n_moves(self) -> int:
+        """The jobs, named as yard instances name their moves."""
+        return self.n_jobs
+
     def precedence(self) -> np.ndarray:
         """``(P, 2)`` column pairs (0-based) at one position: the first goes first."""
         pairs = []
@@ -154,6 +159,7 @@ class GcspetInstance:
 
     def lines(self, *, with_ids: bool | None = None) -> list[str]:
         """The instance lines of a ``.dat`` file (or of a ``.sched``, with ids)."""
+
         def row(values: np.ndarray) -> str:
             return ",".join(str(int(v)) for v in values)
 
@@ -183,7 +189,9 @@ def _ints(text: str, where: str, *, strip_label: str | None = None) -> np.ndarra
     try:
         return np.array([int(v) for v in body.split(",") if v.strip() != ""], np.int64)
     except ValueError:
-        raise ModelError(where, f"expected comma-separated integers, got {text.strip()!r}") from None
+        raise ModelError(
+            where, f"expected comma-separated integers, got {text.strip()!r}"
+        ) from None
 
 
 def _coded(values: np.ndarray, where: str) -> np.ndarray:
@@ -210,7 +218,9 @@ def _instance(lines: list[str], name: str, with_ids: bool) -> tuple[GcspetInstan
         raise ModelError("line 1-2", "needs at least one job and one crane")
     starts = _ints(lines[2], "line 3 (crane start positions)")
     if starts.size != k:
-        raise ModelError("line 3 (crane start positions)", f"has {starts.size} values, expected {k}")
+        raise ModelError(
+            "line 3 (crane start positions)", f"has {starts.size} values, expected {k}"
+        )
     at = 3
     ids = np.arange(n, dtype=np.int64)
     if with_ids:
@@ -277,6 +287,7 @@ def read_sched(path: str | Path) -> tuple[GcspetInstance, dict[int, Trajectory]]
 
 def sched_text(inst: GcspetInstance, trajectories: dict[int, Trajectory]) -> str:
     """The text of a ``.sched`` file (trajectories keyed by crane id, in rail order)."""
+
     def row(label: str, values: np.ndarray) -> str:
         cells = [str(int(v)) if float(v).is_integer() else f"{float(v):g}" for v in values]
         return ",".join([label, *cells])
@@ -287,7 +298,9 @@ def sched_text(inst: GcspetInstance, trajectories: dict[int, Trajectory]) -> str
     return "\n".join(out) + "\n"
 
 
-def write_sched(path: str | Path, inst: GcspetInstance, trajectories: dict[int, Trajectory]) -> None:
+def write_sched(
+    path: str | Path, inst: GcspetInstance, trajectories: dict[int, Trajectory]
+) -> None:
     """Write a ``.sched`` file atomically."""
     atomic_write(path, sched_text(inst, trajectories))
 

@@ -1,0 +1,190 @@
+"""Schedule figures: a Gantt chart per crane and the cranes' time-space chart."""
+
+from __future__ import annotations
+
+import itertools
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from yardopt.plot.bench import _axes
+
+#: Colours of the Gantt chart's parts, also its legend.
+PARTS = {
+    "hoist / lower": "#9e9ac8",
+    "empty travel": "#c6dbef",
+    "waiting for truck": "#fdae6b",
+    "interference wait": "#e6550d",
+    "handling": "#74c476",
+    "loaded travel": "#2171b5",
+}
+
+
+def _frames(plan: Any) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """The timeline and trajectories of a Result, a Schedule or a bare timeline."""
+    if isinstance(plan, pd.DataFrame):
+        return plan, None
+    timeline = getattr(plan, "schedule", None)
+    if timeline is None:
+        timeline = getattr(plan, "timeline", None)
+    if timeline is None:
+        raise ValueError("plot: this result has no schedule (solve a yard instance)")
+    return timeline, getattr(plan, "trajectories", None)
+
+
+def _segments(row: Any) -> list[tuple[str, float, float]]:
+    """(part, start, length) of one move, in the order the crane does them."""
+    out = []
+    t = row.start
+    lift, lower = row.empty_lift, row.empty_lower
+    xy = max(row.empty_travel - lift - lower, 0.0)
+    out += [("hoist / lower", t, lift), ("empty travel", t + lift, xy)]
+    out.append(("hoist / lower", t + lift + xy, lower))
+    arrive = row.arrive
+    interference = getattr(row, "interference_wait", 0.0) or 0.0
+    truck_until = max(arrive, row.pick - interference)
+    out.append(("waiting for truck", arrive, truck_until - arrive))
+    out.append(("interference wait", truck_until, row.pick - truck_until))
+    lock = row.drop - row.pick - row.loaded_travel
+    t = row.pick
+    out.append(("handling", t, lock))
+    t += lock
+    lift, lower = row.loaded_lift, row.loaded_lower
+    xy = max(row.loaded_travel - lift - lower, 0.0)
+    out += [("hoist / lower", t, lift), ("loaded travel", t + lift, xy)]
+    out += [("hoist / lower", t + lift + xy, lower), ("handling", row.drop, row.end - row.drop)]
+    return [(part, s, d) for part, s, d in out if d > 1e-9]
+
+
+def plot_gantt(plan: Any, ax: Any = None, *, labels: bool | None = None) -> Any:
+    """Each crane's moves on a time line, every move split into its parts.
+
+    Parts: hoist/lower, empty travel, waiting for the truck, interference wait
+    (another crane in the way), handling (lock, unlock) and loaded travel.
+    Release times are marked with a triangle, due times with a red tick.
+
+    Parameters
+    ----------
+    plan
+        A :class:`yardopt.Result` (after :func:`yardopt.solve`), a schedule, or its
+        timeline DataFrame.
+    labels
+        Write move ids on the bars (default: when there are at most 40 moves).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.patches import Patch
+
+    timeline, _ = _frames(plan)
+    cranes = list(dict.fromkeys(timeline["crane"].astype(str)))
+    ax = _axes(ax, (11, 1.2 + 0.9 * len(cranes)))
+    labels = len(timeline) <= 40 if labels is None else labels
+    for k, crane in enumerate(cranes):
+        rows = timeline[timeline["crane"].astype(str) == crane]
+        for row in rows.itertuples(index=False):
+            for part, start, length in _segments(row):
+                ax.barh(k, length, left=start, height=0.6, color=PARTS[part], linewidth=0)
+            ax.plot([row.start, row.start], [k - 0.32, k + 0.32], color="white", linewidth=0.6)
+            if labels:
+                ax.text((row.pick + row.drop) / 2, k, str(row.move), ha="center",
+                        va="center", fontsize=6, color="white")  # fmt: skip
+            if row.release == row.release:  # NaN when none
+                ax.plot(row.release, k + 0.42, marker="v", color="#636363", markersize=3)
+            if row.due == row.due:
+                ax.plot([row.due, row.due], [k - 0.45, k + 0.45], color="#cb181d", linewidth=0.8)
+    ax.set_yticks(range(len(cranes)), cranes)
+    ax.invert_yaxis()
+    ax.set_xlabel("time (s)")
+    ax.set_xlim(0, float(timeline["end"].max()) * 1.01)
+    ax.grid(True, axis="x", linewidth=0.3)
+    handles = [Patch(color=c, label=p) for p, c in PARTS.items()]
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.18 - 0.1 / len(cranes)),
+              ncol=6, fontsize="small", frameon=False)  # fmt: skip
+    ax.set_title(f"Crane work plan: makespan {timeline['end'].max():,.0f} s", fontsize="medium")
+    return ax.figure
+
+
+def _paths(timeline: pd.DataFrame, trajectories: pd.DataFrame | None) -> dict[str, pd.DataFrame]:
+    """Gantry position against time per crane: the trajectories, or (one crane) the
+    timeline's events joined by straight lines."""
+    if trajectories is not None:
+        return {
+            str(c): rows[["t", "x", "move"]].reset_index(drop=True)
+            for c, rows in trajectories.groupby(trajectories["crane"].astype(str), sort=False)
+        }
+    out = {}
+    for crane, rows in timeline.groupby(timeline["crane"].astype(str), sort=False):
+        points = []
+        for r in rows.itertuples(index=False):
+            points += [(r.start, r.from_x, ""), (r.arrive, r.pick_x, ""),
+                       (r.pick, r.pick_x, r.move),
+                       (r.end, r.drop_x, r.move)]  # fmt: skip
+        out[crane] = pd.DataFrame(points, columns=["t", "x", "move"])
+    return out
+
+
+def plot_time_space(plan: Any, ax: Any = None, *, safety_distance: float | None = None) -> Any:
+    """Gantry position (x) of every crane against time; moves in progress drawn thick.
+
+    With several cranes a second panel shows the gap between neighbours over time
+    against ``safety_distance``: they never cross and never come closer.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    timeline, trajectories = _frames(plan)
+    paths = _paths(timeline, trajectories)
+    several = len(paths) > 1
+    if ax is None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        if several:
+            _, (ax, gap_ax) = plt.subplots(
+                2, 1, figsize=(11, 6), sharex=True, height_ratios=(3, 1), constrained_layout=True
+            )
+        else:
+            _, ax = plt.subplots(figsize=(11, 4.5), constrained_layout=True)
+            gap_ax = None
+    else:
+        gap_ax = None
+    colours = ["#08519c", "#a50f15", "#006d2c", "#54278f", "#8c2d04", "#252525"]
+    for k, (crane, path) in enumerate(paths.items()):
+        colour = colours[k % len(colours)]
+        ax.plot(path["t"], path["x"], color=colour, linewidth=0.9, label=crane)
+        busy = path["move"].astype(str).to_numpy()
+        for i in range(len(path) - 1):
+            if busy[i] and busy[i] not in ("nan", "-1") and busy[i] == busy[i + 1]:
+                ax.plot(path["t"].iloc[i : i + 2], path["x"].iloc[i : i + 2], color=colour,
+                        linewidth=3.2, solid_capstyle="butt")  # fmt: skip
+    ax.set_ylabel("gantry position x (m)")
+    ax.legend(loc="upper right", fontsize="small")
+    ax.grid(True, linewidth=0.3)
+    ax.set_title("Cranes along the rails (thick: a move in progress)", fontsize="medium")
+    if gap_ax is not None:
+        names = list(paths)
+        grid = np.unique(np.concatenate([p["t"].to_numpy(float) for p in paths.values()]))
+        for left, right in itertools.pairwise(names):
+            a, b = paths[left], paths[right]
+            gap = np.interp(grid, b["t"], b["x"]) - np.interp(grid, a["t"], a["x"])
+            gap_ax.plot(grid, gap, linewidth=0.9, label=f"{left} to {right}")
+            i = int(np.argmin(gap))
+            gap_ax.annotate(f"closest {gap[i]:.1f}", (grid[i], gap[i]), fontsize=7,
+                            xytext=(4, 4), textcoords="offset points")  # fmt: skip
+        if safety_distance is not None:
+            gap_ax.axhline(safety_distance, color="#cb181d", linestyle="--", linewidth=0.8,
+                           label="safety distance")  # fmt: skip
+        gap_ax.set_ylabel("gap (m)")
+        gap_ax.set_ylim(bottom=0)
+        gap_ax.legend(loc="upper right", fontsize="small")
+        gap_ax.grid(True, linewidth=0.3)
+        gap_ax.set_xlabel("time (s)")
+    else:
+        ax.set_xlabel("time (s)")
+    return ax.figure

@@ -1,0 +1,111 @@
+"""The yard map: tracks, flatcars and slots, truck lanes, blocks, and the cranes' paths."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from yardopt.model import Instance
+from yardopt.plot.bench import _axes
+from yardopt.plot.schedule import _frames
+
+#: One colour per crane (paths), in rail order.
+CRANE_COLOURS = ("#08519c", "#a50f15", "#006d2c", "#54278f", "#8c2d04", "#252525")
+
+
+def _layout(instance: Instance, ax: Any) -> None:
+    from matplotlib.patches import Rectangle
+
+    t = instance.terminal
+    for track in t.tracks:
+        ax.axhline(track.y, color="#969696", linewidth=0.6, zorder=0)
+        ax.text(0, track.y + 0.4, f"track {track.id}", fontsize=6, color="#636363")
+        for car in track.flatcars:
+            ax.add_patch(Rectangle((car.x, track.y - 1.3), car.length, 2.6, facecolor="#f0f0f0",
+                                   edgecolor="#737373", linewidth=0.5, zorder=1))  # fmt: skip
+            for slot in car.slots:
+                ax.plot([car.x + slot.offset] * 2, [track.y - 1.0, track.y + 1.0], color="#bdbdbd",
+                        linewidth=0.5, zorder=1)  # fmt: skip
+    for lane in t.lanes:
+        ax.axhline(lane.y, color="#fd8d3c", linewidth=0.8, linestyle="--", zorder=0)
+        ax.text(0, lane.y + 0.4, f"lane {lane.id}", fontsize=6, color="#e6550d")
+    for block in t.blocks:
+        ax.add_patch(Rectangle((block.x, block.y), block.bays * block.bay_pitch,
+                               block.rows * block.row_pitch, facecolor="#fff7bc",
+                               edgecolor="#cc4c02", linewidth=0.6, zorder=0))  # fmt: skip
+        ax.text(block.x, block.y + block.rows * block.row_pitch + 0.4, f"block {block.id}",
+                fontsize=6, color="#cc4c02")  # fmt: skip
+    ax.axhline(ax.get_ylim()[0], color="white", linewidth=0)
+    ax.set_xlim(0, t.rails_length)
+    ax.set_xlabel("x along the rails (m)")
+    ax.set_ylabel("y across (m)")
+
+
+def plot_yard_map(instance: Instance, plan: Any = None, ax: Any = None, *, title: str = "") -> Any:
+    """The terminal seen from above, with each crane's path through its moves in order.
+
+    Loaded legs are solid arrows, empty legs dashed; the colour fades from light
+    (first move) to dark (last) so the order can be read off.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    import matplotlib.colors as mcolors
+
+    ax = _axes(ax, (11, 4))
+    if plan is not None:
+        timeline, _ = _frames(plan)
+        cranes = list(dict.fromkeys(timeline["crane"].astype(str)))
+        for k, crane in enumerate(cranes):
+            rows = timeline[timeline["crane"].astype(str) == crane]
+            base = np.array(mcolors.to_rgb(CRANE_COLOURS[k % len(CRANE_COLOURS)]))
+            n = max(len(rows), 1)
+            for i, r in enumerate(rows.itertuples(index=False)):
+                shade = 0.3 + 0.7 * (i + 1) / n
+                colour = tuple(1 - shade * (1 - base))
+                ax.annotate("", (r.pick_x, r.pick_y), (r.from_x, r.from_y),
+                            arrowprops={"arrowstyle": "-", "color": colour, "linestyle": "--",
+                                        "linewidth": 0.7})  # fmt: skip
+                ax.annotate(
+                    "",
+                    (r.drop_x, r.drop_y),
+                    (r.pick_x, r.pick_y),
+                    arrowprops={"arrowstyle": "->", "color": colour, "linewidth": 1.1},
+                )
+            first = rows.iloc[0]
+            ax.plot(first["from_x"], first["from_y"], marker="s", color=tuple(base), markersize=6,
+                    label=f"{crane} start", linestyle="none")  # fmt: skip
+        ax.legend(loc="upper right", fontsize="small")
+    _layout(instance, ax)
+    ys = [tr.y for tr in instance.terminal.tracks] + [ln.y for ln in instance.terminal.lanes]
+    ys += [b.y + b.rows * b.row_pitch for b in instance.terminal.blocks]
+    ys += [c.start[1] for c in instance.cranes]
+    ax.set_ylim(min(ys) - 3, max(ys) + 3)
+    ax.set_title(title or f"{instance.name}: the crane's path", fontsize="medium")
+    return ax.figure
+
+
+def plot_yard_compare(instance: Instance, plans: Mapping[str, Any], axes: Any = None) -> Any:
+    """Yard maps side by side (stacked), one per plan, e.g. ``{"fcfs": a, "aco": b}``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if axes is None:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(len(plans), 1, figsize=(11, 3.6 * len(plans)), sharex=True,
+                               constrained_layout=True, squeeze=False)  # fmt: skip
+        axes = axes[:, 0]
+    for ax, (name, plan) in zip(axes, plans.items(), strict=True):
+        timeline, _ = _frames(plan)
+        makespan = float(timeline["end"].max())
+        plot_yard_map(instance, plan, ax, title=f"{name}: makespan {makespan:,.0f} s")
+    return axes[0].figure

@@ -1,0 +1,211 @@
+"""The planner's report: one self-contained HTML file with the plan, its figures and
+a work order per crane that prints on A4.
+
+Figures are embedded as PNG data URIs and the style sheet is inline, so the file
+opens anywhere with no network access. Each crane's work order starts on a new
+printed page and repeats its header row on every page.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+from collections.abc import Mapping
+from typing import Any
+
+import pandas as pd
+
+from yardopt.evaluate import KPI_UNITS
+from yardopt.io.atomic import atomic_write
+from yardopt.model import Instance
+from yardopt.result import Result
+
+STYLE = """
+body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 24px; color: #222; }
+h1 { font-size: 20px; margin-bottom: 4px; } h2 { font-size: 16px; margin-top: 28px; }
+p.meta { color: #555; font-size: 12px; margin-top: 0; }
+table { border-collapse: collapse; font-size: 12px; margin: 8px 0; }
+th, td { border: 1px solid #bbb; padding: 3px 6px; text-align: left; }
+td.num, th.num { text-align: right; font-variant-numeric: tabular-nums; }
+th { background: #eef2f7; }
+tr.better td.change { color: #1a7f37; } tr.worse td.change { color: #b42318; }
+img { max-width: 100%; height: auto; display: block; margin: 6px 0 16px; }
+section.crane { margin-top: 20px; }
+@page { size: A4; margin: 12mm; }
+@media print {
+  body { margin: 0; font-size: 10px; }
+  section.figures { break-before: page; }
+  section.crane { break-before: page; }
+  thead { display: table-header-group; }
+  tr { break-inside: avoid; }
+  img { max-height: 240mm; }
+}
+"""
+
+#: KPIs shown first, in this order (the rest follow as the evaluator gives them).
+MAIN_KPIS = ("makespan", "empty_travel", "interference_wait", "truck_wait_mean",
+             "truck_wait_max", "due_violations", "lateness")  # fmt: skip
+
+
+def _clock(seconds: float) -> str:
+    seconds = round(seconds)
+    return f"{seconds // 3600:02d}:{seconds % 3600 // 60:02d}:{seconds % 60:02d}"
+
+
+def _png(fig: Any) -> str:
+    import matplotlib.pyplot as plt
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=100)
+    plt.close(fig)
+    return base64.b64encode(buffer.getvalue()).decode("ascii")
+
+
+def _table(frame: pd.DataFrame, *, table_id: str, numeric: set[str] = frozenset()) -> str:
+    head = "".join(
+        f'<th class="num">{html.escape(c)}</th>' if c in numeric else f"<th>{html.escape(c)}</th>"
+        for c in frame.columns
+    )
+    rows = []
+    for row in frame.itertuples(index=False):
+        cells = []
+        for col, value in zip(frame.columns, row, strict=True):
+            cls = ' class="num"' if col in numeric else ""
+            if col == "change":
+                cls = ' class="num change"'
+            cells.append(f"<td{cls}>{html.escape(str(value))}</td>")
+        tone = ""
+        if "change" in frame.columns:
+            change = getattr(row, "change", "")
+            tone = ' class="better"' if change.startswith("-") else (
+                ' class="worse"' if change.startswith("+") and change != "+0.0 %" else ""
+            )  # fmt: skip
+        rows.append(f"<tr{tone}>{''.join(cells)}</tr>")
+    return (
+        f'<table id="{table_id}"><thead><tr>{head}</tr></thead>'
+        f"<tbody>{''.join(rows)}</tbody></table>"
+    )
+
+
+def instance_summary(instance: Instance) -> pd.DataFrame:
+    """The instance at a glance: what is to be moved, where, by whom."""
+    t = instance.terminal
+    cars = [c for tr in t.tracks for c in tr.flatcars]
+    trucks = sum(1 for m in instance.moves if "lane" in (m.origin.kind, m.destination.kind))
+    kinds = pd.Series([m.kind for m in instance.moves]).value_counts()
+    rows = [
+        ("moves", f"{instance.n_moves} ({', '.join(f'{k} {v}' for k, v in kinds.items())})"),
+        ("truck moves", str(trucks)),
+        ("cranes", ", ".join(f"{c.id} (motion {c.motion})" for c in instance.cranes)),
+        ("rails", f"{t.rails_length:g} m"),
+        ("tracks / flatcars / slots",
+         f"{len(t.tracks)} / {len(cars)} / {sum(len(c.slots) for c in cars)}"),
+        ("truck lanes", str(len(t.lanes))),
+        ("yard blocks",
+         ", ".join(f"{b.id} ({b.bays}x{b.rows}x{b.tiers})" for b in t.blocks) or "-"),
+    ]  # fmt: skip
+    if len(instance.cranes) > 1:
+        rows.append(("safety distance", f"{t.safety_distance:g} m"))
+    return pd.DataFrame(rows, columns=["item", "value"])
+
+
+def kpi_table(result: Result, compare: Result | None = None) -> pd.DataFrame:
+    """KPIs of the plan (and of the comparison, with the change)."""
+    kpis = dict(result.kpis or {})
+    order = [k for k in MAIN_KPIS if k in kpis] + [
+        k for k in kpis if k not in MAIN_KPIS and k != "objective"
+    ]
+    rows = []
+    for key in order:
+        row = {"kpi": key, "unit": KPI_UNITS.get(key, ""), result.solver: f"{kpis[key]:,.1f}"}
+        if compare is not None and compare.kpis and key in compare.kpis:
+            base = compare.kpis[key]
+            row[compare.solver] = f"{base:,.1f}"
+            row["change"] = f"{100 * (kpis[key] - base) / base:+.1f} %" if base else ""
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def work_orders(result: Result) -> dict[str, pd.DataFrame]:
+    """Per crane, the moves in order: what the operator needs on paper."""
+    timeline = result.schedule
+    if timeline is None:
+        raise ValueError("report: the result has no schedule")
+    out = {}
+    for crane, rows in timeline.groupby(timeline["crane"].astype(str), sort=False):
+        rows = rows.sort_values("seq")
+        out[crane] = pd.DataFrame(
+            {
+                "#": rows["seq"].to_numpy() + 1,
+                "move": rows["move"].astype(str).to_numpy(),
+                "container": rows["container"].astype(str).to_numpy(),
+                "from": rows["origin"].astype(str).to_numpy(),
+                "to": rows["destination"].astype(str).to_numpy(),
+                "start": [_clock(v) for v in rows["pick"]],
+                "end": [_clock(v) for v in rows["end"]],
+                "truck": rows["truck"].fillna("").astype(str).to_numpy(),
+                "truck wait (s)": [
+                    f"{v:,.0f}" if v == v else "" for v in rows["truck_wait"].to_numpy(float)
+                ],
+            }
+        )
+    return out
+
+
+def report_html(instance: Instance, result: Result, compare: Result | None = None) -> str:
+    """The whole report as one HTML string (see the module docstring)."""
+    from yardopt import __version__
+    from yardopt.plot import plot_gantt, plot_time_space, plot_yard_compare, plot_yard_map
+
+    title = f"Crane plan for {instance.name}"
+    gap = f", gap to lower bound {100 * result.gap:.2f} %" if result.gap is not None else ""
+    meta = (
+        f"solver {result.solver} ({result.status}, {result.runtime:.1f} s{gap})"
+        + (f"; compared with {compare.solver}" if compare is not None else "")
+        + f"; yardopt {__version__}"
+    )
+    figures: list[tuple[str, str]] = [("Gantt chart", _png(plot_gantt(result)))]
+    safety = instance.terminal.safety_distance if len(instance.cranes) > 1 else None
+    figures.append(
+        ("Cranes along the rails", _png(plot_time_space(result, safety_distance=safety)))
+    )
+    if compare is not None:
+        plans: Mapping[str, Result] = {compare.solver: compare, result.solver: result}
+        figures.append(("Yard map: the crane's path", _png(plot_yard_compare(instance, plans))))
+    else:
+        figures.append(("Yard map: the crane's path", _png(plot_yard_map(instance, result))))
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>",
+        f'<h1>{html.escape(title)}</h1><p class="meta">{html.escape(meta)}</p>',
+        '<section id="summary"><h2>Instance</h2>',
+        f"<p>{html.escape(instance.description)}</p>" if instance.description else "",
+        _table(instance_summary(instance), table_id="instance-table"),
+        "</section>",
+        '<section id="kpis"><h2>Key figures</h2>',
+    ]
+    kpis = kpi_table(result, compare)
+    parts.append(_table(kpis, table_id="kpi-table", numeric=set(kpis.columns) - {"kpi", "unit"}))
+    parts.append('</section><section id="figures" class="figures"><h2>Figures</h2>')
+    for caption, data in figures:
+        parts.append(f"<h3>{html.escape(caption)}</h3>")
+        parts.append(f'<img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">')
+    parts.append('</section><section id="work-orders"><h2>Work orders</h2>')
+    for crane, table in work_orders(result).items():
+        slug = "".join(ch if ch.isalnum() else "-" for ch in crane)
+        parts.append(f'<section class="crane" id="crane-{slug}">')
+        parts.append(f"<h3>Crane {html.escape(crane)}: {len(table)} moves</h3>")
+        parts.append(_table(table, table_id=f"work-order-{slug}",
+                            numeric={"#", "start", "end", "truck wait (s)"}))  # fmt: skip
+        parts.append("</section>")
+    parts.append("</section></body></html>")
+    return "\n".join(p for p in parts if p)
+
+
+def write_report(
+    path: str, instance: Instance, result: Result, compare: Result | None = None
+) -> None:
+    """Write :func:`report_html` atomically to ``path``."""
+    atomic_write(path, report_html(instance, result, compare))
