@@ -329,7 +329,7 @@ class CpSatExact:
             # arriving from i, the pick can start no earlier than i's end plus the trip
             ready = int(service[i]) + int(travel[i, j])
             model.Add(pick[j] >= pick[i] + ready).OnlyEnforceIf(lit)
-        makespan = model.NewIntVar(0, horizon + int(service.max()), "makespan")
+        makespan = model.NewIntVar(0, horizon, "makespan")
         for j in range(1, problem.n_nodes):
             model.Add(makespan >= pick[j] + int(service[j]))
         # redundant but strong: waiting is never negative, so the makespan is at least the
@@ -399,16 +399,19 @@ class CpSatExact:
                             worst = max(worst, first, second)
         longest = service.max(axis=0)[1:] + travel.max(axis=(0, 1))[1:]
         horizon = int(release.max() + longest.sum() + worst * (n - 1) + 1)
+        if hint is not None and problem.objective in ("makespan", "makespan_waiting"):
+            # waiting is never negative: no better plan ends later than the hint's objective
+            horizon = min(horizon, int(np.ceil(problem.objective_value(hint))))
         model = cp_model.CpModel()
         begin = [model.NewIntVar(0, 0, "s0")] + [
             model.NewIntVar(int(release[j]), horizon, f"s{j}") for j in range(1, n)
         ]
         finish_at = [model.NewIntVar(0, 0, "e0")] + [
-            model.NewIntVar(0, horizon + int(service.max()), f"e{j}") for j in range(1, n)
+            model.NewIntVar(0, horizon, f"e{j}") for j in range(1, n)
         ]
         takes = {}
         arcs: dict[tuple[int, int, int], cp_model.IntVar] = {}
-        makespan = model.NewIntVar(0, horizon + int(service.max()), "makespan")
+        makespan = model.NewIntVar(0, horizon, "makespan")
         for c in range(k):
             nodes = [j for j in range(1, n) if eligible[c, j]]
             idle = model.NewBoolVar(f"idle{c}")
@@ -460,6 +463,7 @@ class CpSatExact:
             both = [takes[u, i], takes[w, j]]
             model.Add(begin[j] >= finish_at[i] + first).OnlyEnforceIf([before, *both])
             model.Add(begin[i] >= finish_at[j] + second).OnlyEnforceIf([before.Not(), *both])
+        self._fleet_redundant(model, problem, begin, finish_at, takes, pairs)
         objective, scale = self._fleet_objective(model, problem, begin, finish_at, makespan, arcs)
         model.Minimize(objective)
         if hint is not None:
@@ -522,6 +526,49 @@ class CpSatExact:
             bound=bound,
             order=order,
         )
+
+    @staticmethod
+    def _fleet_redundant(model, problem, begin, finish_at, takes, pairs) -> None:
+        """Implied constraints that make the search and its bound stronger: each crane
+        does one move at a time; at most K moves at once; and moves that conflict on
+        every pair of cranes form cliques that never overlap (edge finding on them)."""
+        import networkx as nx
+
+        n, k = problem.n_nodes, problem.n_cranes
+        service = problem.service
+        eligible = problem.eligible
+        intervals = []
+        for j in range(1, n):
+            able = [c for c in range(k) if (c, j) in takes]
+            lo, hi = int(min(service[c, j] for c in able)), int(max(service[c, j] for c in able))
+            size = model.NewIntVar(lo, hi, f"p{j}")
+            intervals.append(model.NewIntervalVar(begin[j], size, finish_at[j], f"iv{j}"))
+        for c in range(k):
+            own = [
+                model.NewOptionalIntervalVar(
+                    begin[j], int(service[c, j]), finish_at[j], takes[c, j], f"iv{c}_{j}"
+                )
+                for j in range(1, n)
+                if (c, j) in takes
+            ]
+            model.AddNoOverlap(own)
+        model.AddCumulative(intervals, [1] * len(intervals), k)
+        conflicting: dict[tuple[int, int], int] = {}
+        for i, j, _, _, _, _ in pairs:
+            conflicting[i, j] = conflicting.get((i, j), 0) + 1
+        graph = nx.Graph()
+        for (i, j), count in conflicting.items():
+            both = sum(
+                1 for u in range(k) for w in range(k)
+                if u != w and eligible[u, i] and eligible[w, j]
+            )  # fmt: skip
+            if count == both:  # on any two cranes these two moves conflict
+                graph.add_edge(i, j)
+        for added, clique in enumerate(nx.find_cliques(graph)):
+            if added >= 500:
+                break
+            if len(clique) > 1:
+                model.AddNoOverlap([intervals[j - 1] for j in clique])
 
     @staticmethod
     def _fleet_objective(model, problem, begin, finish_at, makespan, arcs):

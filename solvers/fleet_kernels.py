@@ -85,6 +85,17 @@ def _insert(routes, lengths, k, p, node):
 
 
 @njit(cache=True)
+def _locate(uniform, lengths, total):
+    """The crane and position of move number ``uniform * total`` over all routes."""
+    flat = min(int(uniform * total), total - 1)
+    crane = 0
+    while flat >= lengths[crane]:
+        flat -= lengths[crane]
+        crane += 1
+    return crane, flat
+
+
+@njit(cache=True)
 def late_acceptance(
     routes, lengths, history, cursor, uniforms, eligible,
     travel, service, release, due, truck, pred_ptr, pred_idx,
@@ -117,13 +128,7 @@ def late_acceptance(
         u = uniforms[step]
         trial[:, :] = routes
         trial_len[:] = lengths
-        # the move's crane and position, uniformly over all moves
-        flat = min(int(u[1] * total), total - 1)
-        a = 0
-        while flat >= trial_len[a]:
-            flat -= trial_len[a]
-            a += 1
-        p = flat
+        a, p = _locate(u[1], trial_len, total)  # a move drawn uniformly: its crane, position
         kind = u[0]
         if kind < 0.5:
             node = _remove(trial, trial_len, a, p)
@@ -138,12 +143,7 @@ def late_acceptance(
                 continue
             _insert(trial, trial_len, b, q, node)
         elif kind < 0.8:
-            other = min(int(u[2] * total), total - 1)
-            b = 0
-            while other >= trial_len[b]:
-                other -= trial_len[b]
-                b += 1
-            q = other
+            b, q = _locate(u[2], trial_len, total)
             x, y = trial[a, p], trial[b, q]
             if x == y or not eligible[a, y] or not eligible[b, x]:
                 continue

@@ -195,3 +195,31 @@ def test_two_crane_instances_need_a_safety_distance_and_rail_order():
 
     with pytest.raises(ModelError, match="rail order"):
         dataclasses.replace(inst, cranes=inst.cranes[::-1])
+
+
+def test_double_cycles_are_counted_and_priced(ten_moves):
+    from yardopt.evaluate import double_cycles, single_cycle_routes, train_side
+
+    sides = [train_side(ten_moves, i) for i in range(ten_moves.n_moves)]
+    unloads = [i for i, s in enumerate(sides) if s == -1]
+    loads = [i for i, s in enumerate(sides) if s == 1]
+    others = [i for i, s in enumerate(sides) if s == 0]
+    assert unloads and loads
+    paired = []
+    for u, v in zip(unloads, loads, strict=False):
+        paired += [u, v]
+    rest = [i for i in range(ten_moves.n_moves) if i not in paired]
+    plan = [paired + rest]
+    assert double_cycles(ten_moves, plan) == min(len(unloads), len(loads))
+    single = single_cycle_routes(ten_moves, plan)
+    assert sorted(single[0]) == list(range(ten_moves.n_moves))
+    assert double_cycles(ten_moves, single) <= 1  # one turn from unloading to loading
+    assert [sides[i] for i in single[0]] == sorted(sides)
+    assert others == [i for i in single[0] if sides[i] == 0]
+    import yardopt
+
+    result = yardopt.solve(ten_moves, "nearest")
+    saving = evaluate(ten_moves, single_cycle_routes(ten_moves, [[n - 1 for n in result.routes[0]]]))
+    assert result.kpis["double_cycle_saving"] == pytest.approx(
+        saving.kpis["makespan"] - result.kpis["makespan"]
+    )

@@ -11,7 +11,7 @@ from typing import Any
 import pandas as pd
 
 from yardopt.errors import UnsupportedProblem, YardoptError
-from yardopt.evaluate import evaluate
+from yardopt.evaluate import double_cycles, evaluate, single_cycle_routes, train_side
 from yardopt.io.gcspet import GcspetInstance
 from yardopt.model import Instance
 from yardopt.motion import KinematicModel
@@ -221,10 +221,19 @@ def attach_schedule(
     if problems:
         raise YardoptError(f"{result.solver} produced an invalid schedule: {problems[0]}")
     figures = dict(schedule.kpis)
+    sides = {train_side(instance, i) for i in range(instance.n_moves)}
+    if {-1, 1} <= sides:  # unloading and loading mix: how much pairing them saves
+        figures["double_cycles"] = float(double_cycles(instance, routes))
+        single = evaluate(instance, single_cycle_routes(instance, routes), trajectories=False)
+        figures["double_cycle_saving"] = single.kpis["makespan"] - figures["makespan"]
     if any(c.motion not in PLAIN_MOTION for c in instance.cranes):
         # the same order timed without swing control: what the control costs
         plain = evaluate(
-            instance, routes, models=[KinematicModel()] * len(instance.cranes), order=order
+            instance,
+            routes,
+            models=[KinematicModel()] * len(instance.cranes),
+            order=order,
+            trajectories=False,
         )
         figures["swing_overhead"] = figures["makespan"] - plain.kpis["makespan"]
     return replace(

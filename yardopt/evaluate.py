@@ -101,6 +101,7 @@ def evaluate(
     objective: str = "makespan",
     waiting_weight: float = 1.0,
     order: Sequence[int | str] | None = None,
+    trajectories: bool = True,
 ) -> Schedule:
     """Time each crane's move order and compute the plan's KPIs.
 
@@ -118,6 +119,10 @@ def evaluate(
         With several cranes: the order moves are dispatched in (move ids or 0-based
         indices), e.g. from an exact model; by default the next move that can
         start first goes first.
+    trajectories
+        With several cranes: also build the cranes' trajectories (and repair the rare
+        timing they cannot carry out); without, only the dispatch's times, for a
+        quick comparison.
 
     Raises
     ------
@@ -134,7 +139,7 @@ def evaluate(
     legs = [_legs(instance, k, order, models[k]) for k, order in enumerate(orders)]
     paths = None
     if len(instance.cranes) > 1:
-        frames, paths = _time_on_rails(instance, orders, legs, order)
+        frames, paths = _time_on_rails(instance, orders, legs, order, trajectories)
     else:
         frames = [_time_route(instance, legs[0])] if orders[0] else []
     timeline = pd.concat([f for f in frames if len(f)], ignore_index=True)
@@ -205,7 +210,8 @@ def _time_on_rails(
     orders: list[list[int]],
     legs: list[_Legs],
     order: Sequence[int | str] | None,
-) -> tuple[list[pd.DataFrame], pd.DataFrame]:
+    realise: bool = True,
+) -> tuple[list[pd.DataFrame], pd.DataFrame | None]:
     from yardopt.problem import TIME_UNIT, instance_rails
 
     unit = TIME_UNIT
@@ -232,6 +238,7 @@ def _time_on_rails(
         drop_x=x[1],
         rails=instance_rails(instance),
         order=dispatch,
+        realise=realise,
     )
     frames = []
     for lg in legs:
@@ -239,6 +246,8 @@ def _time_on_rails(
         pick, end = timing.start[nodes] * unit, timing.end[nodes] * unit
         wait = timing.interference_wait[nodes] * unit
         frames.append(_frame(instance, lg, pick, end, wait))
+    if not realise:
+        return frames, None
     rows = []
     for lg, (t, xs, node) in zip(legs, timing.trajectories, strict=True):
         crane = instance.cranes[lg.k].id
@@ -301,6 +310,43 @@ def _frame(
             "drop_z": drops[:, 2],
         }
     )
+
+
+def train_side(instance: Instance, move_index: int) -> int:
+    """+1 for a loading move (onto a flatcar), -1 for unloading (off one), 0 otherwise."""
+    move = instance.moves[move_index]
+    on, off = move.destination.kind == "flatcar", move.origin.kind == "flatcar"
+    return int(on) - int(off)
+
+
+def double_cycles(instance: Instance, routes: Sequence[Sequence[int | str]]) -> int:
+    """Double cycles in a plan: a crane's consecutive unload and load (either order), so
+    it carries a box on both legs between the train and the trucks or the yard
+    (Goodchild & Daganzo 2006, Transp. Sci. 40(4)). Pairs do not overlap."""
+    count = 0
+    for route in routes:
+        sides = [train_side(instance, i) for i in _as_indices(instance, route)]
+        pos = 0
+        while pos + 1 < len(sides):
+            if sides[pos] * sides[pos + 1] == -1:
+                count += 1
+                pos += 2
+            else:
+                pos += 1
+    return count
+
+
+def single_cycle_routes(
+    instance: Instance, routes: Sequence[Sequence[int | str]]
+) -> list[list[int]]:
+    """The same moves on the same cranes done single-cycle: each crane unloads first,
+    then loads (each group, and the other moves, in the plan's order)."""
+    out = []
+    for route in routes:
+        order = _as_indices(instance, route)
+        rank = {-1: 0, 0: 1, 1: 2}
+        out.append(sorted(order, key=lambda i: rank[train_side(instance, i)]))
+    return out
 
 
 def kpis(
@@ -376,5 +422,7 @@ KPI_UNITS = {
     "due_violations": "",
     "lateness": "s",
     "swing_overhead": "s",
+    "double_cycles": "",
+    "double_cycle_saving": "s",
     "objective": "",
 }

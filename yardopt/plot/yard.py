@@ -19,9 +19,10 @@ def _layout(instance: Instance, ax: Any) -> None:
     from matplotlib.patches import Rectangle
 
     t = instance.terminal
+    left = 0.012 * t.rails_length  # labels clear of a crane starting at x = 0
     for track in t.tracks:
         ax.axhline(track.y, color="#969696", linewidth=0.6, zorder=0)
-        ax.text(0, track.y + 0.4, f"track {track.id}", fontsize=6, color="#636363")
+        ax.text(left, track.y + 1.5, f"track {track.id}", fontsize=6, color="#636363")
         for car in track.flatcars:
             ax.add_patch(Rectangle((car.x, track.y - 1.3), car.length, 2.6, facecolor="#f0f0f0",
                                    edgecolor="#737373", linewidth=0.5, zorder=1))  # fmt: skip
@@ -30,7 +31,7 @@ def _layout(instance: Instance, ax: Any) -> None:
                         linewidth=0.5, zorder=1)  # fmt: skip
     for lane in t.lanes:
         ax.axhline(lane.y, color="#fd8d3c", linewidth=0.8, linestyle="--", zorder=0)
-        ax.text(0, lane.y + 0.4, f"lane {lane.id}", fontsize=6, color="#e6550d")
+        ax.text(left, lane.y + 0.4, f"lane {lane.id}", fontsize=6, color="#e6550d")
     for block in t.blocks:
         ax.add_patch(Rectangle((block.x, block.y), block.bays * block.bay_pitch,
                                block.rows * block.row_pitch, facecolor="#fff7bc",
