@@ -219,7 +219,8 @@ def test_double_cycles_are_counted_and_priced(ten_moves):
     import yardopt
 
     result = yardopt.solve(ten_moves, "nearest")
-    saving = evaluate(ten_moves, single_cycle_routes(ten_moves, [[n - 1 for n in result.routes[0]]]))
+    order = [[n - 1 for n in result.routes[0]]]
+    saving = evaluate(ten_moves, single_cycle_routes(ten_moves, order))
     assert result.kpis["double_cycle_saving"] == pytest.approx(
         saving.kpis["makespan"] - result.kpis["makespan"]
     )

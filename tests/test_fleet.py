@@ -103,3 +103,24 @@ def test_fleet_optimises_each_objective(objective, small):
     result = yardopt.solve(small, "fleet", objective=objective, time_limit=1, seed=0)
     start = yardopt.solve(small, "fcfs", objective=objective)
     assert result.objective_name == objective and result.cost <= start.cost
+
+
+def test_moves_restricted_to_a_crane_stay_on_it(ten_moves, tmp_path):
+    import dataclasses
+
+    two = with_cranes(ten_moves, 2)
+    moves = list(two.moves)
+    # the two left-most moves, which zones would give to RMG1, may go to RMG2 only
+    # (RMG1 parks left of them meanwhile)
+    left = sorted(range(len(moves)), key=lambda i: two.picks[i, 0])
+    chosen = [i for i in left if min(two.picks[i, 0], two.drops[i, 0]) >= 25][:2]
+    for i in chosen:
+        moves[i] = dataclasses.replace(moves[i], cranes=("RMG2",))
+    pinned = dataclasses.replace(two, moves=tuple(moves))
+    yardopt.write_instance(pinned, tmp_path / "pinned.yaml", moves_csv=True)
+    again = yardopt.read_instance(tmp_path / "pinned.yaml")
+    assert [again.moves[i].cranes for i in chosen] == [("RMG2",)] * 2
+    assert sum(1 for m in again.moves if m.cranes) == 2
+    for solver in ("fleet", "nearest", "ortools"):
+        result = yardopt.solve(again, solver, time_limit=1, seed=0)
+        assert {moves[i].id for i in chosen} <= set(result.sequences["RMG2"])

@@ -43,6 +43,9 @@ INVALID = {
     "not_a_mapping": ("", "must be a mapping"),
     "missing_csv": ("moves_csv", "does not exist"),
     "bad_csv": ("row 2.weight", "must be a number"),
+    "unknown_move_crane": ("moves[1].cranes", "no crane 'C9'"),
+    "missing_safety_distance": ("terminal.safety_distance", "required when several cranes"),
+    "cranes_out_of_order": ("cranes[1].start", "list cranes in rail order"),
 }
 
 

@@ -565,7 +565,8 @@ class Move:
 
     ``release`` is the earliest time the crane may pick the box (the truck's
     arrival); ``due`` the time by which it must be dropped (the train's
-    cut-off). Both in seconds from the start of the plan.
+    cut-off). Both in seconds from the start of the plan. ``cranes`` names the
+    cranes allowed to do it (empty: any that can reach and lift it).
     """
 
     id: str
@@ -577,10 +578,14 @@ class Move:
     release: float | None = None
     due: float | None = None
     truck: str | None = None
+    cranes: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         _identifier(self.id, "id")
         _identifier(self.container, "container")
+        object.__setattr__(self, "cranes", tuple(self.cranes))
+        for crane in self.cranes:
+            _identifier(crane, "cranes")
         if self.size_ft not in CONTAINER_SIZES:
             raise ModelError("size_ft", f"must be one of {CONTAINER_SIZES}, got {self.size_ft!r}")
         _positive(self.weight, "weight")
@@ -667,8 +672,16 @@ class Instance:
                     f"{move.origin} is also the drop of move "
                     f"{other}; precedence between moves is not supported",
                 )
+        crane_ids = {c.id for c in self.cranes}
         for i, move in enumerate(self.moves):
-            capable = [c for c in self.cranes if move.weight <= c.capacity]
+            unknown = [c for c in move.cranes if c not in crane_ids]
+            if unknown:
+                raise ModelError(f"moves[{i}].cranes", f"no crane {unknown[0]!r} in the instance")
+            capable = [
+                c
+                for c in self.cranes
+                if move.weight <= c.capacity and (not move.cranes or c.id in move.cranes)
+            ]
             if not capable:
                 raise ModelError(
                     f"moves[{i}].weight", f"{move.weight:g} t exceeds every crane's capacity"
@@ -756,7 +769,7 @@ class Instance:
     def crane_can_serve(self, crane: Crane, move_index: int) -> bool:
         """Whether ``crane`` can lift this move's box at both of its ends."""
         move = self.moves[move_index]
-        if move.weight > crane.capacity:
+        if move.weight > crane.capacity or (move.cranes and crane.id not in move.cranes):
             return False
         return all(
             crane.reach.contains(p[0], p[1]) and p[2] <= crane.travel_height

@@ -45,7 +45,18 @@ UNITS = {
     "mass": "t",
     "angle": "deg",
 }
-MOVE_COLUMNS = ("id", "container", "from", "to", "size_ft", "weight", "release", "due", "truck")
+MOVE_COLUMNS = (
+    "id",
+    "container",
+    "from",
+    "to",
+    "size_ft",
+    "weight",
+    "release",
+    "due",
+    "truck",
+    "cranes",
+)
 
 Reader = Callable[[Any, str], Any]
 
@@ -297,7 +308,10 @@ def _place(value: Any, path: str) -> Place:
 
 def _move(raw: Mapping[str, Any], p: str) -> Move:
     m = _mapping(
-        raw, p, ("id", "container", "from", "to"), ("size_ft", "weight", "release", "due", "truck")
+        raw,
+        p,
+        ("id", "container", "from", "to"),
+        ("size_ft", "weight", "release", "due", "truck", "cranes"),
     )
     options: dict[str, Any] = {}
     if m.get("size_ft") is not None:
@@ -307,6 +321,13 @@ def _move(raw: Mapping[str, Any], p: str) -> Move:
             options[key] = _number(m[key], f"{p}.{key}")
     if m.get("truck") is not None:
         options["truck"] = _text(m["truck"], f"{p}.truck")
+    if m.get("cranes") is not None:
+        cranes = m["cranes"]
+        if isinstance(cranes, str):  # "RMG1 RMG2", as a CSV cell holds it
+            cranes = cranes.split()
+        if not isinstance(cranes, list) or not cranes:
+            raise ModelError(f"{p}.cranes", "must be a list of crane ids")
+        options["cranes"] = tuple(_text(c, f"{p}.cranes") for c in cranes)
     return _build(
         p,
         Move,
@@ -581,6 +602,8 @@ def _move_out(m: Move) -> dict[str, Any]:
             row[key] = _num(getattr(m, key))
     if m.truck is not None:
         row["truck"] = m.truck
+    if m.cranes:
+        row["cranes"] = " ".join(m.cranes)
     return row
 
 
