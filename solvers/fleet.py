@@ -196,6 +196,12 @@ class Fleet:
     chunk
         Steps per compiled call; the clock and Ctrl-C are looked at between calls
         (``max_iterations`` counts these calls).
+    restart_after
+        Steps without a new best before the search restarts from the best plan with
+        a kick (default ``max(20000, 1000 n)``; 0: never): iterated local search
+        (Lourenco, Martin & Stuetzle 2003) around late acceptance.
+    kick
+        Share of the moves the kick relocates at random (at least two).
     """
 
     name: ClassVar[str] = "fleet"
@@ -208,13 +214,25 @@ class Fleet:
     objectives: ClassVar[tuple[str, ...]] = tuple(_CODES)
     stochastic: ClassVar[bool] = True
 
-    def __init__(self, history: int | None = None, chunk: int = 2000) -> None:
+    def __init__(
+        self,
+        history: int | None = None,
+        chunk: int = 2000,
+        restart_after: int | None = None,
+        kick: float = 0.1,
+    ) -> None:
         if history is not None and history < 1:
             raise UnsupportedProblem("fleet: history must be >= 1")
         if chunk < 1:
             raise UnsupportedProblem("fleet: chunk must be >= 1")
+        if restart_after is not None and restart_after < 0:
+            raise UnsupportedProblem("fleet: restart_after must be >= 0")
+        if not 0 <= kick <= 1:
+            raise UnsupportedProblem("fleet: kick must lie in [0, 1]")
         self.history = history
         self.chunk = chunk
+        self.restart_after = restart_after
+        self.kick = kick
 
     @classmethod
     def prepare(cls) -> None:
@@ -250,6 +268,21 @@ class Fleet:
             raise UnsupportedProblem("fleet: no starting plan respects the precedences")
         return best
 
+    def _kick(self, problem: Problem, routes: Routes, rng: np.random.Generator) -> Routes:
+        """The plan with a few moves relocated at random (each crane's order then
+        repaired to respect its precedences)."""
+        plan = [list(r) for r in routes]
+        count = max(2, round(self.kick * problem.n_moves))
+        for _ in range(count):
+            sizes = np.array([len(r) for r in plan])
+            flat = int(rng.integers(sizes.sum()))
+            crane = int(np.searchsorted(np.cumsum(sizes), flat, side="right"))
+            node = plan[crane].pop(flat - int(sizes[:crane].sum()))
+            able = np.flatnonzero(problem.eligible[:, node])
+            target = int(rng.choice(able))
+            plan[target].insert(int(rng.integers(len(plan[target]) + 1)), node)
+        return tuple(tuple(respect_precedence(r, problem.precedence)) for r in plan)
+
     def solve(
         self,
         problem: Problem,
@@ -273,6 +306,12 @@ class Fleet:
         size = self.history or max(50, 5 * problem.n_moves)
         history = np.full(size, best)
         cursor, steps, reason = 0, 0, "completed"
+        patience = (
+            self.restart_after
+            if self.restart_after is not None
+            else max(20_000, 1000 * problem.n_moves)
+        )
+        last_best, restarts = 0, 0
         try:
             while problem.n_moves > 1 and not stop(best):
                 uniforms = rng.random((self.chunk, 4))
@@ -283,6 +322,12 @@ class Fleet:
                 if found < best:
                     best, best_routes = found, _unpack(b_routes, b_lengths)
                     tracker.offer(best, steps)
+                    last_best = steps
+                elif patience and steps - last_best >= patience:
+                    kicked = self._kick(problem, best_routes, rng)
+                    routes, lengths = plan.pack(kicked)
+                    history.fill(plan.cost(kicked))
+                    last_best, restarts = steps, restarts + 1
             reason = getattr(stop, "reason", "completed")
         except KeyboardInterrupt:
             reason = "interrupted"
@@ -293,7 +338,7 @@ class Fleet:
             started,
             tracker,
             stop_reason=reason,
-            message=f"late acceptance, history {size}, {steps} steps",
+            message=f"late acceptance, history {size}, {steps} steps, {restarts} restarts",
             iterations=steps,
             seed=seed,
         )
