@@ -235,6 +235,19 @@ def _solve_gcspet(args: argparse.Namespace, instance: Any) -> int:
             write_sched(out, instance, trajectories_of(instance, timing.trajectories))
         else:
             _write_schedule(result, out)
+    written = []
+    if args.plot:  # GCSPET has no yard layout: the cranes along the rails only
+        plot = _plotting()
+        import matplotlib.pyplot as plt
+
+        fig = plot.plot_time_space(
+            result, safety_distance=float(instance.safety + 1), units=("bays", "time units")
+        )
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format="png", dpi=110)
+        plt.close(fig)
+        atomic_write(Path(args.plot) / "time_space.png", buffer.getvalue())
+        written.append(Path(args.plot) / "time_space.png")
     if args.json:
         print(json.dumps(result.to_dict(), indent=1, default=str))
         return 0
@@ -249,6 +262,8 @@ def _solve_gcspet(args: argparse.Namespace, instance: Any) -> int:
     print(_kpi_table(results))
     if args.out:
         print(f"schedule written to {args.out}")
+    for path in written:
+        print(f"figure written to {path}")
     return 0
 
 

@@ -121,3 +121,10 @@ def test_sched_of_another_instance_is_refused(tmp_path, capsys):
         ["validate", str(tmp_path / "other.dat"), "--schedule", str(GCSPET / "example.sched")]
     )
     assert code == 1 and "not" in capsys.readouterr().out
+
+
+def test_cli_plots_a_gcspet_plan(tmp_path):
+    pytest.importorskip("matplotlib")
+    args = ["solve", str(GCSPET / "hand.dat"), "--solver", "exact", "--plot", str(tmp_path), "-q"]
+    assert cli.main(args) == 0
+    assert (tmp_path / "time_space.png").stat().st_size > 1000

@@ -126,11 +126,18 @@ def _paths(timeline: pd.DataFrame, trajectories: pd.DataFrame | None) -> dict[st
     return out
 
 
-def plot_time_space(plan: Any, ax: Any = None, *, safety_distance: float | None = None) -> Any:
+def plot_time_space(
+    plan: Any,
+    ax: Any = None,
+    *,
+    safety_distance: float | None = None,
+    units: tuple[str, str] = ("m", "s"),
+) -> Any:
     """Gantry position (x) of every crane against time; moves in progress drawn thick.
 
     With several cranes a second panel shows the gap between neighbours over time
-    against ``safety_distance``: they never cross and never come closer.
+    against ``safety_distance``: they never cross and never come closer. ``units``
+    names length and time on the axes (GCSPET: bays and time units).
 
     Returns
     -------
@@ -163,7 +170,8 @@ def plot_time_space(plan: Any, ax: Any = None, *, safety_distance: float | None 
             if busy[i] and busy[i] not in ("nan", "-1") and busy[i] == busy[i + 1]:
                 ax.plot(path["t"].iloc[i : i + 2], path["x"].iloc[i : i + 2], color=colour,
                         linewidth=3.2, solid_capstyle="butt")  # fmt: skip
-    ax.set_ylabel("gantry position x (m)")
+    length, clock = units
+    ax.set_ylabel(f"gantry position x ({length})")
     ax.legend(loc="upper right", fontsize="small")
     ax.grid(True, linewidth=0.3)
     ax.set_title("Cranes along the rails (thick: a move in progress)", fontsize="medium")
@@ -180,11 +188,11 @@ def plot_time_space(plan: Any, ax: Any = None, *, safety_distance: float | None 
         if safety_distance is not None:
             gap_ax.axhline(safety_distance, color="#cb181d", linestyle="--", linewidth=0.8,
                            label="safety distance")  # fmt: skip
-        gap_ax.set_ylabel("gap (m)")
+        gap_ax.set_ylabel(f"gap ({length})")
         gap_ax.set_ylim(bottom=0)
         gap_ax.legend(loc="upper right", fontsize="small")
         gap_ax.grid(True, linewidth=0.3)
-        gap_ax.set_xlabel("time (s)")
+        gap_ax.set_xlabel(f"time ({clock})")
     else:
-        ax.set_xlabel("time (s)")
+        ax.set_xlabel(f"time ({clock})")
     return ax.figure
