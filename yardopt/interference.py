@@ -11,18 +11,19 @@ freely at up to ``Rails.speed`` and can be pushed out of the way.
 Timing a plan (routes per crane) happens in two stages, both exact in integer
 time units:
 
-1. :func:`dispatch` (list scheduling). Moves are started one at a time, each
+1. :func:`dispatch_kernel` (list scheduling). Moves are started one at a time, each
    as early as its crane, its release time, its predecessors and every move
    already started on another crane allow. For such a pair ``i`` (first, crane
    ``u``) and ``j`` (crane ``w``) whose bodies would come closer than
    ``safety * |u - w|``, ``j`` may start only once both cranes can have made
-   room: ``s_j >= e_i + d / speed``, where ``d`` is the larger of the two
-   cranes' clearance distances. This pairwise condition is necessary for any
-   trajectory (Guo, Cheng, Wang & Boysen 2018, IJPR 56(16), Sec. 3; the same
-   travel-time-dependent conflicts as Bierwirth & Meisel 2009 for quay cranes),
-   so the CP-SAT model built on it gives valid lower bounds.
-2. :func:`realise` (trajectories). Given the start times, the pointwise lowest
-   trajectory of each crane, left to right, is the smallest speed-limited
+   room: ``s_j >= e_i + d / speed``, where ``d`` is the largest clearance
+   distance of the two cranes and of any crane between them (which must get
+   from one side of ``i`` to the other side of ``j``). This condition is
+   necessary for any trajectory (Guo, Cheng, Wang & Boysen 2018, IJPR 56(16),
+   Sec. 3; the same travel-time-dependent conflicts as Bierwirth & Meisel 2009
+   for quay cranes), so the CP-SAT model built on it gives valid lower bounds.
+2. :func:`realise_kernel` (trajectories). Given the start times, the pointwise
+   lowest trajectory of each crane, left to right, is the smallest speed-limited
    function above its left neighbour's body plus the safety distance that
    passes through its own moves: a forward and a backward pass on the time
    grid (a distance transform). It exists exactly when the timing can be
@@ -31,8 +32,9 @@ time units:
    realised (a push cascading over three cranes), the move that would be
    squeezed is delayed and the plan re-timed.
 
-The result is a :class:`Timing`: start/end per node, the interference wait of
-each move, and piecewise-linear trajectories (``t``, ``x``, ``node``) per crane.
+:func:`schedule` runs both and returns a :class:`Timing`: start/end per node,
+the interference wait of each move, and piecewise-linear trajectories (``t``,
+``x``, ``node``) per crane.
 """
 
 from __future__ import annotations
@@ -197,7 +199,7 @@ def dispatch_kernel(
     speed,
     order,
 ):
-    """List scheduling of :func:`dispatch` (see the module docstring).
+    """The dispatch (list scheduling; see the module docstring).
 
     ``release`` may include repair delays over ``true_release``, which alone counts
     toward ``free_start``. ``order`` (length 0 for greedy) fixes the dispatch order;
@@ -325,7 +327,7 @@ def _extent(leg, x, t, horizon, side):
 
 @njit(cache=True)
 def realise_kernel(routes, lengths, start, end, pick_x, drop_x, start_x, low, high, safety, speed):
-    """Trajectories on the integer time grid for a fixed timing (:func:`realise`).
+    """Trajectories on the integer time grid for a fixed timing.
 
     Positions live on grid points; a move in progress occupies its whole range
     on the open unit intervals it spans, so two cranes may hand over a place at
