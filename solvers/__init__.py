@@ -154,7 +154,7 @@ def _registry() -> dict[str, type[Solver]]:
         ("fleet", "solvers.fleet", "Fleet"),
         ("ortools", "solvers.ortools_routing", "OrToolsRouting"),
         ("exact", "solvers.exact", "CpSatExact"),
-        ("held_karp", "solvers.exact", "HeldKarp"),
+        ("held_karp", "solvers.held_karp", "HeldKarp"),
     ):
         try:
             found[name] = getattr(importlib.import_module(module), cls)
