@@ -58,12 +58,13 @@ def _progress_printer(quiet: bool, unit: float | None = None, every: float = 1.0
     return [report]
 
 
-def _kpi_table(results: dict[str, yardopt.Result]) -> str:
+def _kpi_table(results: dict[str, yardopt.Result], *, seconds: bool = True) -> str:
+    """KPIs side by side; ``seconds`` False for GCSPET's own time units."""
     names = list(results)
     keys = [k for k in next(iter(results.values())).kpis or {} if k != "objective"]
     rows = []
     for key in keys:
-        row = {"kpi": key, "unit": KPI_UNITS.get(key, "")}
+        row = {"kpi": key, "unit": KPI_UNITS.get(key, "") if seconds else ""}
         for name in names:
             row[name] = results[name].kpis[key]  # type: ignore[index]
         if len(names) == 2:
@@ -255,11 +256,11 @@ def _solve_gcspet(args: argparse.Namespace, instance: Any) -> int:
         f"{instance.name}: {instance.n_jobs} jobs, {instance.n_cranes} cranes (GCSPET); solver "
         f"{args.solver}: {result.status} ({result.stop_reason}) in {result.runtime:.2f} s"
     )
-    line = f"objective ({result.objective_name}) {result.cost:g}"
+    line = f"objective ({result.objective_name}) {result.cost:g} time units"
     if result.bound is not None and result.gap is not None:
         line += f", lower bound {result.bound:g}, gap {100 * result.gap:.2f} %"
     print(line)
-    print(_kpi_table(results))
+    print(_kpi_table(results, seconds=False))
     if args.out:
         print(f"schedule written to {args.out}")
     for path in written:

@@ -92,8 +92,10 @@ class Result:
         ]
         if self.message:
             lines.append(f"  {self.message}")
+        seconds = self.unit != 1.0  # yard problems count 0.1 s; GCSPET its own time units
         if self.objective is not None:
-            lines.append(f"  objective ({self.objective_name}): {self.objective:.1f} s")
+            unit = " s" if seconds else " time units"
+            lines.append(f"  objective ({self.objective_name}): {self.objective:.1f}{unit}")
         else:
             lines.append(f"  cost: {self.cost:g}")
         if self.bound is not None:
@@ -108,7 +110,7 @@ class Result:
             for key, value in self.kpis.items():
                 if key == "objective":
                     continue
-                unit = KPI_UNITS.get(key, "")
+                unit = KPI_UNITS.get(key, "") if seconds else ""
                 lines.append(f"  {key:<20} {value:>12.1f} {unit}".rstrip())
         return "\n".join(lines)
 
