@@ -116,23 +116,43 @@ def _read(path: str) -> Any:
     return read_gcspet(path) if is_gcspet(path) else yardopt.read_instance(path)
 
 
+def _with_cranes(args: argparse.Namespace, instance: Any) -> Any:
+    """The yard instance worked by ``--cranes`` copies of its crane, if asked."""
+    if not args.cranes:
+        return instance
+    from yardopt.generate import with_cranes
+
+    return with_cranes(instance, args.cranes)
+
+
+def _compare(args: argparse.Namespace, instance: Any, solve_args: dict[str, Any]) -> Any:
+    """The ``--compare`` baseline's result (no progress lines), or ``None``."""
+    if not args.compare:
+        return None
+    if args.compare == args.solver:
+        raise BadInput(f"--compare: {args.compare} is the solver itself")
+    return yardopt.solve(instance, args.compare, **(solve_args | {"callbacks": []}))
+
+
+def _save_png(fig: Any, path: Path) -> Path:
+    from yardopt.plot.common import png_bytes
+
+    atomic_write(path, png_bytes(fig))
+    return path
+
+
 def cmd_solve(args: argparse.Namespace) -> int:
     from yardopt.io.gcspet import GcspetInstance
 
     instance = _read(args.instance)
     if isinstance(instance, GcspetInstance):
         return _solve_gcspet(args, instance)
-    if args.cranes:
-        from yardopt.generate import with_cranes
-
-        instance = with_cranes(instance, args.cranes)
+    instance = _with_cranes(args, instance)
     result = yardopt.solve(instance, args.solver, **_solve_args(args))
     results = {args.solver: result}
-    if args.compare:
-        if args.compare == args.solver:
-            raise BadInput(f"--compare: {args.compare} is the solver itself")
-        compare_args = _solve_args(args) | {"callbacks": []}
-        results[args.compare] = yardopt.solve(instance, args.compare, **compare_args)
+    compare = _compare(args, instance, _solve_args(args))
+    if compare is not None:
+        results[args.compare] = compare
     if args.out:
         _write_schedule(result, Path(args.out))
     written = _write_figures(instance, results, Path(args.plot)) if args.plot else []
@@ -170,8 +190,6 @@ def _plotting() -> Any:
 def _write_figures(instance: Any, results: dict[str, Any], folder: Path) -> list[Path]:
     """The plan's figures as PNG files in ``folder`` (atomically, one by one)."""
     plot = _plotting()
-    import matplotlib.pyplot as plt
-
     main = next(iter(results.values()))
     safety = instance.terminal.safety_distance if len(instance.cranes) > 1 else None
     figures = {
@@ -181,14 +199,7 @@ def _write_figures(instance: Any, results: dict[str, Any], folder: Path) -> list
         if len(results) > 1
         else plot.plot_yard_map(instance, main),
     }
-    written = []
-    for name, fig in figures.items():
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", dpi=110)
-        plt.close(fig)
-        atomic_write(folder / name, buffer.getvalue())
-        written.append(folder / name)
-    return written
+    return [_save_png(fig, folder / name) for name, fig in figures.items()]
 
 
 def cmd_report(args: argparse.Namespace) -> int:
@@ -198,17 +209,9 @@ def cmd_report(args: argparse.Namespace) -> int:
     if is_gcspet(args.instance):
         raise BadInput("report: GCSPET files have no yard layout; solve them with --out .sched")
     _plotting()
-    instance = yardopt.read_instance(args.instance)
-    if args.cranes:
-        from yardopt.generate import with_cranes
-
-        instance = with_cranes(instance, args.cranes)
+    instance = _with_cranes(args, yardopt.read_instance(args.instance))
     result = yardopt.solve(instance, args.solver, **_solve_args(args))
-    compare = None
-    if args.compare:
-        if args.compare == args.solver:
-            raise BadInput(f"--compare: {args.compare} is the solver itself")
-        compare = yardopt.solve(instance, args.compare, **(_solve_args(args) | {"callbacks": []}))
+    compare = _compare(args, instance, _solve_args(args))
     write_report(args.out, instance, result, compare)
     print(f"report written to {args.out}")
     return 0
@@ -222,12 +225,9 @@ def _solve_gcspet(args: argparse.Namespace, instance: Any) -> int:
     solve_args = _solve_args(args) | {"callbacks": _progress_printer(args.quiet or args.json)}
     result = yardopt.solve(instance, args.solver, **solve_args)
     results = {args.solver: result}
-    if args.compare:
-        if args.compare == args.solver:
-            raise BadInput(f"--compare: {args.compare} is the solver itself")
-        results[args.compare] = yardopt.solve(
-            instance, args.compare, **(solve_args | {"callbacks": []})
-        )
+    compare = _compare(args, instance, solve_args)
+    if compare is not None:
+        results[args.compare] = compare
     if args.out:
         out = Path(args.out)
         if out.suffix.lower() == ".sched":
@@ -238,17 +238,10 @@ def _solve_gcspet(args: argparse.Namespace, instance: Any) -> int:
             _write_schedule(result, out)
     written = []
     if args.plot:  # GCSPET has no yard layout: the cranes along the rails only
-        plot = _plotting()
-        import matplotlib.pyplot as plt
-
-        fig = plot.plot_time_space(
+        fig = _plotting().plot_time_space(
             result, safety_distance=float(instance.safety + 1), units=("bays", "time units")
         )
-        buffer = io.BytesIO()
-        fig.savefig(buffer, format="png", dpi=110)
-        plt.close(fig)
-        atomic_write(Path(args.plot) / "time_space.png", buffer.getvalue())
-        written.append(Path(args.plot) / "time_space.png")
+        written.append(_save_png(fig, Path(args.plot) / "time_space.png"))
     if args.json:
         print(json.dumps(result.to_dict(), indent=1, default=str))
         return 0
@@ -400,13 +393,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
     if args.markdown:
         atomic_write(args.markdown, text + "\n")
     if args.plot:
-        try:
-            from yardopt.plot import plot_bench
-        except ImportError:
-            raise BadInput("--plot needs matplotlib: pip install 'yardopt[plot]'") from None
-        buffer = io.BytesIO()
-        plot_bench(runs).savefig(buffer, format="png", dpi=110)
-        atomic_write(args.plot, buffer.getvalue())
+        _save_png(_plotting().plot_bench(runs), Path(args.plot))
     return 0
 
 
@@ -474,14 +461,7 @@ def cmd_motion(args: argparse.Namespace) -> int:
         atomic_write(args.csv, buffer.getvalue())
         print(f"{args.profile} profile written to {args.csv}")
     if args.plot:
-        try:
-            from yardopt.plot import plot_motion
-        except ImportError:
-            raise BadInput("--plot needs matplotlib: pip install 'yardopt[plot]'") from None
-        figure = plot_motion(runs, swing_limit_deg=args.swing_limit)
-        buffer_png = io.BytesIO()
-        figure.savefig(buffer_png, format="png", dpi=110)
-        atomic_write(args.plot, buffer_png.getvalue())
+        _save_png(_plotting().plot_motion(runs, swing_limit_deg=args.swing_limit), Path(args.plot))
         print(f"figure written to {args.plot}")
     return 0
 
@@ -506,8 +486,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
         if args.flatcars is not None:
             raise BadInput("--flatcars applies to prncs instances only")
         instance = generate.mixed(args.moves, seed=args.seed, name=args.name)
-    if args.cranes:
-        instance = generate.with_cranes(instance, args.cranes)
+    instance = _with_cranes(args, instance)
     yardopt.write_instance(instance, args.out, moves_csv=args.csv)
     print(f"wrote {args.out}: {instance.n_moves} moves ({instance.description})")
     return 0

@@ -12,6 +12,7 @@ import pandas as pd
 
 from yardopt.errors import UnsupportedProblem, YardoptError
 from yardopt.evaluate import double_cycles, evaluate, single_cycle_routes, train_side
+from yardopt.interference import Timing
 from yardopt.io.gcspet import GcspetInstance
 from yardopt.model import Instance
 from yardopt.motion import KinematicModel
@@ -130,8 +131,10 @@ def solve(
     )
 
 
-def gcspet_timing(instance: GcspetInstance, problem: Problem, result: Result) -> pd.DataFrame:
-    """One row per job of a GCSPET result (from the problem's interference timing)."""
+def gcspet_timing(
+    instance: GcspetInstance, problem: Problem, result: Result
+) -> tuple[pd.DataFrame, Timing]:
+    """One row per job of a GCSPET result, and the problem's interference timing."""
     timing = problem.interference_timing(result.routes, result.order)
     rows = []
     for k, route in enumerate(result.routes):

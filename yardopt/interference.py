@@ -183,6 +183,15 @@ def _ticks(distance, speed):
 
 
 @njit(cache=True)
+def crossing_ticks(pick_x, drop_x, start_x, safety, speed):
+    """Time to cross every move's range and the starts, with room for all cranes:
+    no clearance (nor repair delay) is ever longer. Node 0 is not a move."""
+    hi = max(max(pick_x[1:].max(), drop_x[1:].max()), start_x.max())
+    lo = min(min(pick_x[1:].min(), drop_x[1:].min()), start_x.min())
+    return max(1, _ticks(hi - lo + safety * start_x.shape[0], speed))
+
+
+@njit(cache=True)
 def dispatch_kernel(
     routes,
     lengths,
@@ -221,8 +230,7 @@ def dispatch_kernel(
             pos_of[routes[k, p]] = p
     lo = np.minimum(pick_x, drop_x)
     hi = np.maximum(pick_x, drop_x)
-    span = max(hi[1:].max(), start_x.max()) - min(lo[1:].min(), start_x.min())
-    horizon = _ticks(span + safety * n_cranes, speed) + 1  # the longest clearance
+    horizon = crossing_ticks(pick_x, drop_x, start_x, safety, speed) + 1
     done = np.zeros(n, np.bool_)
     ptr = np.zeros(n_cranes, np.int64)
     ready = np.zeros(n_cranes, np.int64)
@@ -555,20 +563,14 @@ def schedule(
             break
         node = _culprit(packed, lengths, start, end, bad_crane, bad_time, forward)
         # double the delay on each repeat, but never beyond a full rail crossing
-        delays[node] = min(max(1, 2 * delays.get(node, 0)), _crossing(rails, pick, drop))
+        longest = crossing_ticks(pick, drop, rails.start_x, float(rails.safety), float(rails.speed))
+        delays[node] = min(max(1, 2 * delays.get(node, 0)), longest)
         rel[node] = start[node] + delays[node]
         fixed = dispatched  # keep the decisions; only the squeezed move moves
     else:
         raise ScheduleError(f"could not realise a non-crossing timing in {MAX_REPAIRS} repairs")
     trajectories = tuple(_compress(x[c], [int(v) for v in routes[c]], start, end) for c in range(k))
     return Timing(start, end, free, crane, dispatched, trajectories, repairs)
-
-
-def _crossing(rails: Rails, pick: np.ndarray, drop: np.ndarray) -> int:
-    span = max(pick[1:].max(), drop[1:].max(), rails.start_x.max()) - min(
-        pick[1:].min(), drop[1:].min(), rails.start_x.min()
-    )
-    return max(1, int(np.ceil((span + rails.safety * rails.n_cranes) / rails.speed)))
 
 
 def _culprit(routes, lengths, start, end, crane, t, forward) -> int:

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import base64
 import html
-import io
 from collections.abc import Mapping
 from typing import Any
 
@@ -54,12 +53,9 @@ def _clock(seconds: float) -> str:
 
 
 def _png(fig: Any) -> str:
-    import matplotlib.pyplot as plt
+    from yardopt.plot.common import png_bytes
 
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=100)
-    plt.close(fig)
-    return base64.b64encode(buffer.getvalue()).decode("ascii")
+    return base64.b64encode(png_bytes(fig, dpi=100)).decode("ascii")
 
 
 def _table(frame: pd.DataFrame, *, table_id: str, numeric: set[str] = frozenset()) -> str:

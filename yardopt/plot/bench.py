@@ -8,16 +8,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-
-def _axes(ax: Any, figsize: tuple[float, float] = (7, 4.5)) -> Any:
-    if ax is not None:
-        return ax
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt.subplots(figsize=figsize, constrained_layout=True)[1]
+from yardopt.plot.common import new_axes, subplots
 
 
 def _reference(row: Any) -> float:
@@ -26,7 +17,7 @@ def _reference(row: Any) -> float:
 
 def plot_gaps(runs: pd.DataFrame, ax: Any = None) -> Any:
     """Final gap (%) against the time to the best solution, one colour per solver."""
-    ax = _axes(ax)
+    ax = new_axes(ax)
     done = runs[runs["valid"] == True]  # noqa: E712 - a column of booleans or NaN
     for solver, rows in done.groupby("solver", sort=False):
         ax.scatter(rows["time_to_best"], 100 * rows["gap"], label=solver, alpha=0.7, s=18)
@@ -40,7 +31,7 @@ def plot_gaps(runs: pd.DataFrame, ax: Any = None) -> Any:
 
 def plot_convergence(runs: pd.DataFrame, ax: Any = None) -> Any:
     """Best gap (%) over time for every run, one colour per solver."""
-    ax = _axes(ax)
+    ax = new_axes(ax)
     colours: dict[str, Any] = {}
     for row in runs[runs["valid"] == True].itertuples():  # noqa: E712
         history = json.loads(row.history) if isinstance(row.history, str) else []
@@ -69,12 +60,7 @@ def plot_convergence(runs: pd.DataFrame, ax: Any = None) -> Any:
 
 def plot_bench(runs: pd.DataFrame) -> Any:
     """Both benchmark figures side by side."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (left, right) = plt.subplots(1, 2, figsize=(12, 4.5), constrained_layout=True)
+    fig, (left, right) = subplots(1, 2, figsize=(12, 4.5))
     plot_gaps(runs, left)
     plot_convergence(runs, right)
     return fig

@@ -8,6 +8,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from yardopt.plot.common import subplots
+
 
 def plot_motion(
     runs: Mapping[str, pd.DataFrame],
@@ -28,13 +30,8 @@ def plot_motion(
     -------
     matplotlib.figure.Figure
     """
-    import matplotlib
-
     if axes is None:
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True, constrained_layout=True)
+        _, axes = subplots(3, 1, figsize=(8, 8), sharex=True)
     fig = axes[0].figure
     for family, run in runs.items():
         axes[0].plot(run["t"], run["x"], label=family)

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from yardopt.plot.bench import _axes
+from yardopt.plot.common import new_axes, subplots
 
 #: Colours of the Gantt chart's parts, also its legend.
 PARTS = {
@@ -80,7 +80,7 @@ def plot_gantt(plan: Any, ax: Any = None, *, labels: bool | None = None) -> Any:
 
     timeline, _ = _frames(plan)
     cranes = list(dict.fromkeys(timeline["crane"].astype(str)))
-    ax = _axes(ax, (11, 1.2 + 0.9 * len(cranes)))
+    ax = new_axes(ax, (11, 1.2 + 0.9 * len(cranes)))
     labels = len(timeline) <= 40 if labels is None else labels
     for k, crane in enumerate(cranes):
         rows = timeline[timeline["crane"].astype(str) == crane]
@@ -146,21 +146,10 @@ def plot_time_space(
     timeline, trajectories = _frames(plan)
     paths = _paths(timeline, trajectories)
     several = len(paths) > 1
-    if ax is None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        if several:
-            _, (ax, gap_ax) = plt.subplots(
-                2, 1, figsize=(11, 6), sharex=True, height_ratios=(3, 1), constrained_layout=True
-            )
-        else:
-            _, ax = plt.subplots(figsize=(11, 4.5), constrained_layout=True)
-            gap_ax = None
-    else:
-        gap_ax = None
+    gap_ax = None
+    if ax is None and several:
+        _, (ax, gap_ax) = subplots(2, 1, figsize=(11, 6), sharex=True, height_ratios=(3, 1))
+    ax = new_axes(ax, (11, 4.5))
     colours = ["#08519c", "#a50f15", "#006d2c", "#54278f", "#8c2d04", "#252525"]
     for k, (crane, path) in enumerate(paths.items()):
         colour = colours[k % len(colours)]

@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from yardopt.model import Instance
-from yardopt.plot.bench import _axes
+from yardopt.plot.common import new_axes, subplots
 from yardopt.plot.schedule import _frames
 
 #: One colour per crane (paths), in rail order.
@@ -56,7 +56,7 @@ def plot_yard_map(instance: Instance, plan: Any = None, ax: Any = None, *, title
     """
     import matplotlib.colors as mcolors
 
-    ax = _axes(ax, (11, 4))
+    ax = new_axes(ax, (11, 4))
     if plan is not None:
         timeline, _ = _frames(plan)
         cranes = list(dict.fromkeys(timeline["crane"].astype(str)))
@@ -97,13 +97,8 @@ def plot_yard_compare(instance: Instance, plans: Mapping[str, Any], axes: Any = 
     matplotlib.figure.Figure
     """
     if axes is None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        _, axes = plt.subplots(len(plans), 1, figsize=(11, 3.6 * len(plans)), sharex=True,
-                               constrained_layout=True, squeeze=False)  # fmt: skip
+        _, axes = subplots(len(plans), 1, figsize=(11, 3.6 * len(plans)), sharex=True,
+                           squeeze=False)  # fmt: skip
         axes = axes[:, 0]
     for ax, (name, plan) in zip(axes, plans.items(), strict=True):
         timeline, _ = _frames(plan)
