@@ -1,7 +1,8 @@
 """The ``yardopt`` command line: argument parsing and printing; the work is in the API.
 
-Exit status: 0 done, 1 a checked schedule is invalid, 2 bad input (one line on
-stderr, no traceback), 130 interrupted before any result.
+Exit status: 0 done; 1 a checked schedule is invalid, or an internal error (a bug in
+yardopt: the message asks for a report); 2 bad input (one line on stderr, no
+traceback); 130 interrupted before any result.
 """
 
 from __future__ import annotations
@@ -16,16 +17,21 @@ import sys
 import time
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 import pandas as pd
 
 import yardopt
-from yardopt.errors import YardoptError
-from yardopt.evaluate import KPI_UNITS
+from yardopt.errors import SolverError, YardoptError
+from yardopt.evaluate import KPI_UNITS, is_count
 from yardopt.io import atomic_write
 from yardopt.motion.profiles import FAMILIES
-from yardopt.problem import OBJECTIVES
+from yardopt.objectives import COMPONENTS, OBJECTIVE_HELP
+
+#: What ``yardopt generate`` draws.
+GENERATOR_KINDS = ("prncs", "mixed", "gcspet")
+#: Where internal errors should be reported.
+BUG_REPORTS = "https://github.com/yardopt/yardopt/issues"
 
 
 class BadInput(YardoptError):
@@ -38,7 +44,8 @@ class BadInput(YardoptError):
 def _progress_printer(quiet: bool, unit: float | None = None, every: float = 1.0) -> list[Any]:
     """A callback printing best-so-far lines on stderr, at most one per ``every`` s.
 
-    ``unit`` converts integer costs to seconds (yard problems); ``None`` prints raw costs.
+    Costs are shown in the problem's own unit (seconds for yard problems), level by
+    level; ``unit`` overrides it.
     """
     if quiet:
         return []
@@ -48,7 +55,12 @@ def _progress_printer(quiet: bool, unit: float | None = None, every: float = 1.0
         now = time.perf_counter()
         if now - last[0] >= every:
             last[0] = now
-            best = f"{progress.best * unit:,.1f} s" if unit else f"{progress.best:g}"
+            scale = unit if unit is not None else progress.unit
+            suffix = " s" if scale != 1.0 else ""
+            best = " | ".join(
+                f"{name} {value * scale:,.1f}{suffix}"
+                for name, value in zip(progress.best.names, progress.best, strict=True)
+            )
             print(
                 f"[{progress.solver}] {progress.time:7.2f} s  iteration "
                 f"{progress.iteration:>7}  best {best}",
@@ -61,28 +73,46 @@ def _progress_printer(quiet: bool, unit: float | None = None, every: float = 1.0
 def _kpi_table(results: dict[str, yardopt.Result], *, seconds: bool = True) -> str:
     """KPIs side by side; ``seconds`` False for GCSPET's own time units."""
     names = list(results)
-    keys = [k for k in next(iter(results.values())).kpis or {} if k != "objective"]
+    keys = list(next(iter(results.values())).kpis or {})
     rows = []
     for key in keys:
-        row = {"kpi": key, "unit": KPI_UNITS.get(key, "") if seconds else ""}
+        row: dict[str, Any] = {"kpi": key, "unit": KPI_UNITS.get(key, "") if seconds else ""}
         for name in names:
-            row[name] = results[name].kpis[key]  # type: ignore[index]
+            value = (results[name].kpis or {}).get(key, math.nan)
+            row[name] = f"{round(value):,}" if is_count(key) else f"{value:,.1f}"
         if len(names) == 2:
-            base, new = row[names[1]], row[names[0]]
-            row["change"] = f"{100 * (new - base) / base:+.1f} %" if base else ""
+            new = (results[names[0]].kpis or {}).get(key, math.nan)
+            base = (results[names[1]].kpis or {}).get(key, math.nan)
+            # a change is a share of a positive baseline only
+            row["change"] = f"{100 * (new - base) / base:+.1f} %" if base > 0 else ""
         rows.append(row)
-    frame = pd.DataFrame(rows).set_index("kpi")
-    for name in names:
-        frame[name] = frame[name].map(lambda v: f"{v:,.1f}")
-    return frame.to_string()
+    return pd.DataFrame(rows).set_index("kpi").to_string()
+
+
+def _level_lines(result: yardopt.Result, unit: str) -> list[str]:
+    """The objective, level by level, with each level's bound and gap."""
+    from yardopt.objectives import lexicographic_gap
+
+    cost = result.cost.scaled(result.unit)
+    bound = result.bound.scaled(result.unit) if result.bound is not None else None
+    lines = [f"objective {result.objective_name}:"]
+    for i, (name, value) in enumerate(zip(cost.names, cost, strict=True)):
+        text = f"  {name:<24} {value:>14,.1f}{unit}"
+        if bound is not None:
+            gap = lexicographic_gap((value,), (bound[i],))
+            shown = "unbounded" if gap is not None and math.isinf(gap) else f"{100 * gap:.2f} %"
+            text += f"   lower bound {bound[i]:,.1f}{unit}, gap {shown}"
+        lines.append(text)
+    return lines
 
 
 def _write_schedule(result: yardopt.Result, out: Path) -> None:
     if result.schedule is None:
         raise BadInput("--out: this problem has no schedule to write")
-    if out.suffix.lower() == ".json":
+    suffix = out.suffix.lower()
+    if suffix == ".json":
         atomic_write(out, json.dumps(result.to_dict(), indent=1, default=str))
-    else:
+    elif suffix == ".csv":
         buffer = io.StringIO()
         result.schedule.to_csv(buffer, index=False)
         atomic_write(out, buffer.getvalue())
@@ -90,6 +120,26 @@ def _write_schedule(result: yardopt.Result, out: Path) -> None:
             buffer = io.StringIO()
             result.trajectories.to_csv(buffer, index=False)
             atomic_write(_trajectory_path(out), buffer.getvalue())
+    else:
+        raise BadInput(f"--out: unknown file type {suffix or '(none)'!r} (.csv or .json)")
+
+
+def _write_sched(source: Any, result: yardopt.Result, out: Path) -> None:
+    from yardopt.io.gcspet import trajectories_of, write_sched
+
+    problem = source.problem(yardopt.parse_objective(result.objective_name))
+    timing = problem.interference_timing(result.routes, result.order)
+    write_sched(out, source.instance, trajectories_of(source.instance, timing.trajectories))
+
+
+def _write_out(source: Any, result: yardopt.Result, out: Path) -> None:
+    """``--out`` by the file's suffix and what the source can write."""
+    if out.suffix.lower() == ".sched":
+        if source.kind != "gcspet":
+            raise BadInput("--out: .sched files hold GCSPET schedules only")
+        _write_sched(source, result, out)
+    else:
+        _write_schedule(result, out)
 
 
 def _trajectory_path(schedule: Path) -> Path:
@@ -105,33 +155,33 @@ def _solve_args(args: argparse.Namespace) -> dict[str, Any]:
         "seed": args.seed,
         "objective": args.objective,
         "max_iterations": args.iterations,
-        "callbacks": _progress_printer(args.quiet or args.json, yardopt.TIME_UNIT),
+        "callbacks": _progress_printer(args.quiet or args.json, None),
     }
 
 
-def _read(path: str) -> Any:
-    """A yard instance file, or a GCSPET ``.dat``/``.sched`` file."""
-    from yardopt.io.gcspet import is_gcspet, read_gcspet
+def _source(args: argparse.Namespace, *, yard_only: bool = False) -> Any:
+    """The instance file as a source (:mod:`yardopt.sources`), with ``--cranes``."""
+    from yardopt.sources import YardSource, read_source
 
-    return read_gcspet(path) if is_gcspet(path) else yardopt.read_instance(path)
+    source = read_source(args.instance)
+    cranes = getattr(args, "cranes", None)
+    if (cranes or yard_only) and source.kind != "yard":
+        what = "--cranes applies" if cranes else f"{args.command} applies"
+        raise BadInput(f"{args.instance}: {what} to yard instances, not {source.kind} files")
+    if cranes:
+        from yardopt.generate import with_cranes
+
+        source = YardSource(with_cranes(source.instance, cranes))
+    return source
 
 
-def _with_cranes(args: argparse.Namespace, instance: Any) -> Any:
-    """The yard instance worked by ``--cranes`` copies of its crane, if asked."""
-    if not args.cranes:
-        return instance
-    from yardopt.generate import with_cranes
-
-    return with_cranes(instance, args.cranes)
-
-
-def _compare(args: argparse.Namespace, instance: Any, solve_args: dict[str, Any]) -> Any:
+def _compare(args: argparse.Namespace, source: Any, solve_args: dict[str, Any]) -> Any:
     """The ``--compare`` baseline's result (no progress lines), or ``None``."""
     if not args.compare:
         return None
     if args.compare == args.solver:
         raise BadInput(f"--compare: {args.compare} is the solver itself")
-    return yardopt.solve(instance, args.compare, **(solve_args | {"callbacks": []}))
+    return yardopt.solve(source, args.compare, **(solve_args | {"callbacks": []}))
 
 
 def _save_png(fig: Any, path: Path) -> Path:
@@ -142,20 +192,16 @@ def _save_png(fig: Any, path: Path) -> Path:
 
 
 def cmd_solve(args: argparse.Namespace) -> int:
-    from yardopt.io.gcspet import GcspetInstance
-
-    instance = _read(args.instance)
-    if isinstance(instance, GcspetInstance):
-        return _solve_gcspet(args, instance)
-    instance = _with_cranes(args, instance)
-    result = yardopt.solve(instance, args.solver, **_solve_args(args))
+    source = _source(args)
+    solve_args = _solve_args(args)
+    result = yardopt.solve(source, args.solver, **solve_args)
     results = {args.solver: result}
-    compare = _compare(args, instance, _solve_args(args))
+    compare = _compare(args, source, solve_args)
     if compare is not None:
         results[args.compare] = compare
     if args.out:
-        _write_schedule(result, Path(args.out))
-    written = _write_figures(instance, results, Path(args.plot)) if args.plot else []
+        _write_out(source, result, Path(args.out))
+    written = _write_figures(source, results, Path(args.plot)) if args.plot else []
     if args.json:
         payload = result.to_dict()
         payload.pop("schedule", None)
@@ -163,20 +209,29 @@ def cmd_solve(args: argparse.Namespace) -> int:
             payload["compare"] = results[args.compare].to_dict()
             payload["compare"].pop("schedule", None)
         print(json.dumps(payload, indent=1, default=str))
-        return 0
-    print(
-        f"{instance.name}: {instance.n_moves} moves, {len(instance.cranes)} crane(s); "
-        f"solver {args.solver}: {result.status} ({result.stop_reason}) in "
-        f"{result.runtime:.2f} s"
-    )
-    if result.bound is not None and result.gap is not None:
-        print(f"lower bound {result.bound * result.unit:,.1f} s, gap {100 * result.gap:.2f} %")
-    print(_kpi_table(results))
+    else:
+        seconds = source.kind == "yard"
+        print(
+            f"{source.name}: {source.n_moves} moves, {source.n_cranes} crane(s)"
+            + ("" if seconds else f" ({source.kind})")
+            + f"; solver {result.solver}: {result.status} ({result.stop_reason}) in "
+            f"{result.runtime:.2f} s"
+        )
+        for line in _level_lines(result, " s" if seconds else ""):
+            print(line)
+        if result.kpis:
+            print(_kpi_table(results, seconds=seconds))
     if args.out:
-        print(f"schedule written to {args.out}")
+        _note(args, f"schedule written to {args.out}")
     for path in written:
-        print(f"figure written to {path}")
+        _note(args, f"figure written to {path}")
     return 0
+
+
+def _note(args: argparse.Namespace, text: str) -> None:
+    """What was written where: on stderr, so stdout holds results only."""
+    if not getattr(args, "quiet", False):
+        print(text, file=sys.stderr)
 
 
 def _plotting() -> Any:
@@ -187,10 +242,19 @@ def _plotting() -> Any:
     return plot
 
 
-def _write_figures(instance: Any, results: dict[str, Any], folder: Path) -> list[Path]:
+def _write_figures(source: Any, results: dict[str, Any], folder: Path) -> list[Path]:
     """The plan's figures as PNG files in ``folder`` (atomically, one by one)."""
     plot = _plotting()
     main = next(iter(results.values()))
+    if source.kind == "gcspet":  # no yard layout: the cranes along the rails only
+        inst = source.instance
+        fig = plot.plot_time_space(
+            main, safety_distance=float(inst.safety + 1), units=("bays", "time units")
+        )
+        return [_save_png(fig, folder / "time_space.png")]
+    if source.kind != "yard":
+        raise BadInput("--plot: figures are drawn for yard and GCSPET plans")
+    instance = source.instance
     safety = instance.terminal.safety_distance if len(instance.cranes) > 1 else None
     figures = {
         "gantt.png": plot.plot_gantt(main),
@@ -203,75 +267,30 @@ def _write_figures(instance: Any, results: dict[str, Any], folder: Path) -> list
 
 
 def cmd_report(args: argparse.Namespace) -> int:
-    from yardopt.io.gcspet import is_gcspet
     from yardopt.report import write_report
 
-    if is_gcspet(args.instance):
-        raise BadInput("report: GCSPET files have no yard layout; solve them with --out .sched")
     _plotting()
-    instance = _with_cranes(args, yardopt.read_instance(args.instance))
-    result = yardopt.solve(instance, args.solver, **_solve_args(args))
-    compare = _compare(args, instance, _solve_args(args))
-    write_report(args.out, instance, result, compare)
-    print(f"report written to {args.out}")
-    return 0
-
-
-def _solve_gcspet(args: argparse.Namespace, instance: Any) -> int:
-    from yardopt.io.gcspet import trajectories_of, write_sched
-
-    if args.cranes:
-        raise BadInput("--cranes applies to yard instances; a GCSPET file names its cranes")
-    solve_args = _solve_args(args) | {"callbacks": _progress_printer(args.quiet or args.json)}
-    result = yardopt.solve(instance, args.solver, **solve_args)
-    results = {args.solver: result}
-    compare = _compare(args, instance, solve_args)
-    if compare is not None:
-        results[args.compare] = compare
-    if args.out:
-        out = Path(args.out)
-        if out.suffix.lower() == ".sched":
-            problem = instance.problem(result.objective_name, 1.0)
-            timing = problem.interference_timing(result.routes, result.order)
-            write_sched(out, instance, trajectories_of(instance, timing.trajectories))
-        else:
-            _write_schedule(result, out)
-    written = []
-    if args.plot:  # GCSPET has no yard layout: the cranes along the rails only
-        fig = _plotting().plot_time_space(
-            result, safety_distance=float(instance.safety + 1), units=("bays", "time units")
-        )
-        written.append(_save_png(fig, Path(args.plot) / "time_space.png"))
-    if args.json:
-        print(json.dumps(result.to_dict(), indent=1, default=str))
-        return 0
-    print(
-        f"{instance.name}: {instance.n_jobs} jobs, {instance.n_cranes} cranes (GCSPET); solver "
-        f"{args.solver}: {result.status} ({result.stop_reason}) in {result.runtime:.2f} s"
-    )
-    line = f"objective ({result.objective_name}) {result.cost:g} time units"
-    if result.bound is not None and result.gap is not None:
-        line += f", lower bound {result.bound:g}, gap {100 * result.gap:.2f} %"
-    print(line)
-    print(_kpi_table(results, seconds=False))
-    if args.out:
-        print(f"schedule written to {args.out}")
-    for path in written:
-        print(f"figure written to {path}")
+    source = _source(args, yard_only=True)
+    solve_args = _solve_args(args)
+    result = yardopt.solve(source, args.solver, **solve_args)
+    compare = _compare(args, source, solve_args)
+    write_report(args.out, source.instance, result, compare)
+    _note(args, f"report written to {args.out}")
     return 0
 
 
 def cmd_validate(args: argparse.Namespace) -> int:
-    from yardopt.io.gcspet import GcspetInstance
-
-    instance = _read(args.instance)
-    if isinstance(instance, GcspetInstance):
-        return _validate_gcspet(args, instance)
-    instance = yardopt.read_instance(args.instance)
+    source = _source(args)
+    if source.kind == "gcspet":
+        return _validate_gcspet(args, source.instance)
+    if source.kind != "yard":
+        raise BadInput(f"{args.instance}: validate checks yard and GCSPET files")
+    instance = source.instance
     print(
         f"{args.instance}: valid instance {instance.name!r}: {instance.n_moves} moves, "
         f"{len(instance.cranes)} crane(s), {len(instance.terminal.tracks)} track(s), "
-        f"{len(instance.terminal.lanes)} lane(s), {len(instance.terminal.blocks)} block(s)"
+        f"{len(instance.terminal.trains)} train(s), {len(instance.terminal.lanes)} lane(s), "
+        f"{len(instance.terminal.blocks)} block(s)"
     )
     if not args.schedule:
         return 0
@@ -336,9 +355,16 @@ def _validate_gcspet(args: argparse.Namespace, instance: Any) -> int:
 
 
 def cmd_solvers(args: argparse.Namespace) -> int:
+    from yardopt.registry import unavailable
+
     for name, solver in sorted(yardopt.available_solvers().items()):
-        supports = ", ".join(sorted(solver.supports)) or "-"
-        print(f"{name:<10} {solver.description}  [supports: {supports}]")
+        caps = solver.capabilities
+        words = ", ".join([*caps.words(), "objectives: " + ", ".join(
+            c for c in COMPONENTS if c in caps.components
+        )])  # fmt: skip
+        print(f"{name:<10} {solver.description}  [{words}]")
+    for name, reason in sorted(unavailable().items()):
+        print(f"{name:<10} not available: {reason}")
     return 0
 
 
@@ -398,11 +424,19 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
 
 def cmd_tsp(args: argparse.Namespace) -> int:
-    from yardopt.io.tsplib import read_tsplib, tour_cost, write_tour
+    from yardopt.io.tsplib import write_tour
+    from yardopt.sources import TsplibSource, read_source
 
-    instance = read_tsplib(args.file, optimum=args.optimum)
+    source = read_source(args.file)
+    if not isinstance(source, TsplibSource):
+        raise BadInput(f"{args.file}: tsp takes TSPLIB .tsp or .atsp files")
+    if args.optimum is not None:
+        from dataclasses import replace
+
+        source = TsplibSource(replace(source.instance, optimum=args.optimum))
+    instance = source.instance
     result = yardopt.solve(
-        instance.problem(),
+        source,
         args.solver,
         time_limit=args.time_limit,
         max_iterations=args.iterations,
@@ -410,10 +444,10 @@ def cmd_tsp(args: argparse.Namespace) -> int:
         callbacks=_progress_printer(args.quiet),
     )
     tour = [0, *result.routes[0]]
-    cost = tour_cost(instance.matrix, tour)  # re-costed from the file's matrix
+    cost = result.components["tour"]  # re-costed from the file's matrix by the source
     line = (
         f"{instance.name} ({instance.kind}, {instance.dimension} nodes): {args.solver} "
-        f"tour cost {cost} in {result.runtime:.2f} s, {result.iterations} iterations"
+        f"tour cost {cost:g} in {result.runtime:.2f} s, {result.iterations} iterations"
     )
     if instance.optimum:
         line += f"; optimum {instance.optimum:g}, gap {100 * (cost / instance.optimum - 1):.3f} %"
@@ -423,9 +457,9 @@ def cmd_tsp(args: argparse.Namespace) -> int:
             args.tour,
             tour,
             name=f"{instance.name}.{args.solver}.tour",
-            comment=f"cost {cost}, yardopt {args.solver} seed {args.seed}",
+            comment=f"cost {cost:g}, yardopt {args.solver} seed {args.seed}",
         )
-        print(f"tour written to {args.tour}")
+        _note(args, f"tour written to {args.tour}")
     return 0
 
 
@@ -459,10 +493,10 @@ def cmd_motion(args: argparse.Namespace) -> int:
         buffer = io.StringIO()
         run[["t", "x", "v", "a", "theta"]].to_csv(buffer, index=False)
         atomic_write(args.csv, buffer.getvalue())
-        print(f"{args.profile} profile written to {args.csv}")
+        _note(args, f"{args.profile} profile written to {args.csv}")
     if args.plot:
         _save_png(_plotting().plot_motion(runs, swing_limit_deg=args.swing_limit), Path(args.plot))
-        print(f"figure written to {args.plot}")
+        _note(args, f"figure written to {args.plot}")
     return 0
 
 
@@ -486,7 +520,10 @@ def cmd_generate(args: argparse.Namespace) -> int:
         if args.flatcars is not None:
             raise BadInput("--flatcars applies to prncs instances only")
         instance = generate.mixed(args.moves, seed=args.seed, name=args.name)
-    instance = _with_cranes(args, instance)
+    if args.cranes:
+        from yardopt.generate import with_cranes
+
+        instance = with_cranes(instance, args.cranes)
     yardopt.write_instance(instance, args.out, moves_csv=args.csv)
     print(f"wrote {args.out}: {instance.n_moves} moves ({instance.description})")
     return 0
@@ -515,30 +552,76 @@ def _count(text: str) -> int:
     return value
 
 
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {text!r}")
+    return value
+
+
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # one line, status 2, like every bad input
+    def error(self, message: str) -> NoReturn:  # one line, status 2, like every bad input
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
+class _Help(argparse.ArgumentDefaultsHelpFormatter, argparse.RawDescriptionHelpFormatter):
+    """Defaults in ``--help``; descriptions as written."""
+
+
+def _objective_help() -> str:
+    named = "; ".join(f"{k}: {v}" for k, v in OBJECTIVE_HELP.items())
+    return (
+        "a name, or levels compared lexicographically ('lateness>truck_waiting') each a "
+        "weighted sum ('lateness=1000,truck_waiting=1,empty_travel=0.1'); components: "
+        f"{', '.join(COMPONENTS)}. Names: {named}. Default: terminal (yard), "
+        "makespan_waiting (GCSPET), tour (TSPLIB)"
+    )
+
+
+def _common() -> argparse.ArgumentParser:
+    """Options every subcommand takes."""
+    common = argparse.ArgumentParser(add_help=False)
+    common.add_argument("-v", "--verbose", action="store_true", help="log to stderr")
+    common.add_argument("-q", "--quiet", action="store_true", help="nothing but results")
+    return common
+
+
+def _add_solve_options(
+    p: argparse.ArgumentParser, *, solver: str, time_limit: float | None
+) -> None:
+    """The options of every command that solves: solver, limits, seed, objective."""
+    p.add_argument("--solver", default=solver, help="solver name (see 'yardopt solvers')")
+    p.add_argument(
+        "--time-limit",
+        type=_positive_float,
+        default=time_limit,
+        help="seconds of wall time, everything counted",
+    )
+    p.add_argument("--iterations", type=_count, help="iteration limit")
+    p.add_argument("--seed", type=_seed, default=0, help="seed of stochastic solvers")
+    p.add_argument("--objective", help=_objective_help())
+
+
 def build_parser() -> argparse.ArgumentParser:
+    common = _common()
     parser = _Parser(
-        prog="yardopt", description="Crane paths and schedules for rail-mounted gantry cranes."
+        prog="yardopt",
+        description="Crane paths and schedules for rail-mounted gantry cranes.",
+        parents=[common],
     )
     parser.add_argument("--version", action="version", version=yardopt.__version__)
-    parser.add_argument("-v", "--verbose", action="store_true", help="log to stderr")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    p = sub.add_parser("solve", help="optimise an instance's move order and print its KPIs")
-    p.add_argument("instance", help="instance file (.yaml, .json, or GCSPET .dat)")
-    p.add_argument("--solver", default="nearest", help="solver name (see 'yardopt solvers')")
-    p.add_argument("--time-limit", type=_positive_float, help="seconds")
-    p.add_argument("--iterations", type=_count, help="iteration limit")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument(
-        "--objective",
-        choices=list(OBJECTIVES),
-        help="default: makespan (yard), makespan_waiting (GCSPET: makespan + truck sojourn)",
-    )
+    def command(name: str, text: str) -> argparse.ArgumentParser:
+        return sub.add_parser(name, help=text, description=text, parents=[common],
+                              formatter_class=_Help)  # fmt: skip
+
+    p = command("solve", "optimise an instance's move order and print its KPIs")
+    p.add_argument("instance", help="instance file (.yaml, .json, GCSPET .dat, TSPLIB)")
+    _add_solve_options(p, solver="nearest", time_limit=None)
     p.add_argument("--cranes", type=_count, help="work a yard instance with this many cranes")
     p.add_argument("--compare", help="also run this solver (e.g. fcfs) and show the change")
     p.add_argument(
@@ -546,34 +629,28 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", help="write gantt.png, time_space.png and yard_map.png here")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(run=cmd_solve)
 
-    p = sub.add_parser("report", help="write a self-contained HTML plan with work orders")
+    p = command("report", "write a self-contained HTML plan with work orders")
     p.add_argument("instance", help="instance file (.yaml or .json)")
-    p.add_argument("--solver", default="auto", help="default: aco (one crane), fleet (several)")
+    _add_solve_options(p, solver="auto", time_limit=10.0)
     p.add_argument("--compare", default="fcfs", help="baseline to compare with ('' for none)")
-    p.add_argument("--time-limit", type=_positive_float, default=10.0, help="seconds")
-    p.add_argument("--iterations", type=_count, help="iteration limit")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--objective", choices=list(OBJECTIVES))
     p.add_argument("--cranes", type=_count, help="work the instance with this many cranes")
     p.add_argument("--out", required=True, help="HTML file to write")
-    p.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(run=cmd_report, json=False)
 
-    p = sub.add_parser("validate", help="check an instance file (and a schedule against it)")
+    p = command("validate", "check an instance file (and a schedule against it)")
     p.add_argument("instance")
     p.add_argument(
         "--schedule", help="schedule CSV (or GCSPET .sched) as written by 'yardopt solve --out'"
     )
     p.set_defaults(run=cmd_validate)
 
-    p = sub.add_parser("solvers", help="list installed solvers")
+    p = command("solvers", "list installed solvers and what each supports")
     p.set_defaults(run=cmd_solvers)
 
-    p = sub.add_parser("bench", help="benchmark solvers on instance files or folders")
-    p.add_argument("instances", nargs="+", help="yard instances and/or TSPLIB files, or folders")
+    p = command("bench", "benchmark solvers on instance files or folders")
+    p.add_argument("instances", nargs="+", help="yard, GCSPET and TSPLIB files, or folders")
     p.add_argument("--solvers", default="aco,ortools,nearest,fcfs")
     p.add_argument("--seeds", type=_count, default=10)
     p.add_argument(
@@ -586,25 +663,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="bench_runs.csv", help="run table; resumed if it exists")
     p.add_argument("--markdown", help="write the summary table")
     p.add_argument("--plot", help="write gap-vs-time and convergence figures (PNG)")
-    p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(run=cmd_bench)
 
-    p = sub.add_parser("tsp", help="solve a TSPLIB TSP/ATSP file (closed tour)")
+    p = command("tsp", "solve a TSPLIB TSP/ATSP file (closed tour)")
     p.add_argument("file", help=".tsp or .atsp file")
     p.add_argument("--solver", default="aco")
     p.add_argument("--time-limit", type=_positive_float, default=10.0, help="seconds")
     p.add_argument("--iterations", type=_count)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=_seed, default=0)
     p.add_argument(
         "--optimum",
         type=_positive_float,
         help="known optimum, for the gap (default: optima.csv beside the file)",
     )
     p.add_argument("--tour", help="write a TSPLIB TOUR file")
-    p.add_argument("-q", "--quiet", action="store_true")
     p.set_defaults(run=cmd_tsp)
 
-    p = sub.add_parser("motion", help="compare swing-control profiles for one axis move")
+    p = command("motion", "compare swing-control profiles for one axis move")
     p.add_argument("--distance", type=_positive_float, required=True, help="m")
     p.add_argument("--cable-length", type=_positive_float, required=True, help="m")
     p.add_argument("--axis", choices=["trolley", "gantry"], default="trolley")
@@ -619,15 +694,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", help="write a PNG of position, velocity and swing")
     p.set_defaults(run=cmd_motion)
 
-    p = sub.add_parser("generate", help="write a seeded random instance")
-    p.add_argument("kind", choices=["prncs", "mixed", "gcspet"])
-    p.add_argument("--moves", type=_count, required=True, help="moves (GCSPET: jobs)")
+    p = command("generate", "write a seeded random instance")
+    p.add_argument("kind", choices=sorted(GENERATOR_KINDS))
+    p.add_argument("--moves", type=_count, help="moves (GCSPET: jobs; day: truck moves)")
     p.add_argument("--cranes", type=_count, help="cranes sharing the rails")
     p.add_argument(
         "--truck-share", type=float, default=0.3, help="GCSPET: share of truck jobs (0.1-0.5)"
     )
     p.add_argument("--flatcars", type=_count, help="wagons in the train (prncs)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--name")
     p.add_argument("--csv", action="store_true", help="put the moves in a CSV beside the file")
     p.add_argument("--out", required=True)
@@ -645,18 +720,30 @@ def main(argv: Sequence[str] | None = None) -> int:
         logging.basicConfig(level=logging.INFO, format="%(name)s: %(message)s")
     try:
         return int(args.run(args))
-    except (YardoptError, ValueError) as err:
+    except YardoptError as err:
         print(f"yardopt: error: {err}".splitlines()[0], file=sys.stderr)
         return 2
     except BrokenPipeError:  # the reader (e.g. head) closed the pipe: not an error
         sys.stdout = open(os.devnull, "w")
         return 0
-    except OSError as err:
-        print(f"yardopt: error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
-        return 2
     except KeyboardInterrupt:
         print("yardopt: interrupted", file=sys.stderr)
         return 130
+    except OSError as err:
+        print(f"yardopt: error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
+        return 2
+    except (SolverError, Exception) as err:  # a bug in yardopt, not the user's doing
+        if args.verbose:
+            import traceback
+
+            traceback.print_exc()
+        text = f"{type(err).__name__}: {err}".splitlines()[0]
+        print(
+            f"yardopt: internal error: {text} (a bug in yardopt; please report it with the "
+            f"command and the input at {BUG_REPORTS}; -v shows the traceback)",
+            file=sys.stderr,
+        )
+        return 1
 
 
 if __name__ == "__main__":

@@ -19,34 +19,28 @@ Each ant's tour is improved by orientation-preserving 3-opt (segment moves, no
 reversal: 2-opt is wrong on an asymmetric matrix) with neighbour lists of
 ``candidates`` (100: long lists cost little under the gain criterion and break
 the ties of matrices with many equal arcs, such as rbg323) and don't-look bits.
-With release times (or truck waiting in the objective) the heuristic knows the
-clock, and or-opt within a window of positions, each trial re-timed, repairs
-what the additive 3-opt cannot see.
+When the objective depends on time (release times with the makespan, truck
+waiting, lateness), the heuristic knows the clock, and or-opt within a window of
+positions, each trial re-timed and compared on the objective's levels
+(lexicographically), repairs what the additive 3-opt cannot see.
+An iteration is one round of the colony.
 Change parameters with ``yardopt.solve(..., solver="aco", options={...})``.
 """
 
 from __future__ import annotations
 
-import time
-from collections.abc import Sequence
 from dataclasses import dataclass, fields
 from typing import ClassVar
 
 import numpy as np
 
-from solvers import Callback, StoppingCriterion, Tracker, finish
-from solvers.aco_kernels import (
-    construct,
-    or3opt,
-    timed_objective,
-    timed_oropt,
-    tour_cost,
-    warm_up,
-)
+from solvers.aco_kernels import construct, or3opt, timed_oropt, tour_cost, tour_levels, warm_up
 from solvers.baselines import greedy_route
 from yardopt.errors import UnsupportedProblem
+from yardopt.objectives import Cost
 from yardopt.problem import Problem
 from yardopt.result import Result
+from yardopt.solver import Capabilities, SolveContext, SolverBase
 
 
 @dataclass(frozen=True)
@@ -103,12 +97,17 @@ def _neighbours(cost: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
     return np.ascontiguousarray(out, np.int64), np.ascontiguousarray(into, np.int64)
 
 
-class AntColony:
+class AntColony(SolverBase):
     """The ``aco`` solver; see the module docstring for the two variants."""
 
     name: ClassVar[str] = "aco"
     description: ClassVar[str] = "ant colony (ACS / MAX-MIN) with orientation-preserving 3-opt"
-    supports: ClassVar[frozenset[str]] = frozenset({"release_times", "warm_start"})
+    capabilities: ClassVar[Capabilities] = Capabilities(
+        release_times=True,
+        components=frozenset({"tour", "makespan", "empty_travel", "truck_waiting", "lateness"}),
+        lexicographic=True,
+        warm_start=True,
+    )
     stochastic: ClassVar[bool] = True
 
     def __init__(self, **parameters: object) -> None:
@@ -126,36 +125,35 @@ class AntColony:
         warm_up()
 
     # ------------------------------------------------------------------ setup
-    def _matrices(self, problem: Problem) -> tuple[np.ndarray, bool]:
-        timed = problem.has_release_times or problem.objective == "makespan_waiting"
-        if problem.objective == "empty_travel":
-            cost = problem.travel[0].copy()
+    @staticmethod
+    def _matrices(problem: Problem) -> tuple[np.ndarray, bool]:
+        """The additive arc costs the colony and 3-opt work on, and whether the
+        objective needs the clock (then every tour is re-timed on its levels)."""
+        objective = problem.objective
+        if objective.only("empty_travel"):
+            cost = problem.travel_matrix(0)
             if not problem.closed:
                 cost[:, 0] = 0
             return cost, False
-        return np.asarray(problem.cost(0)), timed
+        cost = np.asarray(problem.cost(0), dtype=np.int64)
+        additive = objective.only("tour") or (
+            objective.only("makespan") and not problem.has_release_times
+        )
+        return cost, not additive
 
-    def solve(
-        self,
-        problem: Problem,
-        *,
-        stop: StoppingCriterion,
-        seed: int = 0,
-        warm_start: Sequence[Sequence[int]] | None = None,
-        callbacks: Sequence[Callback] = (),
-    ) -> Result:
-        started = time.perf_counter()
-        if problem.n_cranes > 1:
-            raise UnsupportedProblem("aco solves one crane only")
+    def solve(self, context: SolveContext) -> Result:
+        problem = context.problem
         p = self.parameters
-        rng = np.random.default_rng(seed)
+        rng = context.rng()
         cost, timed = self._matrices(problem)
         n = cost.shape[0]
-        travel = np.asarray(problem.travel[0])
+        travel = problem.travel_matrix(0)
         service = np.asarray(problem.service[0])
         release = np.asarray(problem.release)
+        due = np.asarray(problem.due)
+        arrival = np.asarray(problem.truck_arrival)
         truck = np.asarray(problem.truck_moves, dtype=np.int64)
-        weight = float(problem.waiting_weight if problem.objective == "makespan_waiting" else 0)
+        weights = problem.objective.matrix()
         cand_out, cand_in = _neighbours(cost, p.candidates)
         # a timed problem's neighbours: who is near, counting the wait for the truck
         cand_timed = (
@@ -166,11 +164,17 @@ class AntColony:
             else cand_out
         )
         eta = (1.0 / (cost.astype(np.float64) + 1.0)) ** p.beta
+        levels = np.empty(weights.shape[0])
 
-        def value(tour: np.ndarray) -> float:
+        def value(tour: np.ndarray) -> Cost:
             if timed:
-                return float(timed_objective(travel, service, release, truck, tour, weight))
-            return float(tour_cost(cost, tour))
+                tour_levels(travel, service, release, due, truck, arrival, tour, weights, levels)
+                return Cost(levels, problem.objective.level_names)
+            return Cost((float(tour_cost(cost, tour)),), problem.objective.level_names)
+
+        def scalar(c: Cost) -> float:
+            # the pheromone deposit needs a length: the first level that is not zero
+            return next((v for v in c if v > 0), 1.0)
 
         def improve(tour: np.ndarray) -> np.ndarray:
             if not p.local_search or n < 4:
@@ -188,102 +192,93 @@ class AntColony:
             # thousands of moves can take a second)
             current = value(tour)
             for _ in range(p.timed_passes):
-                after = timed_oropt(travel, service, release, truck, tour, weight, p.window, 3, 1)
-                left = stop.time_left()
-                if after >= current or (left is not None and left <= 0):
+                timed_oropt(
+                    travel, service, release, due, truck, arrival, weights, tour,
+                    p.window, 3, 1, levels,
+                )  # fmt: skip
+                after = Cost(levels, current.names)
+                left = context.time_left()
+                if not after < current or (left is not None and left <= 0):
                     break
                 current = after
             return tour
 
         greedy = np.array([0, *greedy_route(problem)], dtype=np.int64)
-        l_nn = max(value(greedy), 1.0)
+        l_nn = max(scalar(value(greedy)), 1.0)
         rho = p.evaporation
         if p.variant == "acs":
             tau0 = 1.0 / (n * l_nn)
         else:
             tau0 = 1.0 / (rho * l_nn)
         tau = np.full((n, n), tau0)
-        tracker = Tracker(self.name, callbacks)
         # elitist start: the planner's order, else the greedy tour, is the first
         # best-so-far, so the colony never returns worse than it
         best_tour = greedy
-        if warm_start is not None:
-            best_tour = np.array([0, *warm_start[0]], dtype=np.int64)
+        if context.warm_start is not None:
+            best_tour = np.array([0, *context.warm_start[0]], dtype=np.int64)
         best = value(best_tour)
-        tracker.offer(best, 0)
-        left = stop.time_left()
-        if warm_start is None and (left is None or left > 0):
+        context.offer(best, 0)
+        if context.warm_start is None and not context.stopped(0):
             # the greedy tour, locally optimised, is a strong first best-so-far: on large
             # timed instances few ants finish in the time given
             polished = improve(greedy.copy())
             if value(polished) < best:
                 best_tour, best = polished, value(polished)
-                tracker.offer(best, 0)
-        iteration, stale, reason = 0, 0, "completed"
-        try:
-            while not stop(best):
-                iteration_best, iteration_tour = np.inf, None
-                uniforms = rng.random((p.ants, 2 * n))
-                for ant in range(p.ants):
-                    tour = construct(
-                        tau,
-                        cand_timed if timed else cand_out,
-                        eta,
-                        travel,
-                        service,
-                        release,
-                        p.beta,
-                        timed,
-                        p.exploit,
-                        p.xi,
-                        tau0,
-                        p.variant == "acs",
-                        uniforms[ant],
-                    )
-                    tour = improve(tour)
-                    cost_now = value(tour)
-                    if cost_now < iteration_best:
-                        iteration_best, iteration_tour = cost_now, tour
-                    left = stop.time_left()
-                    if left is not None and left <= 0:
-                        break
-                assert iteration_tour is not None
-                iteration += 1
-                if iteration_best < best:
-                    best, best_tour, stale = iteration_best, iteration_tour.copy(), 0
-                    tracker.offer(best, iteration)
-                else:
-                    stale += 1
-                assert best_tour is not None
-                if p.variant == "acs":
-                    self._acs_update(tau, best_tour, best, rho)
-                else:
-                    use_best = iteration % 5 == 0
-                    self._mmas_update(
-                        tau,
-                        best_tour if use_best else iteration_tour,
-                        best if use_best else iteration_best,
-                        best,
-                        rho,
-                        p.p_best,
-                    )
-                if p.restart is not None and stale >= p.restart:
-                    tau.fill(1.0 / (rho * max(best, 1.0)) if p.variant == "mmas" else tau0)
-                    stale = 0
-            reason = getattr(stop, "reason", "completed")
-        except KeyboardInterrupt:
-            reason = "interrupted"
-        routes = (tuple(int(v) for v in best_tour[1:]),)
-        return finish(
-            self.name,
-            problem,
-            routes,
-            started,
-            tracker,
-            stop_reason=reason,
-            message=f"{p.variant}, {p.ants} ants, seed {seed}",
+                context.offer(best, 0)
+        iteration, stale = 0, 0
+        while not context.stopped(iteration):
+            iteration_best: Cost | None = None
+            iteration_tour = best_tour
+            uniforms = rng.random((p.ants, 2 * n))
+            for ant in range(p.ants):
+                tour = construct(
+                    tau,
+                    cand_timed if timed else cand_out,
+                    eta,
+                    travel,
+                    service,
+                    release,
+                    p.beta,
+                    timed,
+                    p.exploit,
+                    p.xi,
+                    tau0,
+                    p.variant == "acs",
+                    uniforms[ant],
+                )
+                tour = improve(tour)
+                cost_now = value(tour)
+                if iteration_best is None or cost_now < iteration_best:
+                    iteration_best, iteration_tour = cost_now, tour
+                left = context.time_left()
+                if (left is not None and left <= 0) or context.interrupted:
+                    break
+            iteration += 1
+            assert iteration_best is not None
+            if iteration_best < best:
+                best, best_tour, stale = iteration_best, iteration_tour.copy(), 0
+                context.offer(best, iteration)
+            else:
+                stale += 1
+            if p.variant == "acs":
+                self._acs_update(tau, best_tour, scalar(best), rho)
+            else:
+                use_best = iteration % 5 == 0
+                self._mmas_update(
+                    tau,
+                    best_tour if use_best else iteration_tour,
+                    scalar(best if use_best else iteration_best),
+                    scalar(best),
+                    rho,
+                    p.p_best,
+                )
+            if p.restart is not None and stale >= p.restart:
+                tau.fill(1.0 / (rho * max(scalar(best), 1.0)) if p.variant == "mmas" else tau0)
+                stale = 0
+        return context.result(
+            (tuple(int(v) for v in best_tour[1:]),),
+            message=f"{p.variant}, {p.ants} ants",
             iterations=iteration,
-            seed=seed,
         )
 
     # -------------------------------------------------------------- pheromone

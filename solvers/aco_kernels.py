@@ -10,6 +10,17 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from solvers.levels import (
+    LATENESS,
+    MAKESPAN,
+    N_COMPONENTS,
+    TOUR,
+    TRAVEL,
+    WAITING,
+    levels_of,
+    lex_less,
+)
+
 # --------------------------------------------------------------------------- construction
 
 
@@ -120,21 +131,32 @@ def tour_cost(cost, tour):
 
 
 @njit(cache=True)
-def timed_objective(travel, service, release, truck, tour, weight):
-    """Makespan (+ ``weight`` x truck waiting) of an open path from node 0."""
+def tour_levels(travel, service, release, due, truck, arrival, tour, weights, out):
+    """The objective's levels (``out``) of an open path from node 0, timed: each pick
+    once the crane is there and the move released."""
     clock = 0
     waiting = 0
+    late = 0
+    moving = 0
     prev = 0
     for step in range(1, tour.shape[0]):
         j = tour[step]
-        pick = max(clock + travel[prev, j], release[j])
+        hop = travel[prev, j]
+        moving += hop
+        pick = max(clock + hop, release[j])
         clock = pick + service[j]
         if truck[j] == 1:
-            waiting += pick - release[j]
+            waiting += pick - arrival[j]
         elif truck[j] == 2:
-            waiting += clock - release[j]
+            waiting += clock - arrival[j]
+        late += max(clock - due[j], 0)
         prev = j
-    return clock + weight * waiting
+    components = np.zeros(N_COMPONENTS)
+    components[LATENESS] = late
+    components[WAITING] = waiting
+    components[TRAVEL] = moving
+    components[MAKESPAN] = clock
+    levels_of(components, weights, out)
 
 
 # --------------------------------------------------------------------------- local search
@@ -277,37 +299,56 @@ def or3opt(cost, tour, cand_out, cand_in, max_passes):
 
 
 @njit(cache=True)
-def _timeline(travel, service, release, truck, tour, clock_at, wait_at, delay_room, advance_room):
-    """End time and cumulative truck waiting after each position of ``tour``, and the
-    suffix figures that price a time shift after position ``s`` in O(1) for the makespan:
+def _timeline(travel, service, release, due, truck, arrival, tour, at, delay_room, advance_room):
+    """Cumulative figures after each position of ``tour``: ``at[s]`` holds the clock,
+    truck waiting, lateness and empty travel so far (columns 0-3), and the suffix
+    figures that price a time shift after position ``s`` in O(1) for the makespan:
     ``delay_room[s]``, the crane's waiting after ``s`` (a delay shrinks by it), and
     ``advance_room[s]``, the least slack to a release after ``s`` (an advance stops
     there; zero once the crane waits)."""
     n = tour.shape[0]
     clock = 0
     waiting = 0
-    clock_at[0] = 0
-    wait_at[0] = 0
+    late = 0
+    moving = 0
+    at[0, 0] = 0
+    at[0, 1] = 0
+    at[0, 2] = 0
+    at[0, 3] = 0
     crane_wait = np.zeros(n, dtype=np.int64)
     slack = np.zeros(n, dtype=np.int64)
     for s in range(1, n):
         j = tour[s]
-        arrive = clock + travel[tour[s - 1], j]
+        hop = travel[tour[s - 1], j]
+        moving += hop
+        arrive = clock + hop
         pick = max(arrive, release[j])
         crane_wait[s] = pick - arrive
         slack[s] = arrive - release[j] if arrive > release[j] else 0
         clock = pick + service[j]
         if truck[j] == 1:
-            waiting += pick - release[j]
+            waiting += pick - arrival[j]
         elif truck[j] == 2:
-            waiting += clock - release[j]
-        clock_at[s] = clock
-        wait_at[s] = waiting
+            waiting += clock - arrival[j]
+        late += max(clock - due[j], 0)
+        at[s, 0] = clock
+        at[s, 1] = waiting
+        at[s, 2] = late
+        at[s, 3] = moving
     delay_room[n - 1] = 0
     advance_room[n - 1] = np.iinfo(np.int64).max // 4
     for s in range(n - 2, -1, -1):
         delay_room[s] = delay_room[s + 1] + crane_wait[s + 1]
         advance_room[s] = min(advance_room[s + 1], slack[s + 1])
+
+
+@njit(cache=True)
+def _totals(at, n, components):
+    components[LATENESS] = at[n - 1, 2]
+    components[WAITING] = at[n - 1, 1]
+    components[TRAVEL] = at[n - 1, 3]
+    components[MAKESPAN] = at[n - 1, 0]
+    components[TOUR] = 0.0
 
 
 @njit(cache=True)
@@ -327,22 +368,32 @@ def _trial_node(tour, s, lo, hi, first, length, before):
 
 
 @njit(cache=True)
-def timed_oropt(travel, service, release, truck, tour, weight, window, max_len, max_passes):
-    """Or-opt for time-dependent objectives (release times, truck waiting).
+def timed_oropt(
+    travel, service, release, due, truck, arrival, weights, tour, window, max_len, max_passes, best
+):
+    """Or-opt for time-dependent objectives (release times, truck waiting, lateness).
 
     Moves segments of 1..``max_len`` moves to any position within ``window`` places,
     orientation kept; each trial is re-timed from its first changed position and
     cut short once its clock meets the old timeline again (everything after is then
-    unchanged). First improvement. Node 0, the fixed start, never moves.
+    unchanged, so the suffix's waiting, lateness and travel are the old ones). First
+    improvement, lexicographic on the objective's levels (``best`` holds them on
+    return). Node 0, the fixed start, never moves.
     """
     n = tour.shape[0]
-    clock_at = np.empty(n, dtype=np.int64)
-    wait_at = np.empty(n, dtype=np.int64)
+    levels = weights.shape[0]
+    at = np.empty((n, 4), dtype=np.int64)
     delay_room = np.empty(n, dtype=np.int64)
     advance_room = np.empty(n, dtype=np.int64)
-    _timeline(travel, service, release, truck, tour, clock_at, wait_at, delay_room, advance_room)
-    best = clock_at[n - 1] + weight * wait_at[n - 1]
-    makespan_only = weight == 0
+    components = np.zeros(N_COMPONENTS)
+    trial = np.empty(levels)
+    _timeline(travel, service, release, due, truck, arrival, tour, at, delay_room, advance_room)
+    _totals(at, n, components)
+    levels_of(components, weights, best)
+    makespan_only = levels == 1
+    for c in range(N_COMPONENTS):
+        if c != MAKESPAN and weights[0, c] != 0.0:
+            makespan_only = False
     for _ in range(max_passes):
         improved = False
         for first in range(1, n):
@@ -356,37 +407,50 @@ def timed_oropt(travel, service, release, truck, tour, weight, window, max_len, 
                     before = target < first
                     lo = target + 1 if before else first
                     hi = last if before else target
-                    clock = clock_at[lo - 1]
-                    waiting = wait_at[lo - 1]
+                    clock = at[lo - 1, 0]
+                    waiting = at[lo - 1, 1]
+                    late = at[lo - 1, 2]
+                    moving = at[lo - 1, 3]
                     prev = tour[lo - 1]
-                    value = -1.0
+                    settled = False
                     for s in range(lo, n):
                         j = _trial_node(tour, s, lo, hi, first, length, before)
-                        pick = max(clock + travel[prev, j], release[j])
+                        hop = travel[prev, j]
+                        moving += hop
+                        pick = max(clock + hop, release[j])
                         clock = pick + service[j]
                         if truck[j] == 1:
-                            waiting += pick - release[j]
+                            waiting += pick - arrival[j]
                         elif truck[j] == 2:
-                            waiting += clock - release[j]
+                            waiting += clock - arrival[j]
+                        late += max(clock - due[j], 0)
                         prev = j
-                        if s > hi and clock == clock_at[s]:
-                            value = clock_at[n - 1] + weight * (
-                                waiting + wait_at[n - 1] - wait_at[s]
-                            )
+                        if s > hi and clock == at[s, 0]:
+                            # the old timeline from here on: its suffix figures stand
+                            components[LATENESS] = late + at[n - 1, 2] - at[s, 2]
+                            components[WAITING] = waiting + at[n - 1, 1] - at[s, 1]
+                            components[TRAVEL] = moving + at[n - 1, 3] - at[s, 3]
+                            components[MAKESPAN] = at[n - 1, 0]
+                            settled = True
                             break
                         if makespan_only and s > hi:
                             # past the region the order is the old one: the shift's fate
                             # is known from the suffix figures
-                            shift = clock - clock_at[s]
+                            shift = clock - at[s, 0]
                             if shift > 0:
                                 shift = max(shift - delay_room[s], 0)
                             else:
                                 shift = max(shift, -advance_room[s])
-                            value = clock_at[n - 1] + shift
+                            components[MAKESPAN] = at[n - 1, 0] + shift
+                            settled = True
                             break
-                    if value < 0:
-                        value = clock + weight * waiting
-                    if value < best:
+                    if not settled:
+                        components[LATENESS] = late
+                        components[WAITING] = waiting
+                        components[TRAVEL] = moving
+                        components[MAKESPAN] = clock
+                    levels_of(components, weights, trial)
+                    if lex_less(trial, best):
                         segment = tour[first : first + length].copy()
                         if before:
                             tour[lo + length : last + 1] = tour[lo:first].copy()
@@ -395,26 +459,20 @@ def timed_oropt(travel, service, release, truck, tour, weight, window, max_len, 
                             tour[first : hi - length + 1] = tour[last + 1 : hi + 1].copy()
                             tour[hi - length + 1 : hi + 1] = segment
                         _timeline(
-                            travel,
-                            service,
-                            release,
-                            truck,
-                            tour,
-                            clock_at,
-                            wait_at,
-                            delay_room,
-                            advance_room,
-                        )
-                        best = clock_at[n - 1] + weight * wait_at[n - 1]
+                            travel, service, release, due, truck, arrival, tour, at,
+                            delay_room, advance_room,
+                        )  # fmt: skip
+                        _totals(at, n, components)
+                        levels_of(components, weights, best)
                         improved = True
                         break
         if not improved:
             break
-    return best
 
 
 def warm_up() -> None:
-    """Compile (or load from numba's cache) every kernel on a toy problem."""
+    """Compile (or load from numba's cache) every kernel on a toy problem, with the
+    argument types real problems pass."""
     n = 5
     cost = np.arange(n * n, dtype=np.int64).reshape(n, n) % 7
     tau = np.ones((n, n))
@@ -423,12 +481,15 @@ def warm_up() -> None:
     release = np.zeros(n, dtype=np.int64)
     service = np.ones(n, dtype=np.int64)
     truck = np.zeros(n, dtype=np.int64)
+    due = np.full(n, 10**9, dtype=np.int64)
     tour = construct(
         tau, cand, tau, cost, service, release, 2.0, False, 0.9, 0.1, 1.0, True, uniforms
     )
     construct(tau, cand, tau, cost, service, release, 2.0, True, 0.9, 0.1, 1.0, True, uniforms)
     or3opt(cost, tour, cand, cand, 1)
     tour_cost(cost, tour)
-    timed_objective(cost, service, release, truck, tour, 0.0)
-    timed_oropt(cost, service, release, truck, tour, 0.0, 2, 2, 1)
-    timed_oropt(cost, service, release, truck, tour, 1.0, 2, 2, 1)
+    for levels in (1, 2):
+        weights = np.ones((levels, N_COMPONENTS))
+        out = np.empty(levels)
+        tour_levels(cost, service, release, due, truck, release, tour, weights, out)
+        timed_oropt(cost, service, release, due, truck, release, weights, tour, 2, 2, 1, out)

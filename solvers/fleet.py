@@ -25,36 +25,20 @@ when crossing a border pays for the waiting it causes.
 from __future__ import annotations
 
 import heapq
-import time
 from collections.abc import Sequence
 from typing import ClassVar
 
 import numpy as np
 
-from solvers import Callback, StoppingCriterion, Tracker, finish
-from solvers.fleet_kernels import (
-    EMPTY_TRAVEL,
-    INFEASIBLE,
-    LATENESS,
-    MAKESPAN,
-    MAKESPAN_WAITING,
-    TRUCK_WAITING,
-    late_acceptance,
-    plan_cost,
-)
-from solvers.stop import MaxIterations
+from solvers.fleet_kernels import late_acceptance, plan_levels
+from solvers.levels import INFEASIBLE
 from yardopt.errors import UnsupportedProblem
-from yardopt.interference import precedence_csr
+from yardopt.objectives import Cost
 from yardopt.problem import Problem
 from yardopt.result import Result
+from yardopt.solver import Capabilities, SolveContext, SolverBase
+from yardopt.stop import MaxIterations
 
-_CODES = {
-    "makespan": MAKESPAN,
-    "makespan_waiting": MAKESPAN_WAITING,
-    "truck_waiting": TRUCK_WAITING,
-    "lateness": LATENESS,
-    "empty_travel": EMPTY_TRAVEL,
-}
 Routes = tuple[tuple[int, ...], ...]
 
 
@@ -71,9 +55,9 @@ def zones(problem: Problem) -> list[list[int]]:
         centre = (problem.pick_x[1:] + problem.drop_x[1:]) / 2
     else:
         centre = nodes.astype(float)
-    travel = problem.travel.astype(float)
-    travel[:, np.arange(problem.n_nodes), np.arange(problem.n_nodes)] = np.inf
-    work = problem.service.min(axis=0)[1:] + travel[:, :, 1:].min(axis=1).min(axis=0)
+    from yardopt.bounds import _cheapest_in
+
+    work = problem.service.min(axis=0)[1:] + _cheapest_in(problem)[1:]
     order = nodes[np.argsort(centre, kind="stable")]
     share = work[order - 1].cumsum() / max(work.sum(), 1e-9)
     zone = np.minimum((share * k - 1e-9).astype(int), k - 1)
@@ -117,14 +101,16 @@ def respect_precedence(route: Sequence[int], pairs: np.ndarray) -> list[int]:
 
 def greedy_order(problem: Problem, crane: int, nodes: Sequence[int]) -> list[int]:
     """The crane's moves, next always the one it can start soonest (release counted)."""
-    travel, service, release = problem.travel[crane], problem.service[crane], problem.release
+    service, release = problem.service[crane], problem.release
     todo = list(nodes)
     current, clock, out = 0, 0, []
     while todo:
         cand = np.asarray(todo)
-        pick = np.maximum(clock + travel[current, cand], release[cand])
-        best = int(cand[np.lexsort((cand, travel[current, cand], pick))[0]])
-        clock = int(max(clock + travel[current, best], release[best]) + service[best])
+        hop = problem.travel_row(crane, current)[cand].astype(np.int64)
+        pick = np.maximum(clock + hop, release[cand])
+        best = int(cand[np.lexsort((cand, hop, pick))[0]])
+        clock = int(max(clock + problem.travel_row(crane, current)[best], release[best]))
+        clock += int(service[best])
         out.append(best)
         todo.remove(best)
         current = best
@@ -148,14 +134,17 @@ class _Plan:
             raise UnsupportedProblem("fleet needs a problem with rails (several cranes)")
         rails = problem.rails
         self.problem = problem
-        self.ptr, self.idx = precedence_csr(problem.n_nodes, problem.precedence)
-        self.objective = _CODES[problem.objective]
+        self.ptr, self.idx = problem.predecessors
+        self.weights = problem.objective.matrix()
         self.args = (
-            problem.travel,
+            problem.matrices,
+            problem.matrix_of,
+            problem.start_travel,
             problem.service,
             problem.release,
             problem.due,
             problem.truck_moves.astype(np.int64),
+            problem.truck_arrival,
             self.ptr,
             self.idx,
             np.asarray(problem.pick_x, float),
@@ -163,8 +152,8 @@ class _Plan:
             np.asarray(rails.start_x, float),
             float(rails.safety),
             float(rails.speed),
-            self.objective,
-            float(problem.waiting_weight),
+            self.weights,
+            problem.timed,
         )
         self.width = problem.n_moves + 1
 
@@ -176,26 +165,32 @@ class _Plan:
             lengths[k] = len(route)
         return packed, lengths
 
-    def cost(self, routes: Sequence[Sequence[int]]) -> float:
+    def levels(self, routes: Sequence[Sequence[int]]) -> np.ndarray:
         packed, lengths = self.pack(routes)
         scratch = np.zeros_like(packed), np.zeros_like(packed)
-        return float(plan_cost(packed, lengths, *self.args, *scratch))
+        out = np.empty(self.weights.shape[0])
+        plan_levels(packed, lengths, *self.args, *scratch, out)
+        return out
+
+    def cost(self, routes: Sequence[Sequence[int]]) -> Cost:
+        return Cost(self.levels(routes), self.problem.objective.level_names)
 
 
 def _unpack(routes: np.ndarray, lengths: np.ndarray) -> Routes:
     return tuple(tuple(int(v) for v in routes[k, : lengths[k]]) for k in range(routes.shape[0]))
 
 
-class Fleet:
+class Fleet(SolverBase):
     """The ``fleet`` solver; see the module docstring.
+
+    An iteration is one late-acceptance step.
 
     Parameters
     ----------
     history
         Late acceptance's history length (default: ``max(50, 5 n)``).
     chunk
-        Steps per compiled call; the clock and Ctrl-C are looked at between calls
-        (``max_iterations`` counts these calls).
+        Steps per compiled call; the clock and Ctrl-C are looked at between calls.
     restart_after
         Steps without a new best before the search restarts from the best plan with
         a kick (default ``max(20000, 1000 n)``; 0: never): iterated local search
@@ -208,11 +203,23 @@ class Fleet:
     description: ClassVar[str] = (
         "several cranes: zones, greedy orders, late acceptance, interference-aware timing"
     )
-    supports: ClassVar[frozenset[str]] = frozenset(
-        {"release_times", "multi_crane", "interference", "precedence", "warm_start"}
+    capabilities: ClassVar[Capabilities] = Capabilities(
+        several_cranes=True,
+        release_times=True,
+        precedence=True,
+        components=frozenset({"makespan", "truck_waiting", "lateness", "empty_travel"}),
+        lexicographic=True,
+        closed_tours=False,
+        warm_start=True,
     )
-    objectives: ClassVar[tuple[str, ...]] = tuple(_CODES)
     stochastic: ClassVar[bool] = True
+
+    @classmethod
+    def supports(cls, problem: Problem) -> str | None:
+        reason = cls.capabilities.reason(cls.name, problem)
+        if reason is None and problem.rails is None:
+            reason = "fleet times plans on rails: several cranes, or moves that wait for others"
+        return reason
 
     def __init__(
         self,
@@ -238,21 +245,23 @@ class Fleet:
     def prepare(cls) -> None:
         """Compile the kernels on a tiny problem (cached on disk by numba)."""
         from yardopt.io.gcspet import GcspetInstance
+        from yardopt.solver import SolveContext as Context
 
-        tiny = GcspetInstance(
-            "warm-up", np.array([1, 4]), np.arange(3), np.array([1, 3, 5]),
-            np.array([True, False, False]), np.array([3, 4, 5]), np.array([False, True, False]),
-            np.array([2, 0, 0]),
-        ).problem()  # fmt: skip
-        stop = MaxIterations(1)
-        stop.start()
-        cls(chunk=10).solve(tiny, stop=stop, seed=0)
+        for objective in ("makespan_waiting", "terminal"):
+            tiny = GcspetInstance(
+                "warm-up", np.array([1, 4]), np.arange(3), np.array([1, 3, 5]),
+                np.array([True, False, False]), np.array([3, 4, 5]),
+                np.array([False, True, False]), np.array([2, 0, 0]),
+            ).problem(objective)  # fmt: skip
+            stop = MaxIterations(10)
+            stop.start()
+            cls(chunk=10).solve(Context(tiny, cls.name, stop))
 
     def initial(self, problem: Problem) -> Routes:
         """The better of zones + greedy orders and zones + arrival order."""
         plan = _Plan(problem)
         split = zones(problem)
-        best, best_cost = None, INFEASIBLE
+        best, best_cost = None, None
         for build in (
             lambda k, nodes: greedy_order(problem, k, nodes),
             lambda k, nodes: arrival_order(problem, nodes),
@@ -262,7 +271,7 @@ class Fleet:
                 for k, nodes in enumerate(split)
             )
             cost = plan.cost(routes)
-            if cost < best_cost:
+            if cost[0] < INFEASIBLE and (best_cost is None or cost < best_cost):
                 best, best_cost = routes, cost
         if best is None:
             raise UnsupportedProblem("fleet: no starting plan respects the precedences")
@@ -283,62 +292,47 @@ class Fleet:
             plan[target].insert(int(rng.integers(len(plan[target]) + 1)), node)
         return tuple(tuple(respect_precedence(r, problem.precedence)) for r in plan)
 
-    def solve(
-        self,
-        problem: Problem,
-        *,
-        stop: StoppingCriterion,
-        seed: int = 0,
-        warm_start: Sequence[Sequence[int]] | None = None,
-        callbacks: Sequence[Callback] = (),
-    ) -> Result:
-        started = time.perf_counter()
-        rng = np.random.default_rng(seed)
+    def solve(self, context: SolveContext) -> Result:
+        problem = context.problem
+        rng = context.rng()
         plan = _Plan(problem)
-        tracker = Tracker(self.name, callbacks)
         start = self.initial(problem)
-        if warm_start is not None and plan.cost(warm_start) < plan.cost(start):
-            start = tuple(tuple(r) for r in warm_start)
+        if context.warm_start is not None and plan.cost(context.warm_start) < plan.cost(start):
+            start = tuple(tuple(r) for r in context.warm_start)
         routes, lengths = plan.pack(start)
-        best = plan.cost(start)
-        best_routes = start
-        tracker.offer(best, 0)
+        current = plan.levels(start)
+        best = current.copy()
+        best_routes, best_lengths = routes.copy(), lengths.copy()
+        context.offer(Cost(best, problem.objective.level_names), 0)
         size = self.history or max(50, 5 * problem.n_moves)
-        history = np.full(size, best)
-        cursor, steps, reason = 0, 0, "completed"
+        history = np.tile(current, (size, 1))
+        cursor, steps = 0, 0
         patience = (
             self.restart_after
             if self.restart_after is not None
             else max(20_000, 1000 * problem.n_moves)
         )
         last_best, restarts = 0, 0
-        try:
-            while problem.n_moves > 1 and not stop(best):
-                uniforms = rng.random((self.chunk, 4))
-                _, found, b_routes, b_lengths, cursor = late_acceptance(
-                    routes, lengths, history, cursor, uniforms, problem.eligible, *plan.args
-                )
-                steps += self.chunk
-                if found < best:
-                    best, best_routes = found, _unpack(b_routes, b_lengths)
-                    tracker.offer(best, steps)
-                    last_best = steps
-                elif patience and steps - last_best >= patience:
-                    kicked = self._kick(problem, best_routes, rng)
-                    routes, lengths = plan.pack(kicked)
-                    history.fill(plan.cost(kicked))
-                    last_best, restarts = steps, restarts + 1
-            reason = getattr(stop, "reason", "completed")
-        except KeyboardInterrupt:
-            reason = "interrupted"
-        return finish(
-            self.name,
-            problem,
-            best_routes,
-            started,
-            tracker,
-            stop_reason=reason,
+        while problem.n_moves > 1 and not context.stopped(steps):
+            left = context.iterations_left()
+            chunk = self.chunk if left is None else max(1, min(self.chunk, left))
+            uniforms = rng.random((chunk, 4))
+            cursor, found = late_acceptance(
+                routes, lengths, history, cursor, uniforms, problem.eligible, *plan.args,
+                current, best, best_routes, best_lengths,
+            )  # fmt: skip
+            steps += chunk
+            if found:
+                context.offer(Cost(best, problem.objective.level_names), steps)
+                last_best = steps
+            elif patience and steps - last_best >= patience:
+                kicked = self._kick(problem, _unpack(best_routes, best_lengths), rng)
+                routes, lengths = plan.pack(kicked)
+                current = plan.levels(kicked)
+                history[:] = current
+                last_best, restarts = steps, restarts + 1
+        return context.result(
+            _unpack(best_routes, best_lengths),
             message=f"late acceptance, history {size}, {steps} steps, {restarts} restarts",
             iterations=steps,
-            seed=seed,
         )

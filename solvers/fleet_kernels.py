@@ -11,60 +11,68 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from yardopt.interference import dispatch_kernel
-
-#: Objective codes shared with :mod:`solvers.fleet`.
-MAKESPAN, MAKESPAN_WAITING, TRUCK_WAITING, LATENESS, EMPTY_TRAVEL = range(5)
-INFEASIBLE = 1e300
+from solvers.levels import (
+    INFEASIBLE,
+    LATENESS,
+    MAKESPAN,
+    N_COMPONENTS,
+    TRAVEL,
+    WAITING,
+    levels_of,
+    lex_leq,
+    lex_less,
+)
+from yardopt.interference_kernels import dispatch_kernel
 
 
 @njit(cache=True)
-def _arcs(routes, lengths, travel, service, arc_travel, arc_service):
+def _arcs(routes, lengths, matrices, matrix_of, start_travel, service, arc_travel, arc_service):
     for k in range(routes.shape[0]):
         prev = 0
+        m = matrix_of[k]
         for p in range(lengths[k]):
             j = routes[k, p]
-            arc_travel[k, p] = travel[k, prev, j]
+            arc_travel[k, p] = start_travel[k, j] if prev == 0 else matrices[m, prev, j]
             arc_service[k, p] = service[k, j]
             prev = j
 
 
 @njit(cache=True)
-def plan_cost(
-    routes, lengths, travel, service, release, due, truck, pred_ptr, pred_idx,
-    pick_x, drop_x, start_x, safety, speed, objective, weight, arc_travel, arc_service,
+def plan_levels(
+    routes, lengths, matrices, matrix_of, start_travel, service, release, due, truck, arrival,
+    pred_ptr, pred_idx, pick_x, drop_x, start_x, safety, speed, weights, timed,
+    arc_travel, arc_service, out,
 ):  # fmt: skip
-    """The objective of a plan under the interference-aware dispatch (``INFEASIBLE``
-    when its orders contradict the precedences)."""
-    _arcs(routes, lengths, travel, service, arc_travel, arc_service)
-    if objective == EMPTY_TRAVEL:
-        total = 0.0
-        for k in range(routes.shape[0]):
-            for p in range(lengths[k]):
-                total += arc_travel[k, p]
-        return total
-    empty = np.zeros(0, np.int64)
-    start, end, _, _, _, ok = dispatch_kernel(
-        routes, lengths, arc_travel, arc_service, release, release, pred_ptr, pred_idx,
-        pick_x, drop_x, start_x, safety, speed, empty,
-    )  # fmt: skip
-    if not ok:
-        return INFEASIBLE
-    makespan, waiting, late = 0.0, 0.0, 0.0
-    for j in range(1, release.shape[0]):
-        makespan = max(makespan, end[j])
-        if truck[j] == 1:
-            waiting += start[j] - release[j]
-        elif truck[j] == 2:
-            waiting += end[j] - release[j]
-        late += max(end[j] - due[j], 0)
-    if objective == MAKESPAN_WAITING:
-        return makespan + weight * waiting
-    if objective == TRUCK_WAITING:
-        return waiting
-    if objective == LATENESS:
-        return late
-    return makespan
+    """The objective's levels (``out``) of a plan under the interference-aware dispatch;
+    every level ``INFEASIBLE`` when its orders contradict the precedences."""
+    _arcs(routes, lengths, matrices, matrix_of, start_travel, service, arc_travel, arc_service)
+    components = np.zeros(N_COMPONENTS)
+    moving = 0
+    for k in range(routes.shape[0]):
+        for p in range(lengths[k]):
+            moving += arc_travel[k, p]
+    components[TRAVEL] = moving
+    if timed:
+        empty = np.zeros(0, np.int64)
+        start, end, _, _, _, ok = dispatch_kernel(
+            routes, lengths, arc_travel, arc_service, release, release, pred_ptr, pred_idx,
+            pick_x, drop_x, start_x, safety, speed, empty,
+        )  # fmt: skip
+        if not ok:
+            out[:] = INFEASIBLE
+            return
+        makespan, waiting, late = 0, 0, 0
+        for j in range(1, release.shape[0]):
+            makespan = max(makespan, end[j])
+            if truck[j] == 1:
+                waiting += start[j] - arrival[j]
+            elif truck[j] == 2:
+                waiting += end[j] - arrival[j]
+            late += max(end[j] - due[j], 0)
+        components[LATENESS] = late
+        components[WAITING] = waiting
+        components[MAKESPAN] = makespan
+    levels_of(components, weights, out)
 
 
 @njit(cache=True)
@@ -98,32 +106,31 @@ def _locate(uniform, lengths, total):
 @njit(cache=True)
 def late_acceptance(
     routes, lengths, history, cursor, uniforms, eligible,
-    travel, service, release, due, truck, pred_ptr, pred_idx,
-    pick_x, drop_x, start_x, safety, speed, objective, weight,
+    matrices, matrix_of, start_travel, service, release, due, truck, arrival, pred_ptr, pred_idx,
+    pick_x, drop_x, start_x, safety, speed, weights, timed, current, best, best_routes,
+    best_lengths,
 ):  # fmt: skip
     """``uniforms.shape[0]`` steps of late-acceptance hill climbing (Burke & Bykov 2017).
 
     A step relocates one move (to any eligible crane and position), swaps two moves,
     or reverses a stretch of one crane's order; the result is kept when it is no
-    worse than the current plan or than the plan ``len(history)`` steps ago. Works
-    in place on ``routes``/``lengths``; returns the current cost, the best cost,
-    the best plan and the history cursor.
+    worse (lexicographically, on the objective's levels) than the current plan or than
+    the plan ``len(history)`` steps ago. Works in place on ``routes``/``lengths``,
+    ``current`` (its levels), ``best``/``best_routes``/``best_lengths`` and
+    ``history``; returns the history cursor and whether the best improved.
     """
     n_cranes, width = routes.shape
+    levels = weights.shape[0]
     arc_travel = np.zeros((n_cranes, width), np.int64)
     arc_service = np.zeros((n_cranes, width), np.int64)
-    args = (travel, service, release, due, truck, pred_ptr, pred_idx, pick_x, drop_x,
-            start_x, safety, speed, objective, weight, arc_travel, arc_service)  # fmt: skip
-    current = plan_cost(routes, lengths, *args)
-    best = current
-    best_routes = routes.copy()
-    best_lengths = lengths.copy()
+    cost = np.empty(levels)
     trial = routes.copy()
     trial_len = lengths.copy()
     total = 0
     for k in range(n_cranes):
         total += lengths[k]
     cranes = np.empty(n_cranes, np.int64)
+    found = False
     for step in range(uniforms.shape[0]):
         u = uniforms[step]
         trial[:, :] = routes
@@ -159,16 +166,21 @@ def late_acceptance(
                 trial[a, lo], trial[a, hi] = trial[a, hi], trial[a, lo]
                 lo += 1
                 hi -= 1
-        cost = plan_cost(trial, trial_len, *args)
+        plan_levels(
+            trial, trial_len, matrices, matrix_of, start_travel, service, release, due, truck,
+            arrival, pred_ptr, pred_idx, pick_x, drop_x, start_x, safety, speed, weights, timed,
+            arc_travel, arc_service, cost,
+        )  # fmt: skip
         slot = cursor % history.shape[0]
-        if cost <= current or cost <= history[slot]:
+        if lex_leq(cost, current) or lex_leq(cost, history[slot]):
             routes[:, :] = trial
             lengths[:] = trial_len
-            current = cost
-            if cost < best:
-                best = cost
+            current[:] = cost
+            if lex_less(cost, best):
+                best[:] = cost
                 best_routes[:, :] = trial
                 best_lengths[:] = trial_len
-        history[slot] = current
+                found = True
+        history[slot, :] = current
         cursor += 1
-    return current, best, best_routes, best_lengths, cursor
+    return cursor, found

@@ -8,64 +8,43 @@ an oracle for testing ``exact`` that shares nothing with it.
 
 from __future__ import annotations
 
-import time
-from collections.abc import Sequence
 from typing import ClassVar
 
 import numpy as np
 
-from solvers import Callback, StoppingCriterion, Tracker, finish
-from yardopt.errors import UnsupportedProblem
 from yardopt.problem import Problem
 from yardopt.result import Result
+from yardopt.solver import Capabilities, SolveContext, SolverBase
 
 #: Largest problem Held-Karp takes (2^n states).
 HELD_KARP_LIMIT = 16
 
 
-class HeldKarp:
+class HeldKarp(SolverBase):
     """The ``held_karp`` solver: exact dynamic programming for small problems."""
 
     name: ClassVar[str] = "held_karp"
     description: ClassVar[str] = (
-        f"Held-Karp dynamic programming (exact, <= {HELD_KARP_LIMIT} nodes)"
+        f"Held-Karp dynamic programming (exact, <= {HELD_KARP_LIMIT - 1} moves)"
     )
-    supports: ClassVar[frozenset[str]] = frozenset({"release_times", "optimality_proof"})
+    # truck waiting and lateness break the dominance the recursion needs (an earlier
+    # finish at the same last move need not be better)
+    capabilities: ClassVar[Capabilities] = Capabilities(
+        release_times=True,
+        components=frozenset({"tour", "makespan", "empty_travel"}),
+        optimality_proof=True,
+        max_moves=HELD_KARP_LIMIT - 1,
+    )
     stochastic: ClassVar[bool] = False
 
-    def solve(
-        self,
-        problem: Problem,
-        *,
-        stop: StoppingCriterion | None = None,
-        seed: int = 0,
-        warm_start: Sequence[Sequence[int]] | None = None,
-        callbacks: Sequence[Callback] = (),
-    ) -> Result:
-        started = time.perf_counter()
-        if problem.n_cranes > 1:
-            raise UnsupportedProblem("held_karp solves one crane only")
-        if problem.n_nodes > HELD_KARP_LIMIT:
-            raise UnsupportedProblem(
-                f"held_karp takes at most {HELD_KARP_LIMIT} nodes, this "
-                f"problem has {problem.n_nodes}"
-            )
-        if problem.objective == "makespan_waiting":
-            raise UnsupportedProblem("held_karp: truck waiting breaks the dominance it needs")
-        route = held_karp_route(problem)
-        tracker = Tracker(self.name, callbacks)
-        tracker.offer(problem.objective_value((tuple(route),)), 1)
-        return finish(
-            self.name,
-            problem,
+    def solve(self, context: SolveContext) -> Result:
+        route = held_karp_route(context.problem)
+        return context.result(
             (tuple(route),),
-            started,
-            tracker,
             status="optimal",
-            stop_reason="completed",
             message="dynamic programming over subsets",
             iterations=1,
-            seed=seed,
+            stop_reason="completed",
         )
 
 
@@ -77,14 +56,15 @@ def held_karp_route(problem: Problem) -> list[int]:
     """
     n = problem.n_nodes
     m = n - 1  # nodes 1..m, bit b stands for node b + 1
-    timed = problem.has_release_times and problem.objective == "makespan"
-    if problem.objective == "empty_travel":
-        arc = np.asarray(problem.travel[0], dtype=np.int64).copy()
+    objective = problem.objective
+    timed = problem.has_release_times and objective.only("makespan")
+    if objective.only("empty_travel"):
+        arc = problem.travel_matrix(0)
         step = np.zeros(n, dtype=np.int64)
     else:
-        arc = np.asarray(problem.travel[0], dtype=np.int64)
+        arc = problem.travel_matrix(0)
         step = np.asarray(problem.service[0], dtype=np.int64)
-    if problem.objective == "tour":
+    if objective.only("tour"):
         arc = np.asarray(problem.cost(0), dtype=np.int64)
         step = np.zeros(n, dtype=np.int64)
     release = np.asarray(problem.release, dtype=np.int64) if timed else np.zeros(n, np.int64)

@@ -1,28 +1,32 @@
 """OR-Tools routing: the only module that imports ``ortools.constraint_solver``.
 
-One vehicle per crane, all starting and ending at node 0 (each crane's row 0
-is its own start; returning is free on open yard paths). Arc costs are
-registered as matrices, not Python callbacks (called millions of times).
-With release times a "time" dimension carries pick times: transit ``i -> j``
-is ``service[i] + travel[i, j]``, the crane may wait (slack), and the
-makespan is the dimension's global span. Truck waiting in the objective is a
-soft upper bound at each truck's arrival.
+One vehicle per crane, all starting and ending at node 0 (each crane's row 0 is its
+own start; returning is free on open yard paths). Arc costs are registered as
+matrices, not Python callbacks (called millions of times). A "time" dimension carries
+pick times when the objective needs them: transit ``i -> j`` is
+``service[i] + travel[i, j]``, the crane may wait (slack). The objective's components
+map onto OR-Tools' own: empty travel and tours are arc costs, the makespan is the
+dimension's global span, truck waiting and lateness are soft upper bounds on the
+cumuls (at the truck's arrival, at the due time less the move's service).
+
+OR-Tools minimises one number: the levels of a lexicographic objective are weighted
+:data:`LEVEL_BASE` apart, so an earlier level dominates in practice but not in
+principle. Every plan is re-costed on the problem's own levels, and with several cranes
+timed by the non-crossing dispatch (OR-Tools sees no interference). An iteration is a
+solution found.
 """
 
 from __future__ import annotations
 
-import signal
-import time
-from collections.abc import Sequence
 from typing import Any, ClassVar
 
 import numpy as np
 from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
-from solvers import Callback, StoppingCriterion, Tracker, finish
 from yardopt.errors import UnsupportedProblem
-from yardopt.problem import Problem
+from yardopt.problem import NO_DUE, Problem
 from yardopt.result import Result
+from yardopt.solver import Capabilities, SolveContext, SolverBase
 
 #: OR-Tools' search status -> yardopt status. The status enum moved to
 #: ``routing_enums_pb2.RoutingSearchStatus`` in OR-Tools 9.12.
@@ -34,20 +38,18 @@ _STATUS = {
 }
 #: Seconds used when the caller sets no time limit (guided local search never ends).
 DEFAULT_TIME_LIMIT = 10.0
+#: Weight ratio between consecutive levels of a lexicographic objective.
+LEVEL_BASE = 100
+#: Scale of fractional component weights (OR-Tools takes integer costs).
+WEIGHT_SCALE = 100
 
 
 def _enum(group: Any, name: str) -> int:
     return int(getattr(group, name.upper()))
 
 
-class OrToolsRouting:
+class OrToolsRouting(SolverBase):
     """The ``ortools`` solver: OR-Tools routing, guided local search by default.
-
-    With several cranes on the rails each crane is a vehicle; OR-Tools sees
-    no interference, and the plan it returns is then timed (repaired) by the
-    non-crossing dispatch of :mod:`yardopt.interference`, as is every
-    solution its callback reports. Precedences become constraints between the
-    time dimension's cumuls.
 
     Parameters
     ----------
@@ -59,8 +61,12 @@ class OrToolsRouting:
 
     name: ClassVar[str] = "ortools"
     description: ClassVar[str] = "OR-Tools routing (guided local search), time windows"
-    supports: ClassVar[frozenset[str]] = frozenset(
-        {"release_times", "multi_crane", "interference", "precedence", "warm_start"}
+    capabilities: ClassVar[Capabilities] = Capabilities(
+        several_cranes=True,
+        release_times=True,
+        precedence=True,
+        lexicographic=True,
+        warm_start=True,
     )
     stochastic: ClassVar[bool] = False
 
@@ -74,34 +80,26 @@ class OrToolsRouting:
             raise UnsupportedProblem(f"ortools: unknown strategy {err.args[0]}") from None
         self.strategy = f"{first_solution} + {metaheuristic}"
 
-    def solve(
-        self,
-        problem: Problem,
-        *,
-        stop: StoppingCriterion,
-        seed: int = 0,
-        warm_start: Sequence[Sequence[int]] | None = None,
-        callbacks: Sequence[Callback] = (),
-    ) -> Result:
-        started = time.perf_counter()
+    def solve(self, context: SolveContext) -> Result:
+        problem = context.problem
         n, k = problem.n_nodes, problem.n_cranes
         manager = pywrapcp.RoutingIndexManager(n, k, 0)
         routing = pywrapcp.RoutingModel(manager)
-        arc = problem.travel if problem.objective == "empty_travel" else None
+        weights = _component_weights(problem)
         for crane in range(k):
-            matrix = np.asarray(problem.cost(crane) if arc is None else arc[crane]).copy()
+            arc = np.zeros((n, n), np.int64)
+            if "tour" in weights:
+                arc += weights["tour"] * np.asarray(problem.cost(crane), np.int64)
+            travel = problem.travel_matrix(crane)
             if not problem.closed:
-                matrix[:, 0] = 0
-            index = routing.RegisterTransitMatrix(matrix.astype(np.int64).tolist())
+                travel[:, 0] = 0
+            # empty travel, if the objective does not weigh it, still guides the search
+            arc += weights.get("empty_travel", 1) * travel
+            index = routing.RegisterTransitMatrix(arc.tolist())
             routing.SetArcCostEvaluatorOfVehicle(index, crane)
-        timed = (
-            problem.has_release_times
-            or k > 1
-            or problem.objective == "makespan_waiting"
-            or problem.precedence.size > 0
-        )
-        if timed and (problem.objective != "empty_travel" or problem.precedence.size):
-            self._time_dimension(problem, manager, routing)
+        timed = problem.timed or k > 1 or problem.precedence.size > 0
+        if timed and "tour" not in weights:
+            self._time_dimension(problem, manager, routing, weights)
         for node in range(1, n):
             allowed = [c for c in range(k) if problem.eligible[c, node]]
             if len(allowed) < k:
@@ -112,122 +110,106 @@ class OrToolsRouting:
         params = pywrapcp.DefaultRoutingSearchParameters()
         params.first_solution_strategy = self.first_solution
         params.local_search_metaheuristic = self.metaheuristic
-        left = stop.time_left()
+        left = context.time_left()
         params.time_limit.FromMilliseconds(
             int(1000 * (DEFAULT_TIME_LIMIT if left is None else max(left, 0.01)))
         )
-        tracker = Tracker(self.name, callbacks)
-        interrupted = [False]
         found = [0]
 
-        def on_solution() -> None:
-            # record yardopt's objective of the routes, not OR-Tools' (arcs plus span)
-            found[0] += 1
-            current = []
+        def current_routes() -> list[list[int]]:
+            out = []
             for crane in range(k):
                 index, route = routing.Start(crane), []
                 index = routing.NextVar(index).Value()
                 while not routing.IsEnd(index):
                     route.append(manager.IndexToNode(index))
                     index = routing.NextVar(index).Value()
-                current.append(route)
-            tracker.offer(float(problem.objective_value(current)), found[0])
-            if interrupted[0]:
+                out.append(route)
+            return out
+
+        def on_solution() -> None:
+            # record yardopt's objective of the routes, not OR-Tools' weighted sum
+            found[0] += 1
+            context.offer(problem.objective_value(current_routes()), found[0])
+            if context.stopped(found[0]):
                 routing.solver().FinishCurrentSearch()
 
         routing.AddAtSolutionCallback(on_solution)
-        previous = signal.getsignal(signal.SIGINT)
-
-        def on_interrupt(signum: int, frame: Any) -> None:
-            interrupted[0] = True
-
-        in_main = _in_main_thread()
-        if in_main:
-            signal.signal(signal.SIGINT, on_interrupt)
-        if warm_start is None and (k > 1 or problem.precedence.size):
+        # Ctrl-C between solutions: OR-Tools asks this limit as it searches
+        routing.AddSearchMonitor(routing.solver().CustomLimit(lambda: context.interrupted))
+        start = context.warm_start
+        if start is None and (k > 1 or problem.precedence.size):
             # with precedences and crane ranges the first-solution heuristics can
             # fail; start from the zones-and-arrival plan instead
-            from solvers.baselines import FCFS
+            from solvers.baselines import _zoned
 
-            warm_start = FCFS().solve(problem).routes
-        try:
-            if warm_start is not None:
-                routing.CloseModelWithParameters(params)
-                initial = routing.ReadAssignmentFromRoutes(
-                    [[manager.NodeToIndex(v) for v in route] for route in warm_start], True
-                )
-                solution = routing.SolveFromAssignmentWithParameters(initial, params)
-            else:
-                solution = routing.SolveWithParameters(params)
-        finally:
-            if in_main:
-                signal.signal(signal.SIGINT, previous)
+            start = _zoned(problem, "arrival")
+        if start is not None:
+            routing.CloseModelWithParameters(params)
+            initial = routing.ReadAssignmentFromRoutes(
+                [[manager.NodeToIndex(v) for v in route] for route in start], True
+            )
+            solution = routing.SolveFromAssignmentWithParameters(initial, params)
+        else:
+            solution = routing.SolveWithParameters(params)
         status_name = routing_enums_pb2.RoutingSearchStatus.Value.Name(routing.status())
         if solution is None:
-            if warm_start is not None:
-                routes = tuple(tuple(int(v) for v in r) for r in warm_start)
-            else:
+            if start is None:
                 raise UnsupportedProblem(f"ortools found no solution ({status_name})")
+            routes = tuple(tuple(int(v) for v in r) for r in start)
         else:
             routes = self._routes(problem, manager, routing, solution)
-        if warm_start is not None:  # never worse than the planner's order
-            start_routes = tuple(tuple(int(v) for v in r) for r in warm_start)
-            if problem.objective_value(start_routes) < problem.objective_value(routes):
-                routes = start_routes
-        reason = "interrupted" if interrupted[0] else "time_limit"
-        return finish(
-            self.name,
-            problem,
+        if start is not None and problem.objective_value(start) < problem.objective_value(routes):
+            routes = tuple(tuple(int(v) for v in r) for r in start)
+        status = _STATUS.get(status_name, "feasible")
+        return context.result(
             routes,
-            started,
-            tracker,
-            status=_STATUS.get(status_name, "feasible"),
-            stop_reason=reason,
+            status="feasible" if status == "optimal" else status,  # optimal for its own sum
             message=f"{self.strategy}; {status_name}",
             iterations=found[0],
-            seed=seed,
+            # OR-Tools' own time limit ends it unless a criterion of ours did first
+            stop_reason=None if context.stop_reason != "completed" else "time_limit",
         )
 
     @staticmethod
-    def _time_dimension(problem: Problem, manager: Any, routing: Any) -> None:
+    def _time_dimension(
+        problem: Problem, manager: Any, routing: Any, weights: dict[str, int]
+    ) -> None:
         horizon = int(
             problem.release.max()
             + sum(
-                problem.service[c].sum() + problem.travel[c].max(axis=0).sum()
+                problem.service[c].sum() + problem.travel_matrix(c).max(axis=0).sum()
                 for c in range(problem.n_cranes)
             )
             + 1
         )
         indices = []
         for crane in range(problem.n_cranes):
-            transit = (
-                np.asarray(problem.travel[crane]) + np.asarray(problem.service[crane])[:, None]
-            )
+            transit = problem.travel_matrix(crane) + problem.service[crane][:, None]
             if not problem.closed:
                 transit[:, 0] = problem.service[crane]
-            indices.append(routing.RegisterTransitMatrix(transit.astype(np.int64).tolist()))
+            indices.append(routing.RegisterTransitMatrix(transit.tolist()))
         routing.AddDimensionWithVehicleTransits(indices, horizon, horizon, True, "time")
         dimension = routing.GetDimensionOrDie("time")
+        service = problem.service.min(axis=0)
         for node in range(1, problem.n_nodes):
             index = manager.NodeToIndex(node)
             dimension.CumulVar(index).SetMin(int(problem.release[node]))
             role = int(problem.truck_moves[node])
-            if problem.objective == "makespan_waiting" and role:
-                # waiting = pick - release (delivering) or drop - release (collecting)
-                bound = int(problem.release[node]) - (
-                    int(problem.service[0, node]) if role == 2 else 0
-                )
-                dimension.SetCumulVarSoftUpperBound(
-                    index, max(bound, 0), max(1, round(problem.waiting_weight))
-                )
-        service = problem.service.min(axis=0)
+            if "truck_waiting" in weights and role:
+                # waiting = pick - arrival (delivering) or drop - arrival (collecting)
+                bound = int(problem.truck_arrival[node]) - (int(service[node]) if role == 2 else 0)
+                dimension.SetCumulVarSoftUpperBound(index, max(bound, 0), weights["truck_waiting"])
+            if "lateness" in weights and problem.due[node] < NO_DUE:
+                latest = int(problem.due[node]) - int(service[node])
+                dimension.SetCumulVarSoftUpperBound(index, max(latest, 0), weights["lateness"])
         for first, second in problem.precedence.tolist():
             routing.solver().Add(
                 dimension.CumulVar(manager.NodeToIndex(second))
                 >= dimension.CumulVar(manager.NodeToIndex(first)) + int(service[first])
             )
-        if problem.objective != "empty_travel":
-            dimension.SetGlobalSpanCostCoefficient(1)
+        if "makespan" in weights:
+            dimension.SetGlobalSpanCostCoefficient(weights["makespan"])
 
     @staticmethod
     def _routes(
@@ -245,7 +227,15 @@ class OrToolsRouting:
         return tuple(routes)
 
 
-def _in_main_thread() -> bool:
-    import threading
-
-    return threading.current_thread() is threading.main_thread()
+def _component_weights(problem: Problem) -> dict[str, int]:
+    """Integer OR-Tools weight of each component: its level's rank as a power of
+    :data:`LEVEL_BASE`, times its own weight (scaled to an integer)."""
+    levels = problem.objective.levels
+    fractional = any(not float(w).is_integer() for level in levels for _, w in level)
+    scale = WEIGHT_SCALE if fractional else 1
+    out = {}
+    for rank, level in enumerate(levels):
+        factor = LEVEL_BASE ** (len(levels) - 1 - rank)
+        for component, weight in level:
+            out[component] = max(1, round(scale * weight)) * factor
+    return out

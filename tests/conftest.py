@@ -46,3 +46,44 @@ def small():
     import yardopt
 
     return yardopt.read_instance(DATA / "small.yaml")
+
+
+class SigintAt:
+    """A stopping criterion that presses Ctrl-C (sends SIGINT to this process) once the
+    solver has done ``iterations`` iterations, and otherwise never stops the search."""
+
+    reason = "completed"
+
+    def __init__(self, iterations: int = 0, seconds: float | None = None) -> None:
+        self.iterations = iterations
+        self.seconds = seconds
+        self.sent = False
+
+    def start(self) -> None:
+        import time
+
+        self._started = time.perf_counter()
+
+    def __call__(self, best, iterations):
+        import os
+        import signal
+        import time
+
+        due = iterations >= self.iterations
+        if self.seconds is not None:
+            due = due and time.perf_counter() - self._started >= self.seconds
+        if due and not self.sent:
+            self.sent = True
+            os.kill(os.getpid(), signal.SIGINT)
+        return False
+
+    def time_left(self):
+        return None
+
+    def iterations_left(self, iterations):
+        return None
+
+    def __or__(self, other):
+        from yardopt.stop import AnyOf
+
+        return AnyOf(self, other)

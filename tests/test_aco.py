@@ -7,11 +7,10 @@ import pytest
 
 import yardopt
 from solvers.aco import AntColony
-from solvers.stop import MaxIterations
 from yardopt import Problem, UnsupportedProblem, schedule_problems
 from yardopt.io.tsplib import read_tsplib, tour_cost
 
-from .conftest import SHARED
+from .conftest import SHARED, SigintAt
 
 ATSP = SHARED / "data" / "tsplib" / "atsp"
 needs_shared = pytest.mark.skipif(not ATSP.exists(), reason="../shared is not beside the repo")
@@ -29,7 +28,7 @@ def test_small_records(name, optimum):
     result = yardopt.solve(inst.problem(), "aco", time_limit=5, max_iterations=200, seed=1)
     tour = [0, *result.routes[0]]
     assert sorted(tour) == list(range(inst.dimension))
-    assert tour_cost(inst.matrix, tour) == result.cost == optimum
+    assert tour_cost(inst.matrix, tour) == result.cost[0] == optimum
 
 
 @pytest.mark.parametrize("variant", ["acs", "mmas"])
@@ -63,7 +62,7 @@ def test_tours_are_valid_permutations_recosted_independently():
     tour = [0, *result.routes[0]]
     assert sorted(tour) == list(range(60))
     matrix = problem.travel[0]
-    assert result.cost == sum(
+    assert result.cost[0] == sum(
         int(matrix[a, b]) for a, b in zip(tour, tour[1:] + tour[:1], strict=True)
     )
 
@@ -74,7 +73,7 @@ def test_local_search_keeps_asymmetric_costs_right():
     m = rng.integers(50, 100, (25, 25))
     m[np.arange(25), (np.arange(25) + 1) % 25] = 1  # the cheap cycle 0 -> 1 -> ... -> 0
     result = yardopt.solve(Problem.from_matrix(m), "aco", max_iterations=50, seed=0)
-    assert result.cost == 25
+    assert result.cost == (25,)
 
 
 def test_fixed_start_on_yard_instances(prncs_55):
@@ -83,7 +82,7 @@ def test_fixed_start_on_yard_instances(prncs_55):
     first = result.schedule.iloc[0]
     assert (first.from_x, first.from_y) == tuple(prncs_55.cranes[0].start[:2])
     nearest = yardopt.solve(prncs_55, "nearest")
-    assert result.objective <= nearest.objective + 1e-6
+    assert result.cost <= nearest.cost
 
 
 def test_yard_without_releases_uses_the_additive_search(small):
@@ -99,16 +98,7 @@ def test_stops_on_time():
 
 def test_interrupt_returns_the_best_so_far():
     problem = _random_problem(40, 10)
-
-    class Interrupt(MaxIterations):
-        def __call__(self, best: float) -> bool:
-            if super().__call__(best):
-                raise KeyboardInterrupt
-            return False
-
-    stop = Interrupt(5)
-    stop.start()
-    result = AntColony().solve(problem, stop=stop, seed=0)
+    result = yardopt.solve(problem, "aco", stop=SigintAt(5), seed=0)
     assert result.stop_reason == "interrupted" and result.iterations == 5
     assert len(result.routes[0]) == 39
 

@@ -16,12 +16,16 @@ def test_solve_returns_a_full_result(ten_moves):
     assert r.solver == "nearest" and r.problem == "ten_moves"
     assert set(r.sequences) == {"RMG1"} and len(r.routes[0]) == 10
     assert r.kpis["makespan"] == pytest.approx(r.schedule["end"].max())
-    # integer cost and evaluated objective agree to the rounding of 0.1 s units
-    assert r.cost * r.unit == pytest.approx(r.objective, abs=0.1 * 2 * 10)
+    # integer cost and evaluated objective agree to the rounding of 0.1 s units, level
+    # by level (the default objective: lateness > truck waiting > empty travel > makespan)
+    assert r.levels == ("lateness", "truck_waiting", "empty_travel", "makespan")
+    for value, seconds in zip(r.cost.scaled(r.unit), r.objective, strict=True):
+        assert value == pytest.approx(seconds, abs=0.1 * 2 * 10)
+    assert r.objective[3] == pytest.approx(r.kpis["makespan"])
     text = r.summary()
     assert "nearest" in text and "makespan" in text
     json.dumps(r.to_dict())  # JSON-ready
-    assert list(r.convergence.columns) == ["time", "iteration", "best"]
+    assert list(r.convergence.columns)[:3] == ["time", "iteration", "best"]
 
 
 def test_unknown_solver(ten_moves):
@@ -32,20 +36,26 @@ def test_unknown_solver(ten_moves):
 def test_bad_warm_start(ten_moves):
     with pytest.raises(UnsupportedProblem, match="unknown move"):
         yardopt.solve(ten_moves, "nearest", warm_start=[["M01", "NOPE"]])
-    with pytest.raises(UnsupportedProblem, match="not a valid order"):
-        yardopt.solve(ten_moves, "nearest", warm_start=[["M01"]])
+    with pytest.raises(UnsupportedProblem, match="not a valid plan: move M02 appears 0 times"):
+        yardopt.solve(ten_moves, "aco", warm_start=[["M01"]])
+    with pytest.raises(UnsupportedProblem, match="nearest does not start from a given plan"):
+        yardopt.solve(ten_moves, "nearest", warm_start=[[m.id for m in ten_moves.moves]])
 
 
 def test_solve_a_bare_matrix():
     m = np.array([[0, 1, 9], [9, 0, 2], [3, 9, 0]])
     r = yardopt.solve(Problem.from_matrix(m, "tiny"), "nearest")
-    assert r.cost == 6 and r.schedule is None
+    assert r.cost == (6,) and r.schedule is None
 
 
 def test_objective_choice_is_reported(ten_moves):
     r = yardopt.solve(ten_moves, "nearest", objective="makespan_waiting")
     assert r.objective_name == "makespan_waiting"
-    assert r.objective == pytest.approx(r.kpis["makespan"] + r.kpis["truck_wait_total"])
+    assert r.objective == (pytest.approx(r.kpis["makespan"] + r.kpis["truck_wait_total"]),)
+    weighted = yardopt.solve(ten_moves, "nearest", objective="makespan=1,truck_waiting=0.5")
+    assert weighted.objective == (
+        pytest.approx(r.kpis["makespan"] + 0.5 * r.kpis["truck_wait_total"]),
+    )
 
 
 def test_callbacks_hear_progress(ten_moves):

@@ -20,8 +20,8 @@ def test_baselines_give_valid_schedules(solver, name, request):
     result = yardopt.solve(inst, solver)
     assert schedule_problems(inst, result.schedule) == []
     assert sorted(result.sequences["RMG1"]) == sorted(m.id for m in inst.moves)
-    assert result.objective == pytest.approx(result.kpis["makespan"])
-    assert result.status == "feasible"
+    assert result.objective[-1] == pytest.approx(result.kpis["makespan"])
+    assert result.status in ("feasible", "optimal")
 
 
 def test_fcfs_is_arrival_order_with_ties_in_file_order(ten_moves):
@@ -51,5 +51,5 @@ def test_same_seed_same_result(solver, mixed_150):
 def test_registry_declares_capabilities():
     for name, solver in SOLVERS.items():
         assert solver.name == name
-        assert isinstance(solver.supports, frozenset)
+        assert callable(solver.supports) and solver.capabilities.words() is not None
         assert solver.description

@@ -60,11 +60,13 @@ def test_gap_against_the_known_optimum():
 def test_unsupported_and_failing_runs_are_rows():
     runs = run_sweep(
         [
-            RunSpec(TEN, "held_karp", 0, 1.0, options=(("bogus", 1),)),
+            RunSpec(TEN, "nearest", 0, 1.0, options=(("bogus", 1),)),
             RunSpec(TINY, "no-such-solver", 0, 1.0),
+            RunSpec(TEN, "held_karp", 0, 1.0),
         ]
     )
-    assert list(runs["status"]) == ["error", "error"] and not runs["valid"].any()
+    assert list(runs["status"]) == ["error", "error", "skipped"] and not runs["valid"].any()
+    assert "held_karp does not optimise lateness, truck_waiting" in runs.iloc[2].message
 
 
 def test_invalid_result_is_flagged(monkeypatch):

@@ -28,7 +28,7 @@ def test_bound_never_exceeds_the_optimum(path):
 @given(st.integers(3, 9), st.integers(0, 2**32 - 1))
 def test_bound_below_held_karp(n, seed):
     problem = Problem.from_matrix(np.random.default_rng(seed).integers(0, 100, (n, n)))
-    assert assignment_bound(problem) <= yardopt.solve(problem, "held_karp").cost
+    assert assignment_bound(problem) <= yardopt.solve(problem, "held_karp").cost[0]
 
 
 def test_duals_price_every_arc_non_negatively():
@@ -41,15 +41,19 @@ def test_duals_price_every_arc_non_negatively():
 
 
 def test_release_times_raise_the_bound(ten_moves):
-    p = yardopt.build_problem(ten_moves)
+    p = yardopt.build_problem(ten_moves, objective="makespan")
     release_part = (p.release[1:] + p.service[0, 1:]).max()
     assert assignment_bound(p) >= release_part
 
 
 def test_solve_reports_bound_and_gap(prncs_55):
-    result = yardopt.solve(prncs_55, "nearest")
-    assert 0 < result.bound <= result.cost and result.gap is not None
-    assert "lower bound" in result.summary()
+    result = yardopt.solve(prncs_55, "nearest", objective="makespan")
+    assert 0 < result.bound[0] <= result.cost[0] and result.gap is not None
+    assert "bound" in result.summary()
+    every = yardopt.solve(prncs_55, "nearest")  # each component has its bound and method
+    assert set(every.component_bounds) == set(every.components) == set(every.levels)
+    assert all(every.component_bounds[c] <= every.components[c] + 1e-6 for c in every.levels)
+    assert every.bound_methods["empty_travel"] == "assignment"
 
 
 @pytest.mark.skipif(not ATSP.exists(), reason="../shared is not beside the repo")
@@ -71,7 +75,7 @@ def test_subtour_lp_below_held_karp(n, seed):
 
     matrix = np.random.default_rng(seed).integers(0, 100, (n, n))
     value, reduced, _ = subtour_lp(matrix)
-    optimum = yardopt.solve(Problem.from_matrix(matrix), "held_karp").cost
+    optimum = yardopt.solve(Problem.from_matrix(matrix), "held_karp").cost[0]
     assert value <= optimum + 1e-6
     # reduced-cost fixing is safe: the optimal tour's arcs all pass the test
     tour = [0, *yardopt.solve(Problem.from_matrix(matrix), "held_karp").routes[0]]

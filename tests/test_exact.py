@@ -29,13 +29,14 @@ def yard_problems(draw):
     service = np.concatenate([[0], rng.integers(10, 100, n - 1)])[None]
     timed = draw(st.booleans())
     release = np.concatenate([[0], rng.integers(0, 1500, n - 1)]) if timed else np.zeros(n)
-    return Problem(
+    return Problem.from_travel(
+        travel,
         name="random",
-        travel=travel,
         service=service,
         release=release,
         due=np.full(n, NO_DUE),
         eligible=np.ones((1, n), bool),
+        objective=yardopt.parse_objective("makespan"),
     )
 
 
@@ -65,15 +66,24 @@ def test_exact_agrees_with_held_karp_on_closed_tours(n, seed):
 def test_exact_proves_small_records(name, optimum):
     inst = read_tsplib(ATSP / f"{name}.atsp")
     result = yardopt.solve(inst.problem(), "exact", time_limit=60, options=ONE_WORKER)
-    assert result.status == "optimal" and result.cost == optimum and result.bound == optimum
+    assert result.status == "optimal" and result.cost == (optimum,) == result.bound
 
 
-def test_exact_on_a_yard_instance_is_valid_and_at_least_as_good(ten_moves):
-    exact = yardopt.solve(ten_moves, "exact", time_limit=30, options=ONE_WORKER)
+@pytest.mark.parametrize("objective", ["makespan", "terminal"])
+def test_exact_on_a_yard_instance_is_valid_and_at_least_as_good(ten_moves, objective):
+    exact = yardopt.solve(
+        ten_moves, "exact", time_limit=30, objective=objective, options=ONE_WORKER
+    )
     assert schedule_problems(ten_moves, exact.schedule) == []
-    assert exact.status == "optimal"
-    for other in ("fcfs", "nearest", "held_karp"):
-        assert exact.cost <= yardopt.solve(ten_moves, other).cost
+    assert exact.status == "optimal" and exact.bound == exact.cost
+    for other in ("fcfs", "nearest", "held_karp", "aco"):
+        solver = yardopt.available_solvers()[other]
+        problem = yardopt.build_problem(ten_moves, objective=objective)
+        if solver.supports(problem) is None:
+            assert (
+                exact.cost
+                <= yardopt.solve(ten_moves, other, objective=objective, max_iterations=20).cost
+            )
 
 
 def test_warm_start_hint_is_never_worse(ten_moves):
@@ -95,8 +105,8 @@ def test_truck_waiting_objective_with_any_weight(ten_moves, weight):
     result = yardopt.solve(
         ten_moves, "exact", objective="makespan_waiting", waiting_weight=weight, options=ONE_WORKER
     )
-    assert result.status == "optimal" and result.bound == pytest.approx(result.cost)
-    assert result.objective == pytest.approx(
+    assert result.status == "optimal" and result.bound[0] == pytest.approx(result.cost[0])
+    assert result.objective[0] == pytest.approx(
         result.kpis["makespan"] + weight * result.kpis["truck_wait_total"]
     )
     other = yardopt.solve(ten_moves, "nearest", objective="makespan_waiting", waiting_weight=weight)

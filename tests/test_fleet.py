@@ -12,7 +12,10 @@ import yardopt
 from solvers.fleet import Fleet, respect_precedence, zones
 from yardopt.generate import gcspet, with_cranes
 from yardopt.io.gcspet import trajectories_of
+from yardopt.stop import MaxRuntime
 from yardopt.validate import gcspet_problems
+
+from .conftest import SigintAt
 
 SOLVERS = ("fcfs", "nearest", "fleet", "ortools", "exact")
 
@@ -67,11 +70,7 @@ def test_fleet_keeps_its_time_limit():
 
 
 def test_fleet_stops_cleanly_on_interrupt(small):
-    def interrupt(progress):
-        if progress.iteration > 0:
-            raise KeyboardInterrupt
-
-    result = yardopt.solve(small, "fleet", time_limit=5, callbacks=[interrupt])
+    result = yardopt.solve(small, "fleet", stop=SigintAt(1) | MaxRuntime(5))
     assert result.stop_reason == "interrupted" and result.runtime < 5
 
 
@@ -80,7 +79,7 @@ def test_exact_proves_small_instances_and_fleet_matches_it():
     exact = yardopt.solve(inst, "exact", time_limit=30)
     assert exact.status == "optimal" and exact.cost == exact.bound
     fleet = yardopt.solve(inst, "fleet", time_limit=2, seed=0)
-    assert exact.cost <= fleet.cost <= 1.05 * exact.cost
+    assert exact.cost <= fleet.cost and fleet.cost[0] <= 1.05 * exact.cost[0]
 
 
 def test_single_crane_solvers_are_refused_on_the_rails(small):
@@ -91,9 +90,11 @@ def test_single_crane_solvers_are_refused_on_the_rails(small):
 def test_two_cranes_beat_one_on_a_yard_instance(ten_moves):
     two = with_cranes(ten_moves, 2)
     assert two.terminal.safety_distance == 25 and len(two.cranes) == 2
-    one = yardopt.solve(ten_moves, "nearest")
-    both = yardopt.solve(two, "fleet", time_limit=2, seed=0)
+    one = yardopt.solve(ten_moves, "nearest", objective="makespan")
+    both = yardopt.solve(two, "fleet", time_limit=2, seed=0, objective="makespan")
     assert both.kpis["makespan"] < one.kpis["makespan"]
+    lexicographic = yardopt.solve(two, "fleet", time_limit=2, seed=0)
+    assert lexicographic.kpis["truck_wait_total"] <= one.kpis["truck_wait_total"]
     assert both.trajectories is not None and set(both.trajectories["crane"]) == {"RMG1", "RMG2"}
     assert "interference_wait" in both.kpis
 

@@ -36,7 +36,7 @@ def test_dat_and_sched_describe_the_same_jobs():
 def test_problem_from_the_example():
     inst = read_gcspet(GCSPET / "example.dat")
     p = inst.problem()
-    assert p.n_cranes == 4 and p.n_moves == 10 and p.objective == "makespan_waiting"
+    assert p.n_cranes == 4 and p.n_moves == 10 and p.objective.name == "makespan_waiting"
     assert p.rails.safety == 2 and p.rails.speed == 1
     # the rails run on past the bays: every crane can reach every bay
     assert p.eligible.all()

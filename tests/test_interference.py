@@ -51,7 +51,7 @@ def test_the_brief_example_is_timed_as_published():
         for q in range(0, len(j) - 1):
             if j[q] >= 0 and j[q] == j[q + 1]:
                 assert (timing.start[col[j[q]]], timing.end[col[j[q]]]) == (t[q], t[q + 1])
-    assert p.objective_value(routes) == 32 + 43  # makespan + truck sojourn
+    assert p.objective_value(routes) == (32 + 43,)  # makespan + truck sojourn
     assert gcspet_problems(inst, trajectories_of(inst, timing.trajectories)) == []
 
 
@@ -60,12 +60,12 @@ def test_hand_solved_two_crane_instance():
     inst = read_gcspet(DATA / "gcspet" / "hand.dat")
     for solver in ("exact", "fleet"):
         result = yardopt.solve(inst, solver, time_limit=5, seed=0)
-        assert result.cost == 25 and result.kpis["makespan"] == 25
+        assert result.cost == (25,) and result.kpis["makespan"] == 25
     exact = yardopt.solve(inst, "exact", time_limit=10)
-    assert exact.status == "optimal" and exact.bound == 25
+    assert exact.status == "optimal" and exact.bound == (25,)
     # both together on one crane is no better; apart they wait for each other
     p = inst.problem()
-    assert p.objective_value([[1, 2], [3]]) == 25
+    assert p.objective_value([[1, 2], [3]]) == (25,)
     split = p.interference_timing([[1], [2, 3]])
     assert split.interference_wait.sum() > 0
     assert gcspet_problems(inst, trajectories_of(inst, split.trajectories)) == []
@@ -154,6 +154,6 @@ def test_routes_against_precedences_are_refused():
         np.array([4, 4]), np.array([False, True]), np.array([0, 0]),
     )  # fmt: skip
     p = inst.problem()
-    assert p.objective_value([[1, 2], []]) == 2 + 8
+    assert p.objective_value([[1, 2], []]) == (2 + 8,)
     with pytest.raises(yardopt.ScheduleError, match="precedences"):
         p.objective_value([[2, 1], []])

@@ -12,7 +12,7 @@ from yardopt import Problem, schedule_problems
 def test_solves_a_matrix():
     m = np.array([[0, 1, 9, 9], [9, 0, 2, 9], [9, 9, 0, 3], [4, 9, 9, 0]])
     result = yardopt.solve(Problem.from_matrix(m, "tiny"), "ortools", time_limit=1)
-    assert result.cost == 10 and result.routes == ((1, 2, 3),)
+    assert result.cost == (10,) and result.routes == ((1, 2, 3),)
 
 
 @pytest.mark.parametrize("objective", ["makespan", "empty_travel", "makespan_waiting"])

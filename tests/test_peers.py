@@ -15,7 +15,7 @@ MATRIX = np.array([[0, 1, 9, 9], [9, 0, 2, 9], [9, 9, 0, 3], [4, 9, 9, 0]])
 def test_peer_solves_an_asymmetric_matrix(solver, package):
     pytest.importorskip(package)
     result = yardopt.solve(Problem.from_matrix(MATRIX, "tiny"), solver, time_limit=1)
-    assert result.cost == 10 and result.routes == ((1, 2, 3),)
+    assert result.cost == (10,) and result.routes == ((1, 2, 3),)
 
 
 @pytest.mark.parametrize(("solver", "package"), [("lkh", "elkai"), ("pyvrp", "pyvrp")])

@@ -15,7 +15,9 @@ def test_shapes_and_node_zero(ten_moves):
     assert p.service[0, 0] == 0 and (p.cost(0)[:, 0] == 0).all()  # open path: return is free
     assert p.release[2] == round(100 / TIME_UNIT) and p.due[6] == round(1500 / TIME_UNIT)
     assert p.due[1] == NO_DUE
-    assert not p.travel.flags.writeable
+    assert not p.matrices.flags.writeable and not p.start_travel.flags.writeable
+    assert p.matrices.dtype == np.int32 and p.matrices.shape == (1, 11, 11)
+    assert (p.travel[0, 0] == p.start_travel[0]).all()
 
 
 def test_cost_is_travel_plus_service(ten_moves):
@@ -27,7 +29,7 @@ def test_cost_is_travel_plus_service(ten_moves):
 def test_matrix_objective_matches_evaluator_without_releases(small):
     p = build_problem(small, objective="makespan")
     route = (3, 1, 2)
-    value = p.objective_value([route])
+    (value,) = p.objective_value([route])
     schedule = evaluate(small, [[n - 1 for n in route]])
     # release of M1 (5 s) is passed long before the crane gets there
     assert value * TIME_UNIT == pytest.approx(schedule.kpis["makespan"], abs=0.5 * 3 * 2)
@@ -53,14 +55,14 @@ def test_check_routes_rejects_bad_routes(ten_moves):
 def test_from_matrix_closed_tour():
     m = np.array([[0, 1, 9], [9, 0, 2], [3, 9, 0]])
     p = Problem.from_matrix(m, "tiny")
-    assert p.objective_value([(1, 2)]) == 1 + 2 + 3
-    assert p.objective_value([(2, 1)]) == 9 + 9 + 9
+    assert p.objective_value([(1, 2)]) == (1 + 2 + 3,)
+    assert p.objective_value([(2, 1)]) == (9 + 9 + 9,)
     with pytest.raises(ModelError, match="square"):
         Problem.from_matrix(np.zeros((2, 3)))
 
 
 def test_unknown_objective(ten_moves):
-    with pytest.raises(ModelError, match="unknown objective"):
+    with pytest.raises(ModelError, match="unknown component 'happiness'"):
         build_problem(ten_moves, objective="happiness")
 
 
@@ -71,3 +73,6 @@ def test_objectives_differ(ten_moves):
         for o in ("makespan", "empty_travel", "makespan_waiting")
     }
     assert values["empty_travel"] < values["makespan"] < values["makespan_waiting"]
+    terminal = build_problem(ten_moves).objective_value(routes)
+    assert terminal.names == ("lateness", "truck_waiting", "empty_travel", "makespan")
+    assert terminal[2:] == (values["empty_travel"][0], values["makespan"][0])

@@ -8,8 +8,15 @@
 
 import logging
 
-from yardopt.api import attach_schedule, available_solvers, solve
-from yardopt.errors import ModelError, ScheduleError, UnsupportedProblem, YardoptError
+from yardopt.api import available_solvers, solve
+from yardopt.errors import (
+    InvalidArgument,
+    ModelError,
+    ScheduleError,
+    SolverError,
+    UnsupportedProblem,
+    YardoptError,
+)
 from yardopt.evaluate import Schedule, evaluate, kpis
 from yardopt.io import read_instance, write_instance
 from yardopt.model import (
@@ -27,9 +34,12 @@ from yardopt.model import (
     Slot,
     Terminal,
     Track,
+    Train,
 )
+from yardopt.objectives import OBJECTIVES, Cost, Objective, parse_objective
 from yardopt.problem import TIME_UNIT, Problem, build_problem
 from yardopt.result import Result
+from yardopt.sources import attach_schedule, read_source
 from yardopt.validate import check_schedule, schedule_problems
 
 logging.getLogger("yardopt").addHandler(logging.NullHandler())
@@ -37,17 +47,21 @@ logging.getLogger("yardopt").addHandler(logging.NullHandler())
 __version__ = "0.1.0"
 
 __all__ = [
+    "OBJECTIVES",
     "TIME_UNIT",
     "AxisLimits",
     "Block",
+    "Cost",
     "Crane",
     "Flatcar",
     "HoistLimits",
     "Instance",
     "InstanceBuilder",
+    "InvalidArgument",
     "Lane",
     "ModelError",
     "Move",
+    "Objective",
     "Place",
     "Problem",
     "Reach",
@@ -55,8 +69,10 @@ __all__ = [
     "Schedule",
     "ScheduleError",
     "Slot",
+    "SolverError",
     "Terminal",
     "Track",
+    "Train",
     "UnsupportedProblem",
     "YardoptError",
     "attach_schedule",
@@ -65,7 +81,9 @@ __all__ = [
     "check_schedule",
     "evaluate",
     "kpis",
+    "parse_objective",
     "read_instance",
+    "read_source",
     "schedule_problems",
     "solve",
     "write_instance",

@@ -2,75 +2,92 @@
 
 from __future__ import annotations
 
-import importlib
+import inspect
 import logging
+import math
+import time
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from typing import Any
 
-import pandas as pd
+import numpy as np
 
-from yardopt.errors import UnsupportedProblem, YardoptError
-from yardopt.evaluate import double_cycles, evaluate, single_cycle_routes, train_side
-from yardopt.interference import Timing
-from yardopt.io.gcspet import GcspetInstance
-from yardopt.model import Instance
-from yardopt.motion import KinematicModel
-from yardopt.problem import Problem, build_problem
+from yardopt import registry
+from yardopt.errors import InvalidArgument, UnsupportedProblem
+from yardopt.objectives import Cost, Objective, level_bounds
+from yardopt.objectives import objective as resolve_objective
+from yardopt.problem import Problem, Routes
 from yardopt.result import Result
-from yardopt.validate import schedule_problems
+from yardopt.solver import Callback, SolveContext, Solver, check_supported
+from yardopt.sources import as_source
+from yardopt.stop import StoppingCriterion, make_stop
 
 log = logging.getLogger("yardopt")
-#: Motion models that do not control swing.
-PLAIN_MOTION = ("kinematic", "trapezoid")
+
+#: Share of the time limit the lower bounds may take.
+BOUND_SHARE = 0.1
 
 
-def _solvers() -> Any:
-    # yardopt reaches the solvers only through the registry, so the domain
-    # package never depends on a solver module (or on OR-Tools) at import time
-    return importlib.import_module("solvers")
+def available_solvers() -> dict[str, type[Solver]]:
+    """Installed solvers by name (the registry, :mod:`yardopt.registry`)."""
+    return registry.solvers()
 
 
-def available_solvers() -> dict[str, Any]:
-    """Installed solvers by name (the registry ``solvers.SOLVERS``)."""
-    return dict(_solvers().SOLVERS)
+def choose_solver(problem: Problem) -> str:
+    """``auto``: the ant colony for one crane where it applies, else the fleet search."""
+    aco = registry.solvers().get("aco")
+    if aco is not None and aco.supports(problem) is None:
+        return "aco"
+    return "fleet"
+
+
+def prepare(solver: str) -> None:
+    """Load or compile what a solver needs, once (outside any time limit)."""
+    registry.get(solver).prepare()
 
 
 def solve(
-    instance: Instance | Problem | GcspetInstance,
+    instance: Any,
     solver: str = "nearest",
     *,
     time_limit: float | None = None,
     max_iterations: int | None = None,
     no_improvement: int | None = None,
     seed: int = 0,
-    objective: str | None = None,
+    objective: str | Objective | None = None,
     waiting_weight: float = 1.0,
     warm_start: Sequence[Sequence[int | str]] | None = None,
-    callbacks: Sequence[Any] = (),
+    callbacks: Sequence[Callback] = (),
     options: Mapping[str, Any] | None = None,
+    stop: StoppingCriterion | None = None,
 ) -> Result:
     """Solve an instance (or a bare :class:`Problem`) with a registered solver.
 
     Parameters
     ----------
     instance
-        A yard instance, a GCSPET instance (:func:`yardopt.io.gcspet.read_gcspet`),
-        or a problem such as a TSPLIB matrix.
+        A yard instance, a GCSPET or TSPLIB instance, a :class:`Problem`, or any
+        :class:`~yardopt.sources.Source` (:func:`yardopt.read_source` reads any file).
     solver
-        A name from ``solvers.SOLVERS`` (``yardopt solvers`` lists them), or ``auto``:
+        A name from the registry (``yardopt solvers`` lists them), or ``auto``:
         ``aco`` for one crane, ``fleet`` for several.
     time_limit, max_iterations, no_improvement
-        Stopping criteria; the search ends when any is met.
+        Stopping criteria; the search ends when any is met. The time limit is wall time
+        from this call, the matrices, bounds and evaluation included (compiling a
+        solver's kernels the first time after installing is not).
     seed
         Seed for stochastic solvers (each builds its own generator).
     objective, waiting_weight
-        One of :data:`yardopt.problem.OBJECTIVES`; by default ``makespan``, and for a
-        GCSPET instance Guo et al.'s ``makespan_waiting`` (makespan + truck sojourn).
+        A name from :data:`yardopt.objectives.OBJECTIVES` or a text such as
+        ``lateness>truck_waiting`` or ``lateness=1000,truck_waiting=1``; by default the
+        source's (``terminal`` for yard instances, ``makespan_waiting`` for GCSPET).
     warm_start
-        A move order per crane (move ids or 1-based nodes) to start from.
+        A move order per crane (move ids, or 1-based nodes) to start from.
     options
         Keyword arguments for the solver's constructor (its parameters).
+    stop
+        A stopping criterion of the caller's (started by this call), instead of the
+        three limits.
 
     Returns
     -------
@@ -78,180 +95,132 @@ def solve(
         With ``schedule`` and ``kpis`` from the independent evaluator for yard
         instances; the schedule has passed the validator.
     """
-    registry = _solvers()
-    if solver == "auto":  # the ant colony for one crane, the fleet search for several
-        several = isinstance(instance, GcspetInstance) or (
-            len(instance.cranes) > 1 if isinstance(instance, Instance) else instance.interference
-        )
-        solver = "fleet" if several else "aco"
-    if solver not in registry.SOLVERS:
-        raise UnsupportedProblem(
-            f"unknown solver {solver!r} (installed: {', '.join(sorted(registry.SOLVERS))})"
-        )
-    solver_cls = registry.SOLVERS[solver]
-    prepare = getattr(solver_cls, "prepare", None)
-    if prepare is not None:  # compiling kernels is not search time
-        prepare()
+    source = as_source(instance)
+    _check_arguments(seed, callbacks)
+    name = solver if solver != "auto" else ""
+    if name:
+        solver_cls = registry.get(name)
+        solver_cls.prepare()  # compiling kernels is outside the time limit
     # the clock starts here: building the matrices counts against the time limit
-    stop = registry.stop.make_stop(time_limit, max_iterations, no_improvement)
-    stop.start()
-    if isinstance(instance, GcspetInstance):
-        problem = instance.problem(objective or "makespan_waiting", waiting_weight)
-    elif isinstance(instance, Problem):
-        problem = instance
-    else:
-        objective = objective or "makespan"
-        problem = build_problem(instance, objective=objective, waiting_weight=waiting_weight)
-    reason = registry.unsupported_reason(solver_cls, problem)
-    if reason:
-        raise UnsupportedProblem(reason)
-    start = _warm_start_nodes(problem, warm_start)
-    from yardopt.bounds import lower_bound
-
-    # inside the clock: the time limit is the call's wall time, bound included
-    bound = lower_bound(problem)
-    log.info(
-        "solving %s (%d moves, %d crane(s)) with %s",
-        problem.name,
-        problem.n_moves,
-        problem.n_cranes,
-        solver,
+    criterion = stop if stop is not None else make_stop(time_limit, max_iterations, no_improvement)
+    criterion.start()
+    started = time.perf_counter()
+    chosen = None if objective is None and source.kind == "problem" else resolve_objective(
+        objective, default=source.default_objective, waiting_weight=waiting_weight
+    )  # fmt: skip
+    problem = source.problem(chosen)
+    if not name:
+        name = choose_solver(problem)
+        solver_cls = registry.get(name)
+        solver_cls.prepare()
+    check_supported(solver_cls, problem)
+    start = warm_start_nodes(problem, warm_start)
+    if start is not None and not solver_cls.capabilities.warm_start:
+        raise UnsupportedProblem(f"{name} does not start from a given plan (warm_start)")
+    engine = _construct(solver_cls, options)
+    context = SolveContext(
+        problem=problem,
+        solver=name,
+        stop=criterion,
+        seed=seed,
+        warm_start=start,
+        callbacks=tuple(callbacks),
+        started=started,
     )
-    result = solver_cls(**dict(options or {})).solve(
-        problem, stop=stop, seed=seed, warm_start=start, callbacks=callbacks
-    )
-    problem.check_routes(result.routes)
-    result = _with_bound(problem, result, bound)
-    if isinstance(instance, Problem):
-        return result
-    if isinstance(instance, GcspetInstance):
-        return attach_gcspet(instance, problem, result)
-    return attach_schedule(
-        instance, result, objective=problem.objective, waiting_weight=waiting_weight
-    )
-
-
-def gcspet_timing(
-    instance: GcspetInstance, problem: Problem, result: Result
-) -> tuple[pd.DataFrame, Timing]:
-    """One row per job of a GCSPET result, and the problem's interference timing."""
-    timing = problem.interference_timing(result.routes, result.order)
-    rows = []
-    for k, route in enumerate(result.routes):
-        for seq, node in enumerate(route):
-            c = node - 1
-            start, end = int(timing.start[node]), int(timing.end[node])
-            rows.append(
-                {
-                    "crane": problem.crane_ids[k],
-                    "seq": seq,
-                    "job": str(instance.ids[c]),
-                    "position": int(instance.positions[c]),
-                    "kind": ("truck" if instance.truck[c] else "train")
-                    + (" load" if instance.loading[c] else " unload"),
-                    "arrival": int(instance.arrival[c]),
-                    "start": start,
-                    "end": end,
-                    "interference_wait": int(timing.interference_wait[node]),
-                    "sojourn": end - int(instance.arrival[c]) if instance.truck[c] else None,
-                }
-            )
-    return pd.DataFrame(rows), timing
-
-
-def attach_gcspet(instance: GcspetInstance, problem: Problem, result: Result) -> Result:
-    """Time a GCSPET result, check it with the independent validator, attach KPIs."""
-    from yardopt.io.gcspet import trajectories_of
-    from yardopt.validate import gcspet_problems
-
-    table, timing = gcspet_timing(instance, problem, result)
-    paths = trajectories_of(instance, timing.trajectories)
-    problems = gcspet_problems(instance, paths)
-    if problems:
-        raise YardoptError(f"{result.solver} produced an invalid schedule: {problems[0]}")
-    sojourn = table["sojourn"].dropna()
-    figures = {
-        "makespan": float(table["end"].max()),
-        "moves": float(len(table)),
-        "truck_sojourn_total": float(sojourn.sum()),
-        "truck_sojourn_mean": float(sojourn.mean()) if len(sojourn) else 0.0,
-        "interference_wait": float(table["interference_wait"].sum()),
-        "objective": float(result.cost),
-    }
-    frames = [
-        pd.DataFrame(
-            {"crane": str(c), "t": t, "x": x, "move": [str(v) if v >= 0 else "" for v in j]}
-        )
-        for c, (x, t, j) in paths.items()
-    ]
-    return replace(
-        result,
-        schedule=table,
-        trajectories=pd.concat(frames, ignore_index=True),
-        kpis=figures,
-        objective=float(result.cost),
-        objective_name=problem.objective,
-    )
-
-
-def _with_bound(problem: Problem, result: Result, bound: float) -> Result:
-    """The best of the assignment bound and the solver's own, capped at the cost."""
-    bounds = [bound]
-    if result.bound is not None:
-        bounds.append(result.bound)
-    best = max(bounds)
-    if best > result.cost + 1e-6:  # a bound above a feasible cost is a bug: say so
-        log.warning(
-            "%s: lower bound %g exceeds the cost %g of %s's solution",
+    with context.catching_interrupts():
+        left = context.time_left()
+        values, methods = _bounds(problem, left)
+        log.info(
+            "solving %s (%d moves, %d crane(s)) with %s",
             problem.name,
-            best,
-            result.cost,
-            result.solver,
+            problem.n_moves,
+            problem.n_cranes,
+            name,
         )
-    return replace(result, bound=min(best, float(result.cost)))
+        result = engine.solve(context)
+        result = _with_bounds(problem, result, values, methods)
+        result = source.attach(problem, result)
+    return replace(result, runtime=time.perf_counter() - started)
 
 
-def attach_schedule(
-    instance: Instance, result: Result, *, objective: str = "makespan", waiting_weight: float = 1.0
+def _check_arguments(seed: Any, callbacks: Any) -> None:
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InvalidArgument(f"seed must be a whole number >= 0, got {seed!r}")
+    if not all(callable(c) for c in callbacks):
+        raise InvalidArgument("callbacks must be callables taking a Progress")
+
+
+def _construct(solver_cls: type[Solver], options: Mapping[str, Any] | None) -> Solver:
+    """The solver with the caller's options, each checked against its parameters."""
+    options = dict(options or {})
+    accepted = inspect.signature(solver_cls).parameters
+    open_ended = any(p.kind is inspect.Parameter.VAR_KEYWORD for p in accepted.values())
+    unknown = sorted(set(options) - set(accepted))
+    if unknown and not open_ended:
+        names = ", ".join(sorted(accepted)) or "none"
+        raise UnsupportedProblem(
+            f"{solver_cls.name}: unknown option {unknown[0]!r} (its options: {names})"
+        )
+    try:
+        return solver_cls(**options)
+    except TypeError as err:
+        raise UnsupportedProblem(f"{solver_cls.name}: {err}") from None
+
+
+def _bounds(problem: Problem, left: float | None) -> tuple[dict[str, float], dict[str, str]]:
+    from yardopt.bounds import component_bounds
+
+    # inside the clock: a bound never takes more than its share of the time limit
+    budget = None if left is None else max(0.0, BOUND_SHARE * left)
+    return component_bounds(problem, time_budget=budget)
+
+
+def _with_bounds(
+    problem: Problem, result: Result, values: Mapping[str, float], methods: Mapping[str, str]
 ) -> Result:
-    """Re-cost a result with the evaluator, check it with the validator, attach both."""
-    routes = [[n - 1 for n in route] for route in result.routes]
-    order = None if result.order is None else [n - 1 for n in result.order]
-    schedule = evaluate(
-        instance, routes, objective=objective, waiting_weight=waiting_weight, order=order
-    )
-    problems = schedule_problems(instance, schedule.timeline, trajectories=schedule.trajectories)
-    if problems:
-        raise YardoptError(f"{result.solver} produced an invalid schedule: {problems[0]}")
-    figures = dict(schedule.kpis)
-    sides = {train_side(instance, i) for i in range(instance.n_moves)}
-    if {-1, 1} <= sides:  # unloading and loading mix: how much pairing them saves
-        figures["double_cycles"] = float(double_cycles(instance, routes))
-        single = evaluate(instance, single_cycle_routes(instance, routes), trajectories=False)
-        figures["double_cycle_saving"] = single.kpis["makespan"] - figures["makespan"]
-    if any(c.motion not in PLAIN_MOTION for c in instance.cranes):
-        # the same order timed without swing control: what the control costs
-        plain = evaluate(
-            instance,
-            routes,
-            models=[KinematicModel()] * len(instance.cranes),
-            order=order,
-            trajectories=False,
-        )
-        figures["swing_overhead"] = figures["makespan"] - plain.kpis["makespan"]
+    """The result with its component bounds and the best level bound: the components'
+    bounds, raised level by level by the solver's own where that is valid."""
+    derived = level_bounds(problem.objective, values)
+    combined = list(derived)
+    if result.status == "optimal":  # proven by the solver: the plan is its own bound
+        combined = list(result.cost)
+    elif result.bound is not None:
+        for i, (mine, theirs) in enumerate(zip(derived, result.bound, strict=True)):
+            # a solver's bound on a later level holds only where the earlier levels are
+            # proven (it bounds the level given the earlier ones at their optimum)
+            if all(result.cost[j] <= combined[j] + 1e-9 for j in range(i)):
+                combined[i] = max(mine, theirs)
+    for i, (value, low) in enumerate(zip(result.cost, combined, strict=True)):
+        if low > value + 1e-6 * max(1.0, abs(value)):  # a bound above a plan is a bug
+            log.warning(
+                "%s: lower bound %g exceeds the cost %g of %s's plan on %s",
+                problem.name,
+                low,
+                value,
+                result.solver,
+                problem.objective.level_names[i],
+            )
+            combined[i] = value
+    bound = Cost(combined, problem.objective.level_names)
+    status = result.status
+    if status == "feasible" and all(
+        math.isclose(v, b, rel_tol=0, abs_tol=1e-9) for v, b in zip(result.cost, bound, strict=True)
+    ):
+        status = "optimal"  # the bound meets the plan on every level: proven
+    unit = problem.unit
     return replace(
         result,
-        schedule=schedule.timeline,
-        trajectories=schedule.trajectories,
-        kpis=figures,
-        objective=schedule.kpis["objective"],
-        objective_name=objective,
+        bound=bound,
+        status=status,
+        component_bounds={c: v * unit for c, v in values.items()},
+        bound_methods=dict(methods),
     )
 
 
-def _warm_start_nodes(
+def warm_start_nodes(
     problem: Problem, warm_start: Sequence[Sequence[int | str]] | None
-) -> tuple[tuple[int, ...], ...] | None:
+) -> Routes | None:
+    """A warm start (move ids or 1-based nodes per crane) as checked problem routes."""
     if warm_start is None:
         return None
     index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
@@ -263,10 +232,14 @@ def _warm_start_nodes(
                 if m not in index:
                     raise UnsupportedProblem(f"warm start names unknown move {m!r}")
                 nodes.append(index[m])
-            else:
+            elif isinstance(m, int | np.integer) and not isinstance(m, bool):
                 nodes.append(int(m))
+            else:
+                raise InvalidArgument(f"warm start: {m!r} is neither a move id nor a node number")
         routes.append(nodes)
+    from yardopt.errors import ScheduleError
+
     try:
         return problem.check_routes(routes)
-    except ValueError as err:
-        raise UnsupportedProblem(f"warm start is not a valid order: {err}") from None
+    except ScheduleError as err:
+        raise UnsupportedProblem(f"warm start is not a valid plan: {err}") from None

@@ -33,24 +33,44 @@ ROW_COLUMNS = (
     "seed",
     "time_limit",
     "iterations_limit",
+    "objective",
     "cost",
+    "levels",
     "optimum",
     "bound",
     "gap",
     "gap_to",
+    "gap_level",
     "valid",
     "status",
     "wall",
     "time_to_best",
     "iterations",
     "worker_rss_mib",
-    "makespan",
-    "empty_travel",
+    "lateness",
+    "late_moves",
+    "truck_waiting",
     "truck_wait_mean",
+    "truck_wait_max",
+    "empty_travel",
+    "makespan",
+    "lateness_bound",
+    "truck_waiting_bound",
+    "empty_travel_bound",
+    "makespan_bound",
     "message",
     "history",
+    "complete",
 )
-INSTANCE_SUFFIXES = (".yaml", ".yml", ".json", ".tsp", ".atsp", ".dat")
+
+
+def _suffixes() -> tuple[str, ...]:
+    from yardopt.sources import READERS
+
+    return tuple(READERS)
+
+
+INSTANCE_SUFFIXES = _suffixes()
 #: Solvers whose ``workers`` option takes the run's share of cores.
 THREADED = {"exact": "workers"}
 
@@ -96,25 +116,17 @@ def instance_paths(items: Iterable[str | Path]) -> list[str]:
     return found
 
 
-def _load(path: str) -> tuple[Any, Any, float | None]:
-    from yardopt.io import read_instance
-    from yardopt.io.gcspet import is_gcspet, read_gcspet
-    from yardopt.io.tsplib import is_tsplib, read_tsplib
-
-    if is_tsplib(path):
-        inst = read_tsplib(path)
-        return inst, inst.problem(), inst.optimum
-    if is_gcspet(path):
-        return read_gcspet(path), None, None
-    instance = read_instance(path)
-    return instance, None, instance.best_known
-
-
 def run_one(spec: RunSpec) -> dict[str, Any]:
-    """Solve once and check the answer; a solver's failure is a row, never a raise."""
+    """Solve once and check the answer; a solver's failure is a row, never a raise.
+
+    The result is re-checked by its source (:mod:`yardopt.sources`): a TSPLIB tour
+    re-costed from the file's matrix, a yard plan by the evaluator and the validator,
+    a GCSPET plan against GCSPET's rules. A run cut short by Ctrl-C raises
+    ``KeyboardInterrupt`` instead of giving a row.
+    """
     import yardopt
-    from yardopt.io.tsplib import TsplibInstance, tour_cost
-    from yardopt.problem import build_problem
+    from yardopt.registry import get
+    from yardopt.sources import read_source
 
     os.environ.setdefault("NUMBA_NUM_THREADS", str(spec.cores))
     row: dict[str, Any] = {
@@ -124,27 +136,24 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         "seed": spec.seed,
         "time_limit": _num(spec.time_limit),
         "iterations_limit": _num(spec.iterations),
+        "complete": True,
     }
     try:
-        source, problem, optimum = _load(spec.path)
+        source = read_source(spec.path)
+        solver = get(spec.solver)
     except yardopt.YardoptError as err:
         row.update(valid=False, status="error", message=str(err))
         return row
+    row["n"] = source.n_moves
+    optimum = getattr(source.instance, "optimum", None) or getattr(
+        source.instance, "best_known", None
+    )
     row["optimum"] = optimum
-    row["n"] = source.dimension if isinstance(source, TsplibInstance) else source.n_moves
-    solvers = yardopt.available_solvers()
-    if spec.solver not in solvers:
-        row.update(valid=False, status="error", message=f"unknown solver {spec.solver!r}")
+    try:
+        reason = solver.supports(source.problem(None))
+    except yardopt.YardoptError as err:
+        row.update(valid=False, status="error", message=str(err))
         return row
-    from solvers import unsupported_reason
-
-    if problem is not None:
-        checked = problem
-    elif hasattr(source, "problem"):  # GCSPET
-        checked = source.problem()
-    else:
-        checked = build_problem(source)
-    reason = unsupported_reason(solvers[spec.solver], checked)
     if reason:
         row.update(valid=False, status="skipped", message=reason)
         return row
@@ -154,7 +163,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     started = time.perf_counter()
     try:
         result = yardopt.solve(
-            problem if problem is not None else source,
+            source,
             spec.solver,
             time_limit=spec.time_limit,
             max_iterations=spec.iterations,
@@ -169,41 +178,58 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
             wall=time.perf_counter() - started,
         )
         return row
+    if result.stop_reason == "interrupted":
+        raise KeyboardInterrupt  # a run cut short is no measurement: stop the sweep
     wall = time.perf_counter() - started
-    if isinstance(source, TsplibInstance):
-        tour = [0, *result.routes[0]]
-        valid = sorted(tour) == list(range(source.dimension))
-        cost = float(tour_cost(source.matrix, tour)) if valid else np.nan
-        valid = valid and cost == result.cost
-        bound = result.bound
+    unit = result.unit
+    cost = result.cost.scaled(unit)
+    bound = result.bound.scaled(unit) if result.bound is not None else None
+    single = len(cost) == 1
+    if optimum and single:
+        reference, gap_to = (float(optimum), "optimum")
+        gap = (cost[0] - reference) / reference
+        gap_level = cost.names[0]
     else:
-        valid = result.schedule is not None  # yardopt.solve ran the validator on it
-        cost = float(result.objective) if result.objective is not None else np.nan
-        bound = result.bound * result.unit if result.bound is not None else None
-        row.update(
-            makespan=result.kpis["makespan"],
-            empty_travel=result.kpis.get("empty_travel", np.nan),
-            truck_wait_mean=result.kpis.get("truck_wait_mean", np.nan),
-        )
-    reference, gap_to = (optimum, "optimum") if optimum else (bound, "bound")
-    gap = (cost - reference) / reference if reference and valid else np.nan
-    # histories in the reported cost's units (seconds for yard instances)
-    history = [[round(t, 4), int(i), float(c) * result.unit] for t, i, c in result.history]
+        gap_to, gap = "bound", result.gap if result.gap is not None else np.nan
+        gap_level = _gap_level(cost, bound)
+    # histories in the reported cost's units (seconds for yard instances), first level
+    history = [[round(t, 4), int(i), float(c[0]) * unit] for t, i, c in result.history]
+    kpis = result.kpis or {}
     row.update(
-        cost=cost,
-        bound=bound,
+        objective=result.objective_name,
+        cost=cost[0],
+        levels=json.dumps(list(cost)),
+        bound=bound[0] if bound is not None else np.nan,
         gap=gap,
         gap_to=gap_to,
-        valid=valid,
+        gap_level=gap_level,
+        valid=True,  # yardopt.solve re-checked it through its source
         status=result.status,
         wall=wall,
-        time_to_best=result.history[-1][0] if result.history else np.nan,
+        time_to_best=result.time_to_best if result.time_to_best is not None else np.nan,
         iterations=result.iterations,
         worker_rss_mib=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
         message=result.message,
         history=json.dumps(history),
+        lateness=kpis.get("lateness", np.nan),
+        late_moves=kpis.get("due_violations", np.nan),
+        truck_waiting=kpis.get("truck_wait_total", np.nan),
+        truck_wait_mean=kpis.get("truck_wait_mean", np.nan),
+        truck_wait_max=kpis.get("truck_wait_max", np.nan),
+        empty_travel=kpis.get("empty_travel", np.nan),
+        makespan=kpis.get("makespan", np.nan),
+        **{f"{c}_bound": v for c, v in result.component_bounds.items() if c != "tour"},
     )
     return row
+
+
+def _gap_level(cost: Any, bound: Any) -> str:
+    if bound is None:
+        return ""
+    for name, value, low in zip(cost.names, cost, bound, strict=True):
+        if value > low + 1e-9 * max(1.0, abs(low)):
+            return str(name)
+    return ""
 
 
 def warm_up() -> None:
@@ -233,9 +259,18 @@ def _write(frame: pd.DataFrame, out: Path) -> None:
 
 
 def _done(out: Path | None) -> pd.DataFrame:
+    """The finished runs of an earlier sweep: rows that say they are complete (a row
+    cut in half by a crash lacks its last column and is run again)."""
     if out is None or not out.exists():
         return pd.DataFrame(columns=list(ROW_COLUMNS))
-    return pd.read_csv(out).reindex(columns=list(ROW_COLUMNS))
+    from yardopt.errors import ModelError
+
+    try:
+        frame = pd.read_csv(out)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
+        raise ModelError("", f"cannot resume from it: {err}".splitlines()[0], str(out)) from None
+    frame = frame.reindex(columns=list(ROW_COLUMNS))
+    return frame[frame["complete"] == True].copy()  # noqa: E712 - booleans or NaN
 
 
 def run_sweep(

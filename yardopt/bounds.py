@@ -17,15 +17,18 @@ from typing import Any
 import numpy as np
 from scipy.optimize import linear_sum_assignment, linprog
 
+from yardopt.objectives import Cost, level_bounds
 from yardopt.problem import Problem
 
 #: Cost that forbids an arc (the diagonal) in the assignment.
 FORBIDDEN = 1e15
 
 
-def _tour_matrix(problem: Problem, crane: int = 0) -> np.ndarray:
-    if problem.objective == "empty_travel":
-        matrix = np.asarray(problem.travel[crane], dtype=float).copy()
+def _tour_matrix(problem: Problem, crane: int = 0, *, travel_only: bool = False) -> np.ndarray:
+    """The arcs a crane's tour pays: travel + service (or empty travel only), the return
+    to the start free on open paths."""
+    if travel_only:
+        matrix = problem.travel_matrix(crane).astype(float)
         if not problem.closed:
             matrix[:, 0] = 0.0
     else:
@@ -34,39 +37,138 @@ def _tour_matrix(problem: Problem, crane: int = 0) -> np.ndarray:
     return matrix
 
 
-def assignment_bound(problem: Problem, crane: int = 0) -> float:
-    """The assignment relaxation of one crane's tour (integer cost units).
+def assignment_bound(problem: Problem, crane: int = 0, *, travel_only: bool = False) -> float:
+    """The assignment relaxation of one crane's tour (integer cost units): a lower bound
+    on the tour (closed problems) or on the path's travel + service (open ones).
 
-    For yard problems with release times the makespan is also at least each
-    move's release plus its service, and waiting only adds: the larger bound
-    is returned.
+    For yard problems with release times the makespan is also at least each move's
+    release plus its service, and waiting only adds: the larger bound is returned for
+    the makespan.
     """
-    matrix = _tour_matrix(problem, crane)
+    matrix = _tour_matrix(problem, crane, travel_only=travel_only)
     rows, cols = linear_sum_assignment(matrix)
     bound = float(matrix[rows, cols].sum())
-    if problem.objective in ("makespan", "makespan_waiting") and problem.has_release_times:
+    if not travel_only and not problem.closed and problem.has_release_times:
         release_bound = float((problem.release[1:] + problem.service[crane, 1:]).max())
         bound = max(bound, release_bound)
     return bound
 
 
-def lower_bound(problem: Problem) -> float:
-    """A lower bound on the problem's objective (integer units).
+def several_cranes_travel_bound(problem: Problem) -> float:
+    """Empty travel of several cranes: every move is entered once, from a crane's start
+    or another move, and every start and move is left at most once (a rectangular
+    assignment over each move's cheapest way in)."""
+    k, n = problem.n_cranes, problem.n_nodes
+    big = FORBIDDEN
+    rows = np.full((k + n - 1, n - 1), big)
+    for c in range(k):
+        rows[c] = np.where(problem.eligible[c, 1:], problem.start_travel[c, 1:], big)
+    inner = np.full((n - 1, n - 1), big)
+    for c in range(k):  # the cheapest crane that may do both ends of the arc
+        block = problem.matrices[problem.matrix_of[c], 1:, 1:].astype(float)
+        able = problem.eligible[c, 1:]
+        block[~able, :] = big
+        block[:, ~able] = big
+        inner = np.minimum(inner, block)
+    np.fill_diagonal(inner, big)
+    rows[k:] = inner
+    r, col = linear_sum_assignment(rows)
+    return float(rows[r, col].sum())
 
-    One crane without precedences: :func:`assignment_bound`; otherwise
-    :func:`fleet_bound`.
+
+def cheapest_arcs_bound(problem: Problem) -> float:
+    """Each move entered by its cheapest arc (from any start or move): a bound on empty
+    travel that costs one pass over the matrices."""
+    return float(_cheapest_in(problem)[1:].sum())
+
+
+def _cheapest_in(problem: Problem) -> np.ndarray:
+    big = np.iinfo(np.int64).max // 4
+    best = np.full(problem.n_nodes, big, np.int64)
+    for c in range(problem.n_cranes):
+        block = problem.matrices[problem.matrix_of[c]].astype(np.int64)
+        np.fill_diagonal(block, big)
+        block[0] = problem.start_travel[c]
+        column = block[1:].min(axis=0) if problem.n_nodes > 2 else block[0]
+        column = np.minimum(column, block[0])
+        best = np.minimum(best, np.where(problem.eligible[c], column, big))
+    best[0] = 0
+    return best
+
+
+#: Largest problem the assignment relaxation is solved for when time is short (moves).
+ASSIGNMENT_QUICK = 3000
+
+
+def component_bounds(
+    problem: Problem, *, time_budget: float | None = None
+) -> tuple[dict[str, float], dict[str, str]]:
+    """A lower bound on every component the objective uses (integer units), and the
+    name of the method that gave each.
+
+    The assignment relaxations are solved only where they fit ``time_budget`` (about
+    ``(n / 3000)^2.5 x 0.2`` s); otherwise each move's cheapest way in stands in.
     """
-    if (
-        problem.n_cranes > 1
-        or problem.precedence.size
-        or problem.objective
-        in (
-            "truck_waiting",
-            "lateness",
-        )
-    ):
-        return fleet_bound(problem)
-    return assignment_bound(problem)
+    uses = problem.objective.uses
+    n = problem.n_moves
+    affordable = (
+        time_budget is None
+        or n <= ASSIGNMENT_QUICK
+        or (0.2 * (n / ASSIGNMENT_QUICK) ** 2.5 <= time_budget)
+    )
+    values: dict[str, float] = {}
+    methods: dict[str, str] = {}
+    single = problem.n_cranes == 1 and not problem.precedence.size
+    if "tour" in uses:
+        if affordable:
+            values["tour"], methods["tour"] = assignment_bound(problem), "assignment"
+        else:
+            values["tour"], methods["tour"] = cheapest_arcs_bound(problem), "cheapest arcs"
+    if "empty_travel" in uses:
+        if affordable and problem.n_cranes == 1:
+            values["empty_travel"] = assignment_bound(problem, travel_only=True)
+            methods["empty_travel"] = "assignment"
+        elif affordable:
+            values["empty_travel"] = several_cranes_travel_bound(problem)
+            methods["empty_travel"] = "assignment (several starts)"
+        else:
+            values["empty_travel"] = cheapest_arcs_bound(problem)
+            methods["empty_travel"] = "cheapest arcs"
+    if uses & {"makespan", "truck_waiting", "lateness"}:
+        done = earliest_completion(problem)
+        nodes = np.arange(1, problem.n_nodes)
+        if "makespan" in uses:
+            if single and affordable:
+                values["makespan"] = assignment_bound(problem)
+                methods["makespan"] = "assignment, releases"
+            else:
+                values["makespan"] = _shared_work_bound(problem, done)
+                methods["makespan"] = "earliest completion, shared work"
+        if "truck_waiting" in uses:
+            service = _fastest_service(problem)
+            kind = problem.truck_moves[nodes]
+            arrival = problem.truck_arrival[nodes]
+            starts = done[nodes] - service[nodes]
+            values["truck_waiting"] = float(
+                np.maximum(starts - arrival, 0)[kind == 1].sum()
+                + np.maximum(done[nodes] - arrival, 0)[kind == 2].sum()
+            )
+            methods["truck_waiting"] = "earliest completion"
+        if "lateness" in uses:
+            values["lateness"] = float(np.maximum(done[nodes] - problem.due[nodes], 0).sum())
+            methods["lateness"] = "earliest completion"
+    return values, methods
+
+
+def lower_bound(problem: Problem, *, time_budget: float | None = None) -> Cost:
+    """A lower bound on the problem's objective, one value per level (integer units)."""
+    values, _ = component_bounds(problem, time_budget=time_budget)
+    return level_bounds(problem.objective, values)
+
+
+def _fastest_service(problem: Problem) -> np.ndarray:
+    big = np.iinfo(np.int64).max // 4
+    return np.where(problem.eligible, problem.service, big).min(axis=0)
 
 
 def earliest_completion(problem: Problem) -> np.ndarray:
@@ -75,53 +177,30 @@ def earliest_completion(problem: Problem) -> np.ndarray:
     import networkx as nx
 
     n = problem.n_nodes
-    eligible = problem.eligible
     big = np.iinfo(np.int64).max // 4
-    reach = np.where(eligible, problem.travel[:, 0, :], big).min(axis=0)
-    service = np.where(eligible, problem.service, big).min(axis=0)
+    reach = np.where(problem.eligible, problem.start_travel, big).min(axis=0)
+    service = _fastest_service(problem)
     start = np.maximum(problem.release, reach)
     done = start + service
-    graph = nx.DiGraph()
-    graph.add_nodes_from(range(1, n))
-    graph.add_edges_from(map(tuple, problem.precedence.tolist()))
-    for node in nx.topological_sort(graph):  # a cycle raises: no schedule exists
-        preds = list(graph.predecessors(node))
-        if preds:
-            done[node] = max(start[node], max(done[p] for p in preds)) + service[node]
+    if problem.precedence.size:
+        graph = nx.DiGraph()
+        graph.add_nodes_from(range(1, n))
+        graph.add_edges_from(map(tuple, problem.precedence.tolist()))
+        for node in nx.topological_sort(graph):  # a cycle raises: no schedule exists
+            preds = list(graph.predecessors(node))
+            if preds:
+                done[node] = max(start[node], max(done[p] for p in preds)) + service[node]
     done[0] = 0
     return done
 
 
-def fleet_bound(problem: Problem) -> float:
-    """A lower bound for several cranes (and precedences), after GCSPET.jl's bounds.
-
-    Makespan: the latest earliest completion (:func:`earliest_completion`), and the
-    total work shared by the cranes, each move costing its cheapest service plus its
-    cheapest incoming travel. Truck waiting: each truck's wait from its earliest
-    completion. Empty travel: each move's cheapest incoming travel.
-    """
-    eligible = problem.eligible
-    big = np.iinfo(np.int64).max // 4
-    incoming = problem.travel.astype(np.int64).copy()
-    k, n, _ = incoming.shape
-    incoming[:, np.arange(n), np.arange(n)] = big
-    cheapest_in = np.where(eligible, incoming.min(axis=1), big).min(axis=0)[1:]
-    if problem.objective == "empty_travel":
-        return float(cheapest_in.sum())
-    done = earliest_completion(problem)
-    service = np.where(eligible, problem.service, big).min(axis=0)
-    work = float((cheapest_in + service[1:]).sum())
-    makespan = max(float(done[1:].max()), float(np.ceil(work / k)))
-    nodes = np.arange(1, n)
-    kind = problem.truck_moves[nodes]
-    release = problem.release[nodes]
-    starts = done[nodes] - service[nodes]
-    waiting = float(
-        np.maximum(starts - release, 0)[kind == 1].sum()
-        + np.maximum(done[nodes] - release, 0)[kind == 2].sum()
-    )
-    late = float(np.maximum(done[nodes] - problem.due[nodes], 0).sum())
-    return float(problem.score(makespan, waiting, late))
+def _shared_work_bound(problem: Problem, done: np.ndarray) -> float:
+    """Makespan of several cranes (after GCSPET.jl's bounds): the latest earliest
+    completion, and the total work shared by the cranes, each move costing its fastest
+    service plus its cheapest way in."""
+    service = _fastest_service(problem)
+    work = float((_cheapest_in(problem)[1:] + service[1:]).sum())
+    return max(float(done[1:].max()), float(np.ceil(work / problem.n_cranes)))
 
 
 def _degree_rows(n: int) -> tuple[np.ndarray, np.ndarray, Any]:
@@ -189,7 +268,7 @@ def _violated_cuts(
 
 def subtour_lp(
     cost: np.ndarray, *, time_limit: float = 5.0, stop_at: float | None = None
-) -> tuple[float, np.ndarray, int]:
+) -> tuple[float, np.ndarray, list[frozenset[int]]]:
     """The subtour-elimination LP of the ATSP (Dantzig, Fulkerson & Johnson 1954), by cuts.
 
     Starting from the assignment LP, violated cuts ``x(delta+(S)) >= 1`` are found

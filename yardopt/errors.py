@@ -52,5 +52,14 @@ class UnsupportedProblem(YardoptError):
     """A solver was asked for something it does not support."""
 
 
+class InvalidArgument(YardoptError, ValueError):
+    """A call's argument is of the wrong type or out of range (one line naming it)."""
+
+
+class SolverError(Exception):
+    """A solver broke its contract (an invalid plan, a wrong cost): a bug in yardopt,
+    not something the user can fix. The CLI exits with status 1 and asks for a report."""
+
+
 class ScheduleError(YardoptError, ValueError):
     """A schedule that breaks a constraint (raised by :func:`yardopt.validate`)."""

@@ -11,9 +11,10 @@ Timeline of one move, as the crane does it::
     travel--> drop --unlock--> end
 
 The crane waits at the pick point when it arrives before the move's release
-time (the truck is not there yet). A delivering truck waits from its arrival
-(``release``, or 0 when none is given) to the pick; a collecting truck until
-the drop is finished.
+time (the truck, or the train, is not there yet). A delivering truck waits from its
+arrival (the move's ``release``, or 0 when none is given) to the pick; a collecting
+truck until the drop is finished. A move to or from a train's wagon is released at the
+train's arrival and due at its departure (:meth:`yardopt.model.Instance.window`).
 
 Several cranes on one pair of rails are timed by
 :func:`yardopt.interference.schedule` on a 0.1 s grid (each duration from the
@@ -46,6 +47,7 @@ SCHEDULE_COLUMNS = (
     "origin",
     "destination",
     "truck",
+    "train",
     "release",
     "due",
     "start",
@@ -98,8 +100,6 @@ def evaluate(
     routes: Sequence[Sequence[int | str]],
     *,
     models: Sequence[TravelTimeModel] | None = None,
-    objective: str = "makespan",
-    waiting_weight: float = 1.0,
     order: Sequence[int | str] | None = None,
     trajectories: bool = True,
 ) -> Schedule:
@@ -113,8 +113,6 @@ def evaluate(
         One sequence per crane of move ids or 0-based move indices.
     models
         Travel-time model per crane; by default from each crane's ``motion``.
-    objective, waiting_weight
-        Which KPI is reported as ``objective`` (see :data:`yardopt.problem.OBJECTIVES`).
     order
         With several cranes: the order moves are dispatched in (move ids or 0-based
         indices), e.g. from an exact model; by default the next move that can
@@ -138,14 +136,15 @@ def evaluate(
     models = list(models) if models is not None else [model_for(c) for c in instance.cranes]
     legs = [_legs(instance, k, order, models[k]) for k, order in enumerate(orders)]
     paths = None
-    if len(instance.cranes) > 1:
+    if len(instance.cranes) > 1 or instance.precedences:
         frames, paths = _time_on_rails(instance, orders, legs, order, trajectories)
+        if len(instance.cranes) == 1:
+            paths = None  # one crane never meets another: no trajectories to check
     else:
         frames = [_time_route(instance, legs[0])] if orders[0] else []
     timeline = pd.concat([f for f in frames if len(f)], ignore_index=True)
     timeline = timeline[list(SCHEDULE_COLUMNS)]
-    figures = kpis(timeline, objective=objective, waiting_weight=waiting_weight)
-    return Schedule(timeline, figures, paths)
+    return Schedule(timeline, kpis(timeline), paths)
 
 
 @dataclass(frozen=True)
@@ -194,9 +193,8 @@ def _legs(instance: Instance, k: int, order: list[int], model: TravelTimeModel) 
 
 def _time_route(instance: Instance, legs: _Legs) -> pd.DataFrame:
     crane = instance.cranes[legs.k]
-    moves = [instance.moves[i] for i in legs.order]
-    release = np.array([m.release if m.release is not None else 0.0 for m in moves])
-    n = len(moves)
+    release = np.array([instance.window(i)[0] for i in legs.order])
+    n = len(legs.order)
     pick, end = np.empty(n), np.empty(n)
     clock = 0.0
     for pos in range(n):  # the max() makes this a recursion, not a cumsum
@@ -225,7 +223,8 @@ def _time_on_rails(
         travel.append(ticks(lg.empty))
         service.append(ticks(lg.loaded + crane.lock_time + crane.unlock_time))
     release = np.zeros(instance.n_moves + 1, np.int64)
-    release[1:] = ticks([m.release or 0.0 for m in instance.moves])
+    release[1:] = ticks([instance.window(i)[0] for i in range(instance.n_moves)])
+    precedence = np.asarray(instance.precedences, np.int64).reshape(-1, 2) + 1
     x = np.concatenate([[0.0], instance.picks[:, 0]]), np.concatenate([[0.0], instance.drops[:, 0]])
     dispatch = None if order is None else [i + 1 for i in _as_indices(instance, order)]
     timing = time_on_rails(
@@ -233,7 +232,7 @@ def _time_on_rails(
         arc_travel=travel,
         arc_service=service,
         release=release,
-        precedence=np.zeros((0, 2), np.int64),
+        precedence=precedence,
         pick_x=x[0],
         drop_x=x[1],
         rails=instance_rails(instance),
@@ -264,8 +263,12 @@ def _frame(
     crane = instance.cranes[legs.k]
     moves = [instance.moves[i] for i in legs.order]
     n = len(moves)
-    release = np.array([m.release if m.release is not None else 0.0 for m in moves])
-    due = np.array([m.due if m.due is not None else np.inf for m in moves])
+    windows = [instance.window(i) for i in legs.order]
+    release = np.array([w[0] for w in windows])
+    due = np.array([w[1] if w[1] is not None else np.inf for w in windows])
+    # a truck waits from its own arrival (the move's release), a train's box from 0
+    arrival = np.array([m.release if m.release is not None else w[0] for m, w in
+                        zip(moves, windows, strict=True)])  # fmt: skip
     start = np.concatenate([[0.0], end[:-1]]) if n else np.zeros(0)
     empty, loaded = legs.empty, legs.loaded
     arrive = start + empty
@@ -274,7 +277,7 @@ def _frame(
     role = np.array(
         [1 if m.origin.kind == "lane" else 2 if m.destination.kind == "lane" else 0 for m in moves]
     )
-    truck_wait = np.where(role == 1, pick - release, np.where(role == 2, end - release, 0.0))
+    truck_wait = np.where(role == 1, pick - arrival, np.where(role == 2, end - arrival, 0.0))
     return pd.DataFrame(
         {
             "crane": crane.id,
@@ -285,8 +288,9 @@ def _frame(
             "origin": [m.origin.label for m in moves],
             "destination": [m.destination.label for m in moves],
             "truck": [m.truck or "" for m in moves],
-            "release": [m.release if m.release is not None else np.nan for m in moves],
-            "due": [m.due if m.due is not None else np.nan for m in moves],
+            "train": [instance.train_of(i) or "" for i in legs.order],
+            "release": release,
+            "due": np.where(np.isinf(due), np.nan, due),
             "start": start,
             "empty_travel": empty,
             "arrive": arrive,
@@ -349,18 +353,18 @@ def single_cycle_routes(
     return out
 
 
-def kpis(
-    timeline: pd.DataFrame, *, objective: str = "makespan", waiting_weight: float = 1.0
-) -> dict[str, float]:
+def kpis(timeline: pd.DataFrame) -> dict[str, float]:
     """Key figures of a timed plan (seconds, metres, counts).
 
     ``truck_wait_*`` cover moves with a truck at one end; ``due_violations``
-    counts moves finished after their due time.
+    counts moves finished after their due time, ``late_trains`` the trains that leave
+    late (a train leaves when its last box is on or off).
     """
     gantry = (timeline["pick_x"] - timeline["from_x"]).abs()
     trolley = (timeline["pick_y"] - timeline["from_y"]).abs()
     truck = timeline["truck_wait"].dropna()
     lateness = timeline["lateness"]
+    late_trains = timeline.loc[(lateness > 1e-9) & (timeline["train"] != ""), "train"]
     figures = {
         "makespan": float(timeline["end"].max()),
         "moves": float(len(timeline)),
@@ -379,27 +383,28 @@ def kpis(
         "interference_wait": float(timeline["interference_wait"].sum()),
         "truck_wait_total": float(truck.sum()) if len(truck) else 0.0,
         "truck_wait_mean": float(truck.mean()) if len(truck) else 0.0,
+        "truck_wait_p95": float(truck.quantile(0.95)) if len(truck) else 0.0,
         "truck_wait_max": float(truck.max()) if len(truck) else 0.0,
         "due_violations": float((lateness > 1e-9).sum()),
+        "late_trains": float(late_trains.nunique()),
         "lateness": float(lateness.sum()),
     }
-    figures["objective"] = objective_of(figures, objective, waiting_weight)
     return figures
 
 
-def objective_of(figures: Mapping[str, float], objective: str, waiting_weight: float) -> float:
-    """The named objective from a KPI mapping."""
-    if objective == "makespan":
-        return figures["makespan"]
-    if objective == "empty_travel":
-        return figures["empty_travel"]
-    if objective == "makespan_waiting":
-        return figures["makespan"] + waiting_weight * figures["truck_wait_total"]
-    if objective == "truck_waiting":
-        return figures["truck_wait_total"]
-    if objective == "lateness":
-        return figures["lateness"]
-    raise ValueError(f"unknown objective {objective!r}")
+def components(figures: Mapping[str, float]) -> dict[str, float]:
+    """The objective components (seconds) of a plan's KPIs."""
+    from yardopt.objectives import KPI_OF
+
+    return {c: float(figures[k]) for c, k in KPI_OF.items() if k in figures}
+
+
+#: KPIs that count things (printed as whole numbers).
+COUNTS = frozenset({"moves", "due_violations", "late_trains", "double_cycles"})
+
+
+def is_count(key: str) -> bool:
+    return key in COUNTS
 
 
 #: Units of each KPI for printing.
@@ -419,10 +424,11 @@ KPI_UNITS = {
     "truck_wait_total": "s",
     "truck_wait_mean": "s",
     "truck_wait_max": "s",
+    "truck_wait_p95": "s",
     "due_violations": "",
+    "late_trains": "",
     "lateness": "s",
     "swing_overhead": "s",
     "double_cycles": "",
     "double_cycle_saving": "s",
-    "objective": "",
 }

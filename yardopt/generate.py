@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from yardopt.errors import InvalidArgument
 from yardopt.model import (
     AxisLimits,
     Block,
@@ -128,10 +129,10 @@ def prncs(
         up when the crane is slower than the trucks.
     """
     if n_containers < 1:
-        raise ValueError("n_containers must be >= 1")
+        raise InvalidArgument("n_containers must be >= 1")
     n_flatcars = n_flatcars or n_containers
     if not n_containers / 2 <= n_flatcars <= n_containers:
-        raise ValueError("n_flatcars must lie between n_containers / 2 and n_containers")
+        raise InvalidArgument("n_flatcars must lie between n_containers / 2 and n_containers")
     rng = np.random.default_rng(seed)
     builder = InstanceBuilder(name or f"prncs_{n_containers}", rails_length=1.0)
     doubles = n_containers - n_flatcars
@@ -204,7 +205,7 @@ def mixed(
     the train's cut-off, ``horizon`` plus a quarter.
     """
     if n_moves < 1:
-        raise ValueError("n_moves must be >= 1")
+        raise InvalidArgument("n_moves must be >= 1")
     rng = np.random.default_rng(seed)
     kinds = list(MIXED_SHARES)
     shares = np.array(list(MIXED_SHARES.values()))
@@ -300,13 +301,15 @@ def with_cranes(
     the middle of the ``k``-th equal stretch), in rail order, named ``RMG1``, ...
     """
     if n_cranes < 1:
-        raise ValueError("n_cranes must be >= 1")
+        raise InvalidArgument("n_cranes must be >= 1")
     if n_cranes == 1:
         return instance
     first = instance.cranes[0]
     length = instance.terminal.rails_length
     if (n_cranes - 1) * safety_distance > length:
-        raise ValueError(f"{n_cranes} cranes do not fit {safety_distance:g} m apart on the rails")
+        raise InvalidArgument(
+            f"{n_cranes} cranes do not fit {safety_distance:g} m apart on the rails"
+        )
     rails = length + (n_cranes - 1) * safety_distance
     cranes = []
     for k in range(n_cranes):
@@ -365,12 +368,14 @@ def gcspet(
     from yardopt.io.gcspet import GcspetInstance
 
     if n_jobs < 1 or n_cranes < 1:
-        raise ValueError("n_jobs and n_cranes must be >= 1")
+        raise InvalidArgument("n_jobs and n_cranes must be >= 1")
     if not 0 <= truck_share <= 1:
-        raise ValueError("truck_share must lie in [0, 1]")
+        raise InvalidArgument("truck_share must lie in [0, 1]")
     step = round(n_jobs / n_cranes)
     if n_cranes > 1 and step < 2:
-        raise ValueError(f"{n_cranes} cranes do not fit two bays apart over {n_jobs} positions")
+        raise InvalidArgument(
+            f"{n_cranes} cranes do not fit two bays apart over {n_jobs} positions"
+        )
     rng = np.random.default_rng(seed)
     n_truck = round(truck_share * n_jobs)
     processing = rng.integers(3, 11, size=n_jobs)

@@ -21,6 +21,7 @@ from typing import Literal
 import numpy as np
 
 from yardopt.errors import ModelError
+from yardopt.motion.families import MOTION_FAMILIES
 
 PlaceKind = Literal["flatcar", "lane", "block", "point"]
 
@@ -30,8 +31,8 @@ CONTAINER_HEIGHT = 2.591
 CONTAINER_SIZES = (20, 40, 45)
 #: The name each place kind has in a move's kind (``truck->flatcar`` ...).
 PLACE_ROLE = {"flatcar": "flatcar", "lane": "truck", "block": "yard", "point": "point"}
-#: Profile families a crane may ask of the motion model (see :mod:`yardopt.motion`).
-MOTION_PROFILES = ("kinematic", "trapezoid", "swing_limited", "period_matched", "zv", "zvd")
+#: Motion families a crane may ask of the travel-time model (see :mod:`yardopt.motion`).
+MOTION_PROFILES = tuple(MOTION_FAMILIES)
 
 
 def _finite(value: float, field_name: str) -> float:
@@ -95,15 +96,22 @@ class Slot:
 
 @dataclass(frozen=True)
 class Flatcar:
-    """A railway wagon standing on a track from ``x`` to ``x + length``."""
+    """A railway wagon standing on a track from ``x`` to ``x + length``.
+
+    ``train`` names the :class:`Train` it belongs to, if the terminal lists trains:
+    the wagon is there only between the train's arrival and departure.
+    """
 
     id: str
     x: float
     length: float
     slots: tuple[Slot, ...]
+    train: str | None = None
 
     def __post_init__(self) -> None:
         _identifier(self.id, "id")
+        if self.train is not None:
+            _identifier(self.train, "train")
         _non_negative(self.x, "x")
         _positive(self.length, "length")
         if not self.slots:
@@ -118,6 +126,32 @@ class Flatcar:
 
     def slot(self, slot_id: str) -> Slot | None:
         return next((s for s in self.slots if s.id == slot_id), None)
+
+
+@dataclass(frozen=True)
+class Train:
+    """A train standing on a track from ``arrival`` to ``departure`` (seconds).
+
+    Its wagons are the flatcars that name it. A box can come off or go onto one of
+    them only while the train is there, and the railway fixes the departure: every
+    move to or from the train is due by then (domain brief, section 7).
+    """
+
+    id: str
+    track: str
+    arrival: float
+    departure: float
+
+    def __post_init__(self) -> None:
+        _identifier(self.id, "id")
+        _identifier(self.track, "track")
+        _non_negative(self.arrival, "arrival")
+        _positive(self.departure, "departure")
+        if self.departure <= self.arrival:
+            raise ModelError(
+                "departure",
+                f"{self.departure:g} s is not after the arrival {self.arrival:g} s",
+            )
 
 
 @dataclass(frozen=True)
@@ -196,6 +230,7 @@ class Terminal:
     blocks: tuple[Block, ...] = ()
     container_height: float = CONTAINER_HEIGHT
     safety_distance: float | None = None
+    trains: tuple[Train, ...] = ()
 
     def __post_init__(self) -> None:
         _positive(self.rails_length, "rails_length")
@@ -225,6 +260,7 @@ class Terminal:
                         f"flatcar {car.id} ends at {car.x + car.length:g} m, "
                         f"beyond the rails ({self.rails_length:g} m)",
                     )
+        self._check_trains()
         for bi, block in enumerate(self.blocks):
             end = block.x + block.bays * block.bay_pitch
             if end > self.rails_length:
@@ -234,9 +270,59 @@ class Terminal:
                     f"beyond the rails ({self.rails_length:g} m)",
                 )
 
+    def _check_trains(self) -> None:
+        _unique((t.id for t in self.trains), "trains")
+        trains = {t.id: t for t in self.trains}
+        track_ids = {t.id for t in self.tracks}
+        for i, train in enumerate(self.trains):
+            if train.track not in track_ids:
+                raise ModelError(f"trains[{i}].track", f"no track {train.track!r} in the terminal")
+        # wagons of two trains may share a stretch of track only at different times
+        for ti, track in enumerate(self.tracks):
+            spans: dict[str | None, tuple[float, float]] = {}
+            for fi, car in enumerate(track.flatcars):
+                if car.train is None:
+                    continue
+                train = trains.get(car.train)
+                if train is None:
+                    raise ModelError(
+                        f"tracks[{ti}].flatcars[{fi}].train", f"no train {car.train!r}"
+                    )
+                if train.track != track.id:
+                    raise ModelError(
+                        f"tracks[{ti}].flatcars[{fi}].train",
+                        f"train {train.id} stands on track {train.track}, not {track.id}",
+                    )
+                lo, hi = spans.get(car.train, (math.inf, -math.inf))
+                spans[car.train] = (min(lo, car.x), max(hi, car.x + car.length))
+            named = sorted(spans, key=lambda t: trains[t].arrival)  # type: ignore[index]
+            for a_i, a in enumerate(named):
+                for b in named[a_i + 1 :]:
+                    first, second = trains[a], trains[b]  # type: ignore[index]
+                    if second.arrival >= first.departure:
+                        continue
+                    (a_lo, a_hi), (b_lo, b_hi) = spans[a], spans[b]
+                    if a_lo < b_hi - 1e-9 and b_lo < a_hi - 1e-9:
+                        raise ModelError(
+                            f"tracks[{ti}]",
+                            f"trains {first.id} and {second.id} stand on the same stretch of "
+                            f"track {track.id} at the same time",
+                        )
+
     @cached_property
     def _flatcars(self) -> dict[str, tuple[Track, Flatcar]]:
         return {car.id: (track, car) for track in self.tracks for car in track.flatcars}
+
+    @cached_property
+    def _trains(self) -> dict[str, Train]:
+        return {t.id: t for t in self.trains}
+
+    def train_at(self, place: Place) -> Train | None:
+        """The train whose wagon ``place`` is, if the wagon belongs to one."""
+        if place.kind != "flatcar" or place.ref not in self._flatcars:
+            return None
+        car = self._flatcars[place.ref][1]
+        return self._trains.get(car.train) if car.train is not None else None
 
     def locate(self, place: Place) -> tuple[float, float, float]:
         """The spreader's (x, y, z) when it engages a box at ``place``.
@@ -565,8 +651,10 @@ class Move:
 
     ``release`` is the earliest time the crane may pick the box (the truck's
     arrival); ``due`` the time by which it must be dropped (the train's
-    cut-off). Both in seconds from the start of the plan. ``cranes`` names the
-    cranes allowed to do it (empty: any that can reach and lift it).
+    cut-off). Both in seconds from the start of the plan. A move to or from a
+    train's wagon also waits for the train's arrival and is due at its departure
+    (:meth:`Instance.window`). ``cranes`` names the cranes allowed to do it (empty:
+    any that can reach and lift it).
     """
 
     id: str
@@ -625,6 +713,9 @@ class Instance:
     assumptions: tuple[str, ...] = ()
     best_known: float | None = None
     metadata: dict[str, object] = field(default_factory=dict, compare=False, hash=False)
+    #: ``(first, second)`` move indices: ``second`` drops where ``first`` picks, so
+    #: ``first`` ends before ``second`` starts (derived when built).
+    precedences: tuple[tuple[int, int], ...] = field(default=(), init=False)
 
     def __post_init__(self) -> None:
         if not self.cranes:
@@ -664,14 +755,21 @@ class Instance:
                     f"{move.destination} is already the drop of move {other}",
                 )
             dropped[move.destination] = i
+        picked: dict[Place, int] = {}
         for i, move in enumerate(self.moves):
-            if move.origin.kind != "lane" and move.origin in dropped:
-                other = self.moves[dropped[move.origin]].id
+            if move.origin.kind == "lane":
+                continue
+            if move.origin in picked:
+                other = self.moves[picked[move.origin]].id
                 raise ModelError(
-                    f"moves[{i}].origin",
-                    f"{move.origin} is also the drop of move "
-                    f"{other}; precedence between moves is not supported",
+                    f"moves[{i}].origin", f"{move.origin} is already the pick of move {other}"
                 )
+            picked[move.origin] = i
+        # a place that is one move's pick and another's drop: the box there leaves first
+        # (each container moves once, so the dropped box cannot be the one picked)
+        pairs = tuple(sorted((picked[p], dropped[p]) for p in picked.keys() & dropped.keys()))
+        object.__setattr__(self, "precedences", pairs)
+        self._check_windows()
         crane_ids = {c.id for c in self.cranes}
         for i, move in enumerate(self.moves):
             unknown = [c for c in move.cranes if c not in crane_ids]
@@ -701,6 +799,40 @@ class Instance:
                         f"{point[2]:g} m is above the cranes' travel height",
                     )
         object.__setattr__(self, "assumptions", tuple(self.assumptions))
+
+    def window(self, move_index: int) -> tuple[float, float | None]:
+        """``(release, due)`` of a move in seconds: its own, narrowed by the train it
+        unloads or loads (no earlier than the arrival, due by the departure)."""
+        move = self.moves[move_index]
+        release = move.release or 0.0
+        due = move.due
+        for place in (move.origin, move.destination):
+            train = self.terminal.train_at(place)
+            if train is not None:
+                release = max(release, train.arrival)
+                due = train.departure if due is None else min(due, train.departure)
+        return release, due
+
+    def train_of(self, move_index: int) -> str | None:
+        """The id of the train a move unloads or loads, if any."""
+        move = self.moves[move_index]
+        for place in (move.destination, move.origin):
+            train = self.terminal.train_at(place)
+            if train is not None:
+                return train.id
+        return None
+
+    def _check_windows(self) -> None:
+        if not self.terminal.trains:
+            return
+        for i, move in enumerate(self.moves):
+            release, due = self.window(i)
+            if due is not None and due < release:
+                raise ModelError(
+                    f"moves[{i}]",
+                    f"move {move.id} can start at {release:g} s at the earliest (its train "
+                    f"or truck) but is due at {due:g} s",
+                )
 
     def _check_rail_order(self) -> None:
         gap = self.terminal.safety_distance
@@ -764,7 +896,7 @@ class Instance:
 
     @property
     def has_release_times(self) -> bool:
-        return any(m.release is not None for m in self.moves)
+        return any(self.window(i)[0] > 0 for i in range(self.n_moves))
 
     def crane_can_serve(self, crane: Crane, move_index: int) -> bool:
         """Whether ``crane`` can lift this move's box at both of its ends."""
@@ -811,6 +943,7 @@ class InstanceBuilder:
         self.container_height = container_height
         self.assumptions: list[str] = []
         self._tracks: dict[str, tuple[float, float, list[Flatcar]]] = {}
+        self._trains: list[Train] = []
         self._lanes: list[Lane] = []
         self._blocks: list[Block] = []
         self._cranes: list[Crane] = []
@@ -820,11 +953,27 @@ class InstanceBuilder:
         self._tracks[track_id] = (y, deck_height, [])
 
     def add_flatcar(
-        self, track_id: str, flatcar_id: str, x: float, length: float, slots: dict[str, float]
+        self,
+        track_id: str,
+        flatcar_id: str,
+        x: float,
+        length: float,
+        slots: dict[str, float],
+        *,
+        train: str | None = None,
     ) -> Flatcar:
-        car = Flatcar(flatcar_id, x, length, tuple(Slot(k, v) for k, v in slots.items()))
+        if track_id not in self._tracks:
+            known = ", ".join(self._tracks) or "none yet"
+            raise ModelError("track", f"no track {track_id!r} (add_track first; known: {known})")
+        car = Flatcar(flatcar_id, x, length, tuple(Slot(k, v) for k, v in slots.items()), train)
         self._tracks[track_id][2].append(car)
         return car
+
+    def add_train(self, train_id: str, track_id: str, arrival: float, departure: float) -> Train:
+        """A train on a track; its wagons are added with ``add_flatcar(..., train=id)``."""
+        train = Train(train_id, track_id, arrival, departure)
+        self._trains.append(train)
+        return train
 
     def add_lane(self, lane_id: str, y: float, chassis_height: float = 1.5) -> Lane:
         lane = Lane(lane_id, y, chassis_height)
@@ -892,6 +1041,7 @@ class InstanceBuilder:
             blocks=tuple(self._blocks),
             container_height=self.container_height,
             safety_distance=self.safety_distance,
+            trains=tuple(self._trains),
         )
 
     def build(self) -> Instance:

@@ -1,69 +1,86 @@
-"""What solvers see: integer travel/service matrices, release and due times.
+"""What solvers see: integer travel and service times, release and due times.
 
-A :class:`Problem` is an asymmetric TSP per crane in integer time units.
-Node 0 is the crane's start; node ``i >= 1`` is move ``i - 1``. For crane
-``k``, ``travel[k, i, j]`` is the empty travel from where node ``i`` leaves the
-spreader (the crane's start, or move ``i - 1``'s drop) to move ``j - 1``'s
-pick, and ``service[k, j]`` the lock + loaded travel + unlock of move
-``j - 1``. The arc cost is ``travel + service``; returning to node 0 costs 0,
-so a closed tour on :meth:`Problem.cost` is the crane's open path from its
-fixed start.
+A :class:`Problem` is an asymmetric TSP per crane in integer time units. Node 0 is the
+crane's start; node ``i >= 1`` is move ``i - 1``. Empty travel from where node ``i``
+leaves the spreader (move ``i - 1``'s drop) to move ``j - 1``'s pick is
+``matrices[matrix_of[k], i, j]`` for crane ``k``; from the crane's start it is
+``start_travel[k, j]``. Cranes with the same motion share one matrix, so memory
+grows with the kinds of crane, not their number. ``service[k, j]`` is the lock,
+loaded travel and unlock of move ``j - 1``. The arc cost of :meth:`Problem.cost` is
+``travel + service``; returning to node 0 costs 0, so a closed tour on it is the
+crane's open path from its fixed start.
 
 Costs are integers in units of :attr:`Problem.unit` seconds (0.1 s for yard
-instances), rounded once here so every solver optimises the same numbers.
-TSPLIB instances (``closed=True``, ``unit=1``) carry the file's matrix as
-``travel`` and no service.
+instances), rounded once here so every solver optimises the same numbers. TSPLIB
+instances (``closed=True``, ``unit=1``) carry the file's matrix and no service.
+
+What a plan costs is :meth:`Problem.objective_value`: its components
+(:meth:`Problem.components`) weighed by the problem's :class:`~yardopt.objectives.Objective`.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
+from typing import Any
 
 import numpy as np
 
-from yardopt.errors import ModelError
+from yardopt.errors import ModelError, ScheduleError
 from yardopt.interference import Rails, Timing, schedule
-from yardopt.model import Instance, Move
+from yardopt.model import Crane, Instance, Move, Reach
 from yardopt.motion import empty_matrix, loaded_times, model_for
 from yardopt.motion.travel import TravelTimeModel
+from yardopt.objectives import TIMED, Cost, Objective
+from yardopt.objectives import objective as resolve_objective
 
 #: Seconds per integer cost unit for yard instances (deciseconds).
 TIME_UNIT = 0.1
 #: The "no due time" value in integer units.
 NO_DUE = np.iinfo(np.int64).max // 4
-#: Objectives a yard problem may ask for: makespan; empty travel; makespan plus
-#: ``waiting_weight`` x total truck waiting (sojourn, Guo et al. 2018); total truck
-#: waiting; total lateness past due times.
-OBJECTIVES = ("makespan", "empty_travel", "makespan_waiting", "truck_waiting", "lateness")
+#: Largest travel or service time (integer units) the int32 matrices hold.
+MAX_TRAVEL = np.iinfo(np.int32).max // 4
 
 Routes = tuple[tuple[int, ...], ...]
 
 
-def _frozen(array: np.ndarray) -> np.ndarray:
-    array = np.ascontiguousarray(array)
+def _frozen(array: np.ndarray, dtype: Any = None) -> np.ndarray:
+    array = np.ascontiguousarray(array, dtype=dtype)
     array.setflags(write=False)
     return array
 
 
 @dataclass(frozen=True, eq=False)
 class Problem:
-    """An integer routing problem: one asymmetric matrix per crane.
+    """An integer routing problem: one asymmetric matrix per kind of crane.
 
     Parameters
     ----------
-    travel
-        ``(K, N, N)`` empty-travel costs, ``N = n_moves + 1``; column 0 unused.
+    matrices
+        ``(M, N, N)`` empty-travel times between moves, ``N = n_moves + 1``; row and
+        column 0 unused (see :attr:`start_travel`).
+    matrix_of
+        ``(K,)`` which matrix each crane uses.
+    start_travel
+        ``(K, N)`` empty travel from each crane's start to each move's pick.
     service
         ``(K, N)`` lock + loaded travel + unlock per move; ``service[:, 0] == 0``.
     release, due
         ``(N,)`` earliest pick and latest drop per node (``NO_DUE`` for none).
     eligible
         ``(K, N)`` whether crane ``k`` may serve node ``j``.
+    objective
+        What a plan is judged by (:mod:`yardopt.objectives`).
     closed
         Whether the tour's return to node 0 is paid (TSPLIB); yard paths are open.
-    objective
-        One of :data:`OBJECTIVES` (or ``tour`` for a TSPLIB matrix).
+    truck_moves
+        ``(N,)`` 1 where a truck delivers the box (it waits until the pick), 2 where one
+        collects it (it waits until the drop), 0 otherwise.
+    truck_arrival
+        ``(N,)`` when the truck arrives, from which its waiting counts (by default the
+        release; later when the crane must also wait for a train).
     rails
         For cranes sharing the rails: start positions, safety distance, ranges.
         With rails, plans are timed interference-free (:mod:`yardopt.interference`).
@@ -74,18 +91,20 @@ class Problem:
     """
 
     name: str
-    travel: np.ndarray
+    matrices: np.ndarray
+    matrix_of: np.ndarray
+    start_travel: np.ndarray
     service: np.ndarray
     release: np.ndarray
     due: np.ndarray
     eligible: np.ndarray
+    objective: Objective
     closed: bool = False
-    objective: str = "makespan"
-    waiting_weight: float = 1.0
     unit: float = TIME_UNIT
     move_ids: tuple[str, ...] = ()
     crane_ids: tuple[str, ...] = ("crane",)
     truck_moves: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int8))
+    truck_arrival: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
     optimum: float | None = None
     rails: Rails | None = None
     pick_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -93,26 +112,40 @@ class Problem:
     precedence: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.int64))
 
     def __post_init__(self) -> None:
-        if self.travel.ndim != 3 or self.travel.shape[1] != self.travel.shape[2]:
-            raise ModelError("travel", f"must be (K, N, N), got {self.travel.shape}")
-        k, n, _ = self.travel.shape
+        matrices = np.asarray(self.matrices)
+        if matrices.ndim != 3 or matrices.shape[1] != matrices.shape[2]:
+            raise ModelError("travel", f"must be (M, N, N), got {matrices.shape}")
+        n = matrices.shape[1]
+        k = np.asarray(self.start_travel).shape[0] if np.ndim(self.start_travel) == 2 else -1
         if n < 2:
             raise ModelError("travel", "needs at least one move besides the start")
         for name, shape in (
+            ("matrix_of", (k,)),
+            ("start_travel", (k, n)),
             ("service", (k, n)),
             ("release", (n,)),
             ("due", (n,)),
             ("eligible", (k, n)),
         ):
-            if getattr(self, name).shape != shape:
-                raise ModelError(name, f"must have shape {shape}, got {getattr(self, name).shape}")
-        if self.objective not in (*OBJECTIVES, "tour"):
-            raise ModelError(
-                "objective",
-                f"unknown objective {self.objective!r} (one of {', '.join(OBJECTIVES)})",
-            )
-        if (self.travel < 0).any() or (self.service < 0).any():
-            raise ModelError("travel", "costs must be >= 0")
+            if np.shape(getattr(self, name)) != shape:
+                raise ModelError(
+                    name, f"must have shape {shape}, got {np.shape(getattr(self, name))}"
+                )
+        of = np.asarray(self.matrix_of, np.int64)
+        if (of < 0).any() or (of >= matrices.shape[0]).any():
+            raise ModelError("matrix_of", f"must index the {matrices.shape[0]} matrices")
+        if not isinstance(self.objective, Objective):
+            raise ModelError("objective", f"must be an Objective, got {self.objective!r}")
+        if "tour" in self.objective.uses and not self.closed:
+            raise ModelError("objective", "tour is the length of a closed tour (TSPLIB)")
+        for name in ("matrices", "start_travel", "service"):
+            values = np.asarray(getattr(self, name))
+            if values.size and (values.min() < 0 or values.max() > MAX_TRAVEL):
+                raise ModelError(
+                    "travel",
+                    f"{name}: times must lie in 0..{MAX_TRAVEL} units, got "
+                    f"{values.min()}..{values.max()}",
+                )
         pairs = np.asarray(self.precedence, np.int64).reshape(-1, 2)
         if pairs.size and (
             (pairs < 1).any() or (pairs >= n).any() or (pairs[:, 0] == pairs[:, 1]).any()
@@ -127,49 +160,103 @@ class Problem:
                 if value.shape != (n,):
                     raise ModelError(name, f"must have shape {(n,)} with rails")
                 object.__setattr__(self, name, _frozen(value))
-        truck = self.truck_moves if self.truck_moves.size else np.zeros(n, dtype=np.int8)
-        object.__setattr__(self, "truck_moves", _frozen(np.asarray(truck, np.int8)))
+        truck = self.truck_moves if np.size(self.truck_moves) else np.zeros(n, dtype=np.int8)
+        object.__setattr__(self, "truck_moves", _frozen(truck, np.int8))
+        arrival = self.truck_arrival if np.size(self.truck_arrival) else self.release
+        object.__setattr__(self, "truck_arrival", _frozen(arrival, np.int64))
         if not self.move_ids:
             object.__setattr__(self, "move_ids", tuple(str(i) for i in range(1, n)))
-        for name in ("travel", "service", "release", "due"):
-            object.__setattr__(self, name, _frozen(np.asarray(getattr(self, name), np.int64)))
-        object.__setattr__(self, "eligible", _frozen(np.asarray(self.eligible, bool)))
-        costs = [self.travel[c] + self.service[c][None, :] for c in range(k)]
-        for matrix in costs:
-            if not self.closed:
-                matrix[:, 0] = 0
-            np.fill_diagonal(matrix, 0)
-        object.__setattr__(self, "_costs", tuple(_frozen(m) for m in costs))
+        if len(self.move_ids) != n - 1:
+            raise ModelError("move_ids", f"needs {n - 1} ids, got {len(self.move_ids)}")
+        # row 0 of a matrix is unused (each crane's start row is start_travel); column 0
+        # is the return to node 0, paid only by closed tours
+        matrices = np.array(matrices, np.int32)
+        starts = np.array(self.start_travel, np.int32)
+        starts[:, 0] = 0
+        object.__setattr__(self, "matrices", _frozen(matrices))
+        object.__setattr__(self, "start_travel", _frozen(starts))
+        object.__setattr__(self, "matrix_of", _frozen(of))
+        for name in ("service", "release", "due"):
+            object.__setattr__(self, name, _frozen(getattr(self, name), np.int64))
+        object.__setattr__(self, "eligible", _frozen(self.eligible, bool))
+        object.__setattr__(self, "_costs", {})
 
     # ------------------------------------------------------------------ sizes
     @property
     def n_moves(self) -> int:
-        return self.travel.shape[1] - 1
+        return int(self.matrices.shape[1] - 1)
 
     @property
     def n_nodes(self) -> int:
-        return self.travel.shape[1]
+        return int(self.matrices.shape[1])
 
     @property
     def n_cranes(self) -> int:
-        return self.travel.shape[0]
+        return int(self.start_travel.shape[0])
 
     @property
     def has_release_times(self) -> bool:
         return bool((self.release[1:] > 0).any())
 
     @property
-    def interference(self) -> bool:
-        """Whether plans are timed with cranes sharing the rails (and precedences)."""
-        return self.rails is not None
-
-    @property
     def has_due_times(self) -> bool:
         return bool((self.due[1:] < NO_DUE).any())
 
+    @property
+    def interference(self) -> bool:
+        """Whether plans are timed on rails (several cranes, or precedences)."""
+        return self.rails is not None
+
+    @property
+    def timed(self) -> bool:
+        """Whether the objective depends on when moves happen (releases matter)."""
+        return self.objective.timed
+
+    def move_label(self, node: int) -> str:
+        """The move id of a node (for messages)."""
+        return self.move_ids[node - 1] if 1 <= node < self.n_nodes else f"node {node}"
+
+    # ------------------------------------------------------------- matrices
+    def travel_row(self, crane: int, node: int) -> np.ndarray:
+        """``(N,)`` empty travel of crane ``crane`` from node ``node`` to every node."""
+        if node == 0:
+            return self.start_travel[crane]
+        return self.matrices[self.matrix_of[crane], node]
+
+    def travel_matrix(self, crane: int = 0) -> np.ndarray:
+        """``(N, N)`` empty travel of one crane, its start in row 0 (a new int64 array)."""
+        matrix = self.matrices[self.matrix_of[crane]].astype(np.int64)
+        matrix[0] = self.start_travel[crane]
+        return matrix
+
+    @property
+    def travel(self) -> np.ndarray:
+        """``(K, N, N)`` empty travel of every crane (a new array: small problems only)."""
+        return np.stack([self.travel_matrix(k) for k in range(self.n_cranes)])
+
+    def arc_travel(self, crane: int, route: Sequence[int]) -> np.ndarray:
+        """Empty travel before each move of ``route`` (from the crane's start on)."""
+        nodes = np.asarray(route, np.int64)
+        if nodes.size == 0:
+            return np.zeros(0, np.int64)
+        out = np.empty(nodes.size, np.int64)
+        out[0] = self.start_travel[crane, nodes[0]]
+        out[1:] = self.matrices[self.matrix_of[crane], nodes[:-1], nodes[1:]]
+        return out
+
     def cost(self, crane: int = 0) -> np.ndarray:
-        """``(N, N)`` arc costs ``travel + service`` (return to node 0 free unless closed)."""
-        return self._costs[crane]  # type: ignore[attr-defined]
+        """``(N, N)`` arc costs ``travel + service`` (return to node 0 free unless closed).
+
+        Built on first use and kept (one ``N x N`` array per crane asked for).
+        """
+        costs: dict[int, np.ndarray] = self._costs  # type: ignore[attr-defined]
+        if crane not in costs:
+            matrix = self.travel_matrix(crane) + self.service[crane][None, :]
+            if not self.closed:
+                matrix[:, 0] = 0
+            np.fill_diagonal(matrix, 0)
+            costs[crane] = _frozen(matrix)
+        return costs[crane]
 
     # ------------------------------------------------------------- evaluation
     def check_routes(self, routes: Sequence[Sequence[int]]) -> Routes:
@@ -177,43 +264,37 @@ class Problem:
 
         Raises
         ------
-        ValueError
-            If a node is missing, repeated, out of range or not eligible.
+        ScheduleError
+            If a move is missing, repeated, out of range or not eligible, or a crane's
+            own order breaks a precedence (without rails, where nothing else would wait).
         """
         if len(routes) != self.n_cranes:
-            raise ValueError(f"expected {self.n_cranes} route(s), got {len(routes)}")
+            raise ScheduleError(f"expected {self.n_cranes} route(s), got {len(routes)}")
         seen = np.zeros(self.n_nodes, dtype=np.int64)
         for k, route in enumerate(routes):
-            nodes = np.asarray(route, dtype=np.int64)
+            try:
+                nodes = np.asarray(route, dtype=np.int64).reshape(-1)
+            except (TypeError, ValueError):
+                raise ScheduleError(f"route {k} must be a sequence of move numbers") from None
             if nodes.size and (nodes.min() < 1 or nodes.max() >= self.n_nodes):
-                raise ValueError(f"route {k} has a node outside 1..{self.n_moves}")
+                raise ScheduleError(f"route {k} has a node outside 1..{self.n_moves}")
             if nodes.size and not self.eligible[k, nodes].all():
-                raise ValueError(f"route {k} serves a move its crane cannot reach")
+                bad = int(nodes[~self.eligible[k, nodes]][0])
+                raise ScheduleError(
+                    f"crane {self.crane_ids[k]} cannot serve move {self.move_label(bad)}"
+                )
             np.add.at(seen, nodes, 1)
         if (seen[1:] != 1).any():
             bad = int(np.flatnonzero(seen[1:] != 1)[0]) + 1
-            raise ValueError(f"node {bad} appears {seen[bad]} times")
+            raise ScheduleError(f"move {self.move_label(bad)} appears {seen[bad]} times")
         return tuple(tuple(int(v) for v in r) for r in routes)
 
     def timeline(self, route: Sequence[int], crane: int = 0) -> tuple[np.ndarray, np.ndarray]:
-        """Pick start and end time (integer units) of each node on one crane's route."""
-        travel, service, release = self.travel[crane], self.service[crane], self.release
-        picks = np.empty(len(route), dtype=np.int64)
-        ends = np.empty(len(route), dtype=np.int64)
-        prev, clock = 0, 0
-        for pos, node in enumerate(route):
-            pick = max(clock + int(travel[prev, node]), int(release[node]))
-            clock = pick + int(service[node])
-            picks[pos], ends[pos], prev = pick, clock, node
-        return picks, ends
+        """Pick and end time (integer units) of each node on one crane's route, alone."""
+        from yardopt.interference_kernels import route_times
 
-    def truck_waiting(self, route: Sequence[int], picks: np.ndarray, ends: np.ndarray) -> int:
-        """Total truck waiting on a route: arrival to pick (delivering truck) or to
-        drop (collecting truck), for moves with a truck at one end."""
         nodes = np.asarray(route, np.int64)
-        kind = self.truck_moves[nodes]
-        release = self.release[nodes]
-        return int((picks - release)[kind == 1].sum() + (ends - release)[kind == 2].sum())
+        return route_times(self.arc_travel(crane, nodes), self.service[crane], self.release, nodes)
 
     def interference_timing(
         self,
@@ -228,15 +309,10 @@ class Problem:
         """
         if self.rails is None:
             raise ModelError("rails", "this problem has no rails to time cranes on")
-        travel, service = [], []
-        for k, route in enumerate(routes):
-            nodes = np.asarray([0, *route], np.int64)
-            travel.append(self.travel[k][nodes[:-1], nodes[1:]])
-            service.append(self.service[k][nodes[1:]])
         return schedule(
             routes,
-            arc_travel=travel,
-            arc_service=service,
+            arc_travel=[self.arc_travel(k, r) for k, r in enumerate(routes)],
+            arc_service=[self.service[k][np.asarray(r, np.int64)] for k, r in enumerate(routes)],
             release=self.release,
             precedence=self.precedence,
             pick_x=self.pick_x,
@@ -246,64 +322,103 @@ class Problem:
             realise=realise,
         )
 
-    def score(self, makespan: float, waiting: float, lateness: float) -> float:
-        """The objective from its three timed ingredients (integer units)."""
-        if self.objective == "makespan_waiting":
-            return makespan + self.waiting_weight * waiting
-        if self.objective == "truck_waiting":
-            return waiting
-        if self.objective == "lateness":
-            return lateness
-        return makespan
+    def times(
+        self, routes: Sequence[Sequence[int]], order: Sequence[int] | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """``(N,)`` start (pick) and end of every node under the problem's timing."""
+        if self.interference:
+            timing = self.interference_timing(routes, order, realise=False)
+            return timing.start, timing.end
+        start = np.zeros(self.n_nodes, np.int64)
+        end = np.zeros(self.n_nodes, np.int64)
+        for k, route in enumerate(routes):
+            if len(route):
+                nodes = np.asarray(route, np.int64)
+                start[nodes], end[nodes] = self.timeline(nodes, k)
+        return start, end
 
-    def timed_value(self, start: np.ndarray, end: np.ndarray) -> float:
-        """The objective of per-node start/end times (every node 1..n served)."""
+    def timed_components(self, start: np.ndarray, end: np.ndarray) -> dict[str, float]:
+        """Lateness, truck waiting and makespan of per-node start/end times."""
         nodes = np.arange(1, self.n_nodes)
         kind = self.truck_moves[nodes]
-        release = self.release[nodes]
-        waiting = float(
-            (start[nodes] - release)[kind == 1].sum() + (end[nodes] - release)[kind == 2].sum()
-        )
-        late = float(np.maximum(end[nodes] - self.due[nodes], 0).sum())
-        return self.score(float(end[nodes].max()), waiting, late)
+        arrival = self.truck_arrival[nodes]
+        waiting = (start[nodes] - arrival)[kind == 1].sum() + (end[nodes] - arrival)[
+            kind == 2
+        ].sum()
+        late = np.maximum(end[nodes] - self.due[nodes], 0).sum()
+        return {
+            "lateness": float(late),
+            "truck_waiting": float(waiting),
+            "makespan": float(end[nodes].max()),
+        }
+
+    def components(
+        self, routes: Sequence[Sequence[int]], order: Sequence[int] | None = None
+    ) -> dict[str, float]:
+        """Every component the objective uses, in integer units (``check_routes`` first).
+
+        With rails, the routes are timed interference-free, dispatched in ``order`` if
+        given (see :meth:`interference_timing`).
+        """
+        uses = self.objective.uses
+        out: dict[str, float] = {}
+        if "empty_travel" in uses:
+            out["empty_travel"] = float(
+                sum(int(self.arc_travel(k, r).sum()) for k, r in enumerate(routes))
+            )
+        if "tour" in uses:
+            total = 0
+            for k, route in enumerate(routes):
+                nodes = np.asarray([0, *route, 0], np.int64)
+                total += int(self.cost(k)[nodes[:-1], nodes[1:]].sum())
+            out["tour"] = float(total)
+        if uses & TIMED:
+            out.update(self.timed_components(*self.times(routes, order)))
+        return out
 
     def objective_value(
         self, routes: Sequence[Sequence[int]], order: Sequence[int] | None = None
-    ) -> int | float:
-        """The objective of complete routes, in integer units (``check_routes`` first).
+    ) -> Cost:
+        """The cost of complete routes, one value per objective level (integer units)."""
+        return self.objective.evaluate(self.components(routes, order))
 
-        With rails, the routes are timed interference-free, dispatched in ``order``
-        if given (see :meth:`interference_timing`).
-        """
-        if self.interference and self.objective != "empty_travel":
-            timing = self.interference_timing(routes, order)
-            value = self.timed_value(timing.start, timing.end)
-            return int(value) if float(value).is_integer() else value
-        if self.objective == "tour" or self.objective == "empty_travel":
-            total = 0
-            for k, route in enumerate(routes):
-                nodes = np.asarray([0, *route] + ([0] if self.closed else []), np.int64)
-                if self.objective == "tour":
-                    total += int(self.cost(k)[nodes[:-1], nodes[1:]].sum())
-                else:
-                    total += int(self.travel[k][nodes[:-1], nodes[1:]].sum())
-            return total
-        makespan, waiting, late = 0, 0, 0
-        for k, route in enumerate(routes):
-            if not route:
-                continue
-            if not self.has_release_times and self.objective == "makespan":
-                nodes = np.asarray([0, *route], np.int64)
-                makespan = max(makespan, int(self.cost(k)[nodes[:-1], nodes[1:]].sum()))
-                continue
-            picks, ends = self.timeline(route, k)
-            makespan = max(makespan, int(ends[-1]))
-            waiting += self.truck_waiting(route, picks, ends)
-            late += int(np.maximum(ends - self.due[np.asarray(route, np.int64)], 0).sum())
-        value = self.score(makespan, waiting, late)
-        return int(value) if float(value).is_integer() else value
+    def with_objective(self, objective: Objective | str) -> Problem:
+        """The same problem judged by another objective."""
+        return dataclasses.replace(self, objective=resolve_objective(objective))
+
+    @cached_property
+    def predecessors(self) -> tuple[np.ndarray, np.ndarray]:
+        """Predecessors of every node in CSR form (``ptr``, ``idx``)."""
+        from yardopt.interference import precedence_csr
+
+        return precedence_csr(self.n_nodes, self.precedence)
 
     # ------------------------------------------------------------ construction
+    @classmethod
+    def from_travel(cls, travel: np.ndarray, **fields: Any) -> Problem:
+        """A problem from full ``(K, N, N)`` travel matrices (row 0: each crane's start).
+
+        Cranes whose matrices agree outside row 0 share one.
+        """
+        travel = np.asarray(travel)
+        if travel.ndim != 3 or travel.shape[1] != travel.shape[2]:
+            raise ModelError("travel", f"must be (K, N, N), got {travel.shape}")
+        kinds: list[np.ndarray] = []
+        of = []
+        for k in range(travel.shape[0]):
+            body = travel[k, 1:, 1:]
+            match = next((i for i, m in enumerate(kinds) if np.array_equal(m[1:, 1:], body)), None)
+            if match is None:
+                kinds.append(travel[k])
+                match = len(kinds) - 1
+            of.append(match)
+        return cls(
+            matrices=np.stack(kinds),
+            matrix_of=np.array(of, np.int64),
+            start_travel=travel[:, 0, :],
+            **fields,
+        )
+
     @classmethod
     def from_matrix(
         cls,
@@ -323,16 +438,22 @@ class Problem:
                 raise ModelError("matrix", "must hold integers")
         travel = np.asarray(np.rint(matrix), np.int64).copy()
         np.fill_diagonal(travel, 0)
+        if travel.size and (travel.min() < 0 or travel.max() > MAX_TRAVEL):
+            raise ModelError("matrix", f"weights must lie in 0..{MAX_TRAVEL}")
         n = travel.shape[0]
+        if not closed:
+            raise ModelError("closed", "a bare matrix is a closed tour")
         return cls(
             name=name,
-            travel=travel[None],
+            matrices=travel[None],
+            matrix_of=np.zeros(1, np.int64),
+            start_travel=travel[None, 0, :],
             service=np.zeros((1, n), np.int64),
             release=np.zeros(n, np.int64),
             due=np.full(n, NO_DUE, np.int64),
             eligible=np.ones((1, n), bool),
-            closed=closed,
-            objective="tour",
+            objective=resolve_objective("tour"),
+            closed=True,
             unit=unit,
             optimum=optimum,
         )
@@ -351,10 +472,19 @@ def to_units(seconds: np.ndarray | float, unit: float = TIME_UNIT) -> np.ndarray
     return np.asarray(np.rint(np.asarray(seconds, dtype=float) / unit), dtype=np.int64)
 
 
+#: The reach every crane's motion key shares (travel times do not depend on it).
+_SHARED_REACH = Reach(0.0, 1.0, 0.0, 1.0)
+
+
+def _motion_key(crane: Crane) -> Crane:
+    """What a crane's travel times depend on: everything but its name, start and reach."""
+    return dataclasses.replace(crane, id="-", start=(0.0, 0.0, 0.0), reach=_SHARED_REACH)
+
+
 def build_problem(
     instance: Instance,
     *,
-    objective: str = "makespan",
+    objective: str | Objective | None = None,
     waiting_weight: float = 1.0,
     models: Sequence[TravelTimeModel] | None = None,
 ) -> Problem:
@@ -362,77 +492,113 @@ def build_problem(
 
     Parameters
     ----------
+    objective
+        A name or text (:func:`yardopt.objectives.parse_objective`); by default
+        ``terminal`` (no train late, then truck waiting, empty travel, makespan).
     models
         One travel-time model per crane; by default each crane's ``motion`` field
         picks it (:func:`yardopt.motion.model_for`).
     """
-    if objective not in OBJECTIVES:
-        raise ModelError(
-            "objective", f"unknown objective {objective!r} (one of {', '.join(OBJECTIVES)})"
-        )
+    chosen = resolve_objective(objective, default="terminal", waiting_weight=waiting_weight)
     cranes = instance.cranes
     models = list(models) if models is not None else [model_for(c) for c in cranes]
     n = instance.n_moves
-    travel = np.zeros((len(cranes), n + 1, n + 1), np.int64)
+    kinds: dict[tuple[Any, ...], int] = {}
+    matrices: list[np.ndarray] = []
+    matrix_of = np.zeros(len(cranes), np.int64)
+    start_travel = np.zeros((len(cranes), n + 1), np.int64)
     service = np.zeros((len(cranes), n + 1), np.int64)
     for k, (crane, model) in enumerate(zip(cranes, models, strict=True)):
-        origins = np.vstack([instance.crane_starts[k][None, :], instance.drops])
-        travel[k, :, 1:] = to_units(empty_matrix(model, crane, origins, instance.picks))
+        key = (_motion_key(crane), id(model))
+        if key not in kinds:
+            kinds[key] = len(matrices)
+            block = np.zeros((n + 1, n + 1), np.int32)
+            block[1:, 1:] = _travel_rows(model, crane, instance.drops, instance.picks)
+            matrices.append(block)
+        matrix_of[k] = kinds[key]
+        start_travel[k, 1:] = to_units(
+            empty_matrix(model, crane, instance.crane_starts[k][None, :], instance.picks)[0]
+        )
         handling = crane.lock_time + crane.unlock_time
         service[k, 1:] = to_units(
             loaded_times(model, crane, instance.picks, instance.drops) + handling
         )
     release = np.zeros(n + 1, np.int64)
     due = np.full(n + 1, NO_DUE, np.int64)
+    arrival = np.zeros(n + 1, np.int64)
     for i, move in enumerate(instance.moves, start=1):
-        if move.release is not None:
-            release[i] = to_units(move.release)
-        if move.due is not None:
-            due[i] = to_units(move.due)
+        window = instance.window(i - 1)
+        release[i] = to_units(window[0])
+        arrival[i] = to_units(move.release if move.release is not None else window[0])
+        if window[1] is not None:
+            due[i] = to_units(window[1])
     eligible = np.ones((len(cranes), n + 1), bool)
     for k, crane in enumerate(cranes):
         eligible[k, 1:] = [instance.crane_can_serve(crane, i) for i in range(n)]
     trucks = np.array([0] + [truck_role(m) for m in instance.moves], np.int8)
+    precedence = np.asarray(instance.precedences, np.int64).reshape(-1, 2) + 1
     rails, pick_x, drop_x = None, np.zeros(0), np.zeros(0)
-    if len(cranes) > 1:
+    if len(cranes) > 1 or precedence.size:
         rails = instance_rails(instance)
         pick_x = np.concatenate([[0.0], instance.picks[:, 0]])
         drop_x = np.concatenate([[0.0], instance.drops[:, 0]])
-        body = np.minimum(pick_x, drop_x), np.maximum(pick_x, drop_x)
+        low, high = np.minimum(pick_x, drop_x), np.maximum(pick_x, drop_x)
         for k in range(len(cranes)):
-            eligible[k, 1:] &= [rails.can_hold(k, body[0][j], body[1][j]) for j in range(1, n + 1)]
-        orphans = np.flatnonzero(~eligible[:, 1:].any(axis=0))
-        if orphans.size:
-            raise ModelError(
-                f"moves[{orphans[0]}]",
-                "no crane can serve it and leave room for the cranes beside it",
-            )
+            eligible[k, 1:] &= [rails.can_hold(k, low[j], high[j]) for j in range(1, n + 1)]
+    orphans = np.flatnonzero(~eligible[:, 1:].any(axis=0))
+    if orphans.size:
+        raise ModelError(
+            f"moves[{orphans[0]}]",
+            f"no crane can serve move {instance.moves[orphans[0]].id} and leave room for "
+            "the cranes beside it",
+        )
     return Problem(
         name=instance.name,
-        travel=travel,
+        matrices=np.stack(matrices),
+        matrix_of=matrix_of,
+        start_travel=start_travel,
         service=service,
         release=release,
         due=due,
         eligible=eligible,
+        objective=chosen,
         closed=False,
-        objective=objective,
-        waiting_weight=waiting_weight,
         unit=TIME_UNIT,
         move_ids=tuple(m.id for m in instance.moves),
         crane_ids=tuple(c.id for c in cranes),
         truck_moves=trucks,
+        truck_arrival=arrival,
         optimum=instance.best_known / TIME_UNIT if instance.best_known else None,
         rails=rails,
         pick_x=pick_x,
         drop_x=drop_x,
+        precedence=precedence,
     )
 
 
+#: Rows of the travel matrix built at once (bounds the temporaries of big instances).
+ROW_BLOCK = 512
+
+
+def _travel_rows(
+    model: TravelTimeModel, crane: Crane, drops: np.ndarray, picks: np.ndarray
+) -> np.ndarray:
+    """``(n, n)`` empty travel (integer units) from every drop to every pick, by blocks
+    of rows so the model's float temporaries stay small at thousands of moves."""
+    n = drops.shape[0]
+    out = np.empty((n, n), np.int32)
+    for lo in range(0, n, ROW_BLOCK):
+        hi = min(n, lo + ROW_BLOCK)
+        out[lo:hi] = to_units(empty_matrix(model, crane, drops[lo:hi], picks))
+    return out
+
+
 def instance_rails(instance: Instance, unit: float = TIME_UNIT) -> Rails:
-    """The rails of a multi-crane instance, speeds in metres per time unit.
+    """The rails of an instance, speeds in metres per time unit.
 
     Clearance moves (a crane making room) are timed at the slowest crane's top
-    gantry speed.
+    gantry speed. One crane gets rails too when moves wait for each other
+    (precedences), so the same timing applies.
     """
     cranes = instance.cranes
     return Rails(

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import pandas as pd
+
+from yardopt.objectives import Cost, lexicographic_gap
 
 #: Solution status: ``optimal`` (proven), ``feasible`` (found, not proven),
 #: ``infeasible`` (proven none exists), ``no_solution`` (none found in the time given).
@@ -24,14 +27,20 @@ class Result:
     routes
         One tuple per crane of 1-based problem nodes (node ``i`` is move ``i - 1``).
     cost
-        The solver's objective in the problem's integer units.
+        The plan's value under the objective, one number per level (compared
+        lexicographically), in the problem's integer units (:attr:`unit` seconds).
     bound
-        Best known lower bound on ``cost`` (integer units), if any.
+        A lower bound per level (integer units), if any: no plan is lexicographically
+        below it.
     history
-        ``(seconds, iteration, best cost)`` at each improvement.
+        ``(seconds, iteration, best cost)`` at each improvement; seconds count from the
+        call to :func:`yardopt.solve`.
     objective, kpis, schedule
-        Filled by :func:`yardopt.solve` from the independent evaluator
-        (seconds); ``None`` for bare-matrix problems such as TSPLIB files.
+        Filled by :func:`yardopt.solve` from the independent evaluator (seconds);
+        ``None`` for bare-matrix problems such as TSPLIB files.
+    components, component_bounds, bound_methods
+        Each plan component the objective uses (seconds), its lower bound, and which
+        bound gave it.
     order
         With several cranes on the rails: the order the moves were dispatched in
         (1-based nodes), which with ``routes`` fixes the timing.
@@ -42,24 +51,28 @@ class Result:
     solver: str
     problem: str
     routes: tuple[tuple[int, ...], ...]
-    cost: float
+    cost: Cost
     status: Status
     stop_reason: StopReason = "completed"
     message: str = ""
     runtime: float = 0.0
     iterations: int = 0
     seed: int | None = None
-    history: tuple[tuple[float, int, float], ...] = ()
-    bound: float | None = None
+    history: tuple[tuple[float, int, Cost], ...] = ()
+    bound: Cost | None = None
     unit: float = 1.0
     move_ids: tuple[str, ...] = ()
     crane_ids: tuple[str, ...] = ()
-    objective: float | None = None
+    objective: Cost | None = None
     objective_name: str = "tour"
     kpis: Mapping[str, float] | None = None
     schedule: pd.DataFrame | None = field(default=None, compare=False, repr=False)
     order: tuple[int, ...] | None = None
     trajectories: pd.DataFrame | None = field(default=None, compare=False, repr=False)
+    components: Mapping[str, float] = field(default_factory=dict)
+    component_bounds: Mapping[str, float] = field(default_factory=dict)
+    bound_methods: Mapping[str, str] = field(default_factory=dict)
+    time_to_best: float | None = None
 
     @property
     def sequences(self) -> dict[str, list[str]]:
@@ -72,19 +85,42 @@ class Result:
         }
 
     @property
+    def levels(self) -> tuple[str, ...]:
+        """The objective's level names, most important first."""
+        return self.cost.names
+
+    @property
     def gap(self) -> float | None:
-        """Relative gap ``(cost - bound) / bound`` when a bound is known."""
-        if self.bound is None or self.bound <= 0:
+        """Relative gap to the bound on the first level whose bound is not met (0 when
+        every level meets its bound, ``inf`` where that bound is 0); ``None`` without a
+        bound."""
+        if self.bound is None:
             return None
-        return max(0.0, (self.cost - self.bound) / self.bound)
+        return lexicographic_gap(self.cost, self.bound)
+
+    def component_gap(self, component: str) -> float | None:
+        """``(value - bound) / bound`` of one component (``inf`` over a zero bound)."""
+        value, low = self.components.get(component), self.component_bounds.get(component)
+        if value is None or low is None:
+            return None
+        if value <= low + 1e-9 * max(1.0, abs(low)):
+            return 0.0
+        return (value - low) / low if low > 0 else math.inf
 
     @property
     def convergence(self) -> pd.DataFrame:
-        """The history as a DataFrame with columns time, iteration, best."""
-        return pd.DataFrame(list(self.history), columns=["time", "iteration", "best"])
+        """The history as a DataFrame: time, iteration, best (the first level) and one
+        column per level."""
+        rows = []
+        for t, iteration, cost in self.history:
+            row: dict[str, Any] = {"time": t, "iteration": iteration, "best": cost[0]}
+            row.update(zip(cost.names, cost, strict=False))
+            rows.append(row)
+        columns = ["time", "iteration", "best", *self.cost.names]
+        return pd.DataFrame(rows, columns=list(dict.fromkeys(columns)))
 
     def summary(self) -> str:
-        """A readable block: solver, status, objective, KPIs."""
+        """A readable block: solver, status, objective per level with bounds, KPIs."""
         lines = [
             f"{self.problem}: solver {self.solver}, status {self.status} "
             f"({self.stop_reason}), {self.runtime:.2f} s, {self.iterations} iterations"
@@ -93,25 +129,26 @@ class Result:
         if self.message:
             lines.append(f"  {self.message}")
         seconds = self.unit != 1.0  # yard problems count 0.1 s; GCSPET its own time units
-        if self.objective is not None:
-            unit = " s" if seconds else " time units"
-            lines.append(f"  objective ({self.objective_name}): {self.objective:.1f}{unit}")
-        else:
-            lines.append(f"  cost: {self.cost:g}")
-        if self.bound is not None:
-            gap = self.gap
-            lines.append(
-                f"  lower bound: {self.bound * self.unit:g}"
-                + (f", gap {100 * gap:.2f} %" if gap is not None else "")
-            )
+        unit = " s" if seconds else ""
+        shown = self.cost.scaled(self.unit)
+        lines.append(f"  objective: {self.objective_name}")
+        bound = self.bound.scaled(self.unit) if self.bound is not None else None
+        for i, (name, value) in enumerate(zip(shown.names, shown, strict=True)):
+            text = f"    {name:<24} {value:>14,.1f}{unit}"
+            if bound is not None:
+                low = bound[i]
+                gap = lexicographic_gap((value,), (low,))
+                text += f"   bound {low:,.1f}{unit}" + (
+                    "" if gap is None else f", gap {_percent(gap)}"
+                )
+            lines.append(text)
         if self.kpis:
-            from yardopt.evaluate import KPI_UNITS
+            from yardopt.evaluate import KPI_UNITS, is_count
 
             for key, value in self.kpis.items():
-                if key == "objective":
-                    continue
-                unit = KPI_UNITS.get(key, "") if seconds else ""
-                lines.append(f"  {key:<20} {value:>12.1f} {unit}".rstrip())
+                unit_k = KPI_UNITS.get(key, "") if seconds else ""
+                shown_v = f"{round(value):>12,}" if is_count(key) else f"{value:>12,.1f}"
+                lines.append(f"  {key:<24} {shown_v} {unit_k}".rstrip())
         return "\n".join(lines)
 
     def to_dict(self) -> dict[str, Any]:
@@ -123,20 +160,35 @@ class Result:
             "stop_reason": self.stop_reason,
             "message": self.message,
             "objective_name": self.objective_name,
-            "objective": self.objective,
-            "cost": self.cost,
+            "levels": list(self.cost.names),
+            "objective": None if self.objective is None else list(self.objective),
+            "cost": list(self.cost),
             "unit": self.unit,
-            "bound": self.bound,
-            "gap": self.gap,
+            "bound": None if self.bound is None else list(self.bound),
+            "gap": _json_number(self.gap),
+            "components": dict(self.components),
+            "component_bounds": dict(self.component_bounds),
+            "bound_methods": dict(self.bound_methods),
             "runtime": self.runtime,
+            "time_to_best": self.time_to_best,
             "iterations": self.iterations,
             "seed": self.seed,
             "sequences": self.sequences,
             "kpis": dict(self.kpis) if self.kpis else None,
-            "history": [list(h) for h in self.history],
+            "history": [[t, i, list(c)] for t, i, c in self.history],
         }
         for name in ("schedule", "trajectories"):
             frame = getattr(self, name)
             if frame is not None:
                 out[name] = frame.astype(object).where(frame.notna(), None).to_dict("records")
         return out
+
+
+def _percent(gap: float) -> str:
+    return "unbounded" if math.isinf(gap) else f"{100 * gap:.2f} %"
+
+
+def _json_number(value: float | None) -> float | str | None:
+    if value is not None and math.isinf(value):
+        return "inf"
+    return value

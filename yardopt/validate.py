@@ -82,11 +82,37 @@ def schedule_problems(
                 "several cranes share the rails: checking needs their trajectories"
             )
         problems += _rail_problems(instance, schedule, trajectories, tolerance)
+    problems += _precedence_problems(instance, schedule, tolerance)
     models = list(models) if models is not None else [model_for(c) for c in instance.cranes]
     for crane_id, rows in schedule.groupby(schedule["crane"].astype(str), sort=False):
         problems += _check_crane(
             instance, cranes[crane_id], rows, models[cranes[crane_id]], tolerance
         )
+    return problems
+
+
+def _precedence_problems(instance: Instance, schedule: pd.DataFrame, tol: float) -> list[str]:
+    """A place emptied by one move and filled by another: the first ends before the
+    second picks (re-derived here from the places, not taken from the instance)."""
+    picks: dict[str, str] = {}
+    drops: dict[str, str] = {}
+    for m in instance.moves:
+        if m.origin.kind != "lane":
+            picks[m.origin.label] = m.id
+        if m.destination.kind != "lane":
+            drops[m.destination.label] = m.id
+    rows = schedule.set_index(schedule["move"].astype(str))
+    problems = []
+    for place, first in picks.items():
+        second = drops.get(place)
+        if second is None:
+            continue
+        ends, starts = float(rows.loc[first, "end"]), float(rows.loc[second, "pick"])
+        if starts < ends - tol:
+            problems.append(
+                f"move {second} starts at {starts:.3f} s, before move {first}, which empties "
+                f"{place} for it, ends at {ends:.3f} s"
+            )
     return problems
 
 
@@ -132,9 +158,10 @@ def _check_crane(
             problems.append(
                 f"{tag}: picks at {row.pick:.3f} s before arriving at {row.arrive:.3f} s"
             )
-        if move.release is not None and row.pick < move.release - tol:
+        release = instance.window(i)[0]
+        if row.pick < release - tol:
             problems.append(
-                f"{tag}: picks at {row.pick:.3f} s, before its release at {move.release:.3f} s"
+                f"{tag}: picks at {row.pick:.3f} s, before its release at {release:.3f} s"
             )
         need_loaded = float(model.duration(crane, np.array(pick), np.array(drop), loaded=True))
         if row.drop - row.pick < crane.lock_time + need_loaded - tol:
@@ -159,7 +186,8 @@ def _rail_problems(
     for m in instance.moves:
         pick = instance.terminal.locate(m.origin)
         drop = instance.terminal.locate(m.destination)
-        moves.append((m.id, float(pick[0]), float(drop[0]), float(m.release or 0.0)))
+        release = instance.window(instance.move_index(m.id))[0]
+        moves.append((m.id, float(pick[0]), float(drop[0]), float(release)))
     jobs = pd.DataFrame(moves, columns=["job", "pick_x", "drop_x", "release"])
     planned = schedule.set_index(schedule["move"].astype(str))
     jobs["start"] = [float(planned.loc[j, "pick"]) for j in jobs["job"]]

@@ -32,6 +32,8 @@ import numpy as np
 from yardopt.errors import ModelError
 from yardopt.interference import Rails
 from yardopt.io.atomic import atomic_write
+from yardopt.objectives import Objective
+from yardopt.objectives import objective as resolve_objective
 from yardopt.problem import NO_DUE, Problem
 
 #: Number of instance lines after the two counts (without / with the ids line).
@@ -112,11 +114,16 @@ class GcspetInstance:
                     pairs.append((i, j))
         return np.array(pairs, np.int64).reshape(-1, 2)
 
-    def problem(self, objective: str = "makespan_waiting", waiting_weight: float = 1.0) -> Problem:
+    def problem(
+        self, objective: str | Objective | None = None, waiting_weight: float = 1.0
+    ) -> Problem:
         """The routing problem: node ``c + 1`` is column ``c``; unit time per bay.
 
         The default objective is Guo et al.'s: makespan plus total truck sojourn.
         """
+        chosen = resolve_objective(
+            objective, default="makespan_waiting", waiting_weight=waiting_weight
+        )
         k, n = self.n_cranes, self.n_jobs
         pos = np.concatenate([[0.0], self.positions.astype(float)])
         travel = np.zeros((k, n + 1, n + 1), np.int64)
@@ -138,15 +145,14 @@ class GcspetInstance:
         eligible = np.ones((k, n + 1), bool)
         for c in range(k):
             eligible[c, 1:] = (pos[1:] >= rails.low[c] - 1e-9) & (pos[1:] <= rails.high[c] + 1e-9)
-        return Problem(
+        return Problem.from_travel(
+            travel,
             name=self.name,
-            travel=travel,
             service=service,
             release=np.concatenate([[0], self.arrival]).astype(np.int64),
             due=np.full(n + 1, NO_DUE, np.int64),
             eligible=eligible,
-            objective=objective,
-            waiting_weight=waiting_weight,
+            objective=chosen,
             unit=1.0,
             move_ids=tuple(str(i) for i in self.ids),
             crane_ids=tuple(str(c) for c in self.crane_ids),

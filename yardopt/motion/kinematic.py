@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from numpy.typing import ArrayLike
 
-from yardopt.model import Crane
 from yardopt.motion.travel import SAME_SPOT
+
+if TYPE_CHECKING:
+    from yardopt.model import Crane
 
 
 def axis_time(distance: ArrayLike, speed: float, acceleration: float) -> np.ndarray:

@@ -42,6 +42,7 @@ peak, a little above the linear one, stays under it.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -53,16 +54,6 @@ from numpy.typing import ArrayLike
 G = 9.80665
 #: Designs aim at this share of each swing limit (room for non-linear effects).
 SWING_MARGIN = 0.98
-#: Profile families, plain first.
-FAMILIES = ("trapezoid", "swing_limited", "period_matched", "zv", "zvd")
-#: What each family promises: (peak swing <= limit, no residual swing).
-PROMISES = {
-    "trapezoid": (False, False),
-    "swing_limited": (True, False),
-    "period_matched": (True, True),
-    "zv": (True, True),
-    "zvd": (True, True),
-}
 #: Input shapers as (amplitudes, delays in periods) (Singhose).
 SHAPERS = {"zv": ((0.5, 0.5), (0.0, 0.5)), "zvd": ((0.25, 0.5, 0.25), (0.0, 0.5, 1.0))}
 
@@ -265,20 +256,30 @@ def design(
     swing_limit
         Peak swing allowed during the move (radians).
     """
-    if family not in FAMILIES:
+    chosen = PROFILE_FAMILIES.get(family)
+    if chosen is None:
         raise ValueError(f"unknown profile family {family!r} (one of {', '.join(FAMILIES)})")
     d = np.abs(np.asarray(distance, dtype=float))
-    period = float(pendulum_period(cable_length, g))
-    theta = swing_limit * SWING_MARGIN
-    zero = np.zeros_like(d)
-    if family == "trapezoid":
-        return Design(family, *_trapezoid(d, speed, acceleration), zero)
-    if family == "swing_limited":
-        a = min(acceleration, g * np.tan(theta / 4.0))
-        return Design(family, *_trapezoid(d, speed, a), zero)
-    if family == "period_matched":
-        return _period_matched(d, speed, min(acceleration, g * np.tan(theta / 2.0)), period)
-    return _shaped(family, d, speed, acceleration, theta, period, g)
+    return chosen.design(d, speed, acceleration, float(pendulum_period(cable_length, g)),
+                         swing_limit * SWING_MARGIN, g)  # fmt: skip
+
+
+def _plain(d: np.ndarray, v: float, a: float, period: float, theta: float, g: float) -> Design:
+    return Design("trapezoid", *_trapezoid(d, v, a), np.zeros_like(d))
+
+
+def _swing_limited(
+    d: np.ndarray, v: float, a: float, period: float, theta: float, g: float
+) -> Design:
+    return Design(
+        "swing_limited", *_trapezoid(d, v, min(a, g * np.tan(theta / 4.0))), np.zeros_like(d)
+    )
+
+
+def _period_family(
+    d: np.ndarray, v: float, a: float, period: float, theta: float, g: float
+) -> Design:
+    return _period_matched(d, v, min(a, g * np.tan(theta / 2.0)), period)
 
 
 def _period_matched(d: np.ndarray, v_max: float, a_lim: float, period: float) -> Design:
@@ -344,6 +345,48 @@ def _shaped(
         np.maximum(np.where(use_b, cruise_b, cruise_a), 0.0),
         np.where(moving, length, 0.0),
     )
+
+
+@dataclass(frozen=True)
+class ProfileFamily:
+    """A family of rest-to-rest profiles: how to design its fastest member, and what it
+    promises (peak swing within the limit; no residual swing). Adding a family is one
+    design function and one entry in :data:`PROFILE_FAMILIES`."""
+
+    name: str
+    design: Callable[[np.ndarray, float, float, float, float, float], Design]
+    promises_peak: bool
+    promises_residual: bool
+    description: str
+
+
+def _zv(d: np.ndarray, v: float, a: float, period: float, theta: float, g: float) -> Design:
+    return _shaped("zv", d, v, a, theta, period, g)
+
+
+def _zvd(d: np.ndarray, v: float, a: float, period: float, theta: float, g: float) -> Design:
+    return _shaped("zvd", d, v, a, theta, period, g)
+
+
+#: The profile families, plain first (see the module docstring).
+PROFILE_FAMILIES: dict[str, ProfileFamily] = {
+    f.name: f
+    for f in (
+        ProfileFamily("trapezoid", _plain, False, False, "time-optimal, swing ignored"),
+        ProfileFamily(
+            "swing_limited", _swing_limited, True, False, "acceleration capped so the peak holds"
+        ),
+        ProfileFamily(
+            "period_matched", _period_family, True, True, "ramps of whole pendulum periods"
+        ),
+        ProfileFamily("zv", _zv, True, True, "zero-vibration input shaper (adds T/2)"),
+        ProfileFamily("zvd", _zvd, True, True, "zero-vibration-derivative shaper (adds T)"),
+    )
+}
+#: Family names, plain first.
+FAMILIES = tuple(PROFILE_FAMILIES)
+#: What each family promises: (peak swing <= limit, no residual swing).
+PROMISES = {f.name: (f.promises_peak, f.promises_residual) for f in PROFILE_FAMILIES.values()}
 
 
 def fastest_profile(

@@ -16,14 +16,17 @@ kinematic model's.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from yardopt.model import Crane
 from yardopt.motion.kinematic import hoist_legs
 from yardopt.motion.profiles import FAMILIES, design
 from yardopt.motion.travel import SAME_SPOT
+
+if TYPE_CHECKING:
+    from yardopt.model import Crane
 
 #: Grid points per table (uniform in sqrt(distance)).
 TABLE_POINTS = 8192

@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Protocol, runtime_checkable
+from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from yardopt.model import Crane
+if TYPE_CHECKING:
+    from yardopt.model import Crane
+
 
 #: Horizontal offsets below this (m) count as "no gantry or trolley travel".
 SAME_SPOT = 1e-3
@@ -43,26 +45,3 @@ def loaded_times(
 ) -> np.ndarray:
     """``(n,)`` seconds of loaded travel from each pick to its own drop."""
     return model.duration(crane, np.asarray(picks, float), np.asarray(drops, float), loaded=True)
-
-
-_MODELS: dict[str, TravelTimeModel] = {}
-
-
-def model_for(crane: Crane) -> TravelTimeModel:
-    """The travel-time model a crane's ``motion`` field asks for.
-
-    One model per family is shared, so each crane's duration tables are built
-    once per process however often instances are solved and checked.
-    """
-    model = _MODELS.get(crane.motion)
-    if model is None:
-        if crane.motion == "kinematic":
-            from yardopt.motion.kinematic import KinematicModel
-
-            model = KinematicModel()
-        else:
-            from yardopt.motion.swing import SwingLimitedModel
-
-            model = SwingLimitedModel(crane.motion)
-        _MODELS[crane.motion] = model
-    return model

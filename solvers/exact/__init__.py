@@ -1,0 +1,103 @@
+"""The exact solver: CP-SAT (the only package importing ``ortools.sat``).
+
+One crane: :mod:`solvers.exact.circuit` (a circuit over the moves, with subtour-LP
+pruning for additive objectives). Several cranes, or moves that wait for others:
+:mod:`solvers.exact.fleet` (assignment, sequence, timing and non-crossing in one
+model). Objectives of several levels are optimised level by level
+(:func:`solvers.exact.common.solve_levels`). An iteration is a solution found.
+
+Held-Karp dynamic programming, the independent oracle, is in :mod:`solvers.held_karp`.
+"""
+
+from __future__ import annotations
+
+from typing import ClassVar
+
+from solvers.exact.common import DEFAULT_TIME_LIMIT, cores
+from yardopt.problem import Problem
+from yardopt.result import Result
+from yardopt.solver import Capabilities, SolveContext, SolverBase
+
+
+class CpSatExact(SolverBase):
+    """The ``exact`` solver (CP-SAT); see the package docstring.
+
+    Parameters
+    ----------
+    prune
+        Drop arcs by assignment reduced costs against the hint's cost.
+    hint_seconds
+        Time for the ``aco`` (one crane) or ``fleet`` run that provides the hint (0: no
+        hint, unless a warm start is given).
+    workers
+        CP-SAT search workers (default: the machine's cores).
+    lp_seconds
+        Time for the subtour LP whose reduced costs prune arcs (at most a sixth of
+        the budget).
+    linearization
+        CP-SAT's ``linearization_level`` for the one-crane model (1, its default; 2 adds
+        the circuit's cuts to the LP, which measured slower here on 2 workers).
+    """
+
+    name: ClassVar[str] = "exact"
+    description: ClassVar[str] = "CP-SAT circuit and fleet models: proven optimum or bound"
+    capabilities: ClassVar[Capabilities] = Capabilities(
+        several_cranes=True,
+        release_times=True,
+        precedence=True,
+        lexicographic=True,
+        warm_start=True,
+        optimality_proof=True,
+    )
+    stochastic: ClassVar[bool] = False
+
+    def __init__(
+        self,
+        prune: bool = True,
+        hint_seconds: float = 1.0,
+        workers: int | None = None,
+        linearization: int = 1,
+        lp_seconds: float = 10.0,
+    ) -> None:
+        self.linearization = linearization
+        self.lp_seconds = lp_seconds
+        self.prune = prune
+        self.hint_seconds = hint_seconds
+        self.workers = workers or cores()
+
+    @classmethod
+    def supports(cls, problem: Problem) -> str | None:
+        reason = cls.capabilities.reason(cls.name, problem)
+        if reason is None and problem.interference and "tour" in problem.objective.uses:
+            reason = "exact: a closed tour has no rails"
+        return reason
+
+    @classmethod
+    def prepare(cls) -> None:
+        """The hints come from ``aco`` and ``fleet``: compile their kernels now."""
+        from solvers.aco import AntColony
+        from solvers.fleet import Fleet
+
+        AntColony.prepare()
+        Fleet.prepare()
+
+    def solve(self, context: SolveContext) -> Result:
+        left = context.time_left()
+        budget = DEFAULT_TIME_LIMIT if left is None else max(left, 0.0)
+        if context.problem.interference:
+            from solvers.exact.fleet import solve_fleet_model
+
+            return solve_fleet_model(
+                context, budget=budget, hint_seconds=self.hint_seconds, workers=self.workers
+            )
+        from solvers.exact.circuit import solve_circuit
+
+        return solve_circuit(
+            context,
+            budget=budget,
+            prune=self.prune,
+            hint_seconds=self.hint_seconds,
+            workers=self.workers,
+            linearization=self.linearization,
+            lp_seconds=self.lp_seconds,
+        )

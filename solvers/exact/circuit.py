@@ -1,0 +1,209 @@
+"""The single-crane CP-SAT model: a circuit over the move graph.
+
+Node 0 is the crane's fixed start; the return arc is free on open paths, so the circuit
+is the crane's path. Additive objectives (a tour, empty travel, the makespan without
+releases) are the chosen arcs' costs: a short ant colony run gives a hint and the
+subtour-elimination LP (Dantzig, Fulkerson & Johnson cuts) a bound; arcs whose reduced
+cost proves they lie in no tour better than the hint are dropped (reduced-cost fixing,
+Balas & Toth 1985), and the bound is handed to CP-SAT. A hint whose cost meets the
+bound is optimal. Timed objectives chain pick-time variables along the chosen arcs,
+which makes the makespan, truck waiting and lateness exact.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import numpy as np
+from ortools.sat.python import cp_model
+
+from solvers.exact.common import solve_levels
+from yardopt.bounds import subtour_lp
+from yardopt.errors import UnsupportedProblem
+from yardopt.problem import NO_DUE, Problem
+from yardopt.result import Result
+from yardopt.solver import SolveContext
+
+
+def hint_tour(context: SolveContext, seconds: float, budget: float) -> tuple[int, ...] | None:
+    """The warm start, or a short ant colony run's tour."""
+    if context.warm_start is not None:
+        return tuple(int(v) for v in context.warm_start[0])
+    if seconds <= 0 or budget <= 0:
+        return None
+    from solvers.aco import AntColony
+    from yardopt.stop import MaxRuntime, NoImprovement
+
+    if AntColony.supports(context.problem) is not None:
+        return None
+    # the colony usually has its best tour within a few dozen iterations: stop there
+    stop = MaxRuntime(min(seconds, budget)) | NoImprovement(30)
+    stop.start()
+    sub = SolveContext(context.problem, "aco", stop, seed=context.seed)
+    sub.interrupted = context.interrupted
+    return AntColony().solve(sub).routes[0]
+
+
+def additive(problem: Problem) -> bool:
+    objective = problem.objective
+    return (
+        objective.only("tour")
+        or objective.only("empty_travel")
+        or (objective.only("makespan") and not problem.has_release_times)
+    )
+
+
+def solve_circuit(
+    context: SolveContext,
+    *,
+    budget: float,
+    prune: bool,
+    hint_seconds: float,
+    workers: int,
+    linearization: int,
+    lp_seconds: float,
+) -> Result:
+    problem = context.problem
+    started = time.perf_counter()
+    n = problem.n_nodes
+    cost = (
+        problem.travel_matrix(0) if problem.objective.only("empty_travel") else problem.cost(0)
+    ).astype(np.int64)
+    if not problem.closed:
+        cost[:, 0] = 0
+    hint = hint_tour(context, hint_seconds, budget / 4)
+    if hint is not None:
+        context.offer(problem.objective_value((hint,)))
+    keep = ~np.eye(n, dtype=bool)
+    message = []
+    lp_bound = None
+    if prune and hint is not None and additive(problem):
+        tour = np.array([0, *hint])
+        upper = int(cost[tour, np.roll(tour, -1)].sum())
+        lp_time = min(lp_seconds, budget / 6)
+        value, reduced, cuts = subtour_lp(cost, time_limit=lp_time, stop_at=upper)
+        lp_bound = int(np.ceil(value - 1e-6))  # costs are integers
+        if lp_bound >= upper:
+            return context.result(
+                (hint,),
+                status="optimal",
+                bound=(float(upper),),
+                message=f"the hint's cost {upper} equals the subtour LP bound ({len(cuts)} cuts)",
+                stop_reason="completed",
+            )
+        keep &= value + reduced <= upper + 1e-6
+        keep[tour, np.roll(tour, -1)] = True
+        message.append(
+            f"subtour LP bound {lp_bound} ({len(cuts)} cuts); {int(keep.sum())} of "
+            f"{n * (n - 1)} arcs kept by reduced costs"
+        )
+    model = cp_model.CpModel()
+    arcs: dict[tuple[int, int], Any] = {}
+    for i, j in zip(*np.nonzero(keep), strict=True):
+        arcs[int(i), int(j)] = model.NewBoolVar(f"x{i}_{j}")
+    model.AddCircuit([(i, j, lit) for (i, j), lit in arcs.items()])
+    if additive(problem):
+        name = next(iter(problem.objective.uses))
+        components = {name: sum(int(cost[i, j]) * lit for (i, j), lit in arcs.items())}
+    else:
+        components = _timing(model, problem, arcs)
+    if hint is not None:
+        successor = dict(zip([0, *hint], [*hint, 0], strict=True))
+        for (i, j), lit in arcs.items():
+            model.AddHint(lit, successor[i] == j)
+
+    def extract(solver: cp_model.CpSolver) -> tuple[int, ...]:
+        successor = {i: j for (i, j), lit in arcs.items() if solver.BooleanValue(lit)}
+        route, node = [], successor[0]
+        while node != 0:
+            route.append(node)
+            node = successor[node]
+        return tuple(route)
+
+    left = budget - (time.perf_counter() - started)
+    outcome = solve_levels(
+        model, problem.objective, components, context, budget=left, workers=workers,
+        extract=extract, linearization=linearization, floor=lp_bound,
+    )  # fmt: skip
+    if outcome.infeasible:
+        raise UnsupportedProblem("exact: the model is infeasible")
+    candidates = [r for r in (outcome.solution, hint) if r is not None]
+    if not candidates:
+        raise UnsupportedProblem(
+            f"exact: no solution within the time limit ({', '.join(outcome.statuses)})"
+        )
+    route = min(candidates, key=lambda r: problem.objective_value((r,)))
+    proven = len(outcome.proven) == len(problem.objective.levels) and all(outcome.proven)
+    bound = _level_bound(outcome, problem)
+    message.append(f"CP-SAT {'/'.join(outcome.statuses) or 'not run'}, {workers} workers")
+    return context.result(
+        (route,),
+        status="optimal" if proven and route == outcome.solution else "feasible",
+        bound=bound,
+        message="; ".join(message),
+        iterations=outcome.solutions,
+        stop_reason="interrupted"
+        if outcome.interrupted
+        else ("completed" if proven else "time_limit"),
+    )
+
+
+def _level_bound(outcome: Any, problem: Problem) -> tuple[float, ...] | None:
+    """The solver's bound per level: proven levels and the first unproven one; zero
+    (no information) after it."""
+    if not outcome.bounds or outcome.bounds[0] is None:
+        return None
+    levels = len(problem.objective.levels)
+    values = [b if b is not None else 0.0 for b in outcome.bounds]
+    return tuple(values + [0.0] * (levels - len(values)))
+
+
+def _timing(
+    model: cp_model.CpModel, problem: Problem, arcs: dict[tuple[int, int], Any]
+) -> dict[str, Any]:
+    """Pick times chained along the chosen arcs; the components as expressions."""
+    travel = problem.travel_matrix(0)
+    service, release = problem.service[0], problem.release
+    horizon = int(release.max() + service.sum() + travel.max(axis=0).sum() + 1)
+    pick = [model.NewIntVar(0, 0, "t0")] + [
+        model.NewIntVar(int(release[j]), horizon, f"t{j}") for j in range(1, problem.n_nodes)
+    ]
+    for (i, j), lit in arcs.items():
+        if j == 0:
+            continue
+        # arriving from i, the pick can start no earlier than i's end plus the trip
+        ready = int(service[i]) + int(travel[i, j])
+        model.Add(pick[j] >= pick[i] + ready).OnlyEnforceIf(lit)
+    makespan = model.NewIntVar(0, horizon, "makespan")
+    for j in range(1, problem.n_nodes):
+        model.Add(makespan >= pick[j] + int(service[j]))
+    # redundant but strong: waiting is never negative, so the makespan is at least the
+    # chosen arcs' cost; the LP relaxation then knows the assignment bound
+    cost = problem.cost(0)
+    model.Add(makespan >= sum(int(cost[i, j]) * lit for (i, j), lit in arcs.items()))
+    components: dict[str, Any] = {"makespan": makespan}
+    uses = problem.objective.uses
+    if "empty_travel" in uses:
+        components["empty_travel"] = sum(
+            int(travel[i, j]) * lit for (i, j), lit in arcs.items() if j != 0
+        )
+    if "truck_waiting" in uses:
+        waiting = []
+        for j in range(1, problem.n_nodes):
+            role = int(problem.truck_moves[j])
+            arrival = int(problem.truck_arrival[j])
+            if role == 1:
+                waiting.append(pick[j] - arrival)
+            elif role == 2:
+                waiting.append(pick[j] + int(service[j]) - arrival)
+        components["truck_waiting"] = sum(waiting)
+    if "lateness" in uses:
+        late = []
+        for j in range(1, problem.n_nodes):
+            if problem.due[j] < NO_DUE:
+                over = model.NewIntVar(0, horizon, f"late{j}")
+                model.Add(over >= pick[j] + int(service[j]) - int(problem.due[j]))
+                late.append(over)
+        components["lateness"] = sum(late)
+    return components

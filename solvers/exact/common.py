@@ -1,0 +1,157 @@
+"""What both CP-SAT models share: running the solver interruptibly, progress, and
+optimising an objective's levels one after the other (lexicographically)."""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from ortools.sat.python import cp_model
+
+from yardopt.objectives import Cost, Objective
+from yardopt.solver import SolveContext
+
+#: Seconds ``exact`` runs when no time limit is given.
+DEFAULT_TIME_LIMIT = 60.0
+
+Expr = Any  # a CP-SAT linear expression
+
+
+def integer_level(
+    level: Sequence[tuple[str, float]], components: dict[str, Expr]
+) -> tuple[Expr, int]:
+    """A level's expression with integer coefficients and the scale that made them so
+    (CP-SAT needs integers: fractional weights are scaled by 100)."""
+    scale = 1 if all(float(w).is_integer() for _, w in level) else 100
+    expr = sum(round(scale * w) * components[c] for c, w in level)
+    return expr, scale
+
+
+class _Progress(cp_model.CpSolverSolutionCallback):
+    """Reports each solution's levels to the context; stops on its criterion."""
+
+    def __init__(self, context: SolveContext, levels: Sequence[tuple[Expr, int]]) -> None:
+        super().__init__()
+        self.context = context
+        self.levels = levels
+        self.count = 0
+
+    def on_solution_callback(self) -> None:
+        # runs in CP-SAT's thread: never raise here (it would abort the process)
+        try:
+            self.count += 1
+            values = [self.Value(expr) / scale for expr, scale in self.levels]
+            self.context.offer(Cost(values, self.context.problem.objective.level_names), self.count)
+            if self.context.stop(self.context.best, self.context.iterations + self.count):
+                self.StopSearch()
+        except Exception:  # pragma: no cover - a callback must not take CP-SAT down
+            self.StopSearch()
+
+
+@dataclass
+class LevelOutcome:
+    """What the sequence of solves found."""
+
+    solution: Any = None  # what ``extract`` returned for the last solution found
+    proven: list[bool] = field(default_factory=list)
+    bounds: list[float | None] = field(default_factory=list)
+    statuses: list[str] = field(default_factory=list)
+    solutions: int = 0
+    interrupted: bool = False
+    infeasible: bool = False
+
+
+def solve_levels(
+    model: cp_model.CpModel,
+    objective: Objective,
+    components: dict[str, Expr],
+    context: SolveContext,
+    *,
+    budget: float,
+    workers: int,
+    extract: Callable[[cp_model.CpSolver], Any],
+    linearization: int | None = None,
+    floor: float | None = None,
+) -> LevelOutcome:
+    """Minimise each level in turn, fixing it at its optimum before the next.
+
+    A level that is not proven optimal in its time stops the sequence: its best value
+    is kept as a constraint and later levels are not optimised (their bounds then come
+    from yardopt's own). Every level but the last gets at most half the time left.
+    ``floor`` is a known lower bound on the first level (handed to CP-SAT).
+    """
+    started = time.perf_counter()
+    outcome = LevelOutcome()
+    levels = [integer_level(level, components) for level in objective.levels]
+    for i, (expr, scale) in enumerate(levels):
+        left = budget - (time.perf_counter() - started)
+        if left <= 0.05 or context.interrupted:
+            break
+        last = i == len(levels) - 1
+        if i == 0 and floor is not None:
+            model.Add(expr >= round(floor * scale))
+        model.Minimize(expr)
+        solver = cp_model.CpSolver()
+        solver.parameters.max_time_in_seconds = max(left if last else left / 2, 0.05)
+        solver.parameters.num_workers = workers
+        solver.parameters.random_seed = context.seed
+        if linearization is not None:
+            solver.parameters.linearization_level = linearization
+        progress = _Progress(context, levels)
+        status, interrupted = run(solver, model, context, progress)
+        outcome.solutions += progress.count
+        outcome.interrupted |= interrupted
+        outcome.statuses.append(solver.StatusName(status))
+        if status == cp_model.INFEASIBLE:
+            outcome.infeasible = True
+            break
+        if status not in (cp_model.OPTIMAL, cp_model.FEASIBLE):
+            outcome.bounds.append(None)
+            outcome.proven.append(False)
+            break
+        outcome.solution = extract(solver)
+        value = round(solver.ObjectiveValue())
+        outcome.bounds.append(float(solver.BestObjectiveBound()) / scale)
+        proven = status == cp_model.OPTIMAL
+        outcome.proven.append(proven)
+        # keep the level at what was reached, then hint the next solve with this plan
+        model.Add(expr <= value)
+        model.ClearHints()
+        for var in _all_variables(model):
+            model.AddHint(var, solver.Value(var))
+        if not proven:
+            break
+    return outcome
+
+
+def _all_variables(model: cp_model.CpModel) -> list[Any]:
+    proto = model.Proto()
+    return [model.GetIntVarFromProtoIndex(i) for i in range(len(proto.variables))]
+
+
+def run(
+    solver: cp_model.CpSolver, model: cp_model.CpModel, context: SolveContext, progress: Any
+) -> tuple[int, bool]:
+    """Solve in a thread, so Ctrl-C (which sets ``context.interrupted``) stops it from
+    the main thread."""
+    outcome: list[int] = []
+    worker = threading.Thread(target=lambda: outcome.append(solver.Solve(model, progress)))
+    worker.start()
+    interrupted = False
+    while worker.is_alive():
+        try:
+            worker.join(0.05)
+        except KeyboardInterrupt:  # a second Ctrl-C, or no handler installed
+            context.interrupted = True
+        if context.interrupted and not interrupted:
+            interrupted = True
+            solver.StopSearch()
+    return outcome[0], interrupted
+
+
+def cores() -> int:
+    return os.cpu_count() or 1

@@ -1,0 +1,317 @@
+"""Compiled kernels of the multi-crane timing (numba): dispatch and realisation.
+
+:mod:`yardopt.interference` drives them and documents the model; solvers that time
+plans inside their own compiled loops (``solvers.fleet_kernels``) call
+:func:`dispatch_kernel` directly, and the exact model prices conflicts with
+:func:`clearance` and :func:`ticks`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def clearance(u, w, exit_i, lo_i, hi_i, entry_j, lo_j, hi_j, safety):
+    """Distance the cranes must cover between ``i`` ending on ``u`` and ``j`` starting
+    on ``w``, or -1 when their bodies never come too close."""
+    gap = safety * abs(w - u)
+    if u < w:
+        if hi_i + gap <= lo_j + 1e-9:
+            return -1.0
+        d = max(exit_i - (lo_j - gap), (hi_i + gap) - entry_j, 0.0)
+        if w - u > 1:  # a crane in between must get from right of i to left of j
+            d = max(d, hi_i + gap - lo_j)
+        return d
+    if hi_j + gap <= lo_i + 1e-9:
+        return -1.0
+    d = max((hi_j + gap) - exit_i, entry_j - (lo_i - gap), 0.0)
+    if u - w > 1:
+        d = max(d, hi_j + gap - lo_i)
+    return d
+
+
+@njit(cache=True)
+def ticks(distance, speed):
+    if distance <= 1e-9:
+        return 0
+    return int(np.ceil(distance / speed - 1e-9))
+
+
+@njit(cache=True)
+def crossing_ticks(pick_x, drop_x, start_x, safety, speed):
+    """Time to cross every move's range and the starts, with room for all cranes:
+    no clearance (nor repair delay) is ever longer. Node 0 is not a move."""
+    hi = max(max(pick_x[1:].max(), drop_x[1:].max()), start_x.max())
+    lo = min(min(pick_x[1:].min(), drop_x[1:].min()), start_x.min())
+    return max(1, ticks(hi - lo + safety * start_x.shape[0], speed))
+
+
+@njit(cache=True)
+def dispatch_kernel(
+    routes,
+    lengths,
+    arc_travel,
+    arc_service,
+    release,
+    true_release,
+    pred_ptr,
+    pred_idx,
+    pick_x,
+    drop_x,
+    start_x,
+    safety,
+    speed,
+    order,
+):
+    """The dispatch (list scheduling; see the module docstring).
+
+    ``release`` may include repair delays over ``true_release``, which alone counts
+    toward ``free_start``. ``order`` (length 0 for greedy) fixes the dispatch order;
+    greedily, the crane
+    whose next move can start first goes next (ties to the lower crane index).
+    Returns ``start, end, free_start, crane, dispatched, ok``; ``ok`` is False when
+    the routes contradict the precedences (a deadlock).
+    """
+    n_cranes = routes.shape[0]
+    n = release.shape[0]
+    start = np.zeros(n, np.int64)
+    end = np.zeros(n, np.int64)
+    free = np.zeros(n, np.int64)
+    crane_of = np.full(n, -1, np.int64)
+    pos_of = np.zeros(n, np.int64)
+    for k in range(n_cranes):
+        for p in range(lengths[k]):
+            crane_of[routes[k, p]] = k
+            pos_of[routes[k, p]] = p
+    lo = np.minimum(pick_x, drop_x)
+    hi = np.maximum(pick_x, drop_x)
+    horizon = crossing_ticks(pick_x, drop_x, start_x, safety, speed) + 1
+    done = np.zeros(n, np.bool_)
+    ptr = np.zeros(n_cranes, np.int64)
+    ready = np.zeros(n_cranes, np.int64)
+    est = np.full(n_cranes, -1, np.int64)  # cached earliest start of the next move
+    dispatched = np.empty(n - 1, np.int64)
+    total = 0
+    for k in range(n_cranes):
+        total += lengths[k]
+    for step in range(total):
+        forced = -1
+        if order.shape[0] > 0:
+            j = order[step]
+            forced = crane_of[j]
+            if forced < 0 or ptr[forced] >= lengths[forced] or routes[forced, ptr[forced]] != j:
+                return start, end, free, crane_of, dispatched[:step], False
+        chosen = -1
+        best = np.iinfo(np.int64).max
+        for k in range(n_cranes):
+            if ptr[k] >= lengths[k] or (forced >= 0 and k != forced):
+                continue
+            j = routes[k, ptr[k]]
+            blocked = False
+            b = max(ready[k] + arc_travel[k, ptr[k]], true_release[j])
+            for q in range(pred_ptr[j], pred_ptr[j + 1]):
+                if not done[pred_idx[q]]:
+                    blocked = True
+                    break
+                b = max(b, end[pred_idx[q]])
+            if blocked:
+                continue
+            free[j] = b
+            b = max(b, release[j])  # a repair delay, not a free start
+            if est[k] < 0:  # a new next move: check it against everything so far
+                e = b
+                for u in range(n_cranes):
+                    if u != k:
+                        d = clearance(
+                            u,
+                            k,
+                            start_x[u],
+                            start_x[u],
+                            start_x[u],
+                            pick_x[j],
+                            lo[j],
+                            hi[j],
+                            safety,
+                        )
+                        if d >= 0:
+                            e = max(e, ticks(d, speed))
+                for u in range(n_cranes):
+                    if u == k:
+                        continue
+                    # a crane's moves end in route order; none that ended a full rail
+                    # crossing ago can bind, so scan back from the latest
+                    for p in range(ptr[u] - 1, -1, -1):
+                        i = routes[u, p]
+                        if end[i] + horizon <= e:
+                            break
+                        d = clearance(
+                            u, k, drop_x[i], lo[i], hi[i], pick_x[j], lo[j], hi[j], safety
+                        )
+                        if d >= 0:
+                            e = max(e, end[i] + ticks(d, speed))
+                est[k] = e
+            value = max(est[k], b)
+            if value < best:
+                best = value
+                chosen = k
+        if chosen < 0 or best == np.iinfo(np.int64).max:
+            return start, end, free, crane_of, dispatched[:step], False
+        k = chosen
+        j = routes[k, ptr[k]]
+        start[j] = best
+        end[j] = best + arc_service[k, ptr[k]]
+        done[j] = True
+        dispatched[step] = j
+        ready[k] = end[j]
+        ptr[k] += 1
+        est[k] = -1
+        for w in range(n_cranes):  # the new move constrains every other crane's next one
+            if w == k or ptr[w] >= lengths[w] or est[w] < 0:
+                continue
+            m = routes[w, ptr[w]]
+            d = clearance(k, w, drop_x[j], lo[j], hi[j], pick_x[m], lo[m], hi[m], safety)
+            if d >= 0:
+                est[w] = max(est[w], end[j] + ticks(d, speed))
+    return start, end, free, crane_of, dispatched, True
+
+
+@njit(cache=True)
+def _extent(leg, x, t, horizon, side):
+    """Crane body toward a neighbour at grid point ``t`` on the interval before
+    (``side`` 0) or after (1) it: the leg's range edge while a move is in
+    progress there, else the position at ``t``. NaN when there is no interval."""
+    iv = t - 1 if side == 0 else t
+    if iv < 0 or iv >= horizon:
+        return np.nan
+    if not np.isnan(leg[iv]):
+        return leg[iv]
+    return x[t]
+
+
+@njit(cache=True)
+def realise_kernel(routes, lengths, start, end, pick_x, drop_x, start_x, low, high, safety, speed):
+    """Trajectories on the integer time grid for a fixed timing.
+
+    Positions live on grid points; a move in progress occupies its whole range
+    on the open unit intervals it spans, so two cranes may hand over a place at
+    the same instant. Returns ``(x, failed_crane, failed_time, forward)``; ``x``
+    is ``(K, T + 1)`` and ``failed_crane`` is -1 when the timing is realisable.
+    """
+    n_cranes = routes.shape[0]
+    horizon = 1
+    for k in range(n_cranes):
+        if lengths[k] > 0:
+            horizon = max(horizon, end[routes[k, lengths[k] - 1]])
+    pin = np.full((n_cranes, horizon + 1), np.nan)
+    leg_lo = np.full((n_cranes, horizon), np.nan)  # per unit interval (t, t + 1)
+    leg_hi = np.full((n_cranes, horizon), np.nan)
+    lower = np.empty((n_cranes, horizon + 1))
+    x = np.empty((n_cranes, horizon + 1))
+    for k in range(n_cranes):
+        pin[k, 0] = start_x[k]
+        for p in range(lengths[k]):
+            j = routes[k, p]
+            s, e = start[j], end[j]
+            for t in range(s, e + 1):
+                frac = 0.0 if e == s else (t - s) / (e - s)
+                pin[k, t] = pick_x[j] + (drop_x[j] - pick_x[j]) * frac
+            for t in range(s, e):
+                leg_lo[k, t] = min(pick_x[j], drop_x[j])
+                leg_hi[k, t] = max(pick_x[j], drop_x[j])
+    tol = 1e-7
+    # left to right: the lowest trajectory clear of the left neighbour
+    for k in range(n_cranes):
+        g = lower[k]
+        for t in range(horizon + 1):
+            bound = low[k]
+            ok = True
+            if k > 0:
+                for side in range(2):
+                    other = _extent(leg_hi[k - 1], lower[k - 1], t, horizon, side)
+                    if np.isnan(other):
+                        continue
+                    iv = t - 1 if side == 0 else t
+                    if not np.isnan(leg_lo[k, iv]):  # in a move: its range must clear
+                        if leg_lo[k, iv] < other + safety - tol:
+                            ok = False
+                    else:
+                        bound = max(bound, other + safety)
+            if not np.isnan(pin[k, t]):
+                if not ok or bound > pin[k, t] + tol:
+                    return x, k, t, True
+                if t > 0 and g[t - 1] - speed > pin[k, t] + tol:
+                    return x, k, t, True
+                g[t] = pin[k, t]
+            else:
+                if not ok:
+                    return x, k, t, True
+                g[t] = bound if t == 0 else max(bound, g[t - 1] - speed)
+        for t in range(horizon - 1, -1, -1):
+            reach = g[t + 1] - speed
+            if np.isnan(pin[k, t]):
+                g[t] = max(g[t], reach)
+            elif reach > pin[k, t] + tol:
+                return x, k, t, False
+        for t in range(horizon + 1):
+            if np.isnan(pin[k, t]) and g[t] > high[k] + tol:
+                return x, k, t, True
+    # right to left: move toward the next move, inside [lowest, room left by the right]
+    upper = np.empty(horizon + 1)
+    target = np.empty(horizon + 1)
+    neg_lo = np.empty(horizon)
+    neg_x = np.empty(horizon + 1)
+    for k in range(n_cranes - 1, -1, -1):
+        if k < n_cranes - 1:  # mirrored, so _extent gives the right neighbour's low edge
+            for iv in range(horizon):
+                neg_lo[iv] = -leg_lo[k + 1, iv]
+            for t in range(horizon + 1):
+                neg_x[t] = -x[k + 1, t]
+        for t in range(horizon + 1):
+            upper[t] = high[k]
+            if k < n_cranes - 1:
+                for side in range(2):
+                    iv = t - 1 if side == 0 else t
+                    if iv < 0 or iv >= horizon or not np.isnan(leg_lo[k, iv]):
+                        continue
+                    other = -_extent(neg_lo, neg_x, t, horizon, side)
+                    upper[t] = min(upper[t], other - safety)
+            if not np.isnan(pin[k, t]):
+                upper[t] = pin[k, t]
+        for t in range(1, horizon + 1):
+            if np.isnan(pin[k, t]):
+                upper[t] = min(upper[t], upper[t - 1] + speed)
+        for t in range(horizon - 1, -1, -1):
+            if np.isnan(pin[k, t]):
+                upper[t] = min(upper[t], upper[t + 1] + speed)
+        nxt = np.nan  # after its last move a crane stays where it is
+        for t in range(horizon, -1, -1):
+            if not np.isnan(pin[k, t]):
+                nxt = pin[k, t]
+            target[t] = nxt
+        x[k, 0] = start_x[k]
+        for t in range(1, horizon + 1):
+            if not np.isnan(pin[k, t]):
+                x[k, t] = pin[k, t]
+            else:
+                goal = x[k, t - 1] if np.isnan(target[t]) else target[t]
+                step = min(max(goal - x[k, t - 1], -speed), speed)
+                x[k, t] = min(max(x[k, t - 1] + step, lower[k, t]), upper[t])
+    return x, -1, -1, True
+
+
+@njit(cache=True)
+def route_times(arc_travel, service, release, nodes):
+    """Pick and end times along one crane's route on its own (no other crane): each
+    pick as soon as the crane arrives and the move is released."""
+    picks = np.empty(nodes.shape[0], np.int64)
+    ends = np.empty(nodes.shape[0], np.int64)
+    clock = 0
+    for p in range(nodes.shape[0]):
+        j = nodes[p]
+        pick = max(clock + arc_travel[p], release[j])
+        clock = pick + service[j]
+        picks[p] = pick
+        ends[p] = clock
+    return picks, ends

@@ -1,0 +1,72 @@
+"""The motion families a crane's ``motion`` field may name, and the travel-time model of
+each: ``kinematic`` (trapezoids, swing ignored, as terminal simulators time moves) and
+every swing-control profile family of :data:`yardopt.motion.profiles.PROFILE_FAMILIES`,
+timed from duration tables (:class:`~yardopt.motion.swing.SwingLimitedModel`).
+
+A new profile family registered in :mod:`yardopt.motion.profiles` appears here, in the
+instance format and on the command line without further changes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+from yardopt.motion.kinematic import KinematicModel
+from yardopt.motion.profiles import PROFILE_FAMILIES
+from yardopt.motion.swing import SwingLimitedModel
+from yardopt.motion.travel import TravelTimeModel
+
+if TYPE_CHECKING:
+    from yardopt.model import Crane
+
+
+@dataclass(frozen=True)
+class MotionFamily:
+    """A name a crane's ``motion`` may take: its travel-time model and swing promises."""
+
+    name: str
+    model: Callable[[], TravelTimeModel]
+    promises_peak: bool
+    promises_residual: bool
+    description: str
+
+
+#: Every motion family by name: ``kinematic`` first, then the profile families.
+MOTION_FAMILIES: dict[str, MotionFamily] = {
+    "kinematic": MotionFamily(
+        "kinematic", KinematicModel, False, False, "trapezoid per axis, swing ignored"
+    ),
+    **{
+        name: MotionFamily(
+            name,
+            (lambda name=name: SwingLimitedModel(name)),  # type: ignore[misc]
+            f.promises_peak,
+            f.promises_residual,
+            f.description,
+        )
+        for name, f in PROFILE_FAMILIES.items()
+    },
+}
+
+_MODELS: dict[str, TravelTimeModel] = {}
+
+
+def plain_motion(name: str) -> bool:
+    """Whether a family ignores swing (no promise about it)."""
+    family = MOTION_FAMILIES[name]
+    return not (family.promises_peak or family.promises_residual)
+
+
+def model_for(crane: Crane) -> TravelTimeModel:
+    """The travel-time model a crane's ``motion`` field asks for.
+
+    One model per family is shared, so each crane's duration tables are built once per
+    process however often instances are solved and checked.
+    """
+    model = _MODELS.get(crane.motion)
+    if model is None:
+        model = MOTION_FAMILIES[crane.motion].model()
+        _MODELS[crane.motion] = model
+    return model

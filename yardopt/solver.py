@@ -1,0 +1,341 @@
+"""The solver seam: the protocol every solver implements, what it declares it supports,
+and the one context a solve runs in.
+
+A solver sees a :class:`SolveContext` (the problem, the one clock, the seed, the warm
+start, the best-so-far) and returns a :class:`~yardopt.result.Result` built by
+:meth:`SolveContext.result`. It never sees the terminal or the physics. Adding a solver
+is one module and one entry point (``docs/dev.md``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import signal
+import threading
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field
+from typing import Any, ClassVar, Protocol
+
+import numpy as np
+
+from yardopt.errors import ScheduleError, SolverError, UnsupportedProblem
+from yardopt.objectives import COMPONENTS, Cost
+from yardopt.problem import Problem, Routes
+from yardopt.result import Result, Status
+from yardopt.stop import StoppingCriterion
+
+
+@dataclass(frozen=True)
+class Progress:
+    """What a callback hears on each improvement: ``best`` in the problem's integer
+    units, ``unit`` seconds each (1 for TSPLIB and GCSPET's own time units)."""
+
+    solver: str
+    time: float
+    iteration: int
+    best: Cost
+    unit: float = 1.0
+
+
+Callback = Callable[[Progress], None]
+
+
+@dataclass(frozen=True)
+class Capabilities:
+    """What a solver can take; :meth:`reason` answers for a given problem.
+
+    Parameters
+    ----------
+    several_cranes
+        Plans with more than one crane on the rails (timed without interference).
+    release_times
+        Moves released after time 0 (trucks, trains arriving).
+    precedence
+        Moves that must wait for others (a slot emptied before it is refilled).
+    components
+        Plan components the solver optimises (:data:`yardopt.objectives.COMPONENTS`).
+    lexicographic
+        Objectives of several levels (compared lexicographically).
+    open_paths, closed_tours
+        Yard plans (a crane's open path from its start) and TSPLIB tours.
+    warm_start
+        Starts from a given plan and never returns a worse one.
+    optimality_proof
+        Can prove a plan optimal.
+    max_moves
+        The largest problem it takes, if limited.
+    """
+
+    several_cranes: bool = False
+    release_times: bool = False
+    precedence: bool = False
+    components: frozenset[str] = frozenset(COMPONENTS)
+    lexicographic: bool = False
+    open_paths: bool = True
+    closed_tours: bool = True
+    warm_start: bool = False
+    optimality_proof: bool = False
+    max_moves: int | None = None
+
+    def reason(self, name: str, problem: Problem) -> str | None:
+        """Why ``name`` cannot take ``problem``, or ``None`` if it can."""
+        if problem.n_cranes > 1 and not self.several_cranes:
+            return f"{name} plans one crane only; this problem has {problem.n_cranes}"
+        if problem.precedence.size and not self.precedence:
+            return f"{name} does not handle moves that wait for others (precedences)"
+        if problem.timed and problem.has_release_times and not self.release_times:
+            return f"{name} does not handle release times (truck or train arrivals)"
+        if problem.closed and not self.closed_tours:
+            return f"{name} plans open crane paths, not closed tours"
+        if not problem.closed and not self.open_paths:
+            return f"{name} solves closed tours only"
+        missing = sorted(problem.objective.uses - self.components)
+        if missing:
+            return f"{name} does not optimise {', '.join(missing)}"
+        if problem.objective.lexicographic and not self.lexicographic:
+            return f"{name} does not optimise lexicographic objectives ({problem.objective})"
+        if self.max_moves is not None and problem.n_moves > self.max_moves:
+            return (
+                f"{name} takes at most {self.max_moves} moves, this problem has {problem.n_moves}"
+            )
+        return None
+
+    def words(self) -> list[str]:
+        """The capabilities as short words (``yardopt solvers``)."""
+        flags = (
+            ("several cranes", self.several_cranes),
+            ("release times", self.release_times),
+            ("precedences", self.precedence),
+            ("lexicographic", self.lexicographic),
+            ("warm start", self.warm_start),
+            ("optimality proof", self.optimality_proof),
+        )
+        out = [word for word, on in flags if on]
+        if self.max_moves is not None:
+            out.append(f"<= {self.max_moves} moves")
+        return out
+
+
+class Solver(Protocol):
+    """The solver protocol.
+
+    ``name``, ``description`` and ``capabilities`` describe it; :meth:`supports` answers
+    for one problem (the capabilities' reason, plus anything the solver knows more);
+    :meth:`prepare` loads or compiles what it needs once, before any clock starts;
+    :meth:`solve` runs in a context and returns ``context.result(...)``.
+    """
+
+    name: ClassVar[str]
+    description: ClassVar[str]
+    capabilities: ClassVar[Capabilities]
+    stochastic: ClassVar[bool]
+
+    @classmethod
+    def supports(cls, problem: Problem) -> str | None: ...
+
+    @classmethod
+    def prepare(cls) -> None: ...
+
+    def solve(self, context: SolveContext) -> Result: ...
+
+
+class SolverBase:
+    """Defaults for the protocol's class methods (solvers may override either)."""
+
+    name: ClassVar[str] = "solver"
+    capabilities: ClassVar[Capabilities] = Capabilities()
+
+    @classmethod
+    def supports(cls, problem: Problem) -> str | None:
+        return cls.capabilities.reason(cls.name, problem)
+
+    @classmethod
+    def prepare(cls) -> None:
+        return None
+
+
+@dataclass
+class SolveContext:
+    """One solve: the problem, the one clock and criterion, the seed, the warm start,
+    and the best plan so far. Built by :func:`yardopt.solve`; solvers take it.
+
+    Attributes
+    ----------
+    stop
+        Started when :func:`yardopt.solve` was called, so ``time_left`` counts the
+        matrices, the bounds and the evaluation as well as the search.
+    reserve
+        Seconds kept back from the search for evaluating and validating the result.
+    interrupted
+        Set on Ctrl-C (SIGINT): every solver stops at its next check and returns its
+        best so far; a second Ctrl-C raises ``KeyboardInterrupt``.
+    """
+
+    problem: Problem
+    solver: str
+    stop: StoppingCriterion
+    seed: int = 0
+    warm_start: Routes | None = None
+    callbacks: Sequence[Callback] = ()
+    started: float = field(default_factory=time.perf_counter)
+    reserve: float = 0.0
+    interrupted: bool = False
+    best: Cost | None = None
+    history: list[tuple[float, int, Cost]] = field(default_factory=list)
+    iterations: int = 0
+    _reason: str = "completed"
+
+    # ------------------------------------------------------------- the clock
+    def elapsed(self) -> float:
+        """Seconds since the call (the same zero for every solver)."""
+        return time.perf_counter() - self.started
+
+    def time_left(self) -> float | None:
+        """Search seconds left (the reserve excluded), ``None`` without a time limit;
+        0 once interrupted."""
+        if self.interrupted:
+            return 0.0
+        left = self.stop.time_left()
+        return None if left is None else left - self.reserve
+
+    def iterations_left(self) -> int | None:
+        return self.stop.iterations_left(self.iterations)
+
+    def rng(self) -> np.random.Generator:
+        """A generator of the run's own, from its seed."""
+        return np.random.default_rng(self.seed)
+
+    def stopped(self, iterations: int | None = None) -> bool:
+        """Whether to stop now, having done ``iterations`` iterations in all (given
+        once per iteration or chunk of them)."""
+        if iterations is not None:
+            self.iterations = iterations
+        stop = self.stop(self.best, self.iterations)
+        if self.interrupted:
+            self._reason = "interrupted"
+            return True
+        left = self.time_left()
+        if left is not None and left <= 0:
+            self._reason = "time_limit"
+            return True
+        if stop:
+            self._reason = getattr(self.stop, "reason", "completed")
+            return True
+        return False
+
+    @property
+    def stop_reason(self) -> str:
+        return "interrupted" if self.interrupted else self._reason
+
+    # ------------------------------------------------------------- progress
+    def offer(self, cost: Sequence[float], iteration: int | None = None) -> bool:
+        """Record ``cost`` (the solver's own value of its new plan) if it improves the
+        best so far; tell the callbacks. Returns whether it did."""
+        value = cost if isinstance(cost, Cost) else Cost(cost, self.problem.objective.level_names)
+        if self.best is not None and not value < self.best:
+            return False
+        self.best = value
+        now = self.elapsed()
+        step = self.iterations if iteration is None else iteration
+        self.history.append((now, step, value))
+        for callback in self.callbacks:
+            callback(Progress(self.solver, now, step, value, self.problem.unit))
+        return True
+
+    # ------------------------------------------------------------- the result
+    def result(
+        self,
+        routes: Sequence[Sequence[int]],
+        *,
+        status: Status = "feasible",
+        message: str = "",
+        bound: Sequence[float] | None = None,
+        order: Sequence[int] | None = None,
+        iterations: int | None = None,
+        stop_reason: str | None = None,
+    ) -> Result:
+        """The run's result: ``routes`` re-costed on the problem (never the solver's own
+        bookkeeping), and never worse than the warm start."""
+        problem = self.problem
+        try:
+            checked = problem.check_routes(routes)
+            cost = problem.objective_value(checked, order)
+        except ScheduleError as err:
+            raise SolverError(f"{self.solver} returned an invalid plan: {err}") from None
+        fixed_order = None if order is None else tuple(int(v) for v in order)
+        if self.warm_start is not None:
+            start = problem.objective_value(self.warm_start)
+            if start < cost:
+                checked, cost, fixed_order, status = self.warm_start, start, None, "feasible"
+                message = (message + "; " if message else "") + "kept the warm start"
+                self.offer(cost)
+        if not self.history:
+            self.offer(cost)
+        names = problem.objective.level_names
+        bound_cost = None if bound is None else Cost(bound, names)
+        return Result(
+            solver=self.solver,
+            problem=problem.name,
+            routes=checked,
+            cost=cost,
+            status=status,
+            stop_reason=stop_reason or self.stop_reason,  # type: ignore[arg-type]
+            message=message,
+            runtime=self.elapsed(),
+            iterations=self.iterations if iterations is None else iterations,
+            seed=self.seed,
+            history=tuple(self.history),
+            bound=bound_cost,
+            unit=problem.unit,
+            move_ids=problem.move_ids,
+            crane_ids=problem.crane_ids,
+            objective_name=problem.objective.name,
+            order=fixed_order,
+            time_to_best=self._time_to(cost),
+        )
+
+    def _time_to(self, cost: Cost) -> float | None:
+        for t, _, value in self.history:
+            if value == cost:
+                return t
+        return None
+
+    # ------------------------------------------------------------- Ctrl-C
+    @contextlib.contextmanager
+    def catching_interrupts(self) -> Iterator[None]:
+        """While inside, Ctrl-C sets :attr:`interrupted` instead of raising (main thread
+        only); a second Ctrl-C raises ``KeyboardInterrupt`` as usual."""
+        if threading.current_thread() is not threading.main_thread():
+            yield
+            return
+        previous = signal.getsignal(signal.SIGINT)
+
+        def handler(signum: int, frame: Any) -> None:
+            if self.interrupted:
+                raise KeyboardInterrupt
+            self.interrupted = True
+
+        signal.signal(signal.SIGINT, handler)
+        try:
+            yield
+        finally:
+            signal.signal(signal.SIGINT, previous)
+
+
+def check_supported(solver: type[Solver], problem: Problem) -> None:
+    """Raise :class:`UnsupportedProblem` with the solver's reason, if it has one."""
+    reason = solver.supports(problem)
+    if reason:
+        raise UnsupportedProblem(reason)
+
+
+__all__ = [
+    "Callback",
+    "Capabilities",
+    "Progress",
+    "SolveContext",
+    "Solver",
+    "SolverBase",
+    "check_supported",
+]
