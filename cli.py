@@ -99,8 +99,8 @@ def _level_lines(result: yardopt.Result, unit: str) -> list[str]:
     for i, (name, value) in enumerate(zip(cost.names, cost, strict=True)):
         text = f"  {name:<24} {value:>14,.1f}{unit}"
         if bound is not None:
-            gap = lexicographic_gap((value,), (bound[i],))
-            shown = "unbounded" if gap is not None and math.isinf(gap) else f"{100 * gap:.2f} %"
+            gap = lexicographic_gap((value,), (bound[i],)) or 0.0
+            shown = "unbounded" if math.isinf(gap) else f"{100 * gap:.2f} %"
             text += f"   lower bound {bound[i]:,.1f}{unit}, gap {shown}"
         lines.append(text)
     return lines
@@ -581,9 +581,9 @@ def _objective_help() -> str:
     )
 
 
-def _common() -> argparse.ArgumentParser:
+def _common() -> _Parser:
     """Options every subcommand takes."""
-    common = argparse.ArgumentParser(add_help=False)
+    common = _Parser(add_help=False)
     common.add_argument("-v", "--verbose", action="store_true", help="log to stderr")
     common.add_argument("-q", "--quiet", action="store_true", help="nothing but results")
     return common
@@ -607,7 +607,7 @@ def _add_solve_options(
 
 def build_parser() -> argparse.ArgumentParser:
     common = _common()
-    parser = _Parser(
+    parser: argparse.ArgumentParser = _Parser(
         prog="yardopt",
         description="Crane paths and schedules for rail-mounted gantry cranes.",
         parents=[common],
@@ -615,7 +615,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=yardopt.__version__)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    def command(name: str, text: str) -> argparse.ArgumentParser:
+    def command(name: str, text: str) -> Any:
         return sub.add_parser(name, help=text, description=text, parents=[common],
                               formatter_class=_Help)  # fmt: skip
 

@@ -25,7 +25,7 @@ when crossing a border pays for the waiting it causes.
 from __future__ import annotations
 
 import heapq
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import ClassVar
 
 import numpy as np
@@ -119,11 +119,11 @@ def greedy_order(problem: Problem, crane: int, nodes: Sequence[int]) -> list[int
 
 def arrival_order(problem: Problem, nodes: Sequence[int]) -> list[int]:
     """The moves by release time, ties by position along the rails, then file order."""
-    nodes = np.asarray(nodes, np.int64)
-    if nodes.size == 0:
+    chosen = np.asarray(nodes, np.int64)
+    if chosen.size == 0:
         return []
-    x = problem.pick_x[nodes] if problem.pick_x.size else nodes.astype(float)
-    return [int(v) for v in nodes[np.lexsort((nodes, x, problem.release[nodes]))]]
+    x = problem.pick_x[chosen] if problem.pick_x.size else chosen.astype(float)
+    return [int(v) for v in chosen[np.lexsort((chosen, x, problem.release[chosen]))]]
 
 
 class _Plan:
@@ -262,10 +262,11 @@ class Fleet(SolverBase):
         plan = _Plan(problem)
         split = zones(problem)
         best, best_cost = None, None
-        for build in (
+        builds: tuple[Callable[[int, list[int]], list[int]], ...] = (
             lambda k, nodes: greedy_order(problem, k, nodes),
             lambda k, nodes: arrival_order(problem, nodes),
-        ):
+        )
+        for build in builds:
             routes = tuple(
                 tuple(respect_precedence(build(k, nodes), problem.precedence))
                 for k, nodes in enumerate(split)

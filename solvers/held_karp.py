@@ -80,7 +80,8 @@ def held_karp_route(problem: Problem) -> list[int]:
         if (row >= inf).all():
             continue
         inside = (subset >> np.arange(m)) & 1
-        for b in np.flatnonzero(inside == 0):
+        for bit in np.flatnonzero(inside == 0):
+            b = int(bit)
             j = b + 1
             ends = np.maximum(row + arc[nodes, j], release[j]) + step[j]
             ends[row >= inf] = inf

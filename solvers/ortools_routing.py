@@ -25,7 +25,7 @@ from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
 from yardopt.errors import UnsupportedProblem
 from yardopt.problem import NO_DUE, Problem
-from yardopt.result import Result
+from yardopt.result import Result, Status
 from yardopt.solver import Capabilities, SolveContext, SolverBase
 
 #: OR-Tools' search status -> yardopt status. The status enum moved to
@@ -115,6 +115,7 @@ class OrToolsRouting(SolverBase):
             int(1000 * (DEFAULT_TIME_LIMIT if left is None else max(left, 0.01)))
         )
         found = [0]
+        best: list[tuple[tuple[int, ...], ...]] = []
 
         def current_routes() -> list[list[int]]:
             out = []
@@ -130,7 +131,10 @@ class OrToolsRouting(SolverBase):
         def on_solution() -> None:
             # record yardopt's objective of the routes, not OR-Tools' weighted sum
             found[0] += 1
-            context.offer(problem.objective_value(current_routes()), found[0])
+            routes = current_routes()
+            if context.offer(problem.objective_value(routes), found[0]):
+                # OR-Tools keeps the best of its own weighted sum; we keep ours
+                best[:] = [tuple(tuple(r) for r in routes)]
             if context.stopped(found[0]):
                 routing.solver().FinishCurrentSearch()
 
@@ -159,12 +163,13 @@ class OrToolsRouting(SolverBase):
             routes = tuple(tuple(int(v) for v in r) for r in start)
         else:
             routes = self._routes(problem, manager, routing, solution)
-        if start is not None and problem.objective_value(start) < problem.objective_value(routes):
-            routes = tuple(tuple(int(v) for v in r) for r in start)
-        status = _STATUS.get(status_name, "feasible")
+        for other in (*best, *([start] if start is not None else [])):
+            if problem.objective_value(other) < problem.objective_value(routes):
+                routes = tuple(tuple(int(v) for v in r) for r in other)
+        status: Status = "infeasible" if _STATUS.get(status_name) == "infeasible" else "feasible"
         return context.result(
             routes,
-            status="feasible" if status == "optimal" else status,  # optimal for its own sum
+            status=status,  # OR-Tools' "optimal" is for its own weighted sum
             message=f"{self.strategy}; {status_name}",
             iterations=found[0],
             # OR-Tools' own time limit ends it unless a criterion of ours did first

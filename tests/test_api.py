@@ -35,7 +35,7 @@ def test_unknown_solver(ten_moves):
 
 def test_bad_warm_start(ten_moves):
     with pytest.raises(UnsupportedProblem, match="unknown move"):
-        yardopt.solve(ten_moves, "nearest", warm_start=[["M01", "NOPE"]])
+        yardopt.solve(ten_moves, "aco", warm_start=[["M01", "NOPE"]])
     with pytest.raises(UnsupportedProblem, match="not a valid plan: move M02 appears 0 times"):
         yardopt.solve(ten_moves, "aco", warm_start=[["M01"]])
     with pytest.raises(UnsupportedProblem, match="nearest does not start from a given plan"):

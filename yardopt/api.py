@@ -114,9 +114,9 @@ def solve(
         solver_cls = registry.get(name)
         solver_cls.prepare()
     check_supported(solver_cls, problem)
-    start = warm_start_nodes(problem, warm_start)
-    if start is not None and not solver_cls.capabilities.warm_start:
+    if warm_start is not None and not solver_cls.capabilities.warm_start:
         raise UnsupportedProblem(f"{name} does not start from a given plan (warm_start)")
+    start = warm_start_nodes(problem, warm_start)
     engine = _construct(solver_cls, options)
     context = SolveContext(
         problem=problem,

@@ -341,7 +341,7 @@ def _on_dask(
         from yardopt.errors import UnsupportedProblem
 
         raise UnsupportedProblem("--cluster needs Dask: pip install 'yardopt[cluster]'") from None
-    client = cluster if hasattr(cluster, "submit") else Client(cluster)
+    client: Any = cluster if hasattr(cluster, "submit") else Client(cluster)
     try:
         client.run(warm_up)
         futures = client.map(run_one, list(specs), pure=False)

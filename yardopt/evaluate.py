@@ -33,7 +33,7 @@ import numpy as np
 import pandas as pd
 
 from yardopt.interference import schedule as time_on_rails
-from yardopt.model import Instance
+from yardopt.model import Crane, Instance
 from yardopt.motion import model_for
 from yardopt.motion.travel import TravelTimeModel
 
@@ -159,7 +159,7 @@ class _Legs:
     empty: np.ndarray
     loaded: np.ndarray
 
-    def hoisting(self, crane) -> dict[str, np.ndarray]:
+    def hoisting(self, crane: Crane) -> dict[str, np.ndarray]:
         """Seconds of each leg spent lifting at its start and lowering at its end
         (the whole leg when pick and drop share a spot: a straight hoist)."""
         from yardopt.motion.kinematic import hoist_legs
@@ -214,7 +214,8 @@ def _time_on_rails(
 
     unit = TIME_UNIT
 
-    def ticks(seconds: np.ndarray) -> list[int]:  # round up: never faster than the model
+    # round up: never faster than the model
+    def ticks(seconds: np.ndarray | list[float]) -> list[int]:
         return [int(v) for v in np.ceil(np.asarray(seconds, float) / unit - 1e-9)]
 
     travel, service = [], []
@@ -249,9 +250,11 @@ def _time_on_rails(
         return frames, None
     rows = []
     for lg, (t, xs, node) in zip(legs, timing.trajectories, strict=True):
-        crane = instance.cranes[lg.k].id
+        crane_id = instance.cranes[lg.k].id
         for ti, xi, ni in zip(t, xs, node, strict=True):
-            rows.append((crane, ti * unit, float(xi), instance.moves[ni - 1].id if ni > 0 else ""))
+            rows.append(
+                (crane_id, ti * unit, float(xi), instance.moves[ni - 1].id if ni > 0 else "")
+            )
     paths = pd.DataFrame(rows, columns=["crane", "t", "x", "move"])
     return frames, paths
 

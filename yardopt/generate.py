@@ -12,10 +12,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Any
 
 import numpy as np
 
 from yardopt.errors import InvalidArgument
+from yardopt.io.gcspet import GcspetInstance
 from yardopt.model import (
     AxisLimits,
     Block,
@@ -35,7 +37,7 @@ TRACK_PITCH = 4.5
 WAGONS_PER_TRACK = 50
 MAX_TRACKS = 8
 
-LIEBHERR = {
+LIEBHERR: dict[str, Any] = {
     "gantry": AxisLimits(1.92, 0.1),
     "trolley": AxisLimits(1.67, 0.3),
     "hoist": HoistLimits(0.5, 1.0, 0.2),
@@ -254,7 +256,7 @@ def mixed(
         for e, kind in enumerate((origin, dest)):
             if kind == "lane":
                 # the gate sends each truck to the lane spot beside its box's other end
-                other = builder.locate(Place.parse(ends[1 - e]))[0]
+                other = builder.locate(Place.parse(str(ends[1 - e])))[0]
                 truck_x = float(np.clip(other + rng.normal(0.0, 5.0), 5.0, rails - 5.0))
                 ends[e] = f"lane L1 x {truck_x:.1f}"
         options: dict[str, object] = {
@@ -266,7 +268,9 @@ def mixed(
             options["truck"] = f"TRK{i + 1:04d}"
         if dest == "flatcar":
             options["due"] = cut_off
-        builder.add_move(f"M{i + 1:04d}", _container_id(rng, used), ends[0], ends[1], **options)
+        builder.add_move(
+            f"M{i + 1:04d}", _container_id(rng, used), str(ends[0]), str(ends[1]), **options
+        )
     builder.description = (
         f"Mixed loading and unloading of a train with a yard block and "
         f"trucks: {n_moves} moves (generated, seed {seed})."
@@ -355,7 +359,7 @@ def gcspet(
     *,
     seed: int = 0,
     name: str | None = None,
-):  # -> GcspetInstance
+) -> GcspetInstance:
     """A GCSPET instance drawn from Guo et al.'s published distributions.
 
     Processing times ~ U{3..10}; truck jobs (``round(truck_share * n)`` of them)
@@ -365,8 +369,6 @@ def gcspet(
     one bay of safety, one bay per time unit (domain brief, section 5;
     Guo, Cheng, Wang & Boysen 2018).
     """
-    from yardopt.io.gcspet import GcspetInstance
-
     if n_jobs < 1 or n_cranes < 1:
         raise InvalidArgument("n_jobs and n_cranes must be >= 1")
     if not 0 <= truck_share <= 1:

@@ -40,7 +40,7 @@ the interference wait of each move, and piecewise-linear trajectories (``t``,
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -75,6 +75,9 @@ class Rails:
     speed: float
     x_min: np.ndarray
     x_max: np.ndarray
+    #: The effective range of each crane (set when built).
+    low: np.ndarray = field(init=False, repr=False)
+    high: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         start = np.asarray(self.start_x, float)
@@ -112,7 +115,7 @@ class Rails:
 
     def can_hold(self, crane: int, lo: float, hi: float) -> bool:
         """Whether ``crane`` can sweep ``[lo, hi]`` with room for its neighbours."""
-        return self.low[crane] - EPS <= lo and hi <= self.high[crane] + EPS  # type: ignore[attr-defined]
+        return bool(self.low[crane] - EPS <= lo and hi <= self.high[crane] + EPS)
 
 
 @dataclass(frozen=True, eq=False)
@@ -152,7 +155,9 @@ class Timing:
         return self.start - self.free_start
 
 
-def _pack(routes: Sequence[Sequence[int]], n_cranes: int) -> tuple[np.ndarray, np.ndarray]:
+def _pack(
+    routes: Sequence[Sequence[int] | np.ndarray], n_cranes: int
+) -> tuple[np.ndarray, np.ndarray]:
     lengths = np.array([len(r) for r in routes], np.int64)
     packed = np.zeros((n_cranes, max(1, int(lengths.max(initial=0)))), np.int64)
     for k, route in enumerate(routes):
@@ -169,7 +174,9 @@ def precedence_csr(n_nodes: int, pairs: np.ndarray) -> tuple[np.ndarray, np.ndar
     return np.cumsum(ptr), pairs[order, 0].copy()
 
 
-def _compress(x: np.ndarray, routes: Sequence[int], start: np.ndarray, end: np.ndarray):
+def _compress(
+    x: np.ndarray, routes: Sequence[int], start: np.ndarray, end: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Breakpoints of one crane's grid trajectory, with each move's start and end."""
     horizon = x.size - 1
     times: list[int] = [0]
@@ -201,8 +208,8 @@ def _compress(x: np.ndarray, routes: Sequence[int], start: np.ndarray, end: np.n
 def schedule(
     routes: Sequence[Sequence[int]],
     *,
-    arc_travel: Sequence[Sequence[int]],
-    arc_service: Sequence[Sequence[int]],
+    arc_travel: Sequence[Sequence[int] | np.ndarray],
+    arc_service: Sequence[Sequence[int] | np.ndarray],
     release: np.ndarray,
     precedence: np.ndarray,
     pick_x: np.ndarray,
@@ -278,7 +285,15 @@ def schedule(
     return Timing(start, end, free, crane, dispatched, trajectories, repairs)
 
 
-def _culprit(routes, lengths, start, end, crane, t, forward) -> int:
+def _culprit(
+    routes: np.ndarray,
+    lengths: np.ndarray,
+    start: np.ndarray,
+    end: np.ndarray,
+    crane: int,
+    t: int,
+    forward: bool,
+) -> int:
     """The move to delay when crane ``crane`` is squeezed at time ``t``.
 
     If its left neighbour is in a move at ``t``, the squeezed crane's own move

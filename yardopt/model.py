@@ -27,6 +27,10 @@ PlaceKind = Literal["flatcar", "lane", "block", "point"]
 
 #: Height of a standard ISO container (8 ft 6 in), used for spreader heights.
 CONTAINER_HEIGHT = 2.591
+#: Height of a flatcar's deck above the rails (m) when an instance does not say.
+DECK_HEIGHT = 1.2
+#: Height of a truck's chassis (m) when an instance does not say.
+CHASSIS_HEIGHT = 1.5
 #: Container sizes (feet) a move may carry.
 CONTAINER_SIZES = (20, 40, 45)
 #: The name each place kind has in a move's kind (``truck->flatcar`` ...).
@@ -160,8 +164,8 @@ class Track:
 
     id: str
     y: float
-    deck_height: float
-    flatcars: tuple[Flatcar, ...]
+    deck_height: float = DECK_HEIGHT
+    flatcars: tuple[Flatcar, ...] = ()
 
     def __post_init__(self) -> None:
         _identifier(self.id, "id")
@@ -176,7 +180,7 @@ class Lane:
 
     id: str
     y: float
-    chassis_height: float = 1.5
+    chassis_height: float = CHASSIS_HEIGHT
 
     def __post_init__(self) -> None:
         _identifier(self.id, "id")
@@ -283,11 +287,11 @@ class Terminal:
             for fi, car in enumerate(track.flatcars):
                 if car.train is None:
                     continue
-                train = trains.get(car.train)
-                if train is None:
+                if car.train not in trains:
                     raise ModelError(
                         f"tracks[{ti}].flatcars[{fi}].train", f"no train {car.train!r}"
                     )
+                train = trains[car.train]
                 if train.track != track.id:
                     raise ModelError(
                         f"tracks[{ti}].flatcars[{fi}].train",
@@ -909,6 +913,15 @@ class Instance:
         )
 
 
+def default_reach(terminal: Terminal, start_y: float) -> Reach:
+    """A crane's reach when none is given: the whole rails, and across the span every
+    track, lane and block (and its own start) with a metre to spare."""
+    ys = [t.y for t in terminal.tracks] + [lane.y for lane in terminal.lanes]
+    ys += [b.y for b in terminal.blocks] + [b.y + b.rows * b.row_pitch for b in terminal.blocks]
+    ys.append(start_y)
+    return Reach(0.0, float(terminal.rails_length), min(ys) - 1.0, max(ys) + 1.0)
+
+
 # --------------------------------------------------------------------------- builder
 
 
@@ -949,7 +962,7 @@ class InstanceBuilder:
         self._cranes: list[Crane] = []
         self._moves: list[Move] = []
 
-    def add_track(self, track_id: str, y: float, deck_height: float = 1.2) -> None:
+    def add_track(self, track_id: str, y: float, deck_height: float = DECK_HEIGHT) -> None:
         self._tracks[track_id] = (y, deck_height, [])
 
     def add_flatcar(
@@ -975,7 +988,7 @@ class InstanceBuilder:
         self._trains.append(train)
         return train
 
-    def add_lane(self, lane_id: str, y: float, chassis_height: float = 1.5) -> Lane:
+    def add_lane(self, lane_id: str, y: float, chassis_height: float = CHASSIS_HEIGHT) -> Lane:
         lane = Lane(lane_id, y, chassis_height)
         self._lanes.append(lane)
         return lane
@@ -997,16 +1010,13 @@ class InstanceBuilder:
         **options: object,
     ) -> Crane:
         """Add a crane; unstated limits are the Liebherr RMG's (domain brief, section 3)."""
-        span = [lane.y for lane in self._lanes] + [y for y, _, _ in self._tracks.values()]
-        span += [b.y + b.rows * b.row_pitch for b in self._blocks] + [b.y for b in self._blocks]
-        span.append(start[1])
         crane = Crane(
             id=crane_id,
             start=tuple(float(v) for v in start),  # type: ignore[arg-type]
             gantry=gantry or AxisLimits(1.92, 0.1),
             trolley=trolley or AxisLimits(1.67, 0.3),
             hoist=hoist or HoistLimits(0.5, 1.0, 0.2),
-            reach=reach or Reach(0.0, float(self.rails_length), min(span) - 1.0, max(span) + 1.0),
+            reach=reach or default_reach(self._terminal(), start[1]),
             travel_height=travel_height,
             **options,  # type: ignore[arg-type]
         )

@@ -234,7 +234,7 @@ class Problem:
         """``(K, N, N)`` empty travel of every crane (a new array: small problems only)."""
         return np.stack([self.travel_matrix(k) for k in range(self.n_cranes)])
 
-    def arc_travel(self, crane: int, route: Sequence[int]) -> np.ndarray:
+    def arc_travel(self, crane: int, route: Sequence[int] | np.ndarray) -> np.ndarray:
         """Empty travel before each move of ``route`` (from the crane's start on)."""
         nodes = np.asarray(route, np.int64)
         if nodes.size == 0:
@@ -289,7 +289,9 @@ class Problem:
             raise ScheduleError(f"move {self.move_label(bad)} appears {seen[bad]} times")
         return tuple(tuple(int(v) for v in r) for r in routes)
 
-    def timeline(self, route: Sequence[int], crane: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    def timeline(
+        self, route: Sequence[int] | np.ndarray, crane: int = 0
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Pick and end time (integer units) of each node on one crane's route, alone."""
         from yardopt.interference_kernels import route_times
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import base64
 import html
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from typing import Any
 
 import pandas as pd
@@ -58,7 +58,7 @@ def _png(fig: Any) -> str:
     return base64.b64encode(png_bytes(fig, dpi=100)).decode("ascii")
 
 
-def _table(frame: pd.DataFrame, *, table_id: str, numeric: set[str] = frozenset()) -> str:
+def _table(frame: pd.DataFrame, *, table_id: str, numeric: Collection[str] = ()) -> str:
     head = "".join(
         f'<th class="num">{html.escape(c)}</th>' if c in numeric else f"<th>{html.escape(c)}</th>"
         for c in frame.columns

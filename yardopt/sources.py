@@ -27,11 +27,24 @@ from yardopt.result import Result
 class Source(Protocol):
     """What :func:`yardopt.solve` needs of an input."""
 
-    name: str
-    kind: str
-    default_objective: str
-    n_moves: int
-    n_cranes: int
+    @property
+    def name(self) -> str: ...
+
+    @property
+    def kind(self) -> str: ...
+
+    @property
+    def default_objective(self) -> str: ...
+
+    @property
+    def n_moves(self) -> int: ...
+
+    @property
+    def n_cranes(self) -> int: ...
+
+    @property
+    def instance(self) -> Any:
+        """What the source was made from (the instance, or the problem)."""
 
     def problem(self, objective: Objective | None) -> Problem: ...
 
@@ -148,7 +161,7 @@ class GcspetSource:
         return int(self.instance.n_cranes)
 
     def problem(self, objective: Objective | None) -> Problem:
-        return self.instance.problem(objective or self.default_objective)  # type: ignore[no-any-return]
+        return self.instance.problem(objective or self.default_objective)
 
     def attach(self, problem: Problem, result: Result) -> Result:
         return attach_gcspet(self.instance, problem, result)
@@ -245,7 +258,7 @@ class TsplibSource:
     def problem(self, objective: Objective | None) -> Problem:
         if objective is not None and objective.uses != {"tour"}:
             raise ModelError("objective", f"a TSPLIB file has one objective, tour, not {objective}")
-        return self.instance.problem()  # type: ignore[no-any-return]
+        return self.instance.problem()
 
     def attach(self, problem: Problem, result: Result) -> Result:
         from yardopt.io.tsplib import tour_cost
@@ -274,6 +287,10 @@ class ProblemSource:
     @property
     def name(self) -> str:
         return self.given.name
+
+    @property
+    def instance(self) -> Problem:
+        return self.given
 
     @property
     def default_objective(self) -> str:
@@ -346,7 +363,7 @@ def as_source(thing: Any) -> Source:
     from yardopt.io.tsplib import TsplibInstance
     from yardopt.model import Instance
 
-    adapters: Mapping[type, Callable[[Any], Source]] = {
+    adapters: Mapping[type, Callable[[Any], Any]] = {
         Instance: YardSource,
         GcspetInstance: GcspetSource,
         TsplibInstance: TsplibSource,
@@ -354,9 +371,11 @@ def as_source(thing: Any) -> Source:
     }
     for kind, adapter in adapters.items():
         if isinstance(thing, kind):
-            return adapter(thing)
+            source: Source = adapter(thing)
+            return source
     if all(hasattr(thing, a) for a in ("problem", "attach", "default_objective")):
-        return thing  # type: ignore[no-any-return]
+        found: Source = thing
+        return found
     raise ModelError(
         "instance",
         f"cannot solve a {type(thing).__name__}: pass an Instance, a GCSPET or TSPLIB "

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -205,7 +206,7 @@ def _rail_problems(
         jobs,
         paths,
         starts=[float(c.start[0]) for c in instance.cranes],
-        safety=instance.terminal.safety_distance,
+        safety=instance.terminal.safety_distance or 0.0,
         speeds=[c.gantry.speed for c in instance.cranes],
         ranges=[(c.reach.x_min, c.reach.x_max) for c in instance.cranes],
         tolerance=tol,
@@ -287,7 +288,10 @@ def trajectory_problems(
                 claimed = getattr(row, name, None)
                 if claimed is None or (isinstance(claimed, float) and math.isnan(claimed)):
                     continue
-                same = claimed == value if name == "crane" else abs(float(claimed) - value) <= tol
+                if name == "crane":
+                    same = claimed == value
+                else:
+                    same = abs(float(claimed) - float(value)) <= tol
                 if not same:
                     problems.append(
                         f"{tag} job {job}: the schedule says {name} {claimed}, "
@@ -310,7 +314,12 @@ def trajectory_problems(
     return problems
 
 
-def _crossing_problems(paths, order, safety, tol) -> list[str]:
+def _crossing_problems(
+    paths: dict[str, tuple[np.ndarray, np.ndarray, np.ndarray]],
+    order: list[str],
+    safety: float,
+    tol: float,
+) -> list[str]:
     """Neighbours closer than the safety distance on any interval between breakpoints."""
     every = np.unique(np.concatenate([np.asarray(paths[c][0], float) for c in order]))
     if every.size < 2:
@@ -327,7 +336,15 @@ def _crossing_problems(paths, order, safety, tol) -> list[str]:
         after = mids > t[-1]
         span = np.where(t[q] > t[p], t[q] - t[p], 1.0)
 
-        def at(tau, p=p, q=q, span=span, t=t, x=x, after=after):
+        def at(
+            tau: np.ndarray,
+            p: np.ndarray = p,
+            q: np.ndarray = q,
+            span: np.ndarray = span,
+            t: np.ndarray = t,
+            x: np.ndarray = x,
+            after: np.ndarray = after,
+        ) -> np.ndarray:
             value = x[p] + (x[q] - x[p]) * np.clip((tau - t[p]) / span, 0.0, 1.0)
             return np.where(after, x[-1], value)
 
@@ -362,7 +379,12 @@ def check_schedule(instance: Instance, schedule: pd.DataFrame, **options: object
         raise ScheduleError(problems[0] + more)
 
 
-def gcspet_problems(instance, trajectories: dict, *, tolerance: float = TOLERANCE) -> list[str]:
+def gcspet_problems(
+    instance: Any,
+    trajectories: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]],
+    *,
+    tolerance: float = TOLERANCE,
+) -> list[str]:
     """Every rule a GCSPET schedule breaks (GCSPET.jl's conventions).
 
     ``instance`` is a :class:`yardopt.io.gcspet.GcspetInstance`, ``trajectories``

@@ -31,21 +31,27 @@ def integer_level(
     return expr, scale
 
 
-class _Progress(cp_model.CpSolverSolutionCallback):
-    """Reports each solution's levels to the context; stops on its criterion."""
+class _Progress(cp_model.CpSolverSolutionCallback):  # type: ignore[misc]
+    """Reports each solution's levels to the context (``exact``: only where the model's
+    value is the plan's, not a relaxation of it); stops on its criterion."""
 
-    def __init__(self, context: SolveContext, levels: Sequence[tuple[Expr, int]]) -> None:
+    def __init__(
+        self, context: SolveContext, levels: Sequence[tuple[Expr, int]], exact: bool
+    ) -> None:
         super().__init__()
         self.context = context
         self.levels = levels
+        self.exact = exact
         self.count = 0
 
     def on_solution_callback(self) -> None:
         # runs in CP-SAT's thread: never raise here (it would abort the process)
         try:
             self.count += 1
-            values = [self.Value(expr) / scale for expr, scale in self.levels]
-            self.context.offer(Cost(values, self.context.problem.objective.level_names), self.count)
+            if self.exact:
+                values = [self.Value(expr) / scale for expr, scale in self.levels]
+                names = self.context.problem.objective.level_names
+                self.context.offer(Cost(values, names), self.count)
             if self.context.stop(self.context.best, self.context.iterations + self.count):
                 self.StopSearch()
         except Exception:  # pragma: no cover - a callback must not take CP-SAT down
@@ -76,13 +82,16 @@ def solve_levels(
     extract: Callable[[cp_model.CpSolver], Any],
     linearization: int | None = None,
     floor: float | None = None,
+    relaxed: bool = False,
 ) -> LevelOutcome:
     """Minimise each level in turn, fixing it at its optimum before the next.
 
     A level that is not proven optimal in its time stops the sequence: its best value
     is kept as a constraint and later levels are not optimised (their bounds then come
     from yardopt's own). Every level but the last gets at most half the time left.
-    ``floor`` is a known lower bound on the first level (handed to CP-SAT).
+    ``floor`` is a known lower bound on the first level (handed to CP-SAT). A
+    ``relaxed`` model's values bound the plans' (they are realised afterwards), so they
+    are not reported as plans' costs.
     """
     started = time.perf_counter()
     outcome = LevelOutcome()
@@ -98,12 +107,16 @@ def solve_levels(
         solver = cp_model.CpSolver()
         solver.parameters.max_time_in_seconds = max(left if last else left / 2, 0.05)
         solver.parameters.num_workers = workers
+        # Ctrl-C is ours (it sets context.interrupted, and run() stops the search):
+        # CP-SAT's own SIGINT handler aborts the process when Python's fires meanwhile
+        solver.parameters.catch_sigint_signal = False
         solver.parameters.random_seed = context.seed
         if linearization is not None:
             solver.parameters.linearization_level = linearization
-        progress = _Progress(context, levels)
+        progress = _Progress(context, levels, exact=not relaxed)
         status, interrupted = run(solver, model, context, progress)
         outcome.solutions += progress.count
+        context.iterations = outcome.solutions
         outcome.interrupted |= interrupted
         outcome.statuses.append(solver.StatusName(status))
         if status == cp_model.INFEASIBLE:
@@ -123,7 +136,7 @@ def solve_levels(
         model.ClearHints()
         for var in _all_variables(model):
             model.AddHint(var, solver.Value(var))
-        if not proven:
+        if not proven or context.stopped():
             break
     return outcome
 

@@ -172,8 +172,9 @@ def solve_fleet_model(
 
     left = budget - (time.perf_counter() - started)
     outcome = solve_levels(
-        model, objective, components, context, budget=left, workers=workers, extract=extract
-    )
+        model, objective, components, context, budget=left, workers=workers, extract=extract,
+        relaxed=True,
+    )  # fmt: skip
     if outcome.infeasible:
         raise UnsupportedProblem("exact: the model is infeasible")
     message = [
@@ -191,6 +192,7 @@ def solve_fleet_model(
         )
     scored = [(problem.objective_value(r, o), i) for i, (r, o) in enumerate(candidates)]
     value, chosen = min(scored)
+    context.offer(value, outcome.solutions)  # the realised plan's cost
     routes, order = candidates[chosen]
     levels = len(objective.levels)
     bound = None

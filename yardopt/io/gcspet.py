@@ -316,7 +316,9 @@ def write_dat(path: str | Path, inst: GcspetInstance) -> None:
     atomic_write(path, "\n".join(inst.lines(with_ids=False)) + "\n")
 
 
-def trajectories_of(inst: GcspetInstance, timing_trajectories) -> dict[int, Trajectory]:
+def trajectories_of(
+    inst: GcspetInstance, timing_trajectories: tuple[Trajectory, ...]
+) -> dict[int, Trajectory]:
     """Solver trajectories (node numbers) as GCSPET's (job ids), keyed by crane id."""
     out = {}
     for crane, (t, x, node) in zip(inst.crane_ids, timing_trajectories, strict=True):

@@ -33,6 +33,8 @@ from yardopt.model import (
     Slot,
     Terminal,
     Track,
+    Train,
+    default_reach,
 )
 
 FORMAT = "yardopt/1"
@@ -130,7 +132,7 @@ def _terminal(data: Any) -> Terminal:
         data,
         "terminal",
         ("rails_length",),
-        ("tracks", "lanes", "blocks", "container_height", "safety_distance"),
+        ("tracks", "lanes", "blocks", "container_height", "safety_distance", "trains"),
     )
     tracks = []
     for ti, raw in enumerate(_list(t.get("tracks", []), "terminal.tracks")):
@@ -139,28 +141,30 @@ def _terminal(data: Any) -> Terminal:
         cars = []
         for fi, rc in enumerate(_list(tr.get("flatcars", []), f"{p}.flatcars")):
             cars.append(_flatcar(rc, f"{p}.flatcars[{fi}]"))
+        optional = {"deck_height": _number(tr["deck_height"], f"{p}.deck_height")} if (
+            "deck_height" in tr
+        ) else {}  # fmt: skip
         tracks.append(
             _build(
                 p,
                 Track,
                 id=_text(tr["id"], f"{p}.id"),
                 y=_number(tr["y"], f"{p}.y"),
-                deck_height=_number(tr.get("deck_height", 1.2), f"{p}.deck_height"),
                 flatcars=tuple(cars),
+                **optional,
             )
         )
     lanes = []
     for li, raw in enumerate(_list(t.get("lanes", []), "terminal.lanes")):
         p = f"terminal.lanes[{li}]"
         ln = _mapping(raw, p, ("id", "y"), ("chassis_height",))
+        optional = (
+            {"chassis_height": _number(ln["chassis_height"], f"{p}.chassis_height")}
+            if "chassis_height" in ln
+            else {}
+        )
         lanes.append(
-            _build(
-                p,
-                Lane,
-                id=_text(ln["id"], f"{p}.id"),
-                y=_number(ln["y"], f"{p}.y"),
-                chassis_height=_number(ln.get("chassis_height", 1.5), f"{p}.chassis_height"),
-            )
+            _build(p, Lane, id=_text(ln["id"], f"{p}.id"), y=_number(ln["y"], f"{p}.y"), **optional)
         )
     blocks = []
     for bi, raw in enumerate(_list(t.get("blocks", []), "terminal.blocks")):
@@ -176,7 +180,21 @@ def _terminal(data: Any) -> Terminal:
             kwargs[key] = _integer(bl.pop(key), f"{p}.{key}")
         kwargs.update({k: _number(v, f"{p}.{k}") for k, v in bl.items()})
         blocks.append(_build(p, Block, **kwargs))
-    extra = {}
+    trains = []
+    for ti, raw in enumerate(_list(t.get("trains", []), "terminal.trains")):
+        p = f"terminal.trains[{ti}]"
+        tn = _mapping(raw, p, ("id", "track", "arrival", "departure"))
+        trains.append(
+            _build(
+                p,
+                Train,
+                id=_text(tn["id"], f"{p}.id"),
+                track=_text(tn["track"], f"{p}.track"),
+                arrival=_number(tn["arrival"], f"{p}.arrival"),
+                departure=_number(tn["departure"], f"{p}.departure"),
+            )
+        )
+    extra: dict[str, Any] = {"trains": tuple(trains)}
     if "container_height" in t:
         extra["container_height"] = _number(t["container_height"], "terminal.container_height")
     if "safety_distance" in t:
@@ -193,7 +211,7 @@ def _terminal(data: Any) -> Terminal:
 
 
 def _flatcar(raw: Any, p: str) -> Flatcar:
-    fc = _mapping(raw, p, ("id", "x", "length", "slots"))
+    fc = _mapping(raw, p, ("id", "x", "length", "slots"), ("train",))
     length = _number(fc["length"], f"{p}.length")
     slots_raw = fc["slots"]
     if isinstance(slots_raw, Mapping):
@@ -220,6 +238,7 @@ def _flatcar(raw: Any, p: str) -> Flatcar:
         x=_number(fc["x"], f"{p}.x"),
         length=length,
         slots=slots,
+        train=_text(fc["train"], f"{p}.train") if fc.get("train") is not None else None,
     )
 
 
@@ -266,15 +285,9 @@ def _crane(raw: Any, p: str, terminal: Terminal) -> Crane:
     if "reach" in c:
         r = _mapping(c["reach"], f"{p}.reach", ("x", "y"))
         xr, yr = _range(r["x"], f"{p}.reach.x"), _range(r["y"], f"{p}.reach.y")
+        reach = _build(f"{p}.reach", Reach, x_min=xr[0], x_max=xr[1], y_min=yr[0], y_max=yr[1])
     else:
-        ys = [t.y for t in terminal.tracks] + [ln.y for ln in terminal.lanes]
-        ys += (
-            [b.y for b in terminal.blocks]
-            + [b.y + b.rows * b.row_pitch for b in terminal.blocks]
-            + [start[1]]
-        )
-        xr, yr = (0.0, terminal.rails_length), (min(ys) - 1.0, max(ys) + 1.0)
-    reach = _build(f"{p}.reach", Reach, x_min=xr[0], x_max=xr[1], y_min=yr[0], y_max=yr[1])
+        reach = _build(f"{p}.reach", default_reach, terminal=terminal, start_y=start[1])
     options: dict[str, Any] = {}
     for key in _CRANE_OPTIONAL[1:]:
         if key in c:
@@ -507,12 +520,23 @@ def instance_to_dict(instance: Instance, *, moves_csv: str | None = None) -> dic
                     "x": _num(f.x),
                     "length": _num(f.length),
                     "slots": {s.id: _num(s.offset) for s in f.slots},
+                    **({"train": f.train} if f.train is not None else {}),
                 }
                 for f in tr.flatcars
             ],
         }
         for tr in t.tracks
     ]
+    if t.trains:
+        terminal["trains"] = [
+            {
+                "id": tn.id,
+                "track": tn.track,
+                "arrival": _num(tn.arrival),
+                "departure": _num(tn.departure),
+            }
+            for tn in t.trains
+        ]
     terminal["lanes"] = [
         {"id": ln.id, "y": _num(ln.y), "chassis_height": _num(ln.chassis_height)} for ln in t.lanes
     ]

@@ -142,11 +142,11 @@ class Profile:
         return float(np.abs(self.accelerations).max()) if self.accelerations.size else 0.0
 
     def _locate(self, t: ArrayLike) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
+        clipped = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
         k = np.clip(
-            np.searchsorted(self.times, t, side="right") - 1, 0, len(self.accelerations) - 1
+            np.searchsorted(self.times, clipped, side="right") - 1, 0, len(self.accelerations) - 1
         )
-        return t, k, t - self.times[k]
+        return clipped, np.asarray(k), clipped - self.times[k]
 
     def acceleration(self, t: ArrayLike) -> np.ndarray:
         raw = np.asarray(t, dtype=float)
@@ -223,7 +223,9 @@ class Design:
         return base
 
 
-def _trapezoid(d: np.ndarray, v: float, a: np.ndarray | float) -> tuple[np.ndarray, ...]:
+def _trapezoid(
+    d: np.ndarray, v: float, a: np.ndarray | float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     peak = np.minimum(v, np.sqrt(d * a))
     ramp = peak / a
     with np.errstate(divide="ignore", invalid="ignore"):

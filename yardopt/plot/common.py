@@ -1,4 +1,9 @@
-"""What every figure shares: a new axis when none is given, and PNG output."""
+"""What every figure shares: a new axis when none is given, and PNG output.
+
+Figures are made with matplotlib's object API (:class:`matplotlib.figure.Figure`), not
+pyplot: library code never switches the caller's backend, builds no global figure
+state, and works headless; a notebook shows the returned figure as usual.
+"""
 
 from __future__ import annotations
 
@@ -7,27 +12,22 @@ from typing import Any
 
 
 def new_axes(ax: Any, figsize: tuple[float, float] = (7, 4.5)) -> Any:
-    """``ax`` itself, or the axis of a new figure (headless: the Agg backend)."""
+    """``ax`` itself, or the axis of a new figure."""
     if ax is not None:
         return ax
     return subplots(figsize=figsize)[1]
 
 
-def subplots(*args: Any, **kwargs: Any) -> Any:
-    """``plt.subplots`` on the Agg backend with a constrained layout."""
-    import matplotlib
+def subplots(*args: Any, figsize: tuple[float, float] = (7, 4.5), **kwargs: Any) -> Any:
+    """A new figure and its axes, as ``plt.subplots`` gives them, laid out constrained."""
+    from matplotlib.figure import Figure
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt.subplots(*args, constrained_layout=True, **kwargs)
+    fig = Figure(figsize=figsize, layout="constrained")
+    return fig, fig.subplots(*args, **kwargs)
 
 
 def png_bytes(fig: Any, dpi: int = 110) -> bytes:
-    """The figure as PNG bytes; the figure is closed (no pyplot state builds up)."""
-    import matplotlib.pyplot as plt
-
+    """The figure as PNG bytes."""
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=dpi)
-    plt.close(fig)
     return buffer.getvalue()

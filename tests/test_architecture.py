@@ -1,0 +1,113 @@
+"""The shape of the code: imports flow one way, and the seams stay where they are.
+
+The module import graph has no cycle; ``yardopt`` never imports ``solvers`` (it finds
+them through entry points); OR-Tools routing is imported by one adapter and CP-SAT by
+the exact solver alone; no library module prints or picks a plotting backend.
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import networkx as nx
+import pytest
+
+from .conftest import ROOT
+
+PACKAGES = ("yardopt", "solvers")
+
+
+def _modules() -> dict[str, Path]:
+    found = {"cli": ROOT / "cli.py"}
+    for package in PACKAGES:
+        for path in (ROOT / package).rglob("*.py"):
+            parts = list(path.relative_to(ROOT).with_suffix("").parts)
+            if parts[-1] == "__init__":
+                parts = parts[:-1]
+            found[".".join(parts)] = path
+    return found
+
+
+def _imports(path: Path, *, everywhere: bool) -> set[str]:
+    """Modules ``path`` imports: at module level (outside ``if TYPE_CHECKING``), or
+    anywhere, functions included."""
+    tree = ast.parse(path.read_text())
+    nodes = ast.walk(tree) if everywhere else _top_level(tree.body)
+    out: set[str] = set()
+    for node in nodes:
+        if isinstance(node, ast.Import):
+            out |= {alias.name for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            out.add(node.module)
+            out |= {f"{node.module}.{alias.name}" for alias in node.names}
+    return out
+
+
+def _top_level(body: list[ast.stmt]):
+    for node in body:
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            continue
+        if isinstance(node, ast.If | ast.Try):
+            yield from _top_level(node.body)
+            yield from _top_level(getattr(node, "orelse", []))
+            for handler in getattr(node, "handlers", []):
+                yield from _top_level(handler.body)
+        else:
+            yield node
+
+
+def _graph(*, everywhere: bool) -> nx.DiGraph:
+    modules = _modules()
+    graph = nx.DiGraph()
+    graph.add_nodes_from(modules)
+    for name, path in modules.items():
+        for target in _imports(path, everywhere=everywhere):
+            # "from yardopt.x import y": y may be a name, not a module; walk up
+            while target and target not in modules:
+                target = target.rpartition(".")[0]
+            if target and target != name and not name.startswith(target + "."):
+                graph.add_edge(name, target)
+    return graph
+
+
+def test_the_module_import_graph_has_no_cycle():
+    graph = _graph(everywhere=False)
+    cycles = list(nx.simple_cycles(graph))
+    assert not cycles, f"import cycles: {cycles[:3]}"
+
+
+def test_yardopt_never_imports_the_solvers():
+    graph = _graph(everywhere=True)
+    offending = [
+        (a, b) for a, b in graph.edges if a.startswith("yardopt") and b.startswith("solvers")
+    ]
+    assert not offending
+
+
+@pytest.mark.parametrize(
+    ("library", "allowed"),
+    [
+        ("ortools.constraint_solver", ("solvers.ortools_routing",)),
+        ("ortools.sat", ("solvers.exact",)),
+        ("matplotlib", ("yardopt.plot", "yardopt.report")),
+    ],
+)
+def test_external_libraries_stay_behind_their_adapter(library, allowed):
+    for name, path in _modules().items():
+        if any(name == a or name.startswith(a + ".") for a in allowed):
+            continue
+        used = [m for m in _imports(path, everywhere=True) if m.startswith(library)]
+        assert not used, f"{name} imports {used[0]}"
+
+
+def test_library_code_neither_prints_nor_picks_a_backend():
+    for name, path in _modules().items():
+        if name == "cli":
+            continue
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call):
+                called = ast.unparse(node.func)
+                assert called != "print", f"{name}:{node.lineno} prints"
+                assert not called.endswith("matplotlib.use"), f"{name} switches the backend"

@@ -1,0 +1,139 @@
+"""Every registered solver against every kind of problem: declarations are true.
+
+For each solver and each problem kind, :meth:`supports` answers first. Where it gives a
+reason, :func:`yardopt.solve` must refuse with that reason (and the case is skipped,
+showing it). Where it gives none, the solver must run within its limits, return a plan
+that its source re-checks independently (the evaluator and validator, GCSPET's rules,
+the file's matrix), cost what the problem says it costs, keep to the same seed, stop on
+Ctrl-C with its best so far, and never return worse than a warm start it accepts.
+"""
+
+from __future__ import annotations
+
+import time
+from functools import cache
+
+import numpy as np
+import pytest
+
+import yardopt
+from yardopt import Problem, UnsupportedProblem
+from yardopt.generate import gcspet, with_cranes
+from yardopt.registry import solvers
+from yardopt.sources import as_source
+from yardopt.stop import MaxRuntime
+
+from .conftest import DATA, INSTANCES, SigintAt
+
+
+@cache
+def _kind(name: str):
+    """``(source, objective)`` of each kind of problem."""
+    ten = yardopt.read_instance(INSTANCES / "ten_moves.yaml")
+    train = yardopt.read_instance(DATA / "train_small.yaml")
+    rng = np.random.default_rng(11)
+    kinds = {
+        "closed tour": (Problem.from_matrix(rng.integers(1, 100, (9, 9)), "random9"), None),
+        "one crane, additive": (yardopt.read_instance(DATA / "small.yaml"), "empty_travel"),
+        "one crane, releases, makespan": (ten, "makespan"),
+        "one crane, releases, weighted": (ten, "makespan=1,truck_waiting=0.5"),
+        "one crane, lexicographic": (ten, "terminal"),
+        "one crane, lateness": (ten, "lateness>makespan"),
+        "one crane, train with precedences": (train, "terminal"),
+        "two cranes, lexicographic": (with_cranes(ten, 2), "terminal"),
+        "two cranes, train": (with_cranes(train, 2), "terminal"),
+        "gcspet": (gcspet(8, 2, 0.4, seed=3), None),
+    }
+    return kinds[name]
+
+
+KINDS = (
+    "closed tour",
+    "one crane, additive",
+    "one crane, releases, makespan",
+    "one crane, releases, weighted",
+    "one crane, lexicographic",
+    "one crane, lateness",
+    "one crane, train with precedences",
+    "two cranes, lexicographic",
+    "two cranes, train",
+    "gcspet",
+)
+SOLVERS = sorted(solvers())
+#: Keep CI quick: the exact solver's workers and hint.
+OPTIONS = {"exact": {"workers": 1, "hint_seconds": 0.2}}
+
+
+def _problem(kind: str) -> tuple[object, object, Problem]:
+    thing, objective = _kind(kind)
+    source = as_source(thing)
+    chosen = None if objective is None else yardopt.parse_objective(objective)
+    return thing, objective, source.problem(chosen)
+
+
+def _supported(solver: str, kind: str):
+    thing, objective, problem = _problem(kind)
+    reason = solvers()[solver].supports(problem)
+    if reason:
+        with pytest.raises(UnsupportedProblem) as refused:
+            yardopt.solve(thing, solver, objective=objective, time_limit=1)
+        assert str(refused.value) == reason
+        pytest.skip(reason)
+    return thing, objective, problem
+
+
+def _solve(solver: str, thing, objective, **kwargs):
+    kwargs.setdefault("options", OPTIONS.get(solver))
+    return yardopt.solve(thing, solver, objective=objective, **kwargs)
+
+
+@pytest.mark.parametrize("kind", KINDS)
+@pytest.mark.parametrize("solver", SOLVERS)
+class TestConformance:
+    def test_runs_validates_and_costs_what_the_problem_says(self, solver, kind):
+        thing, objective, problem = _supported(solver, kind)
+        started = time.perf_counter()
+        result = _solve(solver, thing, objective, time_limit=2, seed=1)
+        wall = time.perf_counter() - started
+        assert wall <= 2 * 1.1 + 2
+        # yardopt.solve re-checked the plan through its source; its cost is the
+        # problem's own re-costing, and the solver's last recorded best is that plan
+        assert result.cost == problem.objective_value(result.routes, result.order)
+        assert result.history and result.history[-1][2] == result.cost
+        assert result.bound is not None and result.bound <= result.cost
+        assert result.status in ("feasible", "optimal")
+        if result.status == "optimal":
+            assert result.bound == result.cost
+        if result.objective is not None and problem.unit != 1.0:
+            # the evaluator's seconds agree with the integer costs up to their rounding
+            slack = 0.1 * 3 * (problem.n_moves + 1)
+            for units, seconds in zip(result.cost, result.objective, strict=True):
+                assert units * problem.unit == pytest.approx(seconds, abs=slack * 4)
+
+    def test_same_seed_same_plan(self, solver, kind):
+        thing, objective, _ = _supported(solver, kind)
+        runs = [_solve(solver, thing, objective, max_iterations=3, seed=5) for _ in range(2)]
+        assert runs[0].routes == runs[1].routes and runs[0].cost == runs[1].cost
+
+    def test_iteration_limit_holds(self, solver, kind):
+        thing, objective, _ = _supported(solver, kind)
+        result = _solve(solver, thing, objective, max_iterations=2, time_limit=10)
+        assert result.iterations <= 2 or result.stop_reason == "completed"
+        assert result.runtime < 10
+
+    def test_ctrl_c_returns_the_best_so_far(self, solver, kind):
+        thing, objective, problem = _supported(solver, kind)
+        result = _solve(solver, thing, objective, stop=SigintAt(seconds=0.3) | MaxRuntime(20))
+        assert result.runtime < 10
+        assert result.stop_reason in ("interrupted", "completed")
+        problem.check_routes(result.routes)
+
+    def test_a_warm_start_is_never_worsened(self, solver, kind):
+        thing, objective, problem = _supported(solver, kind)
+        if not solvers()[solver].capabilities.warm_start:
+            with pytest.raises(UnsupportedProblem, match="does not start from a given plan"):
+                _solve(solver, thing, objective, warm_start=[[]] * problem.n_cranes)
+            return
+        start = yardopt.solve(thing, "fcfs", objective=objective)
+        result = _solve(solver, thing, objective, warm_start=start.routes, max_iterations=3)
+        assert result.cost <= start.cost
