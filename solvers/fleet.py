@@ -1,21 +1,28 @@
-"""Several cranes on one pair of rails: zones, greedy sequences, late acceptance.
+"""Several cranes on one pair of rails: zones, greedy starts, late acceptance over the
+dispatch list.
 
-The ``fleet`` solver decides which crane takes which move and in what order,
-and times the plan interference-free (:mod:`yardopt.interference`).
+The ``fleet`` solver decides which crane takes which move, in what order, and which of
+two conflicting moves goes first, and times the plan interference-free
+(:mod:`yardopt.interference`).
 
 1. Zones. The rails are cut into one contiguous zone per crane with equal
    work (service plus cheapest travel), in rail order, so neighbours rarely
    meet: the zone partition terminals use for yard cranes (Ng 2005, EJOR 164)
    and the classic start for quay crane scheduling (Bierwirth & Meisel 2009).
    Moves at one position stay together, so their precedences stay on one crane.
-2. Sequences. Each crane orders its zone greedily (the move it can start
-   soonest next, release times counted), repaired to respect precedences;
-   the terminal's arrival order is the other start, and the better one is kept.
-3. Late-acceptance hill climbing (Burke & Bykov 2017, EJOR 258) over the whole
-   plan: relocate a move to any crane and position (this is what moves zone
-   borders), swap two moves, or reverse a short stretch; every candidate is
-   timed by the same dispatch that the evaluator realises. Late acceptance has
-   one parameter, the history length, and is robust to it.
+2. Starts. Each crane orders its zone greedily (the move it can start soonest next,
+   as ``nearest`` does), or in arrival order, or by due time (so trains' boxes come
+   first); the best start, lexicographically on the objective, is kept, so the search
+   never returns a plan worse than ``nearest``'s.
+3. Late-acceptance hill climbing (Burke & Bykov 2017, EJOR 258) over the plan as one
+   dispatch list with a crane per move (:mod:`solvers.fleet_kernels`): relocate a
+   move within a window of places (keeping its crane or giving it another), swap two
+   moves' places (who goes first at a conflict), give a move to another crane, or swap
+   two moves' cranes. Every candidate is timed by the same dispatch the evaluator
+   realises, re-timed only from the first changed place until the timing meets the
+   current plan's again, so a step costs what it changes, not the size of the day.
+   After a stall the search restarts from the best plan with a kick (iterated local
+   search, Lourenco, Martin & Stuetzle 2003).
 
 Zones alone are interference-free only when cranes never need each other's
 space; the search, timing every plan with the non-crossing dispatch, decides
@@ -25,14 +32,19 @@ when crossing a border pays for the waiting it causes.
 from __future__ import annotations
 
 import heapq
-from collections.abc import Callable, Sequence
-from typing import ClassVar
+from collections.abc import Sequence
+from typing import Any, ClassVar
 
 import numpy as np
 
-from solvers.fleet_kernels import late_acceptance, plan_levels
-from solvers.levels import INFEASIBLE
+from solvers.fleet_kernels import (
+    current_levels,
+    full_timing,
+    initial_clearance,
+    late_acceptance,
+)
 from yardopt.errors import UnsupportedProblem
+from yardopt.interference_kernels import crossing_ticks
 from yardopt.objectives import Cost
 from yardopt.problem import Problem
 from yardopt.result import Result
@@ -55,9 +67,9 @@ def zones(problem: Problem) -> list[list[int]]:
         centre = (problem.pick_x[1:] + problem.drop_x[1:]) / 2
     else:
         centre = nodes.astype(float)
-    from yardopt.bounds import _cheapest_in
+    from yardopt.bounds import cheapest_in
 
-    work = problem.service.min(axis=0)[1:] + _cheapest_in(problem)[1:]
+    work = problem.service.min(axis=0)[1:] + cheapest_in(problem)[1:]
     order = nodes[np.argsort(centre, kind="stable")]
     share = work[order - 1].cumsum() / max(work.sum(), 1e-9)
     zone = np.minimum((share * k - 1e-9).astype(int), k - 1)
@@ -126,58 +138,139 @@ def arrival_order(problem: Problem, nodes: Sequence[int]) -> list[int]:
     return [int(v) for v in chosen[np.lexsort((chosen, x, problem.release[chosen]))]]
 
 
-class _Plan:
-    """The arrays the kernels need for one problem."""
+def _read_only(value: Any) -> Any:
+    if isinstance(value, np.ndarray):
+        view = value.view()
+        view.setflags(write=False)
+        return view
+    return value
+
+
+class Engine:
+    """One problem's arrays for the kernels, and the current plan (a dispatch list)."""
 
     def __init__(self, problem: Problem) -> None:
-        if problem.rails is None:
-            raise UnsupportedProblem("fleet needs a problem with rails (several cranes)")
-        rails = problem.rails
         self.problem = problem
-        self.ptr, self.idx = problem.predecessors
-        self.weights = problem.objective.matrix()
-        self.args = (
-            problem.matrices,
-            problem.matrix_of,
-            problem.start_travel,
-            problem.service,
-            problem.release,
-            problem.due,
-            problem.truck_moves.astype(np.int64),
-            problem.truck_arrival,
-            self.ptr,
-            self.idx,
-            np.asarray(problem.pick_x, float),
-            np.asarray(problem.drop_x, float),
-            np.asarray(rails.start_x, float),
-            float(rails.safety),
-            float(rails.speed),
-            self.weights,
-            problem.timed,
+        n, k = problem.n_nodes, problem.n_cranes
+        if problem.rails is not None:
+            rails = problem.rails
+            start_x = np.asarray(rails.start_x, float)
+            safety, speed = float(rails.safety), float(rails.speed)
+            pick_x = np.asarray(problem.pick_x, float)
+            drop_x = np.asarray(problem.drop_x, float)
+        else:  # one crane, nothing to meet: the clearance never binds
+            start_x, safety, speed = np.zeros(k), 0.0, 1.0
+            pick_x = drop_x = np.zeros(n)
+        lo, hi = np.minimum(pick_x, drop_x), np.maximum(pick_x, drop_x)
+        horizon = crossing_ticks(pick_x, drop_x, start_x, safety, speed) + 1 if n > 1 else 1
+        ptr, idx = problem.predecessors
+        # every array read-only, whatever the problem's kind: numba compiles one
+        # specialisation per mutability, and prepare() has compiled this one
+        self.P = tuple(
+            _read_only(v)
+            for v in (
+                problem.matrices,
+                problem.matrix_of,
+                problem.start_travel,
+                problem.service,
+                problem.release,
+                problem.due,
+                problem.truck_moves.astype(np.int64),
+                problem.truck_arrival,
+                ptr,
+                idx,
+                pick_x,
+                drop_x,
+                lo,
+                hi,
+                safety,
+                speed,
+                int(horizon),
+                initial_clearance(pick_x, lo, hi, start_x, safety, speed, problem.eligible),
+                problem.objective.matrix(),
+            )
         )
-        self.width = problem.n_moves + 1
+        m = n - 1
+        self.S = (
+            np.arange(1, n, dtype=np.int64),  # order
+            np.zeros(n, np.int64),  # pos_of
+            np.zeros(n, np.int64),  # crane_of
+            np.zeros(n, np.int64),  # start
+            np.zeros(n, np.int64),  # end
+            np.zeros(n, np.int64),  # hop
+            np.zeros((m + 1, k), np.int64),  # ck_ready
+            np.zeros((m + 1, k), np.int64),  # ck_last
+            np.zeros((m + 1, k), np.int64),  # ck_len
+            np.zeros((k, m), np.int64),  # route
+            np.zeros((m + 1, 3), np.int64),  # pre
+            np.zeros(m + 1, np.int64),  # pre_max
+            np.zeros(m + 1, np.int64),  # suf_max
+        )
+        self.T = (
+            np.zeros(n, np.int64),  # t_start
+            np.zeros(n, np.int64),  # t_end
+            np.zeros(n, np.int64),  # t_hop
+            np.zeros(n, np.int64),  # stamp
+            np.zeros((k, m), np.int64),  # tail
+            np.zeros(k, np.int64),  # tail_len
+            np.zeros(k, np.int64),  # ready
+            np.zeros(k, np.int64),  # last
+            np.zeros(1, np.int64),  # counter
+            np.zeros(5),  # components
+        )
+        self.levels_count = problem.objective.matrix().shape[0]
 
-    def pack(self, routes: Sequence[Sequence[int]]) -> tuple[np.ndarray, np.ndarray]:
-        packed = np.zeros((self.problem.n_cranes, self.width), np.int64)
-        lengths = np.zeros(self.problem.n_cranes, np.int64)
+    def load(self, order: Sequence[int], crane_of: np.ndarray) -> bool:
+        """Make ``order`` (every move once) on ``crane_of`` the current plan; False when
+        the list breaks a precedence."""
+        self.S[0][:] = np.asarray(order, np.int64)
+        self.S[2][:] = crane_of
+        return bool(full_timing(self.P, self.S, self.T))
+
+    def load_routes(self, routes: Sequence[Sequence[int]], order: Sequence[int] | None) -> bool:
+        """A plan given as routes (and a dispatch order, else the greedy dispatch's)."""
+        crane_of = np.zeros(self.problem.n_nodes, np.int64)
         for k, route in enumerate(routes):
-            packed[k, : len(route)] = route
-            lengths[k] = len(route)
-        return packed, lengths
+            crane_of[np.asarray(route, np.int64)] = k
+        if order is None:
+            from yardopt.errors import ScheduleError
 
-    def levels(self, routes: Sequence[Sequence[int]]) -> np.ndarray:
-        packed, lengths = self.pack(routes)
-        scratch = np.zeros_like(packed), np.zeros_like(packed)
-        out = np.empty(self.weights.shape[0])
-        plan_levels(packed, lengths, *self.args, *scratch, out)
+            try:
+                timing = self.problem.interference_timing(routes, realise=False) if (
+                    self.problem.rails is not None
+                ) else None  # fmt: skip
+            except ScheduleError:
+                return False
+            order = list(timing.order) if timing is not None else list(routes[0])
+        return self.load(order, crane_of)
+
+    def levels(self) -> np.ndarray:
+        out = np.empty(self.levels_count)
+        current_levels(self.P, self.S, out)
         return out
 
-    def cost(self, routes: Sequence[Sequence[int]]) -> Cost:
-        return Cost(self.levels(routes), self.problem.objective.level_names)
+    def cost(self) -> Cost:
+        return Cost(self.levels(), self.problem.objective.level_names)
+
+    def plan(self) -> tuple[Routes, tuple[int, ...]]:
+        order = [int(v) for v in self.S[0]]
+        crane_of = self.S[2]
+        routes: list[list[int]] = [[] for _ in range(self.problem.n_cranes)]
+        for node in order:
+            routes[int(crane_of[node])].append(node)
+        return tuple(tuple(r) for r in routes), tuple(order)
 
 
-def _unpack(routes: np.ndarray, lengths: np.ndarray) -> Routes:
-    return tuple(tuple(int(v) for v in routes[k, : lengths[k]]) for k in range(routes.shape[0]))
+def due_order(problem: Problem, nodes: Sequence[int]) -> list[int]:
+    """The moves by due time (none: last), then release, then position along the rails."""
+    chosen = np.asarray(nodes, np.int64)
+    if chosen.size == 0:
+        return []
+    x = problem.pick_x[chosen] if problem.pick_x.size else chosen.astype(float)
+    return [
+        int(v)
+        for v in chosen[np.lexsort((chosen, x, problem.release[chosen], problem.due[chosen]))]
+    ]
 
 
 class Fleet(SolverBase):
@@ -189,19 +282,20 @@ class Fleet(SolverBase):
     ----------
     history
         Late acceptance's history length (default: ``max(50, 5 n)``).
+    window
+        How many places a move moves at most in one step (default: ``max(12, 6 K)``).
     chunk
         Steps per compiled call; the clock and Ctrl-C are looked at between calls.
     restart_after
         Steps without a new best before the search restarts from the best plan with
-        a kick (default ``max(20000, 1000 n)``; 0: never): iterated local search
-        (Lourenco, Martin & Stuetzle 2003) around late acceptance.
+        a kick (default ``max(20000, 1000 n)``; 0: never).
     kick
         Share of the moves the kick relocates at random (at least two).
     """
 
     name: ClassVar[str] = "fleet"
     description: ClassVar[str] = (
-        "several cranes: zones, greedy orders, late acceptance, interference-aware timing"
+        "zones, greedy starts, late acceptance over the dispatch list (several cranes)"
     )
     capabilities: ClassVar[Capabilities] = Capabilities(
         several_cranes=True,
@@ -214,22 +308,17 @@ class Fleet(SolverBase):
     )
     stochastic: ClassVar[bool] = True
 
-    @classmethod
-    def supports(cls, problem: Problem) -> str | None:
-        reason = cls.capabilities.reason(cls.name, problem)
-        if reason is None and problem.rails is None:
-            reason = "fleet times plans on rails: several cranes, or moves that wait for others"
-        return reason
-
     def __init__(
         self,
         history: int | None = None,
+        window: int | None = None,
         chunk: int = 2000,
         restart_after: int | None = None,
         kick: float = 0.1,
     ) -> None:
-        if history is not None and history < 1:
-            raise UnsupportedProblem("fleet: history must be >= 1")
+        for label, value in (("history", history), ("window", window)):
+            if value is not None and (not isinstance(value, int) or value < 1):
+                raise UnsupportedProblem(f"fleet: {label} must be a whole number >= 1")
         if chunk < 1:
             raise UnsupportedProblem("fleet: chunk must be >= 1")
         if restart_after is not None and restart_after < 0:
@@ -237,15 +326,15 @@ class Fleet(SolverBase):
         if not 0 <= kick <= 1:
             raise UnsupportedProblem("fleet: kick must lie in [0, 1]")
         self.history = history
+        self.window = window
         self.chunk = chunk
         self.restart_after = restart_after
         self.kick = kick
 
     @classmethod
     def prepare(cls) -> None:
-        """Compile the kernels on a tiny problem (cached on disk by numba)."""
+        """Compile the kernels on tiny problems (cached on disk by numba)."""
         from yardopt.io.gcspet import GcspetInstance
-        from yardopt.solver import SolveContext as Context
 
         for objective in ("makespan_waiting", "terminal"):
             tiny = GcspetInstance(
@@ -255,58 +344,71 @@ class Fleet(SolverBase):
             ).problem(objective)  # fmt: skip
             stop = MaxIterations(10)
             stop.start()
-            cls(chunk=10).solve(Context(tiny, cls.name, stop))
+            cls(chunk=10).solve(SolveContext(tiny, cls.name, stop))
 
-    def initial(self, problem: Problem) -> Routes:
-        """The better of zones + greedy orders and zones + arrival order."""
-        plan = _Plan(problem)
+    def starts(self, problem: Problem) -> list[Routes]:
+        """Zones with greedy, arrival and due-time orders."""
         split = zones(problem)
-        best, best_cost = None, None
-        builds: tuple[Callable[[int, list[int]], list[int]], ...] = (
+        builds = (
             lambda k, nodes: greedy_order(problem, k, nodes),
             lambda k, nodes: arrival_order(problem, nodes),
+            lambda k, nodes: due_order(problem, nodes),
         )
-        for build in builds:
-            routes = tuple(
+        return [
+            tuple(
                 tuple(respect_precedence(build(k, nodes), problem.precedence))
                 for k, nodes in enumerate(split)
             )
-            cost = plan.cost(routes)
-            if cost[0] < INFEASIBLE and (best_cost is None or cost < best_cost):
-                best, best_cost = routes, cost
-        if best is None:
-            raise UnsupportedProblem("fleet: no starting plan respects the precedences")
-        return best
+            for build in builds
+        ]
 
-    def _kick(self, problem: Problem, routes: Routes, rng: np.random.Generator) -> Routes:
-        """The plan with a few moves relocated at random (each crane's order then
-        repaired to respect its precedences)."""
-        plan = [list(r) for r in routes]
+    def _kick(self, engine: Engine, rng: np.random.Generator) -> None:
+        """Relocate a few moves at random (within a wide window, to any eligible crane);
+        a draw that breaks a precedence is drawn again."""
+        problem = engine.problem
+        order = list(engine.S[0])
+        crane_of = engine.S[2].copy()
         count = max(2, round(self.kick * problem.n_moves))
-        for _ in range(count):
-            sizes = np.array([len(r) for r in plan])
-            flat = int(rng.integers(sizes.sum()))
-            crane = int(np.searchsorted(np.cumsum(sizes), flat, side="right"))
-            node = plan[crane].pop(flat - int(sizes[:crane].sum()))
-            able = np.flatnonzero(problem.eligible[:, node])
-            target = int(rng.choice(able))
-            plan[target].insert(int(rng.integers(len(plan[target]) + 1)), node)
-        return tuple(tuple(respect_precedence(r, problem.precedence)) for r in plan)
+        span = 4 * self._window(problem)
+        for _ in range(20):
+            trial, cranes = list(order), crane_of.copy()
+            for _ in range(count):
+                a = int(rng.integers(len(trial)))
+                node = trial.pop(a)
+                b = int(np.clip(a + rng.integers(-span, span + 1), 0, len(trial)))
+                trial.insert(b, node)
+                cranes[node] = int(rng.choice(np.flatnonzero(problem.eligible[:, node])))
+            if engine.load(trial, cranes):
+                return
+        engine.load(order, crane_of)
+
+    def _window(self, problem: Problem) -> int:
+        return min(max(1, problem.n_moves - 1), self.window or max(12, 6 * problem.n_cranes))
 
     def solve(self, context: SolveContext) -> Result:
         problem = context.problem
         rng = context.rng()
-        plan = _Plan(problem)
-        start = self.initial(problem)
-        if context.warm_start is not None and plan.cost(context.warm_start) < plan.cost(start):
-            start = tuple(tuple(r) for r in context.warm_start)
-        routes, lengths = plan.pack(start)
-        current = plan.levels(start)
+        engine = Engine(problem)
+        best_cost: Cost | None = None
+        best_plan: tuple[np.ndarray, np.ndarray] | None = None
+        candidates: list[tuple[Routes, Any]] = [(r, None) for r in self.starts(problem)]
+        if context.warm_start is not None:
+            candidates.append((context.warm_start, None))
+        for routes, order in candidates:
+            if engine.load_routes(routes, order):
+                cost = engine.cost()
+                if best_cost is None or cost < best_cost:
+                    best_cost, best_plan = cost, (engine.S[0].copy(), engine.S[2].copy())
+        if best_plan is None or best_cost is None:
+            raise UnsupportedProblem("fleet: no starting plan respects the precedences")
+        engine.load(*best_plan)
+        context.offer(best_cost, 0)
+        current = engine.levels()
         best = current.copy()
-        best_routes, best_lengths = routes.copy(), lengths.copy()
-        context.offer(Cost(best, problem.objective.level_names), 0)
+        best_order, best_crane = best_plan[0].copy(), best_plan[1].copy()
         size = self.history or max(50, 5 * problem.n_moves)
         history = np.tile(current, (size, 1))
+        window = self._window(problem)
         cursor, steps = 0, 0
         patience = (
             self.restart_after
@@ -319,21 +421,25 @@ class Fleet(SolverBase):
             chunk = self.chunk if left is None else max(1, min(self.chunk, left))
             uniforms = rng.random((chunk, 4))
             cursor, found = late_acceptance(
-                routes, lengths, history, cursor, uniforms, problem.eligible, *plan.args,
-                current, best, best_routes, best_lengths,
+                engine.P, engine.S, engine.T, problem.eligible, window, uniforms, history,
+                cursor, current, best, best_order, best_crane,
             )  # fmt: skip
             steps += chunk
             if found:
                 context.offer(Cost(best, problem.objective.level_names), steps)
                 last_best = steps
             elif patience and steps - last_best >= patience:
-                kicked = self._kick(problem, _unpack(best_routes, best_lengths), rng)
-                routes, lengths = plan.pack(kicked)
-                current = plan.levels(kicked)
+                engine.load(best_order, best_crane)
+                self._kick(engine, rng)
+                current[:] = engine.levels()
                 history[:] = current
                 last_best, restarts = steps, restarts + 1
+        engine.load(best_order, best_crane)
+        routes, order = engine.plan()
         return context.result(
-            _unpack(best_routes, best_lengths),
-            message=f"late acceptance, history {size}, {steps} steps, {restarts} restarts",
+            routes,
+            order=order,
+            message=f"late acceptance over the dispatch list, window {window}, history "
+            f"{size}, {steps} steps, {restarts} restarts",
             iterations=steps,
         )

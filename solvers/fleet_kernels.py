@@ -1,8 +1,21 @@
-"""Compiled kernels of the multi-crane search (numba): scoring and late acceptance.
+"""Compiled kernels of the multi-crane search (numba): a plan as one dispatch list.
 
-Plans are ``(K, n)`` arrays of 1-based nodes with a length per crane. The
-timing is :func:`yardopt.interference.dispatch_kernel`, the same list
-scheduling the evaluator realises, so the search optimises what is reported.
+A plan is a list of every move (the order in which moves are dispatched) and the crane
+of each. Dispatching the list in order, each move starts as soon as its crane, its
+release, its predecessors and every move already dispatched on another crane allow:
+exactly :func:`yardopt.interference_kernels.dispatch_kernel` with a forced order, the
+timing the evaluator realises. Because the list also says which of two conflicting
+moves goes first, searching it decides the priorities at conflicts (which crane yields),
+not only each crane's sequence: a serial schedule-generation scheme, which can
+represent an optimal schedule for these regular objectives.
+
+The current plan keeps its state before every position (each crane's ready time, last
+move and route length) and prefix sums of its components, so a change at positions
+``p..q`` is re-timed from ``p`` only, and stops as soon as the new timing meets the old
+one again: every crane ready at the same time at the same place, and every move whose
+timing changed long enough ago (a full rail crossing) to constrain no later move. The
+rest of the plan is then the old one, and its components come from the prefix sums.
+
 Random numbers come in as arrays from the caller's seeded generator.
 """
 
@@ -18,168 +31,367 @@ from solvers.levels import (
     N_COMPONENTS,
     TRAVEL,
     WAITING,
-    levels_of,
     lex_leq,
     lex_less,
+    levels_of,
 )
-from yardopt.interference_kernels import dispatch_kernel
+from yardopt.interference_kernels import clearance, ticks
+
+# ------------------------------------------------------------------ the state of a plan
+# Problem data ("P"), in this order, as a tuple:
+#   0 matrices, 1 matrix_of, 2 start_travel, 3 service, 4 release, 5 due, 6 truck,
+#   7 arrival, 8 pred_ptr, 9 pred_idx, 10 pick_x, 11 drop_x, 12 lo, 13 hi, 14 safety,
+#   15 speed, 16 horizon, 17 init_clear, 18 weights
+# The current plan ("S"), as a tuple:
+#   0 order, 1 pos_of, 2 crane_of, 3 start, 4 end, 5 hop, 6 ck_ready, 7 ck_last,
+#   8 ck_len, 9 route, 10 pre, 11 pre_max, 12 suf_max
+# Scratch of a trial ("T"), as a tuple:
+#   0 t_start, 1 t_end, 2 t_hop, 3 stamp, 4 tail, 5 tail_len, 6 ready, 7 last,
+#   8 counter (one-element array: the trial's stamp), 9 components
 
 
 @njit(cache=True)
-def _arcs(routes, lengths, matrices, matrix_of, start_travel, service, arc_travel, arc_service):
-    for k in range(routes.shape[0]):
-        prev = 0
-        m = matrix_of[k]
-        for p in range(lengths[k]):
-            j = routes[k, p]
-            arc_travel[k, p] = start_travel[k, j] if prev == 0 else matrices[m, prev, j]
-            arc_service[k, p] = service[k, j]
-            prev = j
+def _empty(matrices, matrix_of, start_travel, k, prev, j):
+    if prev == 0:
+        return start_travel[k, j]
+    return matrices[matrix_of[k], prev, j]
 
 
 @njit(cache=True)
-def plan_levels(
-    routes, lengths, matrices, matrix_of, start_travel, service, release, due, truck, arrival,
-    pred_ptr, pred_idx, pick_x, drop_x, start_x, safety, speed, weights, timed,
-    arc_travel, arc_service, out,
-):  # fmt: skip
-    """The objective's levels (``out``) of a plan under the interference-aware dispatch;
-    every level ``INFEASIBLE`` when its orders contradict the precedences."""
-    _arcs(routes, lengths, matrices, matrix_of, start_travel, service, arc_travel, arc_service)
-    components = np.zeros(N_COMPONENTS)
-    moving = 0
-    for k in range(routes.shape[0]):
-        for p in range(lengths[k]):
-            moving += arc_travel[k, p]
-    components[TRAVEL] = moving
-    if timed:
-        empty = np.zeros(0, np.int64)
-        start, end, _, _, _, ok = dispatch_kernel(
-            routes, lengths, arc_travel, arc_service, release, release, pred_ptr, pred_idx,
-            pick_x, drop_x, start_x, safety, speed, empty,
-        )  # fmt: skip
-        if not ok:
-            out[:] = INFEASIBLE
-            return
-        makespan, waiting, late = 0, 0, 0
-        for j in range(1, release.shape[0]):
-            makespan = max(makespan, end[j])
-            if truck[j] == 1:
-                waiting += start[j] - arrival[j]
-            elif truck[j] == 2:
-                waiting += end[j] - arrival[j]
-            late += max(end[j] - due[j], 0)
-        components[LATENESS] = late
-        components[WAITING] = waiting
-        components[MAKESPAN] = makespan
-    levels_of(components, weights, out)
+def _truck_wait(truck, arrival, j, start, end):
+    if truck[j] == 1:
+        return start - arrival[j]
+    if truck[j] == 2:
+        return end - arrival[j]
+    return 0
 
 
 @njit(cache=True)
-def _remove(routes, lengths, k, p):
-    node = routes[k, p]
-    for q in range(p, lengths[k] - 1):
-        routes[k, q] = routes[k, q + 1]
-    lengths[k] -= 1
-    return node
+def initial_clearance(pick_x, lo, hi, start_x, safety, speed, eligible):
+    """``(K, N)`` the earliest start of each move on each crane that the other cranes'
+    start positions allow (they must make room first)."""
+    n_cranes = start_x.shape[0]
+    n = pick_x.shape[0]
+    out = np.zeros((n_cranes, n), np.int64)
+    for k in range(n_cranes):
+        for j in range(1, n):
+            if not eligible[k, j]:
+                continue
+            e = 0
+            for u in range(n_cranes):
+                if u != k:
+                    x0 = start_x[u]
+                    d = clearance(u, k, x0, x0, x0, pick_x[j], lo[j], hi[j], safety)
+                    if d >= 0:
+                        e = max(e, ticks(d, speed))
+            out[k, j] = e
+    return out
 
 
 @njit(cache=True)
-def _insert(routes, lengths, k, p, node):
-    for q in range(lengths[k], p, -1):
-        routes[k, q] = routes[k, q - 1]
-    routes[k, p] = node
-    lengths[k] += 1
+def _start_of(P, S, T, p, j, k, b):
+    """The earliest start of move ``j`` on crane ``k`` no earlier than ``b``, clear of
+    every move dispatched before it on another crane (the trial's own first)."""
+    pick_x, drop_x, lo, hi = P[10], P[11], P[12], P[13]
+    safety, speed, horizon, init_clear = P[14], P[15], P[16], P[17]
+    end, ck_len, route = S[4], S[8], S[9]
+    t_end, tail, tail_len = T[1], T[4], T[5]
+    e = max(b, init_clear[k, j])
+    for u in range(route.shape[0]):
+        if u == k:
+            continue
+        scan_prefix = True
+        for idx in range(tail_len[u] - 1, -1, -1):
+            i = tail[u, idx]
+            if t_end[i] + horizon <= e:
+                scan_prefix = False  # a crane's moves end in order: the rest ended earlier
+                break
+            d = clearance(u, k, drop_x[i], lo[i], hi[i], pick_x[j], lo[j], hi[j], safety)
+            if d >= 0:
+                e = max(e, t_end[i] + ticks(d, speed))
+        if not scan_prefix:
+            continue
+        for idx in range(ck_len[p, u] - 1, -1, -1):
+            i = route[u, idx]
+            if end[i] + horizon <= e:
+                break
+            d = clearance(u, k, drop_x[i], lo[i], hi[i], pick_x[j], lo[j], hi[j], safety)
+            if d >= 0:
+                e = max(e, end[i] + ticks(d, speed))
+    return e
 
 
 @njit(cache=True)
-def _locate(uniform, lengths, total):
-    """The crane and position of move number ``uniform * total`` over all routes."""
-    flat = min(int(uniform * total), total - 1)
-    crane = 0
-    while flat >= lengths[crane]:
-        flat -= lengths[crane]
-        crane += 1
-    return crane, flat
+def trial_levels(P, S, T, p, q, seg, seg_crane, out):
+    """The objective's levels (``out``) of the current plan with positions ``p..q``
+    replaced by ``seg`` on cranes ``seg_crane``; re-timed from ``p`` until the timing
+    meets the current one again. Returns the position it met it at (``N`` if never,
+    -1 if the change breaks a precedence: ``out`` is then ``INFEASIBLE``)."""
+    matrices, matrix_of, start_travel, service = P[0], P[1], P[2], P[3]
+    release, due, truck, arrival, pred_ptr, pred_idx = P[4], P[5], P[6], P[7], P[8], P[9]
+    horizon, weights = P[16], P[18]
+    order, pos_of, crane_of, start, end, hop_of = S[0], S[1], S[2], S[3], S[4], S[5]
+    ck_ready, ck_last, ck_len, pre, pre_max, suf_max = S[6], S[7], S[8], S[10], S[11], S[12]
+    t_start, t_end, t_hop, stamp, tail, tail_len = T[0], T[1], T[2], T[3], T[4], T[5]
+    ready, last, counter, comp = T[6], T[7], T[8], T[9]
+    n_cranes = ready.shape[0]
+    n = order.shape[0]
+    counter[0] += 1
+    mark = counter[0]
+    for k in range(n_cranes):
+        ready[k] = ck_ready[p, k]
+        last[k] = ck_last[p, k]
+        tail_len[k] = 0
+    late = pre[p, 0]
+    waiting = pre[p, 1]
+    moving = pre[p, 2]
+    latest = pre_max[p]
+    changed_end = -1  # the latest end (new or old) of a move whose timing changed
+    met = n
+    for r in range(p, n):
+        inside = r <= q
+        j = seg[r - p] if inside else order[r]
+        k = seg_crane[r - p] if inside else crane_of[j]
+        hop = _empty(matrices, matrix_of, start_travel, k, last[k], j)
+        b = max(ready[k] + hop, release[j])
+        for x in range(pred_ptr[j], pred_ptr[j + 1]):
+            i = pred_idx[x]
+            if stamp[i] == mark:
+                b = max(b, t_end[i])
+            elif pos_of[i] < p:
+                b = max(b, end[i])
+            else:  # the predecessor comes later in the list: this order cannot be timed
+                out[:] = INFEASIBLE
+                return -1
+        s = _start_of(P, S, T, p, j, k, b)
+        e = s + service[k, j]
+        t_start[j] = s
+        t_end[j] = e
+        t_hop[j] = hop
+        stamp[j] = mark
+        tail[k, tail_len[k]] = j
+        tail_len[k] += 1
+        ready[k] = e
+        last[k] = j
+        moving += hop
+        late += max(e - due[j], 0)
+        waiting += _truck_wait(truck, arrival, j, s, e)
+        latest = max(latest, e)
+        if s != start[j] or k != crane_of[j] or hop != hop_of[j]:
+            changed_end = max(changed_end, max(e, end[j]))
+        if r >= q and r + 1 < n:
+            same = True
+            frontier = ready[0]
+            for c in range(n_cranes):
+                if ready[c] != ck_ready[r + 1, c] or last[c] != ck_last[r + 1, c]:
+                    same = False
+                    break
+                frontier = min(frontier, ready[c])
+            if same and changed_end + horizon <= frontier:
+                met = r + 1
+                late += pre[n, 0] - pre[met, 0]
+                waiting += pre[n, 1] - pre[met, 1]
+                moving += pre[n, 2] - pre[met, 2]
+                latest = max(latest, suf_max[met])
+                break
+    comp[:] = 0.0
+    comp[LATENESS] = late
+    comp[WAITING] = waiting
+    comp[TRAVEL] = moving
+    comp[MAKESPAN] = latest
+    levels_of(comp, weights, out)
+    return met
+
+
+@njit(cache=True)
+def rebuild(P, S, start_pos):
+    """Re-derive the current plan's bookkeeping (checkpoints, routes, prefix and suffix
+    figures) from position ``start_pos`` on, its times already in ``start``/``end``."""
+    due, truck, arrival = P[5], P[6], P[7]
+    order, pos_of, crane_of, start, end, hop_of = S[0], S[1], S[2], S[3], S[4], S[5]
+    ck_ready, ck_last, ck_len, route, pre, pre_max, suf_max = (
+        S[6], S[7], S[8], S[9], S[10], S[11], S[12],
+    )  # fmt: skip
+    n = order.shape[0]
+    n_cranes = ck_ready.shape[1]
+    for r in range(start_pos, n):
+        j = order[r]
+        k = crane_of[j]
+        pos_of[j] = r
+        for c in range(n_cranes):
+            ck_ready[r + 1, c] = ck_ready[r, c]
+            ck_last[r + 1, c] = ck_last[r, c]
+            ck_len[r + 1, c] = ck_len[r, c]
+        route[k, ck_len[r, k]] = j
+        ck_len[r + 1, k] = ck_len[r, k] + 1
+        ck_ready[r + 1, k] = end[j]
+        ck_last[r + 1, k] = j
+        pre[r + 1, 0] = pre[r, 0] + max(end[j] - due[j], 0)
+        pre[r + 1, 1] = pre[r, 1] + _truck_wait(truck, arrival, j, start[j], end[j])
+        pre[r + 1, 2] = pre[r, 2] + hop_of[j]
+        pre_max[r + 1] = max(pre_max[r], end[j])
+    suf_max[n] = 0
+    for r in range(n - 1, -1, -1):
+        suf_max[r] = max(suf_max[r + 1], end[order[r]])
+
+
+@njit(cache=True)
+def commit(P, S, T, p, q, seg, seg_crane, met):
+    """Make the trial just evaluated (``trial_levels``) the current plan."""
+    order, crane_of, start, end, hop_of = S[0], S[2], S[3], S[4], S[5]
+    t_start, t_end, t_hop = T[0], T[1], T[2]
+    for r in range(p, q + 1):
+        order[r] = seg[r - p]
+        crane_of[seg[r - p]] = seg_crane[r - p]
+    for r in range(p, met):
+        j = order[r]
+        start[j] = t_start[j]
+        end[j] = t_end[j]
+        hop_of[j] = t_hop[j]
+    rebuild(P, S, p)
+
+
+@njit(cache=True)
+def full_timing(P, S, T):
+    """Time the whole current list from scratch (after loading a plan)."""
+    order, crane_of, start, end, hop_of = S[0], S[2], S[3], S[4], S[5]
+    n = order.shape[0]
+    seg = order.copy()
+    seg_crane = np.empty(n, np.int64)
+    for r in range(n):
+        seg_crane[r] = crane_of[order[r]]
+    out = np.empty(P[18].shape[0])
+    # a trial over every position with no current timing to meet: mark all changed
+    start[:] = -1
+    met = trial_levels(P, S, T, 0, n - 1, seg, seg_crane, out)
+    if met < 0:
+        return False
+    t_start, t_end, t_hop = T[0], T[1], T[2]
+    for r in range(n):
+        j = order[r]
+        start[j] = t_start[j]
+        end[j] = t_end[j]
+        hop_of[j] = t_hop[j]
+    rebuild(P, S, 0)
+    return True
+
+
+@njit(cache=True)
+def current_levels(P, S, out):
+    comp = np.zeros(N_COMPONENTS)
+    pre, pre_max = S[10], S[11]
+    n = S[0].shape[0]
+    comp[LATENESS] = pre[n, 0]
+    comp[WAITING] = pre[n, 1]
+    comp[TRAVEL] = pre[n, 2]
+    comp[MAKESPAN] = pre_max[n]
+    levels_of(comp, P[18], out)
+
+
+# ------------------------------------------------------------------ the search
+
+
+@njit(cache=True)
+def _propose(S, eligible, window, u, seg, seg_crane):
+    """A random neighbour of the current list as ``(p, q)`` and the new ``seg`` /
+    ``seg_crane`` for those positions; ``q < p`` when the draw is void.
+
+    Moves: relocate a move (keeping its crane, or with another), swap two moves'
+    places (who goes first), give a move to another crane, or swap two moves' cranes.
+    """
+    order, crane_of = S[0], S[2]
+    n = order.shape[0]
+    n_cranes = eligible.shape[0]
+    a = min(int(u[1] * n), n - 1)
+    offset = min(int(u[2] * (2 * window + 1)), 2 * window) - window
+    b = min(max(a + offset, 0), n - 1)
+    kind = u[0]
+    j = order[a]
+    if kind < 0.35 or kind >= 0.85:  # relocate, maybe onto another crane
+        if a == b and kind < 0.35:
+            return 0, -1
+        p, q = min(a, b), max(a, b)
+        w = 0
+        if a < b:
+            for r in range(a + 1, b + 1):
+                seg[w] = order[r]
+                w += 1
+            seg[w] = j
+        else:
+            seg[w] = j
+            w += 1
+            for r in range(b, a):
+                seg[w] = order[r]
+                w += 1
+        for r in range(q - p + 1):
+            seg_crane[r] = crane_of[seg[r]]
+        if kind >= 0.85:
+            target = min(int(u[3] * n_cranes), n_cranes - 1)
+            if target == crane_of[j] or not eligible[target, j]:
+                return 0, -1
+            for r in range(q - p + 1):
+                if seg[r] == j:
+                    seg_crane[r] = target
+        return p, q
+    if kind < 0.6:  # swap two places
+        if a == b:
+            return 0, -1
+        p, q = min(a, b), max(a, b)
+        for r in range(p, q + 1):
+            seg[r - p] = order[r]
+            seg_crane[r - p] = crane_of[order[r]]
+        seg[0], seg[q - p] = seg[q - p], seg[0]
+        seg_crane[0], seg_crane[q - p] = seg_crane[q - p], seg_crane[0]
+        return p, q
+    if kind < 0.75:  # another crane, same place
+        target = min(int(u[3] * n_cranes), n_cranes - 1)
+        if target == crane_of[j] or not eligible[target, j]:
+            return 0, -1
+        seg[0] = j
+        seg_crane[0] = target
+        return a, a
+    # swap the cranes of two moves
+    i = order[b]
+    ki, kj = crane_of[i], crane_of[j]
+    if ki == kj or not eligible[ki, j] or not eligible[kj, i]:
+        return 0, -1
+    p, q = min(a, b), max(a, b)
+    for r in range(p, q + 1):
+        seg[r - p] = order[r]
+        seg_crane[r - p] = crane_of[order[r]]
+    seg_crane[a - p] = ki
+    seg_crane[b - p] = kj
+    return p, q
 
 
 @njit(cache=True)
 def late_acceptance(
-    routes, lengths, history, cursor, uniforms, eligible,
-    matrices, matrix_of, start_travel, service, release, due, truck, arrival, pred_ptr, pred_idx,
-    pick_x, drop_x, start_x, safety, speed, weights, timed, current, best, best_routes,
-    best_lengths,
-):  # fmt: skip
-    """``uniforms.shape[0]`` steps of late-acceptance hill climbing (Burke & Bykov 2017).
-
-    A step relocates one move (to any eligible crane and position), swaps two moves,
-    or reverses a stretch of one crane's order; the result is kept when it is no
-    worse (lexicographically, on the objective's levels) than the current plan or than
-    the plan ``len(history)`` steps ago. Works in place on ``routes``/``lengths``,
-    ``current`` (its levels), ``best``/``best_routes``/``best_lengths`` and
-    ``history``; returns the history cursor and whether the best improved.
+    P, S, T, eligible, window, uniforms, history, cursor, current, best, best_order, best_crane
+):
+    """``uniforms.shape[0]`` steps of late-acceptance hill climbing (Burke & Bykov 2017)
+    over the dispatch list: a neighbour is kept when it is no worse (lexicographically,
+    on the objective's levels) than the current plan or than the plan ``len(history)``
+    steps ago. Works in place; returns the history cursor and whether the best improved.
     """
-    n_cranes, width = routes.shape
-    levels = weights.shape[0]
-    arc_travel = np.zeros((n_cranes, width), np.int64)
-    arc_service = np.zeros((n_cranes, width), np.int64)
+    n = S[0].shape[0]
+    levels = P[18].shape[0]
+    seg = np.empty(2 * window + 2, np.int64)
+    seg_crane = np.empty(2 * window + 2, np.int64)
     cost = np.empty(levels)
-    trial = routes.copy()
-    trial_len = lengths.copy()
-    total = 0
-    for k in range(n_cranes):
-        total += lengths[k]
-    cranes = np.empty(n_cranes, np.int64)
     found = False
     for step in range(uniforms.shape[0]):
-        u = uniforms[step]
-        trial[:, :] = routes
-        trial_len[:] = lengths
-        a, p = _locate(u[1], trial_len, total)  # a move drawn uniformly: its crane, position
-        kind = u[0]
-        if kind < 0.5:
-            node = _remove(trial, trial_len, a, p)
-            count = 0
-            for k in range(n_cranes):
-                if eligible[k, node]:
-                    cranes[count] = k
-                    count += 1
-            b = cranes[min(int(u[2] * count), count - 1)]
-            q = min(int(u[3] * (trial_len[b] + 1)), trial_len[b])
-            if b == a and q == p:
-                continue
-            _insert(trial, trial_len, b, q, node)
-        elif kind < 0.8:
-            b, q = _locate(u[2], trial_len, total)
-            x, y = trial[a, p], trial[b, q]
-            if x == y or not eligible[a, y] or not eligible[b, x]:
-                continue
-            trial[a, p], trial[b, q] = y, x
-        else:
-            if trial_len[a] < 2:
-                continue
-            q = min(int(u[2] * trial_len[a]), trial_len[a] - 1)
-            lo, hi = min(p, q), max(p, q)
-            if hi - lo > 12:  # short stretches: sweeps turn, they are not rebuilt
-                hi = lo + 12
-            while lo < hi:
-                trial[a, lo], trial[a, hi] = trial[a, hi], trial[a, lo]
-                lo += 1
-                hi -= 1
-        plan_levels(
-            trial, trial_len, matrices, matrix_of, start_travel, service, release, due, truck,
-            arrival, pred_ptr, pred_idx, pick_x, drop_x, start_x, safety, speed, weights, timed,
-            arc_travel, arc_service, cost,
-        )  # fmt: skip
+        p, q = _propose(S, eligible, window, uniforms[step], seg, seg_crane)
+        if q < p:
+            continue
+        met = trial_levels(P, S, T, p, q, seg, seg_crane, cost)
         slot = cursor % history.shape[0]
-        if lex_leq(cost, current) or lex_leq(cost, history[slot]):
-            routes[:, :] = trial
-            lengths[:] = trial_len
+        if met >= 0 and (lex_leq(cost, current) or lex_leq(cost, history[slot])):
+            commit(P, S, T, p, q, seg, seg_crane, met)
             current[:] = cost
             if lex_less(cost, best):
                 best[:] = cost
-                best_routes[:, :] = trial
-                best_lengths[:] = trial_len
+                best_order[:] = S[0]
+                best_crane[:] = S[2]
                 found = True
         history[slot, :] = current
         cursor += 1

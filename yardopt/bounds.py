@@ -79,10 +79,10 @@ def several_cranes_travel_bound(problem: Problem) -> float:
 def cheapest_arcs_bound(problem: Problem) -> float:
     """Each move entered by its cheapest arc (from any start or move): a bound on empty
     travel that costs one pass over the matrices."""
-    return float(_cheapest_in(problem)[1:].sum())
+    return float(cheapest_in(problem)[1:].sum())
 
 
-def _cheapest_in(problem: Problem) -> np.ndarray:
+def cheapest_in(problem: Problem) -> np.ndarray:
     big = np.iinfo(np.int64).max // 4
     best = np.full(problem.n_nodes, big, np.int64)
     for c in range(problem.n_cranes):
@@ -199,7 +199,7 @@ def _shared_work_bound(problem: Problem, done: np.ndarray) -> float:
     completion, and the total work shared by the cranes, each move costing its fastest
     service plus its cheapest way in."""
     service = _fastest_service(problem)
-    work = float((_cheapest_in(problem)[1:] + service[1:]).sum())
+    work = float((cheapest_in(problem)[1:] + service[1:]).sum())
     return max(float(done[1:].max()), float(np.ceil(work / problem.n_cranes)))
 
 
