@@ -32,7 +32,7 @@ when crossing a border pays for the waiting it causes.
 from __future__ import annotations
 
 import heapq
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, ClassVar
 
 import numpy as np
@@ -220,7 +220,7 @@ class Engine:
         )
         self.levels_count = problem.objective.matrix().shape[0]
 
-    def load(self, order: Sequence[int], crane_of: np.ndarray) -> bool:
+    def load(self, order: Sequence[int] | np.ndarray, crane_of: np.ndarray) -> bool:
         """Make ``order`` (every move once) on ``crane_of`` the current plan; False when
         the list breaks a precedence."""
         self.S[0][:] = np.asarray(order, np.int64)
@@ -349,7 +349,7 @@ class Fleet(SolverBase):
     def starts(self, problem: Problem) -> list[Routes]:
         """Zones with greedy, arrival and due-time orders."""
         split = zones(problem)
-        builds = (
+        builds: tuple[Callable[[int, list[int]], list[int]], ...] = (
             lambda k, nodes: greedy_order(problem, k, nodes),
             lambda k, nodes: arrival_order(problem, nodes),
             lambda k, nodes: due_order(problem, nodes),
@@ -366,7 +366,7 @@ class Fleet(SolverBase):
         """Relocate a few moves at random (within a wide window, to any eligible crane);
         a draw that breaks a precedence is drawn again."""
         problem = engine.problem
-        order = list(engine.S[0])
+        order = [int(v) for v in engine.S[0]]
         crane_of = engine.S[2].copy()
         count = max(2, round(self.kick * problem.n_moves))
         span = 4 * self._window(problem)

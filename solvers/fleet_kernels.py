@@ -31,9 +31,9 @@ from solvers.levels import (
     N_COMPONENTS,
     TRAVEL,
     WAITING,
+    levels_of,
     lex_leq,
     lex_less,
-    levels_of,
 )
 from yardopt.interference_kernels import clearance, ticks
 
@@ -131,7 +131,7 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
     release, due, truck, arrival, pred_ptr, pred_idx = P[4], P[5], P[6], P[7], P[8], P[9]
     horizon, weights = P[16], P[18]
     order, pos_of, crane_of, start, end, hop_of = S[0], S[1], S[2], S[3], S[4], S[5]
-    ck_ready, ck_last, ck_len, pre, pre_max, suf_max = S[6], S[7], S[8], S[10], S[11], S[12]
+    ck_ready, ck_last, pre, pre_max, suf_max = S[6], S[7], S[10], S[11], S[12]
     t_start, t_end, t_hop, stamp, tail, tail_len = T[0], T[1], T[2], T[3], T[4], T[5]
     ready, last, counter, comp = T[6], T[7], T[8], T[9]
     n_cranes = ready.shape[0]
@@ -373,7 +373,6 @@ def late_acceptance(
     on the objective's levels) than the current plan or than the plan ``len(history)``
     steps ago. Works in place; returns the history cursor and whether the best improved.
     """
-    n = S[0].shape[0]
     levels = P[18].shape[0]
     seg = np.empty(2 * window + 2, np.int64)
     seg_crane = np.empty(2 * window + 2, np.int64)
