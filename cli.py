@@ -29,7 +29,7 @@ from yardopt.motion.profiles import FAMILIES
 from yardopt.objectives import COMPONENTS, OBJECTIVE_HELP
 
 #: What ``yardopt generate`` draws.
-GENERATOR_KINDS = ("prncs", "mixed", "gcspet")
+GENERATOR_KINDS = ("prncs", "mixed", "gcspet", "day")
 #: Where internal errors should be reported.
 BUG_REPORTS = "https://github.com/yardopt/yardopt/issues"
 
@@ -218,6 +218,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
             f"{result.runtime:.2f} s"
         )
         for line in _level_lines(result, " s" if seconds else ""):
+            print(line)
+        for line in result.late_trains():
             print(line)
         if result.kpis:
             print(_kpi_table(results, seconds=seconds))
@@ -506,6 +508,8 @@ def cmd_generate(args: argparse.Namespace) -> int:
     if args.kind == "gcspet":
         from yardopt.io.gcspet import write_dat
 
+        if args.moves is None:
+            raise BadInput("generate gcspet: --moves (the jobs) is required")
         if args.flatcars is not None or args.csv:
             raise BadInput("--flatcars and --csv apply to yard instances only")
         inst = generate.gcspet(
@@ -514,6 +518,22 @@ def cmd_generate(args: argparse.Namespace) -> int:
         write_dat(args.out, inst)
         print(f"wrote {args.out}: GCSPET {inst.n_jobs} jobs, {inst.n_cranes} cranes")
         return 0
+    if args.kind == "day":
+        if args.flatcars is not None:
+            raise BadInput("--flatcars applies to prncs instances only (day: --wagons)")
+        instance = generate.day(
+            args.trains, args.wagons, args.truck_moves if args.truck_moves is not None else (
+                args.moves if args.moves is not None else 500
+            ), args.cranes or 4, args.hours, tracks=args.tracks, seed=args.seed, name=args.name,
+        )  # fmt: skip
+        yardopt.write_instance(instance, args.out, moves_csv=args.csv)
+        print(
+            f"wrote {args.out}: {instance.n_moves} moves, {len(instance.terminal.trains)} "
+            f"trains, {len(instance.cranes)} cranes ({instance.description})"
+        )
+        return 0
+    if args.moves is None:
+        raise BadInput(f"generate {args.kind}: --moves is required")
     if args.kind == "prncs":
         instance = generate.prncs(args.moves, args.flatcars, seed=args.seed, name=args.name)
     else:
@@ -702,6 +722,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--truck-share", type=float, default=0.3, help="GCSPET: share of truck jobs (0.1-0.5)"
     )
     p.add_argument("--flatcars", type=_count, help="wagons in the train (prncs)")
+    p.add_argument("--trains", type=_count, default=16, help="day: trains in the day")
+    p.add_argument("--wagons", type=_count, default=25, help="day: 80 ft wagons a train")
+    p.add_argument("--truck-moves", type=int, help="day: gate trucks to and from the yard")
+    p.add_argument("--hours", type=_positive_float, default=24.0, help="day: its length")
+    p.add_argument("--tracks", type=_count, default=4, help="day: tracks under the cranes")
     p.add_argument("--seed", type=_seed, default=0)
     p.add_argument("--name")
     p.add_argument("--csv", action="store_true", help="put the moves in a CSV beside the file")

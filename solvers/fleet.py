@@ -59,7 +59,9 @@ def zones(problem: Problem) -> list[list[int]]:
 
     Moves are sorted by the middle of their pick-to-drop range; cuts fall only
     between different positions, and a move goes to its zone's crane if that
-    crane can serve it, else to the nearest crane that can.
+    crane can serve it, else to the nearest crane that can. Moves that wait for each
+    other (a slot emptied, then filled) go to one crane together where one can take
+    them all: split over two cranes, two such pairs in opposite orders deadlock.
     """
     k = problem.n_cranes
     nodes = np.arange(1, problem.n_nodes)
@@ -78,12 +80,30 @@ def zones(problem: Problem) -> list[list[int]]:
     for i in range(1, order.size):
         if pos[i] == pos[i - 1]:
             zone[i] = zone[i - 1]
-    out: list[list[int]] = [[] for _ in range(k)]
+    chosen = np.zeros(problem.n_nodes, np.int64)
     for node, z in zip(order, zone, strict=True):
         able = np.flatnonzero(problem.eligible[:, node])
-        crane = int(z) if problem.eligible[z, node] else int(able[np.argmin(np.abs(able - z))])
-        out[crane].append(int(node))
+        chosen[node] = z if problem.eligible[z, node] else able[np.argmin(np.abs(able - z))]
+    for group in _precedence_groups(problem):
+        able = np.flatnonzero(problem.eligible[:, group].all(axis=1))
+        if able.size:  # the crane of the group's first move, or the nearest that can
+            first = int(chosen[group[0]])
+            chosen[group] = able[np.argmin(np.abs(able - first))]
+    out: list[list[int]] = [[] for _ in range(k)]
+    for node in order:
+        out[int(chosen[node])].append(int(node))
     return out
+
+
+def _precedence_groups(problem: Problem) -> list[list[int]]:
+    """Moves linked by precedences, each group in file order."""
+    if not problem.precedence.size:
+        return []
+    import networkx as nx
+
+    graph = nx.Graph()
+    graph.add_edges_from(map(tuple, problem.precedence.tolist()))
+    return [sorted(int(v) for v in group) for group in nx.connected_components(graph)]
 
 
 def respect_precedence(route: Sequence[int], pairs: np.ndarray) -> list[int]:
@@ -281,7 +301,9 @@ class Fleet(SolverBase):
     Parameters
     ----------
     history
-        Late acceptance's history length (default: ``max(50, 5 n)``).
+        Late acceptance's history length (default: ``5 n`` within 50..500; on a day of
+        800 moves a history of 4,000 let truck waiting drift ninefold while lateness
+        was repaired, 50 to 500 halved it).
     window
         How many places a move moves at most in one step (default: ``max(12, 6 K)``).
     chunk
@@ -406,7 +428,7 @@ class Fleet(SolverBase):
         current = engine.levels()
         best = current.copy()
         best_order, best_crane = best_plan[0].copy(), best_plan[1].copy()
-        size = self.history or max(50, 5 * problem.n_moves)
+        size = self.history or min(500, max(50, 5 * problem.n_moves))
         history = np.tile(current, (size, 1))
         window = self._window(problem)
         cursor, steps = 0, 0

@@ -344,7 +344,209 @@ def with_cranes(
     )
 
 
-GENERATORS = {"prncs": prncs, "mixed": mixed}
+#: An 80 ft wagon (Sggrss type: 26.4 m over buffers) with two 40 ft slots.
+WAGON_80FT = (26.4, {"A": 6.6, "B": 19.8})
+#: Share of a day's train boxes that go straight between the train and a truck.
+DIRECT_SHARE = 0.35
+
+
+def day(
+    trains: int = 16,
+    wagons: int = 25,
+    truck_moves: int = 500,
+    cranes: int = 4,
+    hours: float = 24.0,
+    *,
+    tracks: int = 4,
+    track_length: float = 700.0,
+    fill: float = 0.85,
+    seed: int = 0,
+    name: str | None = None,
+) -> Instance:
+    """A terminal's day: trains come and go on the tracks under the cranes, trucks all
+    day (domain brief, section 7).
+
+    Trains are spread over the tracks, several per track one after the other, each
+    staying 3 to 5 hours (less when its track is busy). Each wagon slot brings a box
+    (probability ``fill``) and takes one away (the same): the one it brings is unloaded
+    first, a precedence. A train's boxes go to or come from the yard block beside the
+    tracks, in cells the terminal operating system picks near the wagon, or straight
+    to or from a truck (:data:`DIRECT_SHARE`), which comes by appointment while the
+    train is there. ``truck_moves`` more trucks deliver or collect yard boxes by gate
+    appointment through the day. Unloading moves are released at the train's arrival,
+    and everything the train carries away or brings is due at its departure.
+
+    Parameters
+    ----------
+    trains, wagons
+        Trains in the day and wagons per train (80 ft, two 40 ft slots each).
+    truck_moves
+        Truck <-> yard moves by gate appointment, beside the trains' boxes.
+    cranes
+        RMGs on the rails, spread evenly, 25 m apart at least.
+    hours
+        Length of the day; trains arrive through it.
+    """
+    for label, value in (("trains", trains), ("wagons", wagons), ("cranes", cranes),
+                         ("tracks", tracks)):  # fmt: skip
+        if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+            raise InvalidArgument(f"{label} must be a whole number >= 1, got {value!r}")
+    if isinstance(truck_moves, bool) or not isinstance(truck_moves, int) or truck_moves < 0:
+        raise InvalidArgument(f"truck_moves must be a whole number >= 0, got {truck_moves!r}")
+    if not hours > 0 or not math.isfinite(hours):
+        raise InvalidArgument(f"hours must be > 0, got {hours!r}")
+    if not 0 < fill <= 1:
+        raise InvalidArgument(f"fill must lie in (0, 1], got {fill!r}")
+    length, slots = WAGON_80FT
+    if wagons * length > track_length:
+        raise InvalidArgument(
+            f"{wagons} wagons of {length:g} m do not fit a {track_length:g} m track"
+        )
+    rng = np.random.default_rng(seed)
+    margin = 30.0
+    parking = (cranes - 1) * RMG_SAFETY_DISTANCE
+    rails = math.ceil(margin + track_length + margin + 2 * parking)
+    x0 = margin + parking
+    builder = InstanceBuilder(
+        name or f"day_{trains}x{wagons}_{cranes}rmg", rails_length=rails,
+        safety_distance=RMG_SAFETY_DISTANCE,
+    )  # fmt: skip
+    track_y = [3.0 + TRACK_PITCH * t for t in range(tracks)]
+    for t, y in enumerate(track_y):
+        builder.add_track(f"T{t + 1}", y=y, deck_height=1.2)
+    lane_y = track_y[-1] + 6.0
+    builder.add_lane("L1", y=lane_y)
+    # the trains: per track one after the other, evenly spread over the day
+    per_track = math.ceil(trains / tracks)
+    spacing = hours * 3600.0 / per_track
+    # a train arrives in the first quarter of its turn and is gone 30 min before the next
+    # turn begins: the longest stay its track allows
+    longest = 0.75 * spacing - 1800.0
+    if longest < 5400.0:
+        raise InvalidArgument(
+            f"{trains} trains on {tracks} tracks in {hours:g} h leave a train less than 1.5 h "
+            "on its track: more tracks or hours, or fewer trains"
+        )
+    schedule = []
+    for i in range(trains):
+        track, turn = i % tracks, i // tracks
+        arrival = turn * spacing + float(rng.uniform(0.0, 0.25)) * spacing
+        dwell = min(float(rng.uniform(3.0, 5.0)) * 3600.0, longest)
+        schedule.append((f"TR{i + 1:02d}", track, round(arrival, 1), round(arrival + dwell, 1)))
+    schedule.sort(key=lambda t: t[2])
+    # train boxes and gate boxes decide how big the block must be (a quarter spare)
+    expected_yard = trains * wagons * len(slots) * 2 * fill * (1 - DIRECT_SHARE) + truck_moves
+    bays = math.floor(track_length / 6.5)
+    tiers = 3
+    rows = min(12, max(2, math.ceil(1.25 * expected_yard / (bays * tiers))))
+    block = Block("B1", x=x0, y=lane_y + 4.0, bays=bays, rows=rows, tiers=tiers, bay_pitch=6.5)
+    builder.add_block(block)
+    free = np.ones((bays, rows, tiers), bool)
+
+    def cell_near(x: float) -> str:
+        """A free cell within a few bays of ``x`` (the TOS plans yard cells near the
+        wagon), the nearest bay first."""
+        home = int(np.clip((x - block.x) // block.bay_pitch, 0, bays - 1))
+        for reach in range(bays):
+            for bay in sorted({home - reach, home + reach}):
+                if 0 <= bay < bays and free[bay].any():
+                    cells = np.argwhere(free[bay])
+                    r, t = cells[int(rng.integers(len(cells)))]
+                    free[bay, r, t] = False
+                    return f"block B1 bay {bay + 1} row {r + 1} tier {t + 1}"
+        raise InvalidArgument("the yard block is full: fewer truck_moves or trains")
+
+    def lane_near(x: float) -> str:
+        return f"lane L1 x {float(np.clip(x + rng.normal(0.0, 5.0), 5.0, rails - 5.0)):.1f}"
+
+    used: set[str] = set()
+    truck_no = 0
+    for train_id, track, arrival, departure in schedule:
+        builder.add_train(train_id, f"T{track + 1}", arrival, departure)
+        start = x0 + float(rng.uniform(0.0, track_length - wagons * length))
+        unloads, loads = 0, 0
+        for w in range(wagons):
+            car = f"{train_id}W{w + 1:02d}"
+            x = round(start + w * length, 2)
+            builder.add_flatcar(f"T{track + 1}", car, x=x, length=length, slots=slots,
+                                train=train_id)  # fmt: skip
+            for slot, offset in slots.items():
+                place = f"flatcar {car} slot {slot}"
+                at = x + offset
+                for inbound in (True, False):
+                    if rng.random() >= fill:
+                        continue
+                    options: dict[str, object] = {"weight": round(float(rng.uniform(6, 30)), 1)}
+                    if rng.random() < DIRECT_SHARE:
+                        truck_no += 1
+                        options["truck"] = f"TRK{truck_no:05d}"
+                        # by appointment while the train stands there
+                        latest = max(arrival + 900.0, departure - 3600.0)
+                        options["release"] = round(float(rng.uniform(arrival, latest)), 1)
+                        other = lane_near(at)
+                    else:
+                        other = cell_near(at)
+                    if inbound:
+                        unloads += 1
+                        move_id, origin, destination = f"{train_id}-U{unloads:02d}", place, other
+                    else:
+                        loads += 1
+                        move_id, origin, destination = f"{train_id}-L{loads:02d}", other, place
+                    builder.add_move(move_id, _container_id(rng, used), origin, destination,
+                                     **options)  # fmt: skip
+    for g in range(truck_moves):  # gate appointments through the day
+        x = float(rng.uniform(block.x, block.x + bays * block.bay_pitch))
+        cell, lane = cell_near(x), lane_near(x)
+        delivers = rng.random() < 0.5
+        truck_no += 1
+        builder.add_move(
+            f"G{g + 1:04d}",
+            _container_id(rng, used),
+            lane if delivers else cell,
+            cell if delivers else lane,
+            weight=round(float(rng.uniform(6, 30)), 1),
+            release=round(float(rng.uniform(0.0, hours * 3600.0)), 1),
+            truck=f"TRK{truck_no:05d}",
+        )
+    y_hi = block.y + rows * block.row_pitch + 1.0
+    for k in range(cranes):
+        x = x0 + (k + 0.5) * track_length / cranes
+        builder.add_crane(
+            f"RMG{k + 1}",
+            start=(round(x, 1), lane_y, 9.8),
+            reach=Reach(0.0, float(rails), 0.0, y_hi),
+            travel_height=9.8,
+            lock_time=10.0,
+            unlock_time=10.0,
+            **LIEBHERR,
+        )
+    builder.description = (
+        f"A terminal's day: {trains} trains of {wagons} wagons on {tracks} tracks over "
+        f"{hours:g} h, {truck_moves} gate trucks, {cranes} RMGs (generated, seed {seed})."
+    )
+    builder.assumptions = [
+        *CRANE_ASSUMPTIONS,
+        f"{tracks} tracks of {track_length:g} m (European rail-road terminals: 600-750 m, "
+        f"domain brief section 7), {TRACK_PITCH} m apart; truck lane and a yard block of "
+        f"{bays} bays x {rows} rows x {tiers} tiers beside them (a wide-span RMG: "
+        "Chinese practice 15-60 m between rails, domain brief section 2)",
+        f"{wagons} wagons a train, 80 ft (26.4 m) with two 40 ft slots (section 7)",
+        f"trains arrive through the day, {per_track} per track one after the other, and "
+        "stay 3 to 5 h ('a few hours', section 7), at least 30 min apart on a track",
+        f"each slot brings a box with probability {fill:g} and takes one away with the "
+        "same (assumed); the box it brings comes off first",
+        f"{DIRECT_SHARE:.0%} of train boxes go straight to or from a truck, the rest via "
+        "the yard block, in a cell near the wagon (the TOS pre-plans it: section 7)",
+        "train trucks come by appointment while their train stands there; gate trucks "
+        "uniformly over the day (assumed)",
+        f"unloading released at the train's arrival; every train box due at its "
+        f"departure; RMGs {RMG_SAFETY_DISTANCE:g} m apart at least (portal plus gap, "
+        "assumed)",
+    ]
+    return builder.build()
+
+
+GENERATORS = {"prncs": prncs, "mixed": mixed, "day": day}
 
 
 #: Guo et al.'s instance sizes (jobs x cranes), small and large sets.

@@ -46,6 +46,9 @@ class Result:
         (1-based nodes), which with ``routes`` fixes the timing.
     trajectories
         With several cranes: each crane's gantry path (crane, t, x, move).
+    trains
+        Yard instances with trains: per train its departure, its planned finish, how
+        late it leaves, and why (see :func:`yardopt.sources.train_table`).
     """
 
     solver: str
@@ -73,6 +76,7 @@ class Result:
     component_bounds: Mapping[str, float] = field(default_factory=dict)
     bound_methods: Mapping[str, str] = field(default_factory=dict)
     time_to_best: float | None = None
+    trains: pd.DataFrame | None = field(default=None, compare=False, repr=False)
 
     @property
     def sequences(self) -> dict[str, list[str]]:
@@ -142,6 +146,8 @@ class Result:
                     "" if gap is None else f", gap {_percent(gap)}"
                 )
             lines.append(text)
+        for line in self.late_trains():
+            lines.append(f"  {line}")
         if self.kpis:
             from yardopt.evaluate import KPI_UNITS, is_count
 
@@ -150,6 +156,18 @@ class Result:
                 shown_v = f"{round(value):>12,}" if is_count(key) else f"{value:>12,.1f}"
                 lines.append(f"  {key:<24} {shown_v} {unit_k}".rstrip())
         return "\n".join(lines)
+
+    def late_trains(self) -> list[str]:
+        """One line per train that leaves late: by how much, and why."""
+        if self.trains is None or self.trains.empty:
+            return []
+        late = self.trains[self.trains["late"] > 1e-9]
+        return [
+            f"train {row.train} leaves {row.late:,.0f} s late ({row.late_moves} late moves; "
+            f"due {row.departure:,.0f} s, finished {row.finish:,.0f} s, earliest possible "
+            f"{row.earliest_finish:,.0f} s): {row.why}"
+            for row in late.itertuples()
+        ]
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready mapping (the schedule as a list of row mappings)."""
@@ -177,7 +195,7 @@ class Result:
             "kpis": dict(self.kpis) if self.kpis else None,
             "history": [[t, i, list(c)] for t, i, c in self.history],
         }
-        for name in ("schedule", "trajectories"):
+        for name in ("schedule", "trajectories", "trains"):
             frame = getattr(self, name)
             if frame is not None:
                 out[name] = frame.astype(object).where(frame.notna(), None).to_dict("records")

@@ -81,7 +81,52 @@ class YardSource:
         return build_problem(self.instance, objective=objective or self.default_objective)
 
     def attach(self, problem: Problem, result: Result) -> Result:
-        return attach_schedule(self.instance, result, objective=problem.objective)
+        attached = attach_schedule(self.instance, result, objective=problem.objective)
+        if not self.instance.terminal.trains or attached.schedule is None:
+            return attached
+        return replace(attached, trains=train_table(self.instance, problem, attached.schedule))
+
+
+def train_table(instance: Any, problem: Problem, schedule: pd.DataFrame) -> pd.DataFrame:
+    """One row per train: when it may leave, when its last box is done in the plan, how
+    late that is, and why: ``earliest_finish`` is when its last box could be done at
+    the earliest in any plan (its releases, the cranes' reach, the slots' order), so a
+    train late although it could finish in time is late for the plan's choices (crane
+    capacity, conflicts), and one whose earliest finish is past its departure cannot
+    leave on time in any plan."""
+    from yardopt.bounds import earliest_completion
+
+    earliest = earliest_completion(problem) * problem.unit
+    index = {m.id: i for i, m in enumerate(instance.moves)}
+    rows = []
+    for train in instance.terminal.trains:
+        mine = schedule[schedule["train"] == train.id]
+        if mine.empty:
+            continue
+        finish = float(mine["end"].max())
+        could = max(float(earliest[index[m] + 1]) for m in mine["move"])
+        late = max(0.0, finish - train.departure)
+        if late <= 1e-9:
+            why = ""
+        elif could > train.departure + 1e-9:
+            why = "cannot leave on time in any plan: its boxes cannot all be done by then"
+        else:
+            why = "could leave on time: this plan gives its boxes to the cranes too late"
+        rows.append(
+            {
+                "train": train.id,
+                "track": train.track,
+                "arrival": train.arrival,
+                "departure": train.departure,
+                "moves": len(mine),
+                "finish": finish,
+                "earliest_finish": could,
+                "late": late,
+                "late_moves": int((mine["lateness"] > 1e-9).sum()),
+                "why": why,
+            }
+        )
+    return pd.DataFrame(rows)
 
 
 def attach_schedule(
