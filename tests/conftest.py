@@ -87,3 +87,10 @@ class SigintAt:
         from yardopt.stop import AnyOf
 
         return AnyOf(self, other)
+
+
+@pytest.fixture(scope="session")
+def prncs_2rmg():
+    import yardopt
+
+    return yardopt.read_instance(INSTANCES / "prncs_55_2rmg.yaml")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import yardopt
@@ -99,10 +99,13 @@ def rail_plans(draw):
         order = draw(st.permutations(r))
         r[:] = order
     service = [[draw(st.integers(0, 6)) + int(abs(drop[j] - pick[j])) for j in r] for r in routes]
-    release = np.array([0] + [draw(st.integers(0, 15)) for _ in range(n)], np.int64)
+    # now and then moves far apart in time: idle stretches are realised cut short
+    scale = draw(st.sampled_from([1, 1, 40, 10**7]))
+    release = np.array([0] + [draw(st.integers(0, 15)) * scale for _ in range(n)], np.int64)
     return rails, routes, pick, drop, service, release
 
 
+@settings(max_examples=120)
 @given(rail_plans())
 def test_every_timing_passes_the_independent_check(case):
     rails, routes, pick, drop, service, release = case
@@ -157,3 +160,16 @@ def test_routes_against_precedences_are_refused():
     assert p.objective_value([[1, 2], []]) == (2 + 8,)
     with pytest.raises(yardopt.ScheduleError, match="precedences"):
         p.objective_value([[2, 1], []])
+
+
+def test_a_truck_booked_decades_ahead_is_planned(prncs_2rmg):
+    # the timing works on the busy time, not the horizon's 10^10 ticks of 0.1 s
+    import dataclasses
+
+    moves = list(prncs_2rmg.moves)
+    moves[3] = dataclasses.replace(moves[3], release=999_999_999.0)
+    late = dataclasses.replace(prncs_2rmg, moves=tuple(moves))
+    result = yardopt.solve(late, "nearest")  # re-checked by the validator inside
+    assert result.kpis["makespan"] > 999_999_999
+    last = result.trajectories.groupby("crane")["t"].max()
+    assert (last <= result.kpis["makespan"] + 1e-6).all()

@@ -267,22 +267,99 @@ def schedule(
             )
         if not realise:
             return Timing(start, end, free, crane, dispatched, (), 0)
+        longest = crossing_ticks(pick, drop, rails.start_x, float(rails.safety), float(rails.speed))
+        idle = IdleTime(start[1:], end[1:], longest + 2)
+        short_start, short_end = idle.compress(start), idle.compress(end)
         x, bad_crane, bad_time, forward = realise_kernel(
-            packed, lengths, start, end, pick, drop, rails.start_x,
+            packed, lengths, short_start, short_end, pick, drop, rails.start_x,
             rails.low, rails.high, float(rails.safety), float(rails.speed),
         )  # fmt: skip
         if bad_crane < 0:
             break
-        node = _culprit(packed, lengths, start, end, bad_crane, bad_time, forward)
+        node = _culprit(packed, lengths, short_start, short_end, bad_crane, bad_time, forward)
         # double the delay on each repeat, but never beyond a full rail crossing
-        longest = crossing_ticks(pick, drop, rails.start_x, float(rails.safety), float(rails.speed))
         delays[node] = min(max(1, 2 * delays.get(node, 0)), longest)
         rel[node] = start[node] + delays[node]
         fixed = dispatched  # keep the decisions; only the squeezed move moves
     else:
         raise ScheduleError(f"could not realise a non-crossing timing in {MAX_REPAIRS} repairs")
-    trajectories = tuple(_compress(x[c], [int(v) for v in routes[c]], start, end) for c in range(k))
+    trajectories = tuple(
+        idle.expand(*_compress(x[c], [int(v) for v in routes[c]], short_start, short_end), x[c])
+        for c in range(k)
+    )
     return Timing(start, end, free, crane, dispatched, trajectories, repairs)
+
+
+class IdleTime:
+    """Stretches of time in which no crane is in a move, cut short for realisation.
+
+    When no move is in progress for longer than ``keep`` ticks (a full rail crossing and
+    a little), every crane can get from anywhere to anywhere: moving all cranes at once
+    from one non-crossing configuration to another along straight lines keeps them
+    apart (the gaps between neighbours are convex combinations of two admissible gaps).
+    So each such stretch is realised as ``keep`` ticks, and the cranes then hold still
+    until the stretch's real end. Realising costs the busy time, not the horizon: a
+    truck booked for the year 2058 costs as much as one booked for the next minute.
+    """
+
+    def __init__(self, starts: np.ndarray, ends: np.ndarray, keep: int) -> None:
+        spans = sorted(zip(starts.tolist(), ends.tolist(), strict=True))
+        cuts: list[tuple[int, int, int]] = []  # (real gap start, real gap end, ticks cut)
+        covered = 0
+        for s_i, e_i in spans:
+            if s_i - covered > keep:
+                cuts.append((covered, s_i, s_i - covered - keep))
+            covered = max(covered, e_i)
+        self.keep = keep
+        self.cuts = cuts
+        # where each gap's kept part ends, in compressed time
+        self._gap_ends: list[int] = []
+        removed = 0
+        for a, _, cut in cuts:
+            self._gap_ends.append(a - removed + keep)
+            removed += cut
+
+    def compress(self, times: np.ndarray) -> np.ndarray:
+        """Real times (outside the cut stretches) on the compressed clock."""
+        out = np.asarray(times, np.int64).copy()
+        for a, b, cut in self.cuts:
+            out[np.asarray(times) >= b] -= cut
+        return out
+
+    def expand(
+        self, t: np.ndarray, x: np.ndarray, node: np.ndarray, grid: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """A trajectory's breakpoints on the compressed clock, back on the real one: a
+        point where each kept stretch ends, then the crane holds still until the
+        stretch's real end."""
+        if not self.cuts:
+            return t, x, node
+        times, xs, nodes = list(t.tolist()), list(x.tolist()), list(node.tolist())
+        for g_end in self._gap_ends:
+            if g_end not in times and g_end < grid.size:
+                at = int(np.searchsorted(times, g_end))
+                times.insert(at, g_end)
+                xs.insert(at, float(grid[g_end]))
+                nodes.insert(at, -1)
+        out_t: list[int] = []
+        out_x: list[float] = []
+        out_n: list[int] = []
+        gap = 0
+        shift = 0
+        for ti, xi, ni in zip(times, xs, nodes, strict=True):
+            while gap < len(self.cuts) and ti >= self._gap_ends[gap]:
+                a, b, cut = self.cuts[gap]
+                if ti == self._gap_ends[gap]:
+                    # the kept stretch ends: hold still until the real stretch ends
+                    out_t.append(self._gap_ends[gap] + shift)
+                    out_x.append(xi)
+                    out_n.append(-1)
+                shift += cut
+                gap += 1
+            out_t.append(ti + shift)
+            out_x.append(xi)
+            out_n.append(ni)
+        return np.array(out_t, np.int64), np.array(out_x), np.array(out_n, np.int64)
 
 
 def _culprit(
