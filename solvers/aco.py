@@ -108,6 +108,7 @@ class AntColony(SolverBase):
         lexicographic=True,
         warm_start=True,
     )
+    kernels: ClassVar[str | None] = "aco"
     stochastic: ClassVar[bool] = True
 
     def __init__(self, **parameters: object) -> None:

@@ -328,6 +328,7 @@ class Fleet(SolverBase):
         closed_tours=False,
         warm_start=True,
     )
+    kernels: ClassVar[str | None] = "fleet"
     stochastic: ClassVar[bool] = True
 
     def __init__(

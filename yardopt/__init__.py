@@ -8,6 +8,11 @@
 
 import logging
 
+from yardopt import kernel_cache
+
+# before any kernel module is imported: numba picks the cache locator at decoration
+kernel_cache.install()
+
 from yardopt.api import available_solvers, solve
 from yardopt.errors import (
     InvalidArgument,

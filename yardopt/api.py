@@ -26,6 +26,9 @@ log = logging.getLogger("yardopt")
 
 #: Share of the time limit the lower bounds may take.
 BOUND_SHARE = 0.1
+#: Seconds per move kept back from the search for the independent evaluation and the
+#: validator of a yard plan (measured: about 1 s per 1,000 moves with six cranes).
+CHECK_SECONDS_PER_MOVE = 1e-3
 
 
 def available_solvers() -> dict[str, type[Solver]]:
@@ -42,8 +45,24 @@ def choose_solver(problem: Problem) -> str:
 
 
 def prepare(solver: str) -> None:
-    """Load or compile what a solver needs, once (outside any time limit)."""
-    registry.get(solver).prepare()
+    """Load or compile what a solver needs, and the timing of cranes on shared rails,
+    once, outside any time limit; the first time after installing a version this
+    compiles and says so (logger ``yardopt``, level WARNING)."""
+    from yardopt import kernel_cache
+    from yardopt.interference import prepare as prepare_timing
+
+    solver_cls = registry.get(solver)
+    for family, run in (("timing", prepare_timing), (solver_cls.kernels, solver_cls.prepare)):
+        if family is not None and kernel_cache.needs_compiling(family):
+            log.warning(
+                "compiling %s kernels, once, about %d s",
+                family,
+                kernel_cache.COMPILE_SECONDS.get(family, 20),
+            )
+            run()
+            kernel_cache.mark_compiled(family)
+        else:
+            run()
 
 
 def solve(
@@ -100,7 +119,7 @@ def solve(
     name = solver if solver != "auto" else ""
     if name:
         solver_cls = registry.get(name)
-        solver_cls.prepare()  # compiling kernels is outside the time limit
+        prepare(name)  # compiling kernels is outside the time limit
     # the clock starts here: building the matrices counts against the time limit
     criterion = stop if stop is not None else make_stop(time_limit, max_iterations, no_improvement)
     criterion.start()
@@ -112,7 +131,7 @@ def solve(
     if not name:
         name = choose_solver(problem)
         solver_cls = registry.get(name)
-        solver_cls.prepare()
+        prepare(name)
     check_supported(solver_cls, problem)
     if warm_start is not None and not solver_cls.capabilities.warm_start:
         raise UnsupportedProblem(f"{name} does not start from a given plan (warm_start)")
@@ -129,6 +148,8 @@ def solve(
     )
     with context.catching_interrupts():
         left = context.time_left()
+        if left is not None and source.kind == "yard":
+            context.reserve = min(0.25 * left, CHECK_SECONDS_PER_MOVE * problem.n_moves)
         values, methods = _bounds(problem, left)
         log.info(
             "solving %s (%d moves, %d crane(s)) with %s",
@@ -168,10 +189,10 @@ def _construct(solver_cls: type[Solver], options: Mapping[str, Any] | None) -> S
 
 
 def _bounds(problem: Problem, left: float | None) -> tuple[dict[str, float], dict[str, str]]:
-    from yardopt.bounds import component_bounds
+    from yardopt.bounds import DEFAULT_BOUND_SECONDS, component_bounds
 
     # inside the clock: a bound never takes more than its share of the time limit
-    budget = None if left is None else max(0.0, BOUND_SHARE * left)
+    budget = DEFAULT_BOUND_SECONDS if left is None else max(0.0, BOUND_SHARE * left)
     return component_bounds(problem, time_budget=budget)
 
 

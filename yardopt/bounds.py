@@ -59,19 +59,24 @@ def several_cranes_travel_bound(problem: Problem) -> float:
     or another move, and every start and move is left at most once (a rectangular
     assignment over each move's cheapest way in)."""
     k, n = problem.n_cranes, problem.n_nodes
-    big = FORBIDDEN
-    rows = np.full((k + n - 1, n - 1), big)
+    big = np.int64(FORBIDDEN)
+    rows = np.empty((k + n - 1, n - 1), np.int64)
     for c in range(k):
         rows[c] = np.where(problem.eligible[c, 1:], problem.start_travel[c, 1:], big)
-    inner = np.full((n - 1, n - 1), big)
-    for c in range(k):  # the cheapest crane that may do both ends of the arc
-        block = problem.matrices[problem.matrix_of[c], 1:, 1:].astype(float)
-        able = problem.eligible[c, 1:]
-        block[~able, :] = big
-        block[:, ~able] = big
-        inner = np.minimum(inner, block)
+    inner = rows[k:]
+    inner[:] = big
+    for m in range(problem.matrices.shape[0]):
+        cranes = np.flatnonzero(problem.matrix_of == m)
+        able = problem.eligible[cranes, 1:]
+        block = problem.matrices[m, 1:, 1:]
+        if able.all():  # every crane of this kind may do every move: no mask to build
+            np.minimum(inner, block, out=inner)
+            continue
+        for crane in cranes:  # the cheapest crane that may do both ends of the arc
+            ok = problem.eligible[crane, 1:]
+            masked = np.where(ok[:, None] & ok[None, :], block, big)
+            np.minimum(inner, masked, out=inner)
     np.fill_diagonal(inner, big)
-    rows[k:] = inner
     r, col = linear_sum_assignment(rows)
     return float(rows[r, col].sum())
 
@@ -96,8 +101,27 @@ def cheapest_in(problem: Problem) -> np.ndarray:
     return best
 
 
-#: Largest problem the assignment relaxation is solved for when time is short (moves).
-ASSIGNMENT_QUICK = 3000
+#: Seconds the assignment bounds may take when no time limit is given.
+DEFAULT_BOUND_SECONDS = 5.0
+
+
+def assignment_seconds(n: int) -> float:
+    """A cautious forecast of one ``linear_sum_assignment`` on ``n`` moves: measured on
+    the 2-core machine, 2.3 s at 2,000 moves, 33 s at 5,000, 234 s at 10,000 on mixed
+    yard instances (far less on some days: it depends on the ties)."""
+    return 2.3 * (max(n, 1) / 2000) ** 2.8
+
+
+def reduction_bound(matrix: np.ndarray) -> float:
+    """A feasible dual of the assignment problem in one pass: reduce rows then columns
+    (or columns then rows, whichever is higher). Within a few percent of the assignment
+    bound on yard instances, and ``O(n^2)``."""
+    best = 0.0
+    for axis in (1, 0):
+        first = matrix.min(axis=axis)
+        rest = matrix - (first[:, None] if axis == 1 else first[None, :])
+        best = max(best, float(first.sum() + rest.min(axis=1 - axis).sum()))
+    return best
 
 
 def component_bounds(
@@ -106,16 +130,15 @@ def component_bounds(
     """A lower bound on every component the objective uses (integer units), and the
     name of the method that gave each.
 
-    The assignment relaxations are solved only where they fit ``time_budget`` (about
-    ``(n / 3000)^2.5 x 0.2`` s); otherwise each move's cheapest way in stands in.
+    The assignment relaxations are solved only where their forecast
+    (:func:`assignment_seconds`) fits ``time_budget`` (:data:`DEFAULT_BOUND_SECONDS`
+    when ``None``); otherwise a reduction of the same matrix stands in (its dual in one
+    pass), and the methods say which.
     """
     uses = problem.objective.uses
     n = problem.n_moves
-    affordable = (
-        time_budget is None
-        or n <= ASSIGNMENT_QUICK
-        or (0.2 * (n / ASSIGNMENT_QUICK) ** 2.5 <= time_budget)
-    )
+    budget = DEFAULT_BOUND_SECONDS if time_budget is None else time_budget
+    affordable = n <= 300 or assignment_seconds(n) <= budget
     values: dict[str, float] = {}
     methods: dict[str, str] = {}
     single = problem.n_cranes == 1 and not problem.precedence.size
@@ -123,11 +146,15 @@ def component_bounds(
         if affordable:
             values["tour"], methods["tour"] = assignment_bound(problem), "assignment"
         else:
-            values["tour"], methods["tour"] = cheapest_arcs_bound(problem), "cheapest arcs"
+            values["tour"] = reduction_bound(_tour_matrix(problem))
+            methods["tour"] = "assignment dual by reduction"
     if "empty_travel" in uses:
         if affordable and problem.n_cranes == 1:
             values["empty_travel"] = assignment_bound(problem, travel_only=True)
             methods["empty_travel"] = "assignment"
+        elif problem.n_cranes == 1:
+            values["empty_travel"] = reduction_bound(_tour_matrix(problem, travel_only=True))
+            methods["empty_travel"] = "assignment dual by reduction"
         elif affordable:
             values["empty_travel"] = several_cranes_travel_bound(problem)
             methods["empty_travel"] = "assignment (several starts)"
@@ -141,6 +168,10 @@ def component_bounds(
             if single and affordable:
                 values["makespan"] = assignment_bound(problem)
                 methods["makespan"] = "assignment, releases"
+            elif single:
+                release = float((problem.release[1:] + problem.service[0, 1:]).max())
+                values["makespan"] = max(release, reduction_bound(_tour_matrix(problem)))
+                methods["makespan"] = "assignment dual by reduction, releases"
             else:
                 values["makespan"] = _shared_work_bound(problem, done)
                 methods["makespan"] = "earliest completion, shared work"

@@ -45,7 +45,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from yardopt.errors import ModelError, ScheduleError
-from yardopt.interference_kernels import crossing_ticks, dispatch_kernel, realise_kernel
+from yardopt.interference_kernels import (
+    crossing_ticks,
+    dispatch_kernel,
+    realise_kernel,
+    route_times,
+)
 
 #: Rounding slack for positions (metres or bays).
 EPS = 1e-6
@@ -322,7 +327,7 @@ class IdleTime:
     def compress(self, times: np.ndarray) -> np.ndarray:
         """Real times (outside the cut stretches) on the compressed clock."""
         out = np.asarray(times, np.int64).copy()
-        for a, b, cut in self.cuts:
+        for _, b, cut in self.cuts:
             out[np.asarray(times) >= b] -= cut
         return out
 
@@ -348,7 +353,7 @@ class IdleTime:
         shift = 0
         for ti, xi, ni in zip(times, xs, nodes, strict=True):
             while gap < len(self.cuts) and ti >= self._gap_ends[gap]:
-                a, b, cut = self.cuts[gap]
+                cut = self.cuts[gap][2]
                 if ti == self._gap_ends[gap]:
                     # the kept stretch ends: hold still until the real stretch ends
                     out_t.append(self._gap_ends[gap] + shift)
@@ -401,3 +406,21 @@ def _culprit(
     if node < 0:
         raise ScheduleError(f"crane {crane} is squeezed at t={t} with no move to delay")
     return node
+
+
+def prepare() -> None:
+    """Compile (or load from the cache) the timing kernels on a tiny plan."""
+    rails = Rails(np.array([0.0, 5.0]), 2.0, 1.0, np.zeros(2), np.full(2, 10.0))
+    schedule(
+        [[1], [2]],
+        arc_travel=[[1], [1]],
+        arc_service=[[2], [2]],
+        release=np.array([0, 0, 30], np.int64),
+        precedence=np.zeros((0, 2), np.int64),
+        pick_x=np.array([0.0, 1.0, 6.0]),
+        drop_x=np.array([0.0, 2.0, 7.0]),
+        rails=rails,
+    )
+    route_times(
+        np.ones(1, np.int64), np.ones(2, np.int64), np.zeros(2, np.int64), np.ones(1, np.int64)
+    )

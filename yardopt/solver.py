@@ -130,6 +130,7 @@ class Solver(Protocol):
     description: ClassVar[str]
     capabilities: ClassVar[Capabilities]
     stochastic: ClassVar[bool]
+    kernels: ClassVar[str | None]
 
     @classmethod
     def supports(cls, problem: Problem) -> str | None: ...
@@ -145,6 +146,9 @@ class SolverBase:
 
     name: ClassVar[str] = "solver"
     capabilities: ClassVar[Capabilities] = Capabilities()
+    #: The family of compiled kernels ``prepare`` compiles, if any
+    #: (:mod:`yardopt.kernel_cache`).
+    kernels: ClassVar[str | None] = None
 
     @classmethod
     def supports(cls, problem: Problem) -> str | None:

@@ -49,6 +49,7 @@ class CpSatExact(SolverBase):
         warm_start=True,
         optimality_proof=True,
     )
+    kernels: ClassVar[str | None] = "exact"
     stochastic: ClassVar[bool] = False
 
     def __init__(

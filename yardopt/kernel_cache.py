@@ -1,0 +1,107 @@
+"""Where the compiled kernels are kept, so they are compiled once per version, not once
+per installation.
+
+numba caches a compiled function beside its source and trusts it while the source's
+modification time is unchanged; ``pip install`` writes new files, so every reinstall
+(and every fresh virtual environment) compiled everything again, for up to a minute,
+inside the first solve. yardopt's kernels are cached instead in one folder per user
+(``YARDOPT_CACHE_DIR``, else ``$XDG_CACHE_HOME/yardopt``, else ``~/.cache/yardopt``),
+named by module and checked against a hash of the source file's contents: the same
+yardopt compiles once, whichever copy of it runs.
+
+:func:`needs_compiling` tells whether a solver's kernels are already compiled (a
+marker written once they are), so the first run can say what it is doing.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from pathlib import Path
+from typing import Any
+
+#: Rough seconds each solver family's first compilation takes on the 2-core machine.
+COMPILE_SECONDS = {"aco": 15, "fleet": 35, "exact": 50, "timing": 20}
+
+
+def cache_dir() -> Path:
+    """The folder compiled kernels (and their markers) are kept in."""
+    chosen = os.environ.get("YARDOPT_CACHE_DIR")
+    if chosen:
+        return Path(chosen)
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "yardopt"
+
+
+def _source_hash(path: str) -> str:
+    with open(path, "rb") as handle:
+        return hashlib.sha256(handle.read()).hexdigest()
+
+
+def install() -> None:
+    """Put yardopt's cache locator first in numba's list (before any kernel module is
+    imported: numba picks the locator when it decorates a function)."""
+    from numba.core import caching
+
+    if getattr(caching, "_yardopt_locator", None) is not None:
+        return
+
+    class ContentLocator(caching.UserProvidedCacheLocator):  # type: ignore[misc]
+        """Kernels of yardopt and its solvers: one folder per user, checked by content."""
+
+        def __init__(self, py_func: Any, py_file: str) -> None:
+            self._py_file = py_file
+            self._lineno = py_func.__code__.co_firstlineno
+            module = getattr(py_func, "__module__", "") or Path(py_file).stem
+            self._cache_path = str(cache_dir() / "numba" / module)
+
+        def get_source_stamp(self) -> Any:
+            return _source_hash(self._py_file)
+
+        @classmethod
+        def from_function(cls, py_func: Any, py_file: str) -> Any:
+            module = getattr(py_func, "__module__", "") or ""
+            if not (module.startswith("yardopt.") or module.startswith("solvers.")):
+                return None
+            return caching._SourceFileBackedLocatorMixin.from_function.__func__(
+                cls, py_func, py_file
+            )
+
+    caching.CacheImpl._locator_classes.insert(0, ContentLocator)
+    caching._yardopt_locator = ContentLocator
+
+
+def _kernel_sources(family: str) -> list[Path]:
+    here = Path(__file__).resolve().parent
+    root = here.parent
+    files = [here / "interference_kernels.py"]
+    if family in ("aco", "exact"):
+        files.append(root / "solvers" / "aco_kernels.py")
+    if family in ("fleet", "exact"):
+        files += [root / "solvers" / "fleet_kernels.py", root / "solvers" / "levels.py"]
+    if family == "aco":
+        files.append(root / "solvers" / "levels.py")
+    return [f for f in files if f.exists()]
+
+
+def _marker(family: str) -> Path:
+    digest = hashlib.sha256()
+    for path in _kernel_sources(family):
+        digest.update(path.read_bytes())
+    return cache_dir() / "compiled" / f"{family}-{digest.hexdigest()[:16]}"
+
+
+def needs_compiling(family: str) -> bool:
+    """Whether a solver family's kernels have not been compiled for this source yet."""
+    return not _marker(family).exists()
+
+
+def mark_compiled(family: str) -> None:
+    """Remember that a family's kernels are compiled (best effort: a read-only cache
+    only costs the notice next time)."""
+    marker = _marker(family)
+    try:
+        marker.parent.mkdir(parents=True, exist_ok=True)
+        marker.touch()
+    except OSError:
+        pass
