@@ -225,6 +225,7 @@ class Engine:
             np.zeros((m + 1, 3), np.int64),  # pre
             np.zeros(m + 1, np.int64),  # pre_max
             np.zeros(m + 1, np.int64),  # suf_max
+            np.zeros(m + 1, np.int64),  # suf_min_start
         )
         self.T = (
             np.zeros(n, np.int64),  # t_start

@@ -15,6 +15,9 @@ move and route length) and prefix sums of its components, so a change at positio
 one again: every crane ready at the same time at the same place, and every move whose
 timing changed long enough ago (a full rail crossing) to constrain no later move. The
 rest of the plan is then the old one, and its components come from the prefix sums.
+"Long enough" is measured against the earliest start of any move still to come in the
+current plan: such a change can bind no later move, and the old binding ones are gone
+with it.
 
 Random numbers come in as arrays from the caller's seeded generator.
 """
@@ -44,7 +47,7 @@ from yardopt.interference_kernels import clearance, ticks
 #   15 speed, 16 horizon, 17 init_clear, 18 weights
 # The current plan ("S"), as a tuple:
 #   0 order, 1 pos_of, 2 crane_of, 3 start, 4 end, 5 hop, 6 ck_ready, 7 ck_last,
-#   8 ck_len, 9 route, 10 pre, 11 pre_max, 12 suf_max
+#   8 ck_len, 9 route, 10 pre, 11 pre_max, 12 suf_max, 13 suf_min_start
 # Scratch of a trial ("T"), as a tuple:
 #   0 t_start, 1 t_end, 2 t_hop, 3 stamp, 4 tail, 5 tail_len, 6 ready, 7 last,
 #   8 counter (one-element array: the trial's stamp), 9 components
@@ -132,6 +135,7 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
     horizon, weights = P[16], P[18]
     order, pos_of, crane_of, start, end, hop_of = S[0], S[1], S[2], S[3], S[4], S[5]
     ck_ready, ck_last, pre, pre_max, suf_max = S[6], S[7], S[10], S[11], S[12]
+    suf_min_start = S[13]
     t_start, t_end, t_hop, stamp, tail, tail_len = T[0], T[1], T[2], T[3], T[4], T[5]
     ready, last, counter, comp = T[6], T[7], T[8], T[9]
     n_cranes = ready.shape[0]
@@ -179,15 +183,13 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
         latest = max(latest, e)
         if s != start[j] or k != crane_of[j] or hop != hop_of[j]:
             changed_end = max(changed_end, max(e, end[j]))
-        if r >= q and r + 1 < n:
+        if r >= q and r + 1 < n and changed_end + horizon <= suf_min_start[r + 1]:
             same = True
-            frontier = ready[0]
             for c in range(n_cranes):
                 if ready[c] != ck_ready[r + 1, c] or last[c] != ck_last[r + 1, c]:
                     same = False
                     break
-                frontier = min(frontier, ready[c])
-            if same and changed_end + horizon <= frontier:
+            if same:
                 met = r + 1
                 late += pre[n, 0] - pre[met, 0]
                 waiting += pre[n, 1] - pre[met, 1]
@@ -204,17 +206,21 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
 
 
 @njit(cache=True)
-def rebuild(P, S, start_pos):
+def rebuild(P, S, start_pos, met):
     """Re-derive the current plan's bookkeeping (checkpoints, routes, prefix and suffix
-    figures) from position ``start_pos`` on, its times already in ``start``/``end``."""
+    figures) after its times changed at positions ``start_pos..met - 1`` only (the rest
+    kept its times): in full there, and beyond only what the change shifts (route
+    lengths where a move changed crane, prefix sums, suffix figures below)."""
     due, truck, arrival = P[5], P[6], P[7]
     order, pos_of, crane_of, start, end, hop_of = S[0], S[1], S[2], S[3], S[4], S[5]
     ck_ready, ck_last, ck_len, route, pre, pre_max, suf_max = (
         S[6], S[7], S[8], S[9], S[10], S[11], S[12],
     )  # fmt: skip
+    suf_min_start = S[13]
     n = order.shape[0]
     n_cranes = ck_ready.shape[1]
-    for r in range(start_pos, n):
+    old_len = ck_len[met].copy()
+    for r in range(start_pos, met):
         j = order[r]
         k = crane_of[j]
         pos_of[j] = r
@@ -230,9 +236,36 @@ def rebuild(P, S, start_pos):
         pre[r + 1, 1] = pre[r, 1] + _truck_wait(truck, arrival, j, start[j], end[j])
         pre[r + 1, 2] = pre[r, 2] + hop_of[j]
         pre_max[r + 1] = max(pre_max[r], end[j])
-    suf_max[n] = 0
-    for r in range(n - 1, -1, -1):
-        suf_max[r] = max(suf_max[r + 1], end[order[r]])
+    # beyond ``met`` times, cranes' ready times and last moves are the old ones; route
+    # lengths differ only for cranes that gained or lost a move
+    moved = False
+    for c in range(n_cranes):
+        if ck_len[met, c] != old_len[c]:
+            moved = True
+    if met < n:
+        for r in range(met, n):
+            j = order[r]
+            k = crane_of[j]
+            pos_of[j] = r
+            if moved:
+                for c in range(n_cranes):
+                    ck_len[r + 1, c] = ck_len[r, c]
+                route[k, ck_len[r, k]] = j
+                ck_len[r + 1, k] = ck_len[r, k] + 1
+            pre[r + 1, 0] = pre[r, 0] + max(end[j] - due[j], 0)
+            pre[r + 1, 1] = pre[r, 1] + _truck_wait(truck, arrival, j, start[j], end[j])
+            pre[r + 1, 2] = pre[r, 2] + hop_of[j]
+            pre_max[r + 1] = max(pre_max[r], end[j])
+    if met >= n:
+        suf_max[n] = 0
+        suf_min_start[n] = np.iinfo(np.int64).max // 4
+    for r in range(min(met, n) - 1, -1, -1):
+        new_max = max(suf_max[r + 1], end[order[r]])
+        new_min = min(suf_min_start[r + 1], start[order[r]])
+        if r < start_pos and new_max == suf_max[r] and new_min == suf_min_start[r]:
+            break  # below the change the figures are as they were
+        suf_max[r] = new_max
+        suf_min_start[r] = new_min
 
 
 @njit(cache=True)
@@ -248,7 +281,7 @@ def commit(P, S, T, p, q, seg, seg_crane, met):
         start[j] = t_start[j]
         end[j] = t_end[j]
         hop_of[j] = t_hop[j]
-    rebuild(P, S, p)
+    rebuild(P, S, p, met)
 
 
 @njit(cache=True)
@@ -272,7 +305,7 @@ def full_timing(P, S, T):
         start[j] = t_start[j]
         end[j] = t_end[j]
         hop_of[j] = t_hop[j]
-    rebuild(P, S, 0)
+    rebuild(P, S, 0, n)
     return True
 
 
@@ -386,6 +419,11 @@ def late_acceptance(
         slot = cursor % history.shape[0]
         if met >= 0 and (lex_leq(cost, current) or lex_leq(cost, history[slot])):
             commit(P, S, T, p, q, seg, seg_crane, met)
+            if levels > 1 and cost[0] < current[0]:
+                # the most important level improved (a late train fixed): every plan in
+                # the history is now worse than anything with the new value, and would
+                # let the later levels drift at random; start the history afresh
+                history[:, :] = cost
             current[:] = cost
             if lex_less(cost, best):
                 best[:] = cost
