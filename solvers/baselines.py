@@ -91,19 +91,17 @@ class NearestNeighbour(SolverBase):
 
 def greedy_route(problem: Problem, crane: int = 0, start: int = 0) -> tuple[int, ...]:
     """The nearest-next route from ``start`` over every node crane ``crane`` may serve."""
-    service, release = problem.service[crane], problem.release
-    open_nodes = problem.eligible[crane].copy()
+    from solvers.baselines_kernels import greedy_kernel
+
+    open_nodes = np.array(problem.eligible[crane], dtype=np.bool_)
     open_nodes[0] = False
     open_nodes[start] = False
-    current, clock, route = start, 0, []
-    while open_nodes.any():
-        candidates = np.flatnonzero(open_nodes)
-        hop = problem.travel_row(crane, current)[candidates].astype(np.int64)
-        pick = np.maximum(clock + hop, release[candidates])
-        best = int(candidates[np.lexsort((candidates, hop, pick))[0]])
-        clock = int(max(clock + problem.travel_row(crane, current)[best], release[best]))
-        clock += int(service[best])
-        route.append(best)
-        open_nodes[best] = False
-        current = best
-    return tuple(route)
+    route = greedy_kernel(
+        problem.matrices[problem.matrix_of[crane]],
+        problem.start_travel[crane],
+        problem.service[crane],
+        problem.release,
+        open_nodes,
+        start,
+    )
+    return tuple(int(v) for v in route)

@@ -112,16 +112,21 @@ def assignment_seconds(n: int) -> float:
     return 2.3 * (max(n, 1) / 2000) ** 2.8
 
 
-def reduction_bound(matrix: np.ndarray) -> float:
-    """A feasible dual of the assignment problem in one pass: reduce rows then columns
-    (or columns then rows, whichever is higher). Within a few percent of the assignment
-    bound on yard instances, and ``O(n^2)``."""
-    best = 0.0
-    for axis in (1, 0):
-        first = matrix.min(axis=axis)
-        rest = matrix - (first[:, None] if axis == 1 else first[None, :])
-        best = max(best, float(first.sum() + rest.min(axis=1 - axis).sum()))
-    return best
+def reduction_bound(problem: Problem, crane: int = 0, *, travel_only: bool = False) -> float:
+    """A feasible dual of one crane's assignment problem in one pass: reduce rows then
+    columns (or columns then rows, whichever is higher). Within a few percent of the
+    assignment bound on yard instances, ``O(n^2)`` and without a copy of the matrix."""
+    from yardopt.bounds_kernels import reduction_dual
+
+    return float(
+        reduction_dual(
+            problem.matrices[problem.matrix_of[crane]],
+            problem.start_travel[crane],
+            problem.service[crane],
+            problem.closed,
+            not travel_only and not problem.closed,
+        )
+    )
 
 
 def component_bounds(
@@ -146,14 +151,14 @@ def component_bounds(
         if affordable:
             values["tour"], methods["tour"] = assignment_bound(problem), "assignment"
         else:
-            values["tour"] = reduction_bound(_tour_matrix(problem))
+            values["tour"] = reduction_bound(problem)
             methods["tour"] = "assignment dual by reduction"
     if "empty_travel" in uses:
         if affordable and problem.n_cranes == 1:
             values["empty_travel"] = assignment_bound(problem, travel_only=True)
             methods["empty_travel"] = "assignment"
         elif problem.n_cranes == 1:
-            values["empty_travel"] = reduction_bound(_tour_matrix(problem, travel_only=True))
+            values["empty_travel"] = reduction_bound(problem, travel_only=True)
             methods["empty_travel"] = "assignment dual by reduction"
         elif affordable:
             values["empty_travel"] = several_cranes_travel_bound(problem)
@@ -170,7 +175,7 @@ def component_bounds(
                 methods["makespan"] = "assignment, releases"
             elif single:
                 release = float((problem.release[1:] + problem.service[0, 1:]).max())
-                values["makespan"] = max(release, reduction_bound(_tour_matrix(problem)))
+                values["makespan"] = max(release, reduction_bound(problem))
                 methods["makespan"] = "assignment dual by reduction, releases"
             else:
                 values["makespan"] = _shared_work_bound(problem, done)

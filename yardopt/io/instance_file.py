@@ -456,6 +456,16 @@ def _parse_instance(data: Any, base: Path | None, name: str) -> Instance:
     )
 
 
+def _load_yaml(text: str) -> Any:
+    """YAML with the safe loader, in C where libyaml is there (five times faster on a
+    big day's file than the pure-Python one)."""
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)(text)
+    try:
+        return loader.get_single_data()
+    finally:
+        loader.dispose()
+
+
 def read_instance(path: str | Path) -> Instance:
     """Read and validate an instance file (``.yaml``, ``.yml`` or ``.json``).
 
@@ -475,7 +485,7 @@ def read_instance(path: str | Path) -> Instance:
         if path.suffix.lower() == ".json":
             data = json.loads(text)
         else:
-            data = yaml.safe_load(text)
+            data = _load_yaml(text)
     except json.JSONDecodeError as err:
         raise ModelError("", f"not valid JSON: line {err.lineno}: {err.msg}", str(path)) from None
     except yaml.YAMLError as err:

@@ -59,3 +59,18 @@ class KinematicModel:
         lift, lower, direct = hoist_legs(crane, frm, to, speed)
         same = (np.abs(dx) < SAME_SPOT) & (np.abs(dy) < SAME_SPOT)
         return np.where(same, direct, lift + xy + lower)
+
+    def matrix(self, crane: Crane, frm: np.ndarray, to: np.ndarray, *, loaded: bool) -> np.ndarray:
+        """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled."""
+        from yardopt.motion.kernels import travel_matrix
+
+        axes = np.array(
+            [crane.gantry.speed, crane.gantry.acceleration, crane.trolley.speed,
+             crane.trolley.acceleration]
+        )  # fmt: skip
+        speed = crane.hoist.speed_loaded if loaded else crane.hoist.speed_empty
+        return travel_matrix(
+            np.ascontiguousarray(frm, dtype=float), np.ascontiguousarray(to, dtype=float),
+            axes, np.zeros((0, 3)), float(crane.travel_height), float(speed),
+            float(crane.hoist.acceleration), SAME_SPOT,
+        )  # fmt: skip

@@ -151,3 +151,26 @@ class SwingLimitedModel:
         lift, lower, direct = hoist_legs(crane, frm, to, speed)
         same = (dx < SAME_SPOT) & (dy < SAME_SPOT)
         return np.where(same, direct, lift + xy + lower)
+
+    def matrix(self, crane: Crane, frm: np.ndarray, to: np.ndarray, *, loaded: bool) -> np.ndarray:
+        """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled."""
+        from yardopt.motion.kernels import travel_matrix
+
+        frm = np.ascontiguousarray(frm, dtype=float)
+        to = np.ascontiguousarray(to, dtype=float)
+        if len(frm) == 0 or len(to) == 0:
+            return np.zeros((len(frm), len(to)))
+        reach_x, reach_y = (
+            float(max(to[:, a].max() - frm[:, a].min(), frm[:, a].max() - to[:, a].min(), 0.0))
+            for a in (0, 1)
+        )
+        rows = []
+        for axis, reach in (("gantry", reach_x), ("trolley", reach_y)):
+            table = self.table(crane, axis, loaded, reach)
+            rows.append(np.concatenate([[table.roots[0], table.roots[1] - table.roots[0]],
+                                        table.durations]))  # fmt: skip
+        speed = crane.hoist.speed_loaded if loaded else crane.hoist.speed_empty
+        return travel_matrix(
+            frm, to, np.zeros(4), np.stack(rows), float(crane.travel_height), float(speed),
+            float(crane.hoist.acceleration), SAME_SPOT,
+        )  # fmt: skip

@@ -34,9 +34,13 @@ class TravelTimeModel(Protocol):
 
 
 def empty_matrix(model: TravelTimeModel, crane: Crane, frm: ArrayLike, to: ArrayLike) -> np.ndarray:
-    """``(m, n)`` seconds of empty travel from each of ``frm`` to each of ``to``."""
+    """``(m, n)`` seconds of empty travel from each of ``frm`` to each of ``to`` (through
+    the model's compiled ``matrix`` where it has one)."""
     frm = np.asarray(frm, dtype=float)
     to = np.asarray(to, dtype=float)
+    fast = getattr(model, "matrix", None)
+    if fast is not None:
+        return np.asarray(fast(crane, frm, to, loaded=False))
     return model.duration(crane, frm[:, None, :], to[None, :, :], loaded=False)
 
 
