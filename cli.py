@@ -151,6 +151,8 @@ def _trajectory_path(schedule: Path) -> Path:
 
 def _solve_args(args: argparse.Namespace) -> dict[str, Any]:
     return {
+        # the limit is the command's: reading the file counts (compiling does not)
+        "started": args.started,
         "time_limit": args.time_limit,
         "seed": args.seed,
         "objective": args.objective,
@@ -181,7 +183,7 @@ def _compare(args: argparse.Namespace, source: Any, solve_args: dict[str, Any]) 
         return None
     if args.compare == args.solver:
         raise BadInput(f"--compare: {args.compare} is the solver itself")
-    return yardopt.solve(source, args.compare, **(solve_args | {"callbacks": []}))
+    return yardopt.solve(source, args.compare, **(solve_args | {"callbacks": [], "started": None}))
 
 
 def _save_png(fig: Any, path: Path) -> Path:
@@ -737,10 +739,12 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
+    started = time.perf_counter()
     try:
         args = parser.parse_args(argv)
     except SystemExit as done:  # --help, --version, or a usage error (already printed)
         return int(done.code or 0)
+    args.started = started
     # notices (compiling kernels the first time) on stderr unless -q; all with -v
     handler = logging.StreamHandler(sys.stderr)
     handler.setFormatter(logging.Formatter("%(name)s: %(message)s"))

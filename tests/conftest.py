@@ -59,10 +59,10 @@ class SigintAt:
         self.seconds = seconds
         self.sent = False
 
-    def start(self) -> None:
+    def start(self, at=None) -> None:
         import time
 
-        self._started = time.perf_counter()
+        self._started = time.perf_counter() if at is None else at
 
     def __call__(self, best, iterations):
         import os

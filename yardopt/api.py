@@ -79,6 +79,7 @@ def solve(
     callbacks: Sequence[Callback] = (),
     options: Mapping[str, Any] | None = None,
     stop: StoppingCriterion | None = None,
+    started: float | None = None,
 ) -> Result:
     """Solve an instance (or a bare :class:`Problem`) with a registered solver.
 
@@ -107,6 +108,9 @@ def solve(
     stop
         A stopping criterion of the caller's (started by this call), instead of the
         three limits.
+    started
+        The ``time.perf_counter()`` at which the time limit started, when the caller
+        did work inside it first (the command line reads the file inside its limit).
 
     Returns
     -------
@@ -117,13 +121,17 @@ def solve(
     source = as_source(instance)
     _check_arguments(seed, callbacks)
     name = solver if solver != "auto" else ""
+    compiling = time.perf_counter()
     if name:
         solver_cls = registry.get(name)
         prepare(name)  # compiling kernels is outside the time limit
     # the clock starts here: building the matrices counts against the time limit
     criterion = stop if stop is not None else make_stop(time_limit, max_iterations, no_improvement)
-    criterion.start()
-    started = time.perf_counter()
+    # a clock the caller started before compiling does not count the compiling
+    started = time.perf_counter() if started is None else started + (
+        time.perf_counter() - compiling
+    )  # fmt: skip
+    criterion.start(started)
     chosen = None if objective is None and source.kind == "problem" else resolve_objective(
         objective, default=source.default_objective, waiting_weight=waiting_weight
     )  # fmt: skip
@@ -131,7 +139,10 @@ def solve(
     if not name:
         name = choose_solver(problem)
         solver_cls = registry.get(name)
+        compiling = time.perf_counter()
         prepare(name)
+        started += time.perf_counter() - compiling  # compiling is not the solve's time
+        criterion.start(started)
     check_supported(solver_cls, problem)
     if warm_start is not None and not solver_cls.capabilities.warm_start:
         raise UnsupportedProblem(f"{name} does not start from a given plan (warm_start)")

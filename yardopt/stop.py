@@ -21,8 +21,9 @@ from yardopt.errors import InvalidArgument
 class StoppingCriterion(Protocol):
     """Decides when a search ends."""
 
-    def start(self) -> None:
-        """Reset the clock and counters; called once when the solve begins."""
+    def start(self, at: float | None = None) -> None:
+        """Reset the clock and counters; called once when the solve begins (``at``: the
+        ``time.perf_counter()`` the clock started at, if earlier, e.g. before reading)."""
 
     def __call__(self, best: Any, iterations: int) -> bool:
         """Whether to stop, given the best cost so far (a number or a tuple of levels,
@@ -65,8 +66,8 @@ class MaxRuntime(_Combinable):
         self.seconds = float(seconds)
         self._started = time.perf_counter()
 
-    def start(self) -> None:
-        self._started = time.perf_counter()
+    def start(self, at: float | None = None) -> None:
+        self._started = time.perf_counter() if at is None else at
 
     def __call__(self, best: Any, iterations: int) -> bool:
         return self.time_left() <= 0
@@ -85,7 +86,7 @@ class MaxIterations(_Combinable):
             raise InvalidArgument(f"iterations must be a whole number >= 0, got {iterations!r}")
         self.iterations = iterations
 
-    def start(self) -> None:
+    def start(self, at: float | None = None) -> None:
         pass
 
     def __call__(self, best: Any, iterations: int) -> bool:
@@ -107,7 +108,7 @@ class NoImprovement(_Combinable):
         self._best: Any = None
         self._since = 0
 
-    def start(self) -> None:
+    def start(self, at: float | None = None) -> None:
         self._best, self._since = None, 0
 
     def __call__(self, best: Any, iterations: int) -> bool:
@@ -126,9 +127,9 @@ class AnyOf(_Combinable):
         self.criteria: Sequence[StoppingCriterion] = criteria
         self.reason = "completed"
 
-    def start(self) -> None:
+    def start(self, at: float | None = None) -> None:
         for criterion in self.criteria:
-            criterion.start()
+            criterion.start(at)
 
     def __call__(self, best: Any, iterations: int) -> bool:
         stop = False
