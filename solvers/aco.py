@@ -36,6 +36,7 @@ import numpy as np
 
 from solvers.aco_kernels import construct, or3opt, timed_oropt, tour_cost, tour_levels, warm_up
 from solvers.baselines import greedy_route
+from solvers.levels import read_only
 from yardopt.errors import UnsupportedProblem
 from yardopt.objectives import Cost
 from yardopt.problem import Problem
@@ -86,15 +87,37 @@ class ACOParameters:
         return None if self.variant == "acs" else 250
 
 
+#: Or-opt trials per compiled call (the clock is looked at between calls).
+TRIALS_PER_CALL = 20_000
+#: Rows (or columns) ranked at once when building neighbour lists (bounds memory).
+BLOCK = 256
+
+
+def _nearest(block: np.ndarray, k: int, offset: int) -> np.ndarray:
+    """Per row of ``block`` (rows ``offset..`` of a square matrix) the ``k`` cheapest
+    columns, cheapest first, ties to the lower index; the diagonal left out."""
+    rows = block.astype(np.int64)
+    rows[np.arange(rows.shape[0]), offset + np.arange(rows.shape[0])] = np.iinfo(np.int64).max
+    part = np.argpartition(rows, k - 1, axis=1)[:, :k] if k < rows.shape[1] else np.tile(
+        np.arange(rows.shape[1]), (rows.shape[0], 1)
+    )  # fmt: skip
+    keys = np.take_along_axis(rows, part, axis=1)
+    order = np.lexsort((part, keys), axis=1)
+    return np.take_along_axis(part, order, axis=1)
+
+
 def _neighbours(cost: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
-    """The ``k`` cheapest successors of each node and the ``k`` cheapest predecessors."""
+    """The ``k`` cheapest successors of each node and the ``k`` cheapest predecessors,
+    ranked a block of rows at a time (no ``n x n`` temporary)."""
     n = cost.shape[0]
     k = min(k, n - 1)
-    masked = cost.astype(np.float64)
-    np.fill_diagonal(masked, np.inf)
-    out = np.argsort(masked, axis=1, kind="stable")[:, :k]
-    into = np.argsort(masked.T, axis=1, kind="stable")[:, :k]
-    return np.ascontiguousarray(out, np.int64), np.ascontiguousarray(into, np.int64)
+    out = np.empty((n, k), np.int64)
+    into = np.empty((n, k), np.int64)
+    for lo in range(0, n, BLOCK):
+        hi = min(n, lo + BLOCK)
+        out[lo:hi] = _nearest(cost[lo:hi], k, lo)
+        into[lo:hi] = _nearest(cost[:, lo:hi].T, k, lo)
+    return out, into
 
 
 class AntColony(SolverBase):
@@ -132,11 +155,11 @@ class AntColony(SolverBase):
         objective needs the clock (then every tour is re-timed on its levels)."""
         objective = problem.objective
         if objective.only("empty_travel"):
-            cost = problem.travel_matrix(0)
+            cost = problem.travel_matrix(0, np.int32)
             if not problem.closed:
                 cost[:, 0] = 0
             return cost, False
-        cost = np.asarray(problem.cost(0), dtype=np.int64)
+        cost = problem.cost(0)
         additive = objective.only("tour") or (
             objective.only("makespan") and not problem.has_release_times
         )
@@ -148,23 +171,24 @@ class AntColony(SolverBase):
         rng = context.rng()
         cost, timed = self._matrices(problem)
         n = cost.shape[0]
-        travel = problem.travel_matrix(0)
-        service = np.asarray(problem.service[0])
-        release = np.asarray(problem.release)
-        due = np.asarray(problem.due)
-        arrival = np.asarray(problem.truck_arrival)
-        truck = np.asarray(problem.truck_moves, dtype=np.int64)
-        weights = problem.objective.matrix()
+        travel = read_only(problem.travel_matrix(0, np.int32) if timed else cost)
+        cost = read_only(cost)
+        service = read_only(problem.service[0])
+        release = read_only(problem.release)
+        due = read_only(problem.due)
+        arrival = read_only(problem.truck_arrival)
+        truck = read_only(problem.truck_moves.astype(np.int64))
+        weights = read_only(problem.objective.matrix())
         cand_out, cand_in = _neighbours(cost, p.candidates)
         # a timed problem's neighbours: who is near, counting the wait for the truck
-        cand_timed = (
-            _neighbours(
-                np.maximum(travel, release[None, :]) + service[None, :], min(p.candidates, 20)
-            )[0]
-            if timed
-            else cand_out
+        cand_timed = self._timed_candidates(travel, service, release, min(p.candidates, 20))
+        cand = read_only(cand_timed if timed else cand_out)
+        cand_out, cand_in = read_only(cand_out), read_only(cand_in)
+        # the static heuristic on candidate arcs only (an n x n array at 10,000 moves
+        # would be 800 MB)
+        eta = read_only(
+            (1.0 / (np.take_along_axis(cost, cand, axis=1).astype(np.float64) + 1.0)) ** p.beta
         )
-        eta = (1.0 / (cost.astype(np.float64) + 1.0)) ** p.beta
         levels = np.empty(weights.shape[0])
 
         def value(tour: np.ndarray) -> Cost:
@@ -189,19 +213,23 @@ class AntColony(SolverBase):
             or3opt(cost, trial, cand_out, cand_in, p.ls_passes)
             if value(trial) < value(tour):
                 tour = trial
-            # one pass per call, so the clock is looked at between passes (a pass over
-            # thousands of moves can take a second)
-            current = value(tour)
-            for _ in range(p.timed_passes):
-                timed_oropt(
+            # a budget of trials per call, so the clock is looked at between calls (on a
+            # crane that never waits a trial costs the whole tour: 10,000 moves a pass
+            # would take minutes)
+            passes, first, improved = 0, 1, False
+            while passes < p.timed_passes:
+                first, better = timed_oropt(
                     travel, service, release, due, truck, arrival, weights, tour,
-                    p.window, 3, 1, levels,
+                    p.window, 3, first, TRIALS_PER_CALL, levels,
                 )  # fmt: skip
-                after = Cost(levels, current.names)
+                improved |= better
                 left = context.time_left()
-                if not after < current or (left is not None and left <= 0):
+                if (left is not None and left <= 0) or context.interrupted:
                     break
-                current = after
+                if first >= n:  # a pass ended: go on while it improved
+                    if not improved:
+                        break
+                    passes, first, improved = passes + 1, 1, False
             return tour
 
         greedy = np.array([0, *greedy_route(problem)], dtype=np.int64)
@@ -211,7 +239,7 @@ class AntColony(SolverBase):
             tau0 = 1.0 / (n * l_nn)
         else:
             tau0 = 1.0 / (rho * l_nn)
-        tau = np.full((n, n), tau0)
+        tau = np.full((n, n), tau0, dtype=np.float32)
         # elitist start: the planner's order, else the greedy tour, is the first
         # best-so-far, so the colony never returns worse than it
         best_tour = greedy
@@ -234,7 +262,7 @@ class AntColony(SolverBase):
             for ant in range(p.ants):
                 tour = construct(
                     tau,
-                    cand_timed if timed else cand_out,
+                    cand,
                     eta,
                     travel,
                     service,
@@ -281,6 +309,21 @@ class AntColony(SolverBase):
             message=f"{p.variant}, {p.ants} ants",
             iterations=iteration,
         )
+
+    @staticmethod
+    def _timed_candidates(
+        travel: np.ndarray, service: np.ndarray, release: np.ndarray, k: int
+    ) -> np.ndarray:
+        """Who is near counting the wait for the truck: ranked on
+        ``max(travel, release) + service``, a block of rows at a time."""
+        n = travel.shape[0]
+        k = min(k, n - 1)
+        out = np.empty((n, k), np.int64)
+        for lo in range(0, n, BLOCK):
+            hi = min(n, lo + BLOCK)
+            block = np.maximum(travel[lo:hi].astype(np.int64), release[None, :]) + service[None, :]
+            out[lo:hi] = _nearest(block, k, lo)
+        return out
 
     # -------------------------------------------------------------- pheromone
     @staticmethod

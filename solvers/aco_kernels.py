@@ -41,13 +41,17 @@ def _pick(weights, candidates, best_j, total, u_exploit, u_sample, q0):
 
 
 @njit(cache=True)
-def _weight(tau, eta, travel, service, release, beta, timed, clock, i, j):
-    """``tau * eta^beta`` for the arc ``i -> j``; a timed heuristic counts the wait for
-    the truck: ``eta = 1 / (max(travel, release - now) + service + 1)``."""
+def _weight(tau, static, travel, service, release, beta, timed, clock, i, j):
+    """``tau * eta^beta`` for the arc ``i -> j``: ``static`` is the precomputed
+    ``eta^beta`` of a candidate arc (negative: compute ``1 / (travel + 1)``); a timed
+    heuristic counts the wait for the truck: ``eta = 1 / (max(travel, release - now) +
+    service + 1)``."""
     if timed:
         ready = max(travel[i, j], release[j] - clock)
         return tau[i, j] * (1.0 / (ready + service[j] + 1.0)) ** beta
-    return tau[i, j] * eta[i, j]
+    if static >= 0.0:
+        return tau[i, j] * static
+    return tau[i, j] * (1.0 / (travel[i, j] + 1.0)) ** beta
 
 
 @njit(cache=True)
@@ -56,7 +60,8 @@ def construct(
 ):
     """One ant's tour by the pseudo-random proportional rule (Dorigo & Gambardella 1997).
 
-    ``eta[i, j]`` is the static heuristic ``eta^beta`` (used unless ``timed``); with
+    ``eta[i, c]`` is the static heuristic ``eta^beta`` of candidate ``c`` of node ``i``
+    (used unless ``timed``; ``travel`` gives it for other arcs); with
     probability ``q0`` the ant takes the best ``tau * eta^beta`` among its candidates,
     otherwise it samples them in proportion. With no unvisited candidate it takes the
     best of all unvisited nodes. ``local_update`` applies ACS's
@@ -81,7 +86,9 @@ def construct(
             if visited[j]:
                 weights[c] = 0.0
                 continue
-            w = _weight(tau, eta, travel, service, release, beta, timed, clock, current, j)
+            w = _weight(
+                tau, eta[current, c], travel, service, release, beta, timed, clock, current, j
+            )
             weights[c] = w
             total += w
             if w > best_w:
@@ -90,7 +97,7 @@ def construct(
         if best_j < 0:
             for j in range(n):
                 if not visited[j]:
-                    w = _weight(tau, eta, travel, service, release, beta, timed, clock, current, j)
+                    w = _weight(tau, -1.0, travel, service, release, beta, timed, clock, current, j)
                     if w > best_w:
                         best_w = w
                         best_j = j
@@ -369,8 +376,9 @@ def _trial_node(tour, s, lo, hi, first, length, before):
 
 @njit(cache=True)
 def timed_oropt(
-    travel, service, release, due, truck, arrival, weights, tour, window, max_len, max_passes, best
-):
+    travel, service, release, due, truck, arrival, weights, tour, window, max_len, first_from,
+    max_trials, best,
+):  # fmt: skip
     """Or-opt for time-dependent objectives (release times, truck waiting, lateness).
 
     Moves segments of 1..``max_len`` moves to any position within ``window`` places,
@@ -379,6 +387,11 @@ def timed_oropt(
     unchanged, so the suffix's waiting, lateness and travel are the old ones). First
     improvement, lexicographic on the objective's levels (``best`` holds them on
     return). Node 0, the fixed start, never moves.
+
+    One pass from segment start ``first_from``, at most ``max_trials`` trials (a trial
+    can cost the whole tour when the crane never waits, so the caller looks at the
+    clock between calls). Returns the start to go on from (``n`` once the pass ended)
+    and whether it improved the tour.
     """
     n = tour.shape[0]
     levels = weights.shape[0]
@@ -394,9 +407,12 @@ def timed_oropt(
     for c in range(N_COMPONENTS):
         if c != MAKESPAN and weights[0, c] != 0.0:
             makespan_only = False
-    for _ in range(max_passes):
-        improved = False
-        for first in range(1, n):
+    trials = 0
+    improved = False
+    for _ in range(1):
+        for first in range(max(first_from, 1), n):
+            if trials >= max_trials:
+                return first, improved
             for length in range(1, max_len + 1):
                 if first + length > n:
                     break
@@ -404,6 +420,7 @@ def timed_oropt(
                 for target in range(max(0, first - window), min(n - 1, last + window) + 1):
                     if target >= first - 1 and target <= last:
                         continue
+                    trials += 1
                     before = target < first
                     lo = target + 1 if before else first
                     hi = last if before else target
@@ -466,30 +483,33 @@ def timed_oropt(
                         levels_of(components, weights, best)
                         improved = True
                         break
-        if not improved:
-            break
+    return n, improved
 
 
 def warm_up() -> None:
     """Compile (or load from numba's cache) every kernel on a toy problem, with the
     argument types real problems pass."""
     n = 5
-    cost = np.arange(n * n, dtype=np.int64).reshape(n, n) % 7
-    tau = np.ones((n, n))
-    cand = np.tile(np.arange(n, dtype=np.int64), (n, 1))
+    # the types real problems pass: int32 matrices, float32 pheromone
+    from solvers.levels import read_only as ro
+
+    cost = ro((np.arange(n * n, dtype=np.int64).reshape(n, n) % 7).astype(np.int32))
+    tau = np.ones((n, n), np.float32)
+    eta = ro(np.ones((n, n)))
+    cand = ro(np.tile(np.arange(n, dtype=np.int64), (n, 1)))
     uniforms = np.full(2 * n, 0.5)
-    release = np.zeros(n, dtype=np.int64)
-    service = np.ones(n, dtype=np.int64)
-    truck = np.zeros(n, dtype=np.int64)
-    due = np.full(n, 10**9, dtype=np.int64)
+    release = ro(np.zeros(n, dtype=np.int64))
+    service = ro(np.ones(n, dtype=np.int64))
+    truck = ro(np.zeros(n, dtype=np.int64))
+    due = ro(np.full(n, 10**9, dtype=np.int64))
     tour = construct(
-        tau, cand, tau, cost, service, release, 2.0, False, 0.9, 0.1, 1.0, True, uniforms
+        tau, cand, eta, cost, service, release, 2.0, False, 0.9, 0.1, 1.0, True, uniforms
     )
-    construct(tau, cand, tau, cost, service, release, 2.0, True, 0.9, 0.1, 1.0, True, uniforms)
+    construct(tau, cand, eta, cost, service, release, 2.0, True, 0.9, 0.1, 1.0, True, uniforms)
     or3opt(cost, tour, cand, cand, 1)
     tour_cost(cost, tour)
     for levels in (1, 2):
-        weights = np.ones((levels, N_COMPONENTS))
+        weights = ro(np.ones((levels, N_COMPONENTS)))
         out = np.empty(levels)
         tour_levels(cost, service, release, due, truck, release, tour, weights, out)
-        timed_oropt(cost, service, release, due, truck, release, weights, tour, 2, 2, 1, out)
+        timed_oropt(cost, service, release, due, truck, release, weights, tour, 2, 2, 1, 10**6, out)

@@ -43,6 +43,7 @@ from solvers.fleet_kernels import (
     initial_clearance,
     late_acceptance,
 )
+from solvers.levels import read_only
 from yardopt.errors import UnsupportedProblem
 from yardopt.interference_kernels import crossing_ticks
 from yardopt.objectives import Cost
@@ -158,14 +159,6 @@ def arrival_order(problem: Problem, nodes: Sequence[int]) -> list[int]:
     return [int(v) for v in chosen[np.lexsort((chosen, x, problem.release[chosen]))]]
 
 
-def _read_only(value: Any) -> Any:
-    if isinstance(value, np.ndarray):
-        view = value.view()
-        view.setflags(write=False)
-        return view
-    return value
-
-
 class Engine:
     """One problem's arrays for the kernels, and the current plan (a dispatch list)."""
 
@@ -187,7 +180,7 @@ class Engine:
         # every array read-only, whatever the problem's kind: numba compiles one
         # specialisation per mutability, and prepare() has compiled this one
         self.P = tuple(
-            _read_only(v)
+            read_only(v)
             for v in (
                 problem.matrices,
                 problem.matrix_of,

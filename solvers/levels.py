@@ -8,6 +8,8 @@ lexicographically. Integer components and integer weights make the comparisons e
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numba import njit
 
@@ -47,3 +49,14 @@ def lex_leq(a, b):
 
 def as_levels(values: np.ndarray) -> tuple[float, ...]:
     return tuple(float(v) for v in values)
+
+
+def read_only(value: Any) -> Any:
+    """A read-only view of an array (anything else as it is). Kernels get their inputs
+    read-only whatever their origin: numba compiles one specialisation per mutability,
+    and ``prepare()`` compiles this one."""
+    if isinstance(value, np.ndarray):
+        view = value.view()
+        view.setflags(write=False)
+        return view
+    return value

@@ -223,9 +223,9 @@ class Problem:
             return self.start_travel[crane]
         return self.matrices[self.matrix_of[crane], node]
 
-    def travel_matrix(self, crane: int = 0) -> np.ndarray:
-        """``(N, N)`` empty travel of one crane, its start in row 0 (a new int64 array)."""
-        matrix = self.matrices[self.matrix_of[crane]].astype(np.int64)
+    def travel_matrix(self, crane: int = 0, dtype: Any = np.int64) -> np.ndarray:
+        """``(N, N)`` empty travel of one crane, its start in row 0 (a new array)."""
+        matrix = self.matrices[self.matrix_of[crane]].astype(dtype)
         matrix[0] = self.start_travel[crane]
         return matrix
 
@@ -251,7 +251,9 @@ class Problem:
         """
         costs: dict[int, np.ndarray] = self._costs  # type: ignore[attr-defined]
         if crane not in costs:
-            matrix = self.travel_matrix(crane) + self.service[crane][None, :]
+            # int32: both parts are below MAX_TRAVEL, a quarter of int32's range
+            matrix = self.travel_matrix(crane, np.int32)
+            matrix += self.service[crane][None, :].astype(np.int32)
             if not self.closed:
                 matrix[:, 0] = 0
             np.fill_diagonal(matrix, 0)
