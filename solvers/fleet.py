@@ -134,20 +134,19 @@ def respect_precedence(route: Sequence[int], pairs: np.ndarray) -> list[int]:
 
 def greedy_order(problem: Problem, crane: int, nodes: Sequence[int]) -> list[int]:
     """The crane's moves, next always the one it can start soonest (release counted)."""
-    service, release = problem.service[crane], problem.release
-    todo = list(nodes)
-    current, clock, out = 0, 0, []
-    while todo:
-        cand = np.asarray(todo)
-        hop = problem.travel_row(crane, current)[cand].astype(np.int64)
-        pick = np.maximum(clock + hop, release[cand])
-        best = int(cand[np.lexsort((cand, hop, pick))[0]])
-        clock = int(max(clock + problem.travel_row(crane, current)[best], release[best]))
-        clock += int(service[best])
-        out.append(best)
-        todo.remove(best)
-        current = best
-    return out
+    from solvers.baselines_kernels import greedy_kernel
+
+    open_nodes = np.zeros(problem.n_nodes, np.bool_)
+    open_nodes[np.asarray(nodes, np.int64)] = True
+    route = greedy_kernel(
+        problem.matrices[problem.matrix_of[crane]],
+        problem.start_travel[crane],
+        problem.service[crane],
+        problem.release,
+        open_nodes,
+        0,
+    )
+    return [int(v) for v in route]
 
 
 def arrival_order(problem: Problem, nodes: Sequence[int]) -> list[int]:

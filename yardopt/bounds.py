@@ -88,17 +88,18 @@ def cheapest_arcs_bound(problem: Problem) -> float:
 
 
 def cheapest_in(problem: Problem) -> np.ndarray:
-    big = np.iinfo(np.int64).max // 4
-    best = np.full(problem.n_nodes, big, np.int64)
-    for c in range(problem.n_cranes):
-        block = problem.matrices[problem.matrix_of[c]].astype(np.int64)
-        np.fill_diagonal(block, big)
-        block[0] = problem.start_travel[c]
-        column = block[1:].min(axis=0) if problem.n_nodes > 2 else block[0]
-        column = np.minimum(column, block[0])
-        best = np.minimum(best, np.where(problem.eligible[c], column, big))
-    best[0] = 0
-    return best
+    """``(N,)`` each move's cheapest way in (from any start or move, on a crane that may
+    serve both ends): one compiled pass, kept on the problem."""
+    cached = getattr(problem, "_cheapest_in", None)
+    if cached is None:
+        from yardopt.bounds_kernels import cheapest_in_kernel
+
+        cached = cheapest_in_kernel(
+            problem.matrices, problem.matrix_of, problem.start_travel, problem.eligible
+        )
+        cached.setflags(write=False)
+        object.__setattr__(problem, "_cheapest_in", cached)
+    return cached
 
 
 #: Seconds the assignment bounds may take when no time limit is given.

@@ -57,3 +57,25 @@ def reduction_dual(matrix, start_row, service, closed, with_service):
                 low = c - cols[j]
         after_cols[i] = low
     return max(rows.sum() + after_rows.sum(), cols.sum() + after_cols.sum())
+
+
+@njit(cache=True)
+def cheapest_in_kernel(matrices, matrix_of, start_travel, eligible):
+    """``(N,)`` each node's cheapest way in: from any crane's start or any other node,
+    on a crane that may serve both ends (node 0: 0)."""
+    n_cranes, n = eligible.shape
+    big = np.iinfo(np.int64).max // 4
+    best = np.full(n, big, np.int64)
+    for k in range(n_cranes):
+        m = matrix_of[k]
+        for j in range(1, n):
+            if eligible[k, j] and start_travel[k, j] < best[j]:
+                best[j] = start_travel[k, j]
+        for i in range(1, n):
+            if not eligible[k, i]:
+                continue
+            for j in range(1, n):
+                if j != i and eligible[k, j] and matrices[m, i, j] < best[j]:
+                    best[j] = matrices[m, i, j]
+    best[0] = 0
+    return best

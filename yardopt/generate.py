@@ -437,8 +437,10 @@ def day(
     # train boxes and gate boxes decide how big the block must be (a quarter spare)
     expected_yard = trains * wagons * len(slots) * 2 * fill * (1 - DIRECT_SHARE) + truck_moves
     bays = math.floor(track_length / 6.5)
-    tiers = 3
-    rows = min(12, max(2, math.ceil(1.25 * expected_yard / (bays * tiers))))
+    tiers = 3  # the Liebherr RMG lifts 9.8 m: one over three
+    # each box moves once, so a week's boxes need their own cells: beyond 12 rows the
+    # block stands in for the terminal's other stacks (stated in the assumptions)
+    rows = min(64, max(2, math.ceil(1.25 * expected_yard / (bays * tiers))))
     block = Block("B1", x=x0, y=lane_y + 4.0, bays=bays, rows=rows, tiers=tiers, bay_pitch=6.5)
     builder.add_block(block)
     free = np.ones((bays, rows, tiers), bool)
@@ -529,7 +531,13 @@ def day(
         f"{tracks} tracks of {track_length:g} m (European rail-road terminals: 600-750 m, "
         f"domain brief section 7), {TRACK_PITCH} m apart; truck lane and a yard block of "
         f"{bays} bays x {rows} rows x {tiers} tiers beside them (a wide-span RMG: "
-        "Chinese practice 15-60 m between rails, domain brief section 2)",
+        "Chinese practice 15-60 m between rails, domain brief section 2"
+        + (
+            "; more than 12 rows stand in for the terminal's other stacks, since each box "
+            "moves once in an instance)"
+            if rows > 12
+            else ")"
+        ),
         f"{wagons} wagons a train, 80 ft (26.4 m) with two 40 ft slots (section 7)",
         f"trains arrive through the day, {per_track} per track one after the other, and "
         "stay 3 to 5 h ('a few hours', section 7), at least 30 min apart on a track",

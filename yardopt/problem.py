@@ -169,8 +169,9 @@ class Problem:
         if len(self.move_ids) != n - 1:
             raise ModelError("move_ids", f"needs {n - 1} ids, got {len(self.move_ids)}")
         # row 0 of a matrix is unused (each crane's start row is start_travel); column 0
-        # is the return to node 0, paid only by closed tours
-        matrices = np.array(matrices, np.int32)
+        # is the return to node 0, paid only by closed tours. No copy of matrices that
+        # are int32 already: at 20,000 moves one is 1.6 GB
+        matrices = np.ascontiguousarray(matrices, np.int32)
         starts = np.array(self.start_travel, np.int32)
         starts[:, 0] = 0
         object.__setattr__(self, "matrices", _frozen(matrices))
@@ -591,9 +592,13 @@ def _travel_rows(
     of rows so the model's float temporaries stay small at thousands of moves."""
     n = drops.shape[0]
     out = np.empty((n, n), np.int32)
+    fast = getattr(model, "matrix", None)
     for lo in range(0, n, ROW_BLOCK):
         hi = min(n, lo + ROW_BLOCK)
-        out[lo:hi] = to_units(empty_matrix(model, crane, drops[lo:hi], picks))
+        if fast is not None:  # compiled, rounded in place: no float block
+            out[lo:hi] = fast(crane, drops[lo:hi], picks, loaded=False, unit=TIME_UNIT)
+        else:
+            out[lo:hi] = to_units(empty_matrix(model, crane, drops[lo:hi], picks))
     return out
 
 

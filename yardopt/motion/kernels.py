@@ -33,9 +33,39 @@ def table_time(distance, root0, step, durations, same_spot):
 
 
 @njit(cache=True)
-def travel_matrix(frm, to, axes, tables, travel_height, hoist_speed, hoist_acc, same_spot):
-    """``(m, n)`` seconds from each of ``frm`` to each of ``to``: lift, gantry and trolley
-    together, lower (a straight hoist where both ends share a spot).
+def _row(frm, i, to, lower, axes, tables, travel_height, hoist_speed, hoist_acc, same_spot, out):
+    """Seconds from ``frm[i]`` to every point of ``to``, into ``out``."""
+    tabled = tables.shape[0] == 2
+    lift = axis_time(travel_height - frm[i, 2], hoist_speed, hoist_acc)
+    for j in range(to.shape[0]):
+        dx = abs(to[j, 0] - frm[i, 0])
+        dy = abs(to[j, 1] - frm[i, 1])
+        if dx < same_spot and dy < same_spot:
+            out[j] = axis_time(to[j, 2] - frm[i, 2], hoist_speed, hoist_acc)
+            continue
+        if tabled:
+            gx = table_time(dx, tables[0, 0], tables[0, 1], tables[0, 2:], same_spot)
+            ty = table_time(dy, tables[1, 0], tables[1, 1], tables[1, 2:], same_spot)
+        else:
+            gx = axis_time(dx, axes[0], axes[1])
+            ty = axis_time(dy, axes[2], axes[3])
+        out[j] = lift + max(gx, ty) + lower[j]
+
+
+@njit(cache=True)
+def _lowers(to, travel_height, hoist_speed, hoist_acc):
+    lower = np.empty(to.shape[0])
+    for j in range(to.shape[0]):
+        lower[j] = axis_time(travel_height - to[j, 2], hoist_speed, hoist_acc)
+    return lower
+
+
+@njit(cache=True)
+def travel_matrix(frm, to, axes, tables, travel_height, hoist_speed, hoist_acc, same_spot, unit):
+    """``(m, n)`` travel from each of ``frm`` to each of ``to``: lift, gantry and trolley
+    together, lower (a straight hoist where both ends share a spot). In seconds when
+    ``unit`` is 0, else in whole ``unit``s, rounded half to even as
+    :func:`yardopt.problem.to_units` rounds (an ``int32`` array: no float copy).
 
     ``axes`` is ``(4,)``: gantry speed and acceleration, trolley speed and acceleration,
     used where ``tables`` is empty; else ``tables`` holds the gantry and trolley duration
@@ -43,24 +73,17 @@ def travel_matrix(frm, to, axes, tables, travel_height, hoist_speed, hoist_acc, 
     column 2 on.
     """
     m, n = frm.shape[0], to.shape[0]
-    out = np.empty((m, n))
-    lower = np.empty(n)
-    for j in range(n):
-        lower[j] = axis_time(travel_height - to[j, 2], hoist_speed, hoist_acc)
-    tabled = tables.shape[0] == 2
+    lower = _lowers(to, travel_height, hoist_speed, hoist_acc)
+    row = np.empty(n)
+    seconds = np.empty((m, n) if unit == 0.0 else (0, 0))
+    units = np.empty((0, 0) if unit == 0.0 else (m, n), np.int32)
     for i in range(m):
-        lift = axis_time(travel_height - frm[i, 2], hoist_speed, hoist_acc)
-        for j in range(n):
-            dx = abs(to[j, 0] - frm[i, 0])
-            dy = abs(to[j, 1] - frm[i, 1])
-            if dx < same_spot and dy < same_spot:
-                out[i, j] = axis_time(to[j, 2] - frm[i, 2], hoist_speed, hoist_acc)
-                continue
-            if tabled:
-                gx = table_time(dx, tables[0, 0], tables[0, 1], tables[0, 2:], same_spot)
-                ty = table_time(dy, tables[1, 0], tables[1, 1], tables[1, 2:], same_spot)
-            else:
-                gx = axis_time(dx, axes[0], axes[1])
-                ty = axis_time(dy, axes[2], axes[3])
-            out[i, j] = lift + max(gx, ty) + lower[j]
-    return out
+        _row(frm, i, to, lower, axes, tables, travel_height, hoist_speed, hoist_acc,
+             same_spot, row)  # fmt: skip
+        if unit == 0.0:
+            seconds[i] = row
+        else:
+            for j in range(n):
+                # clamped, never wrapped: the problem refuses what is out of range
+                units[i, j] = min(np.rint(row[j] / unit), 2147483647.0)
+    return seconds, units

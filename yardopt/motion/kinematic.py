@@ -60,8 +60,11 @@ class KinematicModel:
         same = (np.abs(dx) < SAME_SPOT) & (np.abs(dy) < SAME_SPOT)
         return np.where(same, direct, lift + xy + lower)
 
-    def matrix(self, crane: Crane, frm: np.ndarray, to: np.ndarray, *, loaded: bool) -> np.ndarray:
-        """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled."""
+    def matrix(
+        self, crane: Crane, frm: np.ndarray, to: np.ndarray, *, loaded: bool, unit: float = 0.0
+    ) -> np.ndarray:
+        """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled (in
+        whole ``unit``s, ``int32``, when ``unit`` is given)."""
         from yardopt.motion.kernels import travel_matrix
 
         axes = np.array(
@@ -69,8 +72,9 @@ class KinematicModel:
              crane.trolley.acceleration]
         )  # fmt: skip
         speed = crane.hoist.speed_loaded if loaded else crane.hoist.speed_empty
-        return travel_matrix(
+        seconds, units = travel_matrix(
             np.ascontiguousarray(frm, dtype=float), np.ascontiguousarray(to, dtype=float),
             axes, np.zeros((0, 3)), float(crane.travel_height), float(speed),
-            float(crane.hoist.acceleration), SAME_SPOT,
+            float(crane.hoist.acceleration), SAME_SPOT, float(unit),
         )  # fmt: skip
+        return units if unit else seconds

@@ -152,14 +152,17 @@ class SwingLimitedModel:
         same = (dx < SAME_SPOT) & (dy < SAME_SPOT)
         return np.where(same, direct, lift + xy + lower)
 
-    def matrix(self, crane: Crane, frm: np.ndarray, to: np.ndarray, *, loaded: bool) -> np.ndarray:
-        """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled."""
+    def matrix(
+        self, crane: Crane, frm: np.ndarray, to: np.ndarray, *, loaded: bool, unit: float = 0.0
+    ) -> np.ndarray:
+        """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled (in
+        whole ``unit``s, ``int32``, when ``unit`` is given)."""
         from yardopt.motion.kernels import travel_matrix
 
         frm = np.ascontiguousarray(frm, dtype=float)
         to = np.ascontiguousarray(to, dtype=float)
         if len(frm) == 0 or len(to) == 0:
-            return np.zeros((len(frm), len(to)))
+            return np.zeros((len(frm), len(to)), np.int32 if unit else float)
         reach_x, reach_y = (
             float(max(to[:, a].max() - frm[:, a].min(), frm[:, a].max() - to[:, a].min(), 0.0))
             for a in (0, 1)
@@ -170,7 +173,8 @@ class SwingLimitedModel:
             rows.append(np.concatenate([[table.roots[0], table.roots[1] - table.roots[0]],
                                         table.durations]))  # fmt: skip
         speed = crane.hoist.speed_loaded if loaded else crane.hoist.speed_empty
-        return travel_matrix(
+        seconds, units = travel_matrix(
             frm, to, np.zeros(4), np.stack(rows), float(crane.travel_height), float(speed),
-            float(crane.hoist.acceleration), SAME_SPOT,
+            float(crane.hoist.acceleration), SAME_SPOT, float(unit),
         )  # fmt: skip
+        return units if unit else seconds
