@@ -42,6 +42,9 @@ DEFAULT_TIME_LIMIT = 10.0
 LEVEL_BASE = 100
 #: Scale of fractional component weights (OR-Tools takes integer costs).
 WEIGHT_SCALE = 100
+#: Largest cranes x nodes^2 registered: each crane's two matrices go to OR-Tools as
+#: Python lists (36 bytes an entry: 2,000 moves on 4 cranes is 1.2 GB of them).
+MAX_MATRIX_ENTRIES = 2.5e7
 
 
 def _enum(group: Any, name: str) -> int:
@@ -69,6 +72,17 @@ class OrToolsRouting(SolverBase):
         warm_start=True,
     )
     stochastic: ClassVar[bool] = False
+
+    @classmethod
+    def supports(cls, problem: Problem) -> str | None:
+        reason = cls.capabilities.reason(cls.name, problem)
+        if reason is None and problem.n_nodes**2 * problem.n_cranes > MAX_MATRIX_ENTRIES:
+            reason = (
+                f"ortools: {problem.n_moves} moves on {problem.n_cranes} crane(s) means "
+                f"{problem.n_cranes} x {problem.n_nodes}^2 x 2 Python integers to register "
+                f"(more than {MAX_MATRIX_ENTRIES:,.0f} x 2); use fleet (or aco for one crane)"
+            )
+        return reason
 
     def __init__(
         self, first_solution: str = "path_cheapest_arc", metaheuristic: str = "guided_local_search"

@@ -14,6 +14,11 @@ from __future__ import annotations
 from typing import ClassVar
 
 from solvers.exact.common import DEFAULT_TIME_LIMIT, cores
+
+#: The largest problems each model is built for (beyond, building it alone takes longer
+#: than a time limit a user would set, and more memory than a machine has).
+FLEET_MODEL_MOVES = 60
+CIRCUIT_MOVES = 500
 from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
@@ -71,6 +76,17 @@ class CpSatExact(SolverBase):
         reason = cls.capabilities.reason(cls.name, problem)
         if reason is None and problem.interference and "tour" in problem.objective.uses:
             reason = "exact: a closed tour has no rails"
+        if reason is None and problem.interference and problem.n_moves > FLEET_MODEL_MOVES:
+            reason = (
+                f"exact: the model of cranes on rails is built for up to {FLEET_MODEL_MOVES} "
+                f"moves (its conflicts grow with moves^2 x cranes^2), this problem has "
+                f"{problem.n_moves}: use fleet"
+            )
+        if reason is None and problem.n_moves > CIRCUIT_MOVES:
+            reason = (
+                f"exact: the circuit model is built for up to {CIRCUIT_MOVES} moves, this "
+                f"problem has {problem.n_moves}: use aco"
+            )
         return reason
 
     @classmethod

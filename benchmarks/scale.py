@@ -1,0 +1,142 @@
+"""Scale (issue [10]): wall time, peak memory, objective, bound and gap per solver at the
+sizes big terminals have, each run in a process of its own (so its peak memory is its
+own), with the time limit beside each.
+
+Instances: for one crane the ``mixed`` train of the issue's measurements
+(``yardopt.generate.mixed``), for several cranes generated days (``yardopt.generate.day``)
+long enough to keep the cranes about 60 % busy. ``nearest`` runs with no time limit;
+``aco`` (one crane, up to 10,000 moves) and ``fleet`` (several) with the limit. The rule the
+limit must keep: wall <= limit x 1.1 + 2 s, compiling excluded (done once, before).
+
+Usage: python benchmarks/scale.py [--time-limit 60] [--sizes 1000,2000,5000,10000,20000]
+       [--cranes 1,4,6] [--out scale.csv]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from yardopt.io.atomic import atomic_write
+from yardopt.io.markdown import markdown_table
+
+ROOT = Path(__file__).resolve().parent.parent
+#: Seconds a move keeps a crane busy, roughly, and the share of time it is busy.
+MOVE_SECONDS, BUSY = 150.0, 0.6
+
+CHILD = """
+import json, resource, sys, time
+import yardopt
+from yardopt.api import prepare
+path, solver, limit = sys.argv[1], sys.argv[2], sys.argv[3]
+prepare(solver)  # compiling is outside the limit (and cached after the first time)
+started = time.perf_counter()
+instance = yardopt.read_instance(path)
+result = yardopt.solve(instance, solver, time_limit=None if limit == "none" else float(limit),
+                       started=started)
+wall = time.perf_counter() - started
+unit = result.unit
+print(json.dumps({
+    "wall_s": wall,
+    "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+    "levels": list(result.cost.names),
+    "cost": [v * unit for v in result.cost],
+    "bound": [v * unit for v in result.bound] if result.bound is not None else None,
+    "gap": result.gap,
+    "bound_methods": result.bound_methods,
+    "late_moves": result.kpis.get("due_violations"),
+    "truck_wait_mean_s": result.kpis.get("truck_wait_mean"),
+    "iterations": result.iterations,
+}))
+"""
+
+
+def instance_for(moves: int, cranes: int, folder: Path) -> Path:
+    from yardopt.generate import day, mixed
+    from yardopt.io import write_instance
+
+    if cranes == 1:
+        path = folder / f"scale_{moves}_1.yaml"
+        write_instance(mixed(moves, seed=1), path)
+        return path
+    hours = max(24.0, moves * MOVE_SECONDS / (cranes * 3600.0 * BUSY))
+    gate = moves // 4
+    per_train = 2 * 25 * 2 * 0.85
+    trains = max(1, round((moves - gate) / per_train))
+    tracks = max(4, math.ceil(trains / max(1, int(hours / 6))))
+    instance = day(trains, 25, gate, cranes, hours, tracks=min(tracks, 8), seed=1)
+    path = folder / f"scale_{moves}_{cranes}.yaml"
+    write_instance(instance, path)
+    return path
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--time-limit", type=float, default=60.0)
+    parser.add_argument("--sizes", default="1000,2000,5000,10000,20000")
+    parser.add_argument("--cranes", default="1,4,6")
+    parser.add_argument("--out", help="write every run as CSV")
+    args = parser.parse_args()
+    rows = []
+    started = time.perf_counter()
+    with tempfile.TemporaryDirectory() as tmp:
+        for moves in (int(v) for v in args.sizes.split(",")):
+            for cranes in (int(v) for v in args.cranes.split(",")):
+                path = instance_for(moves, cranes, Path(tmp))
+                searcher = "aco" if cranes == 1 else "fleet"
+                runs = [("nearest", "none")]
+                if not (searcher == "aco" and moves > 10_000):  # aco's goal stops at 10,000
+                    runs.append((searcher, str(args.time_limit)))
+                for solver, limit in runs:
+                    done = subprocess.run(
+                        [sys.executable, "-c", CHILD, str(path), solver, limit],
+                        cwd=ROOT, capture_output=True, text=True, env=dict(os.environ),
+                    )  # fmt: skip
+                    row = {"moves": moves, "cranes": cranes, "solver": solver,
+                           "time_limit_s": limit}  # fmt: skip
+                    if done.returncode != 0:
+                        row["note"] = (done.stderr.strip().splitlines() or ["failed"])[-1][:80]
+                    else:
+                        row.update(json.loads(done.stdout.strip().splitlines()[-1]))
+                    rows.append(row)
+                    print(f"# {moves} moves, {cranes} cranes, {solver}: done", flush=True)
+    frame = pd.DataFrame(rows)
+    if args.out:
+        atomic_write(args.out, frame.to_csv(index=False))
+    if "cost" in frame:
+        frame["first_level"] = [
+            f"{c[0]:,.0f}" if isinstance(c, list) else "" for c in frame["cost"]
+        ]
+        frame["truck_waiting"] = [
+            f"{c[1]:,.0f}" if isinstance(c, list) and len(c) > 1 else "" for c in frame["cost"]
+        ]
+        frame["gap"] = [
+            "" if g is None or (isinstance(g, float) and math.isnan(g))
+            else ("unbounded" if math.isinf(g) else f"{100 * g:.1f} %")
+            for g in frame.get("gap", [])
+        ]  # fmt: skip
+    columns = [c for c in ("moves", "cranes", "solver", "time_limit_s", "wall_s", "rss_mib",
+                           "first_level", "truck_waiting", "late_moves", "truck_wait_mean_s",
+                           "gap", "note") if c in frame.columns]  # fmt: skip
+    print(
+        f"# {len(frame)} runs, {time.perf_counter() - started:.0f} s; {platform.machine()}, "
+        f"{os.cpu_count()} cores, python {platform.python_version()}, numpy {np.__version__}; "
+        f"peak RSS of this driver {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB\n"
+    )
+    print(markdown_table(frame[columns], digits=1))
+
+
+if __name__ == "__main__":
+    main()
