@@ -1,0 +1,1072 @@
+format: yardopt/1
+name: day_800_3rmg
+description: 'A terminal''s day: 8 trains of 20 wagons on 4 tracks over 24 h, 250 gate trucks, 3 RMGs (generated, seed 0).'
+units: {length: m, time: s, speed: m/s, acceleration: m/s^2, mass: t, angle: deg}
+assumptions:
+- 'crane: Liebherr RMG (Felixstowe North Rail Terminal datasheet): gantry 1.92 m/s, trolley 1.67 m/s, hoist 0.5 m/s loaded and 1.0 m/s empty, lift 9.8 m'
+- 'accelerations are assumed (no datasheet gives them): gantry 0.1, trolley 0.3, hoist 0.2 m/s^2'
+- spreader lock and unlock take 10 s each (assumed)
+- '4 tracks of 700 m (European rail-road terminals: 600-750 m, domain brief section 7), 4.5 m apart; truck lane and a yard block of 107 bays x 3 rows x 3 tiers beside them (a wide-span RMG: Chinese practice 15-60 m between rails, domain brief section 2)'
+- 20 wagons a train, 80 ft (26.4 m) with two 40 ft slots (section 7)
+- trains arrive through the day, 2 per track one after the other, and stay 3 to 5 h ('a few hours', section 7), at least 30 min apart on a track
+- each slot brings a box with probability 0.85 and takes one away with the same (assumed); the box it brings comes off first
+- '35% of train boxes go straight to or from a truck, the rest via the yard block, in a cell near the wagon (the TOS pre-plans it: section 7)'
+- train trucks come by appointment while their train stands there; gate trucks uniformly over the day (assumed)
+- unloading released at the train's arrival; every train box due at its departure; RMGs 25 m apart at least (portal plus gap, assumed)
+terminal:
+  rails_length: 860
+  container_height: 2.591
+  safety_distance: 25
+  tracks:
+  - id: T1
+    y: 3
+    deck_height: 1.2
+    flatcars:
+    - {id: TR01W01, x: 112.9, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W02, x: 139.3, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W03, x: 165.7, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W04, x: 192.1, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W05, x: 218.5, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W06, x: 244.9, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W07, x: 271.3, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W08, x: 297.7, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W09, x: 324.1, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W10, x: 350.5, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W11, x: 376.9, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W12, x: 403.3, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W13, x: 429.7, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W14, x: 456.1, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W15, x: 482.5, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W16, x: 508.9, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W17, x: 535.3, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W18, x: 561.7, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W19, x: 588.1, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR01W20, x: 614.5, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR01}
+    - {id: TR05W01, x: 101.49, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W02, x: 127.89, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W03, x: 154.29, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W04, x: 180.69, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W05, x: 207.09, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W06, x: 233.49, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W07, x: 259.89, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W08, x: 286.29, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W09, x: 312.69, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W10, x: 339.09, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W11, x: 365.49, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W12, x: 391.89, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W13, x: 418.29, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W14, x: 444.69, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W15, x: 471.09, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W16, x: 497.49, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W17, x: 523.89, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W18, x: 550.29, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W19, x: 576.69, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+    - {id: TR05W20, x: 603.09, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR05}
+  - id: T2
+    y: 7.5
+    deck_height: 1.2
+    flatcars:
+    - {id: TR02W01, x: 228.47, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W02, x: 254.87, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W03, x: 281.27, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W04, x: 307.67, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W05, x: 334.07, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W06, x: 360.47, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W07, x: 386.87, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W08, x: 413.27, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W09, x: 439.67, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W10, x: 466.07, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W11, x: 492.47, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W12, x: 518.87, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W13, x: 545.27, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W14, x: 571.67, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W15, x: 598.07, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W16, x: 624.47, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W17, x: 650.87, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W18, x: 677.27, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W19, x: 703.67, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR02W20, x: 730.07, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR02}
+    - {id: TR06W01, x: 83.66, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W02, x: 110.06, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W03, x: 136.46, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W04, x: 162.86, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W05, x: 189.26, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W06, x: 215.66, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W07, x: 242.06, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W08, x: 268.46, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W09, x: 294.86, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W10, x: 321.26, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W11, x: 347.66, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W12, x: 374.06, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W13, x: 400.46, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W14, x: 426.86, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W15, x: 453.26, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W16, x: 479.66, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W17, x: 506.06, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W18, x: 532.46, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W19, x: 558.86, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+    - {id: TR06W20, x: 585.26, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR06}
+  - id: T3
+    y: 12
+    deck_height: 1.2
+    flatcars:
+    - {id: TR03W01, x: 251.38, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W02, x: 277.78, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W03, x: 304.18, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W04, x: 330.58, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W05, x: 356.98, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W06, x: 383.38, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W07, x: 409.78, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W08, x: 436.18, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W09, x: 462.58, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W10, x: 488.98, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W11, x: 515.38, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W12, x: 541.78, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W13, x: 568.18, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W14, x: 594.58, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W15, x: 620.98, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W16, x: 647.38, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W17, x: 673.78, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W18, x: 700.18, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W19, x: 726.58, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR03W20, x: 752.98, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR03}
+    - {id: TR07W01, x: 171.83, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W02, x: 198.23, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W03, x: 224.63, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W04, x: 251.03, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W05, x: 277.43, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W06, x: 303.83, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W07, x: 330.23, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W08, x: 356.63, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W09, x: 383.03, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W10, x: 409.43, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W11, x: 435.83, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W12, x: 462.23, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W13, x: 488.63, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W14, x: 515.03, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W15, x: 541.43, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W16, x: 567.83, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W17, x: 594.23, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W18, x: 620.63, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W19, x: 647.03, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+    - {id: TR07W20, x: 673.43, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR07}
+  - id: T4
+    y: 16.5
+    deck_height: 1.2
+    flatcars:
+    - {id: TR04W01, x: 188.62, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W02, x: 215.02, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W03, x: 241.42, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W04, x: 267.82, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W05, x: 294.22, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W06, x: 320.62, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W07, x: 347.02, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W08, x: 373.42, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W09, x: 399.82, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W10, x: 426.22, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W11, x: 452.62, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W12, x: 479.02, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W13, x: 505.42, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W14, x: 531.82, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W15, x: 558.22, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W16, x: 584.62, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W17, x: 611.02, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W18, x: 637.42, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W19, x: 663.82, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR04W20, x: 690.22, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR04}
+    - {id: TR08W01, x: 85.21, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W02, x: 111.61, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W03, x: 138.01, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W04, x: 164.41, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W05, x: 190.81, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W06, x: 217.21, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W07, x: 243.61, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W08, x: 270.01, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W09, x: 296.41, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W10, x: 322.81, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W11, x: 349.21, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W12, x: 375.61, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W13, x: 402.01, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W14, x: 428.41, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W15, x: 454.81, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W16, x: 481.21, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W17, x: 507.61, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W18, x: 534.01, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W19, x: 560.41, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+    - {id: TR08W20, x: 586.81, length: 26.4, slots: {A: 6.6, B: 19.8}, train: TR08}
+  trains:
+  - {id: TR02, track: T2, arrival: 442.5, departure: 11361.5}
+  - {id: TR04, track: T4, arrival: 6551.7, departure: 22604}
+  - {id: TR01, track: T1, arrival: 6879.2, departure: 19621.7}
+  - {id: TR03, track: T3, arrival: 8783.3, departure: 26155.2}
+  - {id: TR05, track: T1, arrival: 49071.1, departure: 66603.7}
+  - {id: TR08, track: T4, arrival: 51080.3, departure: 63145}
+  - {id: TR06, track: T2, arrival: 52011.2, departure: 62830.9}
+  - {id: TR07, track: T3, arrival: 52460, departure: 63501.8}
+  lanes:
+  - {id: L1, y: 22.5, chassis_height: 1.5}
+  blocks:
+  - {id: B1, x: 80, y: 26.5, bays: 107, rows: 3, tiers: 3, bay_pitch: 6.5, row_pitch: 2.8, tier_height: 2.591, ground_height: 0}
+cranes:
+- id: RMG1
+  start: {x: 196.7, y: 22.5, z: 9.8}
+  gantry: {speed: 1.92, acceleration: 0.1}
+  trolley: {speed: 1.67, acceleration: 0.3}
+  hoist: {speed_loaded: 0.5, speed_empty: 1, acceleration: 0.2}
+  reach:
+    x: [0, 860]
+    y: [0, 35.9]
+  travel_height: 9.8
+  lock_time: 10
+  unlock_time: 10
+  swing_limit_deg: 2
+  residual_swing_deg: 0.5
+  motion: zv
+  capacity: 41
+  trolley_mass: 30
+  spreader_mass: 10
+  cable_length: 6
+  payload_offset: 1.3
+- id: RMG2
+  start: {x: 430, y: 22.5, z: 9.8}
+  gantry: {speed: 1.92, acceleration: 0.1}
+  trolley: {speed: 1.67, acceleration: 0.3}
+  hoist: {speed_loaded: 0.5, speed_empty: 1, acceleration: 0.2}
+  reach:
+    x: [0, 860]
+    y: [0, 35.9]
+  travel_height: 9.8
+  lock_time: 10
+  unlock_time: 10
+  swing_limit_deg: 2
+  residual_swing_deg: 0.5
+  motion: zv
+  capacity: 41
+  trolley_mass: 30
+  spreader_mass: 10
+  cable_length: 6
+  payload_offset: 1.3
+- id: RMG3
+  start: {x: 663.3, y: 22.5, z: 9.8}
+  gantry: {speed: 1.92, acceleration: 0.1}
+  trolley: {speed: 1.67, acceleration: 0.3}
+  hoist: {speed_loaded: 0.5, speed_empty: 1, acceleration: 0.2}
+  reach:
+    x: [0, 860]
+    y: [0, 35.9]
+  travel_height: 9.8
+  lock_time: 10
+  unlock_time: 10
+  swing_limit_deg: 2
+  residual_swing_deg: 0.5
+  motion: zv
+  capacity: 41
+  trolley_mass: 30
+  spreader_mass: 10
+  cable_length: 6
+  payload_offset: 1.3
+moves:
+- {id: TR02-U01, container: AADU0082843, from: flatcar TR02W01 slot A, to: block B1 bay 24 row 2 tier 1, size_ft: 40, weight: 13.2}
+- {id: TR02-L01, container: LZVU9808353, from: block B1 bay 24 row 3 tier 1, to: flatcar TR02W01 slot A, size_ft: 40, weight: 20.8}
+- {id: TR02-U02, container: JWDU5789034, from: flatcar TR02W01 slot B, to: block B1 bay 26 row 3 tier 1, size_ft: 40, weight: 21.6}
+- {id: TR02-L02, container: SXBU9340435, from: block B1 bay 26 row 2 tier 3, to: flatcar TR02W01 slot B, size_ft: 40, weight: 13.4}
+- {id: TR02-U03, container: UJIU8902743, from: flatcar TR02W02 slot A, to: lane L1 x 265.4, size_ft: 40, weight: 19.7, release: 4792.2, truck: TRK00001}
+- {id: TR02-L03, container: HFUU8764842, from: lane L1 x 263.3, to: flatcar TR02W02 slot A, size_ft: 40, weight: 21, release: 6536.6, truck: TRK00002}
+- {id: TR02-U04, container: SFUU0520213, from: flatcar TR02W02 slot B, to: lane L1 x 278.2, size_ft: 40, weight: 14.1, release: 3738.5, truck: TRK00003}
+- {id: TR02-L04, container: XRXU1995154, from: lane L1 x 276.3, to: flatcar TR02W02 slot B, size_ft: 40, weight: 10.8, release: 4690, truck: TRK00004}
+- {id: TR02-L05, container: YKLU4742111, from: block B1 bay 32 row 3 tier 1, to: flatcar TR02W03 slot A, size_ft: 40, weight: 8.5}
+- {id: TR02-U05, container: IZPU9489436, from: flatcar TR02W03 slot B, to: block B1 bay 35 row 3 tier 3, size_ft: 40, weight: 16.2}
+- {id: TR02-L06, container: NFUU0777091, from: block B1 bay 35 row 2 tier 1, to: flatcar TR02W03 slot B, size_ft: 40, weight: 24.2}
+- {id: TR02-U06, container: ECDU7290151, from: flatcar TR02W04 slot A, to: block B1 bay 37 row 2 tier 1, size_ft: 40, weight: 23.1}
+- {id: TR02-L07, container: YJDU5168646, from: block B1 bay 39 row 3 tier 2, to: flatcar TR02W04 slot B, size_ft: 40, weight: 26.7}
+- {id: TR02-L08, container: ZZGU4264262, from: lane L1 x 345.6, to: flatcar TR02W05 slot A, size_ft: 40, weight: 17.5, release: 6311.5, truck: TRK00005}
+- {id: TR02-U07, container: NMAU9273994, from: flatcar TR02W05 slot B, to: lane L1 x 342.6, size_ft: 40, weight: 28.3, release: 5800.1, truck: TRK00006}
+- {id: TR02-L09, container: XYGU0660824, from: block B1 bay 43 row 3 tier 1, to: flatcar TR02W05 slot B, size_ft: 40, weight: 24.2}
+- {id: TR02-U08, container: DOUU2588645, from: flatcar TR02W06 slot A, to: lane L1 x 371, size_ft: 40, weight: 7.6, release: 3591.9, truck: TRK00007}
+- {id: TR02-L10, container: VOWU5540905, from: lane L1 x 367.6, to: flatcar TR02W06 slot A, size_ft: 40, weight: 27.3, release: 1354.1, truck: TRK00008}
+- {id: TR02-U09, container: VPSU9590776, from: flatcar TR02W06 slot B, to: lane L1 x 386.9, size_ft: 40, weight: 19.5, release: 3464.5, truck: TRK00009}
+- {id: TR02-L11, container: WYDU8191513, from: block B1 bay 47 row 1 tier 1, to: flatcar TR02W06 slot B, size_ft: 40, weight: 19.3}
+- {id: TR02-L12, container: WVCU0099545, from: block B1 bay 49 row 2 tier 1, to: flatcar TR02W07 slot A, size_ft: 40, weight: 25.7}
+- {id: TR02-U10, container: GYSU6344136, from: flatcar TR02W07 slot B, to: block B1 bay 51 row 2 tier 2, size_ft: 40, weight: 7.9}
+- {id: TR02-L13, container: YHMU4915347, from: lane L1 x 400.7, to: flatcar TR02W07 slot B, size_ft: 40, weight: 26.8, release: 3229.4, truck: TRK00010}
+- {id: TR02-U11, container: ZEMU6356016, from: flatcar TR02W08 slot A, to: lane L1 x 419.6, size_ft: 40, weight: 13.4, release: 6759.7, truck: TRK00011}
+- {id: TR02-U12, container: GVGU6678894, from: flatcar TR02W08 slot B, to: block B1 bay 55 row 2 tier 1, size_ft: 40, weight: 10.4}
+- {id: TR02-L14, container: BSVU1670529, from: lane L1 x 445.2, to: flatcar TR02W09 slot A, size_ft: 40, weight: 26.7, release: 1476.3, truck: TRK00012}
+- {id: TR02-U13, container: OTEU7821551, from: flatcar TR02W09 slot B, to: block B1 bay 59 row 3 tier 1, size_ft: 40, weight: 27.8}
+- {id: TR02-L15, container: AOLU0064088, from: block B1 bay 59 row 2 tier 2, to: flatcar TR02W09 slot B, size_ft: 40, weight: 8.1}
+- {id: TR02-U14, container: HUEU3619182, from: flatcar TR02W10 slot A, to: block B1 bay 61 row 3 tier 3, size_ft: 40, weight: 29.5}
+- {id: TR02-L16, container: XZCU0722652, from: block B1 bay 61 row 2 tier 3, to: flatcar TR02W10 slot A, size_ft: 40, weight: 19.9}
+- {id: TR02-U15, container: STGU0877678, from: flatcar TR02W10 slot B, to: lane L1 x 479.4, size_ft: 40, weight: 23.9, release: 3282.8, truck: TRK00013}
+- {id: TR02-L17, container: XDUU9252431, from: block B1 bay 63 row 2 tier 3, to: flatcar TR02W10 slot B, size_ft: 40, weight: 27}
+- {id: TR02-U16, container: XZMU0399995, from: flatcar TR02W11 slot A, to: lane L1 x 498.7, size_ft: 40, weight: 7.8, release: 6801.6, truck: TRK00014}
+- {id: TR02-L18, container: ALTU5074698, from: block B1 bay 65 row 1 tier 2, to: flatcar TR02W11 slot A, size_ft: 40, weight: 13.6}
+- {id: TR02-U17, container: ETVU9544059, from: flatcar TR02W11 slot B, to: block B1 bay 67 row 1 tier 3, size_ft: 40, weight: 8.2}
+- {id: TR02-U18, container: RMVU8135340, from: flatcar TR02W12 slot A, to: block B1 bay 69 row 2 tier 2, size_ft: 40, weight: 29.1}
+- {id: TR02-L19, container: BNVU0844319, from: block B1 bay 69 row 3 tier 3, to: flatcar TR02W12 slot A, size_ft: 40, weight: 21.7}
+- {id: TR02-U19, container: CMAU4226283, from: flatcar TR02W12 slot B, to: block B1 bay 71 row 2 tier 1, size_ft: 40, weight: 29.9}
+- {id: TR02-U20, container: USIU6064720, from: flatcar TR02W13 slot A, to: block B1 bay 73 row 3 tier 3, size_ft: 40, weight: 23}
+- {id: TR02-L20, container: KNOU1126136, from: block B1 bay 73 row 3 tier 1, to: flatcar TR02W13 slot A, size_ft: 40, weight: 14.7}
+- {id: TR02-U21, container: WEDU3910988, from: flatcar TR02W13 slot B, to: block B1 bay 75 row 1 tier 3, size_ft: 40, weight: 6}
+- {id: TR02-L21, container: AKHU9796887, from: block B1 bay 75 row 3 tier 1, to: flatcar TR02W13 slot B, size_ft: 40, weight: 29.6}
+- {id: TR02-L22, container: LGWU1373592, from: block B1 bay 77 row 1 tier 2, to: flatcar TR02W14 slot A, size_ft: 40, weight: 24.1}
+- {id: TR02-U22, container: XCGU3913804, from: flatcar TR02W14 slot B, to: block B1 bay 79 row 3 tier 1, size_ft: 40, weight: 24.4}
+- {id: TR02-L23, container: KHOU9808852, from: block B1 bay 79 row 2 tier 3, to: flatcar TR02W14 slot B, size_ft: 40, weight: 17.4}
+- {id: TR02-L24, container: POMU0402182, from: block B1 bay 81 row 1 tier 2, to: flatcar TR02W15 slot A, size_ft: 40, weight: 25.8}
+- {id: TR02-U23, container: NGVU5217275, from: flatcar TR02W15 slot B, to: block B1 bay 83 row 3 tier 2, size_ft: 40, weight: 19.7}
+- {id: TR02-L25, container: TTUU4392289, from: block B1 bay 83 row 3 tier 3, to: flatcar TR02W15 slot B, size_ft: 40, weight: 10.1}
+- {id: TR02-U24, container: HZEU9980671, from: flatcar TR02W16 slot A, to: block B1 bay 85 row 1 tier 2, size_ft: 40, weight: 9.1}
+- {id: TR02-L26, container: YCEU6961544, from: block B1 bay 85 row 3 tier 2, to: flatcar TR02W16 slot A, size_ft: 40, weight: 17.6}
+- {id: TR02-U25, container: JRIU6217274, from: flatcar TR02W16 slot B, to: block B1 bay 87 row 1 tier 3, size_ft: 40, weight: 10.2}
+- {id: TR02-L27, container: YEUU0340216, from: lane L1 x 644.6, to: flatcar TR02W16 slot B, size_ft: 40, weight: 18.3, release: 1638.2, truck: TRK00015}
+- {id: TR02-U26, container: NZRU7416591, from: flatcar TR02W17 slot A, to: lane L1 x 655.8, size_ft: 40, weight: 19.4, release: 5660.9, truck: TRK00016}
+- {id: TR02-L28, container: PJPU9920232, from: block B1 bay 89 row 2 tier 3, to: flatcar TR02W17 slot A, size_ft: 40, weight: 11.9}
+- {id: TR02-L29, container: DEHU1677324, from: block B1 bay 91 row 3 tier 3, to: flatcar TR02W17 slot B, size_ft: 40, weight: 20.2}
+- {id: TR02-L30, container: HOWU4765884, from: block B1 bay 93 row 3 tier 1, to: flatcar TR02W18 slot A, size_ft: 40, weight: 11.7}
+- {id: TR02-U27, container: MZZU1074772, from: flatcar TR02W18 slot B, to: lane L1 x 702, size_ft: 40, weight: 7.7, release: 4687.3, truck: TRK00017}
+- {id: TR02-L31, container: CTHU0828085, from: lane L1 x 697.7, to: flatcar TR02W18 slot B, size_ft: 40, weight: 15.5, release: 5922.6, truck: TRK00018}
+- {id: TR02-U28, container: BIEU3822730, from: flatcar TR02W19 slot A, to: block B1 bay 97 row 3 tier 2, size_ft: 40, weight: 18.5}
+- {id: TR02-L32, container: UJBU4667835, from: block B1 bay 97 row 3 tier 3, to: flatcar TR02W19 slot A, size_ft: 40, weight: 26.4}
+- {id: TR02-U29, container: TWSU3943787, from: flatcar TR02W19 slot B, to: block B1 bay 99 row 3 tier 1, size_ft: 40, weight: 22.3}
+- {id: TR02-L33, container: YCWU4258562, from: block B1 bay 99 row 3 tier 3, to: flatcar TR02W19 slot B, size_ft: 40, weight: 10.3}
+- {id: TR02-U30, container: CDAU9348244, from: flatcar TR02W20 slot A, to: block B1 bay 102 row 3 tier 3, size_ft: 40, weight: 10.9}
+- {id: TR02-U31, container: IPSU8587785, from: flatcar TR02W20 slot B, to: lane L1 x 742.7, size_ft: 40, weight: 25.9, release: 4734.2, truck: TRK00019}
+- {id: TR02-L34, container: GUCU8884898, from: block B1 bay 104 row 3 tier 3, to: flatcar TR02W20 slot B, size_ft: 40, weight: 29.6}
+- {id: TR04-U01, container: FOMU5358989, from: flatcar TR04W01 slot A, to: lane L1 x 196.1, size_ft: 40, weight: 18.7, release: 16233.9, truck: TRK00020}
+- {id: TR04-L01, container: IPTU6939845, from: lane L1 x 193.1, to: flatcar TR04W01 slot A, size_ft: 40, weight: 24.3, release: 14333.7, truck: TRK00021}
+- {id: TR04-U02, container: LPHU4596392, from: flatcar TR04W01 slot B, to: block B1 bay 20 row 2 tier 3, size_ft: 40, weight: 23.6}
+- {id: TR04-L02, container: FHNU0869390, from: lane L1 x 211.1, to: flatcar TR04W01 slot B, size_ft: 40, weight: 22.7, release: 18653.3, truck: TRK00022}
+- {id: TR04-U03, container: WUWU1909052, from: flatcar TR04W02 slot A, to: lane L1 x 225.4, size_ft: 40, weight: 17.4, release: 8495.9, truck: TRK00023}
+- {id: TR04-L03, container: BYWU3876742, from: block B1 bay 22 row 3 tier 1, to: flatcar TR04W02 slot A, size_ft: 40, weight: 19.8}
+- {id: TR04-U04, container: BTEU1890728, from: flatcar TR04W02 slot B, to: block B1 bay 24 row 1 tier 1, size_ft: 40, weight: 27}
+- {id: TR04-L04, container: PDVU7396924, from: lane L1 x 234.4, to: flatcar TR04W02 slot B, size_ft: 40, weight: 20.6, release: 8016.6, truck: TRK00024}
+- {id: TR04-U05, container: FSVU8010582, from: flatcar TR04W03 slot A, to: lane L1 x 249.7, size_ft: 40, weight: 19.2, release: 7391.3, truck: TRK00025}
+- {id: TR04-L05, container: ZORU5278200, from: block B1 bay 26 row 1 tier 3, to: flatcar TR04W03 slot A, size_ft: 40, weight: 12.7}
+- {id: TR04-U06, container: NBJU3120013, from: flatcar TR04W03 slot B, to: block B1 bay 28 row 2 tier 3, size_ft: 40, weight: 21.3}
+- {id: TR04-L06, container: PPPU8820438, from: lane L1 x 270, to: flatcar TR04W03 slot B, size_ft: 40, weight: 14.2, release: 13347.5, truck: TRK00026}
+- {id: TR04-U07, container: FWNU0813236, from: flatcar TR04W04 slot A, to: block B1 bay 30 row 2 tier 1, size_ft: 40, weight: 29.7}
+- {id: TR04-L07, container: EYZU5002480, from: block B1 bay 32 row 1 tier 2, to: flatcar TR04W04 slot B, size_ft: 40, weight: 6.3}
+- {id: TR04-L08, container: FREU2485576, from: block B1 bay 34 row 3 tier 3, to: flatcar TR04W05 slot A, size_ft: 40, weight: 18.4}
+- {id: TR04-L09, container: EXHU4783168, from: block B1 bay 37 row 3 tier 1, to: flatcar TR04W05 slot B, size_ft: 40, weight: 24.6}
+- {id: TR04-U08, container: FUIU6141572, from: flatcar TR04W06 slot A, to: block B1 bay 39 row 2 tier 2, size_ft: 40, weight: 6.3}
+- {id: TR04-L10, container: ZXUU2915497, from: block B1 bay 39 row 1 tier 2, to: flatcar TR04W06 slot A, size_ft: 40, weight: 23.2}
+- {id: TR04-U09, container: VAEU0821679, from: flatcar TR04W06 slot B, to: lane L1 x 339.2, size_ft: 40, weight: 9.7, release: 11934.4, truck: TRK00027}
+- {id: TR04-U10, container: JTZU1474724, from: flatcar TR04W07 slot A, to: block B1 bay 43 row 3 tier 2, size_ft: 40, weight: 18.2}
+- {id: TR04-L11, container: XZLU5538931, from: block B1 bay 43 row 3 tier 3, to: flatcar TR04W07 slot A, size_ft: 40, weight: 23.5}
+- {id: TR04-U11, container: NGHU8622755, from: flatcar TR04W07 slot B, to: block B1 bay 45 row 2 tier 1, size_ft: 40, weight: 11.6}
+- {id: TR04-L12, container: PPXU7588111, from: block B1 bay 45 row 3 tier 2, to: flatcar TR04W07 slot B, size_ft: 40, weight: 22.2}
+- {id: TR04-U12, container: EDVU2440592, from: flatcar TR04W08 slot A, to: lane L1 x 382.1, size_ft: 40, weight: 8.9, release: 13204.1, truck: TRK00028}
+- {id: TR04-L13, container: AVHU4381308, from: lane L1 x 384.8, to: flatcar TR04W08 slot A, size_ft: 40, weight: 17.4, release: 10983.6, truck: TRK00029}
+- {id: TR04-U13, container: PRUU6602765, from: flatcar TR04W08 slot B, to: block B1 bay 49 row 3 tier 3, size_ft: 40, weight: 15.3}
+- {id: TR04-L14, container: UROU8561297, from: block B1 bay 49 row 1 tier 3, to: flatcar TR04W08 slot B, size_ft: 40, weight: 20}
+- {id: TR04-U14, container: WLPU8954739, from: flatcar TR04W09 slot A, to: block B1 bay 51 row 1 tier 2, size_ft: 40, weight: 13.8}
+- {id: TR04-L15, container: SGHU1660610, from: block B1 bay 51 row 2 tier 3, to: flatcar TR04W09 slot A, size_ft: 40, weight: 24.1}
+- {id: TR04-U15, container: ZRDU6569014, from: flatcar TR04W09 slot B, to: block B1 bay 53 row 3 tier 3, size_ft: 40, weight: 6.1}
+- {id: TR04-L16, container: KEXU4208784, from: lane L1 x 419.8, to: flatcar TR04W09 slot B, size_ft: 40, weight: 20.1, release: 14884.8, truck: TRK00030}
+- {id: TR04-U16, container: PWJU9493145, from: flatcar TR04W10 slot A, to: block B1 bay 55 row 2 tier 3, size_ft: 40, weight: 8.9}
+- {id: TR04-L17, container: GROU4293706, from: block B1 bay 55 row 3 tier 1, to: flatcar TR04W10 slot A, size_ft: 40, weight: 9.5}
+- {id: TR04-U17, container: EESU2544977, from: flatcar TR04W10 slot B, to: block B1 bay 57 row 3 tier 3, size_ft: 40, weight: 21.9}
+- {id: TR04-U18, container: GASU1848240, from: flatcar TR04W11 slot A, to: block B1 bay 59 row 1 tier 3, size_ft: 40, weight: 12.6}
+- {id: TR04-L18, container: LHFU4941533, from: block B1 bay 59 row 3 tier 3, to: flatcar TR04W11 slot A, size_ft: 40, weight: 23.6}
+- {id: TR04-U19, container: VLGU8768177, from: flatcar TR04W11 slot B, to: block B1 bay 61 row 3 tier 1, size_ft: 40, weight: 11.9}
+- {id: TR04-L19, container: ZMOU4724670, from: lane L1 x 472.6, to: flatcar TR04W11 slot B, size_ft: 40, weight: 24.9, release: 10489.4, truck: TRK00031}
+- {id: TR04-U20, container: XZBU4203302, from: flatcar TR04W12 slot A, to: block B1 bay 63 row 3 tier 3, size_ft: 40, weight: 10.2}
+- {id: TR04-L20, container: ZBIU7813052, from: block B1 bay 63 row 1 tier 1, to: flatcar TR04W12 slot A, size_ft: 40, weight: 15.6}
+- {id: TR04-U21, container: JAGU6927377, from: flatcar TR04W12 slot B, to: block B1 bay 65 row 2 tier 2, size_ft: 40, weight: 9.1}
+- {id: TR04-L21, container: VYYU0305320, from: block B1 bay 65 row 2 tier 1, to: flatcar TR04W12 slot B, size_ft: 40, weight: 29.1}
+- {id: TR04-U22, container: FKOU7711998, from: flatcar TR04W13 slot A, to: block B1 bay 67 row 3 tier 2, size_ft: 40, weight: 6.7}
+- {id: TR04-L22, container: LLMU1492101, from: block B1 bay 67 row 3 tier 1, to: flatcar TR04W13 slot A, size_ft: 40, weight: 11.9}
+- {id: TR04-U23, container: XEMU9580211, from: flatcar TR04W13 slot B, to: block B1 bay 69 row 3 tier 1, size_ft: 40, weight: 23.7}
+- {id: TR04-L23, container: WRLU2742069, from: block B1 bay 69 row 1 tier 1, to: flatcar TR04W13 slot B, size_ft: 40, weight: 16.9}
+- {id: TR04-U24, container: KWVU1260663, from: flatcar TR04W14 slot A, to: block B1 bay 71 row 2 tier 2, size_ft: 40, weight: 16.5}
+- {id: TR04-L24, container: EESU9295115, from: block B1 bay 71 row 1 tier 1, to: flatcar TR04W14 slot A, size_ft: 40, weight: 15.6}
+- {id: TR04-U25, container: WCLU8218161, from: flatcar TR04W14 slot B, to: block B1 bay 73 row 2 tier 3, size_ft: 40, weight: 19.5}
+- {id: TR04-L25, container: KXHU9423605, from: block B1 bay 73 row 2 tier 2, to: flatcar TR04W14 slot B, size_ft: 40, weight: 29}
+- {id: TR04-U26, container: NJTU1738281, from: flatcar TR04W15 slot A, to: lane L1 x 563.3, size_ft: 40, weight: 8.9, release: 14225.3, truck: TRK00032}
+- {id: TR04-L26, container: BUDU4649923, from: lane L1 x 563.5, to: flatcar TR04W15 slot A, size_ft: 40, weight: 26.5, release: 12987.5, truck: TRK00033}
+- {id: TR04-U27, container: KKZU7405864, from: flatcar TR04W15 slot B, to: block B1 bay 77 row 2 tier 3, size_ft: 40, weight: 19.6}
+- {id: TR04-L27, container: KNEU4926912, from: lane L1 x 576.7, to: flatcar TR04W15 slot B, size_ft: 40, weight: 24.8, release: 13596.6, truck: TRK00034}
+- {id: TR04-L28, container: PGUU2472847, from: block B1 bay 79 row 1 tier 1, to: flatcar TR04W16 slot A, size_ft: 40, weight: 9}
+- {id: TR04-U28, container: DNTU8834363, from: flatcar TR04W16 slot B, to: block B1 bay 81 row 3 tier 2, size_ft: 40, weight: 24.2}
+- {id: TR04-L29, container: ZIXU1548115, from: block B1 bay 81 row 2 tier 2, to: flatcar TR04W16 slot B, size_ft: 40, weight: 23.6}
+- {id: TR04-U29, container: SESU2956872, from: flatcar TR04W17 slot B, to: lane L1 x 628.8, size_ft: 40, weight: 25.5, release: 17915, truck: TRK00035}
+- {id: TR04-L30, container: OCFU9302640, from: block B1 bay 85 row 1 tier 3, to: flatcar TR04W17 slot B, size_ft: 40, weight: 14.5}
+- {id: TR04-U30, container: PKYU8524829, from: flatcar TR04W18 slot A, to: lane L1 x 644.9, size_ft: 40, weight: 8.7, release: 10955.8, truck: TRK00036}
+- {id: TR04-L31, container: UIPU4311328, from: block B1 bay 87 row 1 tier 2, to: flatcar TR04W18 slot A, size_ft: 40, weight: 15}
+- {id: TR04-U31, container: CPRU6256439, from: flatcar TR04W18 slot B, to: block B1 bay 89 row 1 tier 2, size_ft: 40, weight: 29.4}
+- {id: TR04-L32, container: WKGU9952998, from: block B1 bay 89 row 3 tier 2, to: flatcar TR04W18 slot B, size_ft: 40, weight: 11.1}
+- {id: TR04-L33, container: TEBU5087226, from: block B1 bay 91 row 2 tier 1, to: flatcar TR04W19 slot A, size_ft: 40, weight: 10.7}
+- {id: TR04-U32, container: AEJU4696594, from: flatcar TR04W19 slot B, to: block B1 bay 93 row 2 tier 1, size_ft: 40, weight: 19.7}
+- {id: TR04-U33, container: EKGU8830780, from: flatcar TR04W20 slot A, to: lane L1 x 691.6, size_ft: 40, weight: 14.9, release: 11602.1, truck: TRK00037}
+- {id: TR04-L34, container: MFOU1300704, from: lane L1 x 695.4, to: flatcar TR04W20 slot A, size_ft: 40, weight: 16.2, release: 16807.6, truck: TRK00038}
+- {id: TR04-U34, container: VMXU2804557, from: flatcar TR04W20 slot B, to: block B1 bay 97 row 2 tier 1, size_ft: 40, weight: 27.8}
+- {id: TR04-L35, container: JAKU5641320, from: block B1 bay 97 row 1 tier 2, to: flatcar TR04W20 slot B, size_ft: 40, weight: 10.3}
+- {id: TR01-U01, container: HLLU6672372, from: flatcar TR01W01 slot A, to: block B1 bay 7 row 3 tier 1, size_ft: 40, weight: 17.5}
+- {id: TR01-L01, container: IMTU8437843, from: block B1 bay 7 row 1 tier 1, to: flatcar TR01W01 slot A, size_ft: 40, weight: 27.8}
+- {id: TR01-U02, container: IHWU6897281, from: flatcar TR01W01 slot B, to: block B1 bay 9 row 3 tier 1, size_ft: 40, weight: 22}
+- {id: TR01-L02, container: IGJU2097798, from: block B1 bay 9 row 1 tier 1, to: flatcar TR01W01 slot B, size_ft: 40, weight: 13.2}
+- {id: TR01-U03, container: MNCU7060960, from: flatcar TR01W02 slot A, to: lane L1 x 146.1, size_ft: 40, weight: 17.9, release: 14981.1, truck: TRK00039}
+- {id: TR01-L03, container: UUGU6797352, from: block B1 bay 11 row 2 tier 1, to: flatcar TR01W02 slot A, size_ft: 40, weight: 25.2}
+- {id: TR01-U04, container: IWXU5337520, from: flatcar TR01W02 slot B, to: block B1 bay 13 row 1 tier 1, size_ft: 40, weight: 15.9}
+- {id: TR01-L04, container: STWU9995190, from: block B1 bay 13 row 3 tier 1, to: flatcar TR01W02 slot B, size_ft: 40, weight: 23.1}
+- {id: TR01-U05, container: WJWU8419158, from: flatcar TR01W03 slot A, to: block B1 bay 15 row 2 tier 3, size_ft: 40, weight: 18.4}
+- {id: TR01-L05, container: HWNU0200111, from: block B1 bay 15 row 2 tier 2, to: flatcar TR01W03 slot A, size_ft: 40, weight: 8}
+- {id: TR01-U06, container: SUFU9409769, from: flatcar TR01W03 slot B, to: block B1 bay 17 row 3 tier 2, size_ft: 40, weight: 17.4}
+- {id: TR01-L06, container: JNIU1737887, from: lane L1 x 186.6, to: flatcar TR01W03 slot B, size_ft: 40, weight: 28.1, release: 13867, truck: TRK00040}
+- {id: TR01-U07, container: RSXU9705875, from: flatcar TR01W04 slot A, to: block B1 bay 19 row 1 tier 2, size_ft: 40, weight: 13}
+- {id: TR01-L07, container: GLYU5993070, from: block B1 bay 19 row 2 tier 1, to: flatcar TR01W04 slot A, size_ft: 40, weight: 19.6}
+- {id: TR01-U08, container: VCTU2420944, from: flatcar TR01W04 slot B, to: lane L1 x 218.6, size_ft: 40, weight: 14.2, release: 11290.8, truck: TRK00041}
+- {id: TR01-L08, container: VEGU2731017, from: block B1 bay 21 row 1 tier 3, to: flatcar TR01W04 slot B, size_ft: 40, weight: 26.2}
+- {id: TR01-U09, container: UAXU1624434, from: flatcar TR01W05 slot A, to: block B1 bay 23 row 3 tier 1, size_ft: 40, weight: 16.6}
+- {id: TR01-L09, container: SNUU8997389, from: block B1 bay 23 row 1 tier 3, to: flatcar TR01W05 slot A, size_ft: 40, weight: 22.3}
+- {id: TR01-U10, container: POBU5035028, from: flatcar TR01W05 slot B, to: block B1 bay 25 row 1 tier 1, size_ft: 40, weight: 26.5}
+- {id: TR01-L10, container: DXSU1970922, from: block B1 bay 25 row 3 tier 1, to: flatcar TR01W05 slot B, size_ft: 40, weight: 7.8}
+- {id: TR01-U11, container: WBBU9642115, from: flatcar TR01W06 slot A, to: block B1 bay 27 row 2 tier 1, size_ft: 40, weight: 22.1}
+- {id: TR01-L11, container: VZOU0320561, from: block B1 bay 27 row 3 tier 3, to: flatcar TR01W06 slot A, size_ft: 40, weight: 23.8}
+- {id: TR01-U12, container: OSIU9398086, from: flatcar TR01W06 slot B, to: block B1 bay 29 row 1 tier 2, size_ft: 40, weight: 10.1}
+- {id: TR01-L12, container: UGSU8049057, from: block B1 bay 29 row 2 tier 3, to: flatcar TR01W06 slot B, size_ft: 40, weight: 11.4}
+- {id: TR01-U13, container: LJNU9107583, from: flatcar TR01W07 slot A, to: block B1 bay 31 row 2 tier 1, size_ft: 40, weight: 28.4}
+- {id: TR01-L13, container: NGTU0737059, from: lane L1 x 281.7, to: flatcar TR01W07 slot A, size_ft: 40, weight: 26.5, release: 9538.1, truck: TRK00042}
+- {id: TR01-U14, container: IDNU6783509, from: flatcar TR01W07 slot B, to: block B1 bay 33 row 1 tier 2, size_ft: 40, weight: 25.2}
+- {id: TR01-L14, container: AGJU7421822, from: lane L1 x 288.6, to: flatcar TR01W07 slot B, size_ft: 40, weight: 26.6, release: 10383.7, truck: TRK00043}
+- {id: TR01-U15, container: OPYU8500282, from: flatcar TR01W08 slot A, to: block B1 bay 35 row 1 tier 1, size_ft: 40, weight: 17.9}
+- {id: TR01-L15, container: HBEU5527305, from: lane L1 x 300.5, to: flatcar TR01W08 slot A, size_ft: 40, weight: 12.4, release: 9314.8, truck: TRK00044}
+- {id: TR01-U16, container: DVCU4601163, from: flatcar TR01W08 slot B, to: block B1 bay 37 row 3 tier 3, size_ft: 40, weight: 7.8}
+- {id: TR01-L16, container: DBVU8418772, from: block B1 bay 37 row 3 tier 2, to: flatcar TR01W08 slot B, size_ft: 40, weight: 23.4}
+- {id: TR01-U17, container: AOAU5186855, from: flatcar TR01W09 slot A, to: lane L1 x 328.8, size_ft: 40, weight: 15.4, release: 7914.3, truck: TRK00045}
+- {id: TR01-L17, container: JPGU2313072, from: block B1 bay 39 row 2 tier 1, to: flatcar TR01W09 slot A, size_ft: 40, weight: 27.1}
+- {id: TR01-U18, container: SBEU1881545, from: flatcar TR01W09 slot B, to: block B1 bay 41 row 1 tier 3, size_ft: 40, weight: 25.1}
+- {id: TR01-L18, container: ORRU2242105, from: block B1 bay 41 row 3 tier 2, to: flatcar TR01W09 slot B, size_ft: 40, weight: 14}
+- {id: TR01-U19, container: SMGU2436613, from: flatcar TR01W10 slot A, to: block B1 bay 43 row 1 tier 3, size_ft: 40, weight: 13.1}
+- {id: TR01-L19, container: GDYU6106053, from: block B1 bay 43 row 2 tier 2, to: flatcar TR01W10 slot A, size_ft: 40, weight: 16.4}
+- {id: TR01-U20, container: CWYU0215812, from: flatcar TR01W10 slot B, to: lane L1 x 375.7, size_ft: 40, weight: 6.5, release: 14838.2, truck: TRK00046}
+- {id: TR01-L20, container: ZLNU1261721, from: block B1 bay 45 row 3 tier 3, to: flatcar TR01W10 slot B, size_ft: 40, weight: 15.5}
+- {id: TR01-L21, container: MKTU9059529, from: block B1 bay 47 row 3 tier 3, to: flatcar TR01W11 slot A, size_ft: 40, weight: 9.3}
+- {id: TR01-U21, container: FDAU3658700, from: flatcar TR01W11 slot B, to: block B1 bay 49 row 1 tier 2, size_ft: 40, weight: 26.4}
+- {id: TR01-U22, container: HYYU3122001, from: flatcar TR01W12 slot A, to: lane L1 x 402.8, size_ft: 40, weight: 14.1, release: 14418.5, truck: TRK00047}
+- {id: TR01-L22, container: ADDU8064558, from: block B1 bay 51 row 2 tier 1, to: flatcar TR01W12 slot A, size_ft: 40, weight: 12.9}
+- {id: TR01-L23, container: GZDU3444599, from: lane L1 x 416.7, to: flatcar TR01W12 slot B, size_ft: 40, weight: 17.6, release: 12060.1, truck: TRK00048}
+- {id: TR01-U23, container: ZDEU0528167, from: flatcar TR01W13 slot A, to: block B1 bay 55 row 3 tier 2, size_ft: 40, weight: 7.5}
+- {id: TR01-L24, container: TLFU1617192, from: block B1 bay 55 row 1 tier 3, to: flatcar TR01W13 slot A, size_ft: 40, weight: 15.5}
+- {id: TR01-U24, container: GVWU4692408, from: flatcar TR01W13 slot B, to: block B1 bay 57 row 1 tier 1, size_ft: 40, weight: 17.9}
+- {id: TR01-L25, container: SISU9653779, from: block B1 bay 57 row 2 tier 2, to: flatcar TR01W13 slot B, size_ft: 40, weight: 15.3}
+- {id: TR01-U25, container: MINU6917626, from: flatcar TR01W14 slot A, to: block B1 bay 59 row 2 tier 3, size_ft: 40, weight: 8.9}
+- {id: TR01-U26, container: ZWIU9602477, from: flatcar TR01W14 slot B, to: lane L1 x 477.4, size_ft: 40, weight: 27.8, release: 12398.7, truck: TRK00049}
+- {id: TR01-L26, container: SHZU0144992, from: block B1 bay 61 row 3 tier 2, to: flatcar TR01W14 slot B, size_ft: 40, weight: 9.2}
+- {id: TR01-U27, container: TYCU9140164, from: flatcar TR01W15 slot A, to: lane L1 x 489.3, size_ft: 40, weight: 18.9, release: 14045.2, truck: TRK00050}
+- {id: TR01-L27, container: NGPU3449197, from: lane L1 x 485.6, to: flatcar TR01W15 slot A, size_ft: 40, weight: 20.5, release: 8387.5, truck: TRK00051}
+- {id: TR01-U28, container: CNSU9346014, from: flatcar TR01W15 slot B, to: lane L1 x 501.5, size_ft: 40, weight: 26.2, release: 11645.5, truck: TRK00052}
+- {id: TR01-U29, container: CUNU9209226, from: flatcar TR01W16 slot A, to: block B1 bay 68 row 1 tier 2, size_ft: 40, weight: 25.8}
+- {id: TR01-U30, container: DEGU0515712, from: flatcar TR01W16 slot B, to: block B1 bay 70 row 3 tier 3, size_ft: 40, weight: 13.8}
+- {id: TR01-L28, container: RWAU2946479, from: lane L1 x 531.7, to: flatcar TR01W16 slot B, size_ft: 40, weight: 7.2, release: 10253.1, truck: TRK00053}
+- {id: TR01-U31, container: VBZU5452534, from: flatcar TR01W17 slot A, to: block B1 bay 72 row 3 tier 3, size_ft: 40, weight: 20.8}
+- {id: TR01-L29, container: GPWU8024436, from: block B1 bay 72 row 1 tier 3, to: flatcar TR01W17 slot A, size_ft: 40, weight: 22.9}
+- {id: TR01-U32, container: ESHU6645485, from: flatcar TR01W17 slot B, to: lane L1 x 553.4, size_ft: 40, weight: 9.2, release: 10299.7, truck: TRK00054}
+- {id: TR01-L30, container: NDNU5405300, from: lane L1 x 550.6, to: flatcar TR01W17 slot B, size_ft: 40, weight: 24.9, release: 7394.4, truck: TRK00055}
+- {id: TR01-U33, container: WNIU6036461, from: flatcar TR01W18 slot A, to: lane L1 x 561.3, size_ft: 40, weight: 20.6, release: 11432.5, truck: TRK00056}
+- {id: TR01-L31, container: YISU4544922, from: lane L1 x 569.6, to: flatcar TR01W18 slot A, size_ft: 40, weight: 8.1, release: 12755.1, truck: TRK00057}
+- {id: TR01-U34, container: SEBU4909169, from: flatcar TR01W18 slot B, to: lane L1 x 578.7, size_ft: 40, weight: 26, release: 12576.7, truck: TRK00058}
+- {id: TR01-L32, container: SMHU1964704, from: block B1 bay 78 row 2 tier 1, to: flatcar TR01W18 slot B, size_ft: 40, weight: 29.4}
+- {id: TR01-U35, container: KPRU7873013, from: flatcar TR01W19 slot A, to: block B1 bay 80 row 2 tier 1, size_ft: 40, weight: 7}
+- {id: TR01-L33, container: NZAU5693803, from: lane L1 x 590.7, to: flatcar TR01W19 slot A, size_ft: 40, weight: 14.4, release: 15866, truck: TRK00059}
+- {id: TR01-U36, container: FRYU3494908, from: flatcar TR01W19 slot B, to: lane L1 x 609, size_ft: 40, weight: 25.1, release: 9987.2, truck: TRK00060}
+- {id: TR01-L34, container: SGWU4921454, from: block B1 bay 82 row 1 tier 3, to: flatcar TR01W19 slot B, size_ft: 40, weight: 29.1}
+- {id: TR01-U37, container: NDRU3363580, from: flatcar TR01W20 slot A, to: block B1 bay 84 row 3 tier 1, size_ft: 40, weight: 22.8}
+- {id: TR01-L35, container: JGPU3362199, from: lane L1 x 620.6, to: flatcar TR01W20 slot A, size_ft: 40, weight: 22.7, release: 14045.8, truck: TRK00061}
+- {id: TR01-U38, container: LNYU6727605, from: flatcar TR01W20 slot B, to: block B1 bay 86 row 2 tier 3, size_ft: 40, weight: 20.2}
+- {id: TR01-L36, container: IAOU8188323, from: block B1 bay 86 row 3 tier 1, to: flatcar TR01W20 slot B, size_ft: 40, weight: 10.9}
+- {id: TR03-U01, container: CAGU2400796, from: flatcar TR03W01 slot A, to: block B1 bay 28 row 1 tier 1, size_ft: 40, weight: 17.1}
+- {id: TR03-U02, container: UBWU1975657, from: flatcar TR03W01 slot B, to: block B1 bay 30 row 1 tier 3, size_ft: 40, weight: 9.4}
+- {id: TR03-L01, container: IVMU1388458, from: block B1 bay 30 row 3 tier 3, to: flatcar TR03W01 slot B, size_ft: 40, weight: 14.3}
+- {id: TR03-U03, container: WJXU8831345, from: flatcar TR03W02 slot A, to: lane L1 x 282.1, size_ft: 40, weight: 17, release: 8834.7, truck: TRK00062}
+- {id: TR03-L02, container: HOLU6223404, from: block B1 bay 32 row 1 tier 3, to: flatcar TR03W02 slot A, size_ft: 40, weight: 21.9}
+- {id: TR03-U04, container: JYDU8060783, from: flatcar TR03W02 slot B, to: lane L1 x 294.3, size_ft: 40, weight: 8.1, release: 11850.3, truck: TRK00063}
+- {id: TR03-L03, container: DPGU7564709, from: lane L1 x 289.4, to: flatcar TR03W02 slot B, size_ft: 40, weight: 11.7, release: 9236.6, truck: TRK00064}
+- {id: TR03-U05, container: TTCU9369829, from: flatcar TR03W03 slot A, to: block B1 bay 36 row 1 tier 1, size_ft: 40, weight: 19.2}
+- {id: TR03-L04, container: FKEU7915793, from: block B1 bay 36 row 1 tier 2, to: flatcar TR03W03 slot A, size_ft: 40, weight: 15}
+- {id: TR03-U06, container: JZNU2361267, from: flatcar TR03W03 slot B, to: lane L1 x 330, size_ft: 40, weight: 6.4, release: 19912.5, truck: TRK00065}
+- {id: TR03-L05, container: BVDU1136012, from: lane L1 x 325.6, to: flatcar TR03W03 slot B, size_ft: 40, weight: 6.7, release: 14951.7, truck: TRK00066}
+- {id: TR03-U07, container: FMOU7990027, from: flatcar TR03W04 slot A, to: block B1 bay 40 row 2 tier 2, size_ft: 40, weight: 22.9}
+- {id: TR03-L06, container: WKWU6643385, from: block B1 bay 40 row 2 tier 3, to: flatcar TR03W04 slot A, size_ft: 40, weight: 9.4}
+- {id: TR03-U08, container: LZHU0357805, from: flatcar TR03W04 slot B, to: block B1 bay 42 row 2 tier 2, size_ft: 40, weight: 23.8}
+- {id: TR03-L07, container: XSGU0263470, from: block B1 bay 42 row 3 tier 1, to: flatcar TR03W04 slot B, size_ft: 40, weight: 14.1}
+- {id: TR03-U09, container: MSEU9264939, from: flatcar TR03W05 slot A, to: block B1 bay 44 row 3 tier 3, size_ft: 40, weight: 8.8}
+- {id: TR03-L08, container: KAOU7646434, from: block B1 bay 44 row 2 tier 2, to: flatcar TR03W05 slot A, size_ft: 40, weight: 29.3}
+- {id: TR03-L09, container: AUWU9980674, from: block B1 bay 46 row 3 tier 1, to: flatcar TR03W05 slot B, size_ft: 40, weight: 27.7}
+- {id: TR03-U10, container: XNWU8005787, from: flatcar TR03W06 slot A, to: block B1 bay 48 row 3 tier 1, size_ft: 40, weight: 23}
+- {id: TR03-L10, container: EGGU6604961, from: block B1 bay 48 row 1 tier 3, to: flatcar TR03W06 slot A, size_ft: 40, weight: 18.2}
+- {id: TR03-U11, container: MVYU1284099, from: flatcar TR03W06 slot B, to: block B1 bay 50 row 1 tier 1, size_ft: 40, weight: 9.5}
+- {id: TR03-U12, container: AYTU6495470, from: flatcar TR03W07 slot A, to: block B1 bay 52 row 3 tier 3, size_ft: 40, weight: 26}
+- {id: TR03-L11, container: VIIU9188747, from: lane L1 x 423.5, to: flatcar TR03W07 slot A, size_ft: 40, weight: 20.1, release: 22502.7, truck: TRK00067}
+- {id: TR03-U13, container: ISHU7277101, from: flatcar TR03W07 slot B, to: block B1 bay 54 row 1 tier 2, size_ft: 40, weight: 14}
+- {id: TR03-L12, container: AVBU8470104, from: lane L1 x 433.3, to: flatcar TR03W07 slot B, size_ft: 40, weight: 8.6, release: 17818.6, truck: TRK00068}
+- {id: TR03-U14, container: TWOU4258398, from: flatcar TR03W08 slot A, to: lane L1 x 453.1, size_ft: 40, weight: 26.7, release: 11457.1, truck: TRK00069}
+- {id: TR03-L13, container: YNVU6807979, from: block B1 bay 56 row 1 tier 2, to: flatcar TR03W08 slot A, size_ft: 40, weight: 15.8}
+- {id: TR03-U15, container: VRCU2852632, from: flatcar TR03W08 slot B, to: lane L1 x 454.8, size_ft: 40, weight: 13.6, release: 22507.1, truck: TRK00070}
+- {id: TR03-L14, container: CCBU1652399, from: lane L1 x 464, to: flatcar TR03W08 slot B, size_ft: 40, weight: 10.6, release: 18262.2, truck: TRK00071}
+- {id: TR03-U16, container: JOKU3075083, from: flatcar TR03W09 slot A, to: block B1 bay 60 row 3 tier 3, size_ft: 40, weight: 21.3}
+- {id: TR03-L15, container: YRUU9133841, from: block B1 bay 60 row 1 tier 3, to: flatcar TR03W09 slot A, size_ft: 40, weight: 10.5}
+- {id: TR03-U17, container: UJLU8498620, from: flatcar TR03W09 slot B, to: block B1 bay 62 row 3 tier 1, size_ft: 40, weight: 8}
+- {id: TR03-L16, container: NYCU9742772, from: lane L1 x 473, to: flatcar TR03W09 slot B, size_ft: 40, weight: 7.3, release: 21358.2, truck: TRK00072}
+- {id: TR03-U18, container: AFRU9699284, from: flatcar TR03W10 slot A, to: block B1 bay 64 row 2 tier 2, size_ft: 40, weight: 25.5}
+- {id: TR03-L17, container: YOUU1189996, from: block B1 bay 64 row 3 tier 3, to: flatcar TR03W10 slot A, size_ft: 40, weight: 23.4}
+- {id: TR03-U19, container: JZOU2006134, from: flatcar TR03W10 slot B, to: lane L1 x 507.5, size_ft: 40, weight: 21.8, release: 9505, truck: TRK00073}
+- {id: TR03-L18, container: AXBU6463360, from: block B1 bay 66 row 3 tier 2, to: flatcar TR03W10 slot B, size_ft: 40, weight: 13.7}
+- {id: TR03-U20, container: RHSU1141544, from: flatcar TR03W11 slot A, to: block B1 bay 68 row 2 tier 3, size_ft: 40, weight: 28.1}
+- {id: TR03-L19, container: IKVU0935760, from: block B1 bay 68 row 2 tier 2, to: flatcar TR03W11 slot A, size_ft: 40, weight: 29.3}
+- {id: TR03-U21, container: AMBU1738957, from: flatcar TR03W11 slot B, to: block B1 bay 71 row 3 tier 1, size_ft: 40, weight: 29.6}
+- {id: TR03-L20, container: RVGU2403232, from: lane L1 x 531.1, to: flatcar TR03W11 slot B, size_ft: 40, weight: 21.9, release: 14248.6, truck: TRK00074}
+- {id: TR03-U22, container: UBHU1785539, from: flatcar TR03W12 slot A, to: lane L1 x 547.9, size_ft: 40, weight: 28, release: 21108.3, truck: TRK00075}
+- {id: TR03-L21, container: ZLCU9286635, from: lane L1 x 546, to: flatcar TR03W12 slot A, size_ft: 40, weight: 26.1, release: 15932.2, truck: TRK00076}
+- {id: TR03-U23, container: JPAU0295978, from: flatcar TR03W12 slot B, to: lane L1 x 562.2, size_ft: 40, weight: 21.7, release: 12209, truck: TRK00077}
+- {id: TR03-L22, container: GTXU5130191, from: block B1 bay 75 row 3 tier 3, to: flatcar TR03W12 slot B, size_ft: 40, weight: 11.5}
+- {id: TR03-U24, container: AUWU9062356, from: flatcar TR03W13 slot A, to: lane L1 x 581.7, size_ft: 40, weight: 11.3, release: 21072.2, truck: TRK00078}
+- {id: TR03-L23, container: PILU3929371, from: block B1 bay 77 row 2 tier 2, to: flatcar TR03W13 slot A, size_ft: 40, weight: 28.2}
+- {id: TR03-U25, container: EKJU2623171, from: flatcar TR03W13 slot B, to: block B1 bay 79 row 2 tier 1, size_ft: 40, weight: 12.7}
+- {id: TR03-L24, container: IIWU3661879, from: block B1 bay 79 row 2 tier 2, to: flatcar TR03W13 slot B, size_ft: 40, weight: 29.4}
+- {id: TR03-U26, container: MRUU5115174, from: flatcar TR03W14 slot A, to: lane L1 x 592.5, size_ft: 40, weight: 10, release: 12023.3, truck: TRK00079}
+- {id: TR03-L25, container: KSHU1977405, from: block B1 bay 83 row 1 tier 3, to: flatcar TR03W14 slot B, size_ft: 40, weight: 20.4}
+- {id: TR03-U27, container: LATU9793647, from: flatcar TR03W15 slot A, to: block B1 bay 85 row 2 tier 2, size_ft: 40, weight: 27.4}
+- {id: TR03-L26, container: GZKU8452218, from: block B1 bay 85 row 2 tier 3, to: flatcar TR03W15 slot A, size_ft: 40, weight: 6.2}
+- {id: TR03-U28, container: MUCU2985812, from: flatcar TR03W15 slot B, to: block B1 bay 87 row 3 tier 2, size_ft: 40, weight: 17.4}
+- {id: TR03-L27, container: WCPU0335552, from: block B1 bay 87 row 1 tier 1, to: flatcar TR03W15 slot B, size_ft: 40, weight: 26.1}
+- {id: TR03-U29, container: HOLU3632722, from: flatcar TR03W16 slot A, to: block B1 bay 89 row 3 tier 1, size_ft: 40, weight: 12}
+- {id: TR03-L28, container: GCCU8600405, from: block B1 bay 89 row 1 tier 1, to: flatcar TR03W16 slot A, size_ft: 40, weight: 19.6}
+- {id: TR03-U30, container: DGJU2286510, from: flatcar TR03W16 slot B, to: lane L1 x 668.9, size_ft: 40, weight: 9.6, release: 11170.9, truck: TRK00080}
+- {id: TR03-L29, container: AFOU9084952, from: lane L1 x 680.2, to: flatcar TR03W16 slot B, size_ft: 40, weight: 8.9, release: 21377, truck: TRK00081}
+- {id: TR03-U31, container: ILOU2486366, from: flatcar TR03W17 slot A, to: block B1 bay 93 row 1 tier 3, size_ft: 40, weight: 16.8}
+- {id: TR03-L30, container: YEAU8860008, from: block B1 bay 93 row 1 tier 2, to: flatcar TR03W17 slot A, size_ft: 40, weight: 11.9}
+- {id: TR03-L31, container: MOXU0439454, from: lane L1 x 695.5, to: flatcar TR03W17 slot B, size_ft: 40, weight: 27.3, release: 9496.5, truck: TRK00082}
+- {id: TR03-U32, container: ZBPU9702156, from: flatcar TR03W18 slot A, to: block B1 bay 97 row 3 tier 1, size_ft: 40, weight: 13.7}
+- {id: TR03-L32, container: FNTU0246972, from: block B1 bay 97 row 2 tier 3, to: flatcar TR03W18 slot A, size_ft: 40, weight: 12.6}
+- {id: TR03-U33, container: PNFU0294754, from: flatcar TR03W18 slot B, to: lane L1 x 705.9, size_ft: 40, weight: 6.2, release: 15224.3, truck: TRK00083}
+- {id: TR03-U34, container: RMIU0598468, from: flatcar TR03W19 slot A, to: block B1 bay 101 row 2 tier 2, size_ft: 40, weight: 8}
+- {id: TR03-L33, container: CLBU5597829, from: block B1 bay 101 row 3 tier 3, to: flatcar TR03W19 slot A, size_ft: 40, weight: 10.1}
+- {id: TR03-U35, container: FCMU0031820, from: flatcar TR03W19 slot B, to: block B1 bay 103 row 1 tier 1, size_ft: 40, weight: 17.4}
+- {id: TR03-L34, container: UJOU0091520, from: block B1 bay 103 row 1 tier 3, to: flatcar TR03W19 slot B, size_ft: 40, weight: 20.7}
+- {id: TR03-U36, container: OKXU4138593, from: flatcar TR03W20 slot A, to: block B1 bay 105 row 2 tier 3, size_ft: 40, weight: 12.5}
+- {id: TR03-L35, container: YNHU1413854, from: block B1 bay 105 row 3 tier 1, to: flatcar TR03W20 slot A, size_ft: 40, weight: 17.8}
+- {id: TR03-U37, container: RVWU6221792, from: flatcar TR03W20 slot B, to: block B1 bay 107 row 3 tier 2, size_ft: 40, weight: 24.7}
+- {id: TR03-L36, container: KKIU8723991, from: lane L1 x 769, to: flatcar TR03W20 slot B, size_ft: 40, weight: 27.5, release: 22129.8, truck: TRK00084}
+- {id: TR05-U01, container: VUOU1689064, from: flatcar TR05W01 slot A, to: lane L1 x 109.8, size_ft: 40, weight: 21.6, release: 60843.9, truck: TRK00085}
+- {id: TR05-L01, container: HHMU3453079, from: block B1 bay 5 row 2 tier 1, to: flatcar TR05W01 slot A, size_ft: 40, weight: 12.7}
+- {id: TR05-U02, container: JYZU3791822, from: flatcar TR05W02 slot A, to: lane L1 x 134.6, size_ft: 40, weight: 8.6, release: 60098.8, truck: TRK00086}
+- {id: TR05-U03, container: VRGU9353870, from: flatcar TR05W02 slot B, to: block B1 bay 11 row 3 tier 2, size_ft: 40, weight: 12.7}
+- {id: TR05-L02, container: ARFU5898510, from: block B1 bay 11 row 1 tier 3, to: flatcar TR05W02 slot B, size_ft: 40, weight: 14.7}
+- {id: TR05-L03, container: TLMU0274570, from: lane L1 x 163, to: flatcar TR05W03 slot A, size_ft: 40, weight: 22.5, release: 60689.2, truck: TRK00087}
+- {id: TR05-U04, container: AUUU5149514, from: flatcar TR05W03 slot B, to: block B1 bay 15 row 1 tier 2, size_ft: 40, weight: 25.5}
+- {id: TR05-L04, container: JJOU5000221, from: block B1 bay 17 row 2 tier 3, to: flatcar TR05W04 slot A, size_ft: 40, weight: 8.7}
+- {id: TR05-U05, container: ESJU2767283, from: flatcar TR05W04 slot B, to: lane L1 x 202.8, size_ft: 40, weight: 13.8, release: 59554.1, truck: TRK00088}
+- {id: TR05-L05, container: NESU5709551, from: lane L1 x 204.6, to: flatcar TR05W04 slot B, size_ft: 40, weight: 11.7, release: 59952.6, truck: TRK00089}
+- {id: TR05-U06, container: ZCTU0820699, from: flatcar TR05W05 slot A, to: lane L1 x 212.5, size_ft: 40, weight: 19.4, release: 55039.7, truck: TRK00090}
+- {id: TR05-L06, container: JCGU4289497, from: block B1 bay 21 row 2 tier 1, to: flatcar TR05W05 slot A, size_ft: 40, weight: 6.1}
+- {id: TR05-U07, container: YLCU5400924, from: flatcar TR05W05 slot B, to: lane L1 x 232, size_ft: 40, weight: 21, release: 54393.4, truck: TRK00091}
+- {id: TR05-L07, container: HCKU4920784, from: block B1 bay 23 row 3 tier 2, to: flatcar TR05W05 slot B, size_ft: 40, weight: 7.9}
+- {id: TR05-U08, container: WGRU3228521, from: flatcar TR05W06 slot A, to: block B1 bay 25 row 3 tier 3, size_ft: 40, weight: 15.7}
+- {id: TR05-L08, container: IKRU1676059, from: lane L1 x 234, to: flatcar TR05W06 slot A, size_ft: 40, weight: 7.1, release: 49946.4, truck: TRK00092}
+- {id: TR05-U09, container: VWMU0946198, from: flatcar TR05W06 slot B, to: block B1 bay 27 row 1 tier 2, size_ft: 40, weight: 6.2}
+- {id: TR05-L09, container: EFEU3565343, from: block B1 bay 27 row 3 tier 2, to: flatcar TR05W06 slot B, size_ft: 40, weight: 17.8}
+- {id: TR05-U10, container: YWPU5780984, from: flatcar TR05W07 slot A, to: lane L1 x 272.5, size_ft: 40, weight: 16.4, release: 53599, truck: TRK00093}
+- {id: TR05-U11, container: NAHU4500558, from: flatcar TR05W07 slot B, to: lane L1 x 283.9, size_ft: 40, weight: 23.8, release: 53290.9, truck: TRK00094}
+- {id: TR05-L10, container: EFWU1909083, from: lane L1 x 289.5, to: flatcar TR05W07 slot B, size_ft: 40, weight: 15.1, release: 62183.1, truck: TRK00095}
+- {id: TR05-U12, container: JNJU2727150, from: flatcar TR05W08 slot A, to: block B1 bay 33 row 1 tier 1, size_ft: 40, weight: 26}
+- {id: TR05-L11, container: NDCU0250793, from: block B1 bay 33 row 3 tier 1, to: flatcar TR05W08 slot A, size_ft: 40, weight: 9.2}
+- {id: TR05-U13, container: WFMU5302321, from: flatcar TR05W08 slot B, to: lane L1 x 299.8, size_ft: 40, weight: 21.2, release: 54582.7, truck: TRK00096}
+- {id: TR05-L12, container: VXGU5766008, from: lane L1 x 302.8, to: flatcar TR05W08 slot B, size_ft: 40, weight: 13.3, release: 53358.2, truck: TRK00097}
+- {id: TR05-U14, container: AVCU1919489, from: flatcar TR05W09 slot A, to: lane L1 x 320.3, size_ft: 40, weight: 19.9, release: 53694.3, truck: TRK00098}
+- {id: TR05-L13, container: EDZU0479807, from: lane L1 x 327.5, to: flatcar TR05W09 slot A, size_ft: 40, weight: 26.1, release: 60612.8, truck: TRK00099}
+- {id: TR05-U15, container: TLCU4335889, from: flatcar TR05W09 slot B, to: block B1 bay 39 row 3 tier 1, size_ft: 40, weight: 28.6}
+- {id: TR05-L14, container: CEZU5406060, from: block B1 bay 39 row 3 tier 3, to: flatcar TR05W09 slot B, size_ft: 40, weight: 11.2}
+- {id: TR05-L15, container: THGU2204975, from: block B1 bay 41 row 1 tier 1, to: flatcar TR05W10 slot A, size_ft: 40, weight: 17.1}
+- {id: TR05-U16, container: DRWU8468845, from: flatcar TR05W10 slot B, to: block B1 bay 43 row 2 tier 3, size_ft: 40, weight: 25.8}
+- {id: TR05-L16, container: TMRU3841560, from: lane L1 x 360.7, to: flatcar TR05W10 slot B, size_ft: 40, weight: 15.3, release: 58690.5, truck: TRK00100}
+- {id: TR05-U17, container: KRIU4467939, from: flatcar TR05W11 slot A, to: block B1 bay 45 row 1 tier 2, size_ft: 40, weight: 8.9}
+- {id: TR05-L17, container: SHOU4590897, from: block B1 bay 45 row 3 tier 1, to: flatcar TR05W11 slot A, size_ft: 40, weight: 7.4}
+- {id: TR05-U18, container: OONU3554936, from: flatcar TR05W11 slot B, to: block B1 bay 47 row 1 tier 3, size_ft: 40, weight: 8.5}
+- {id: TR05-L18, container: ARDU1019690, from: lane L1 x 384.5, to: flatcar TR05W11 slot B, size_ft: 40, weight: 23.4, release: 51263.5, truck: TRK00101}
+- {id: TR05-U19, container: AVIU2432985, from: flatcar TR05W12 slot A, to: block B1 bay 49 row 1 tier 1, size_ft: 40, weight: 8.4}
+- {id: TR05-L19, container: YJOU1866536, from: block B1 bay 49 row 2 tier 2, to: flatcar TR05W12 slot A, size_ft: 40, weight: 27.8}
+- {id: TR05-U20, container: BJEU5788956, from: flatcar TR05W12 slot B, to: block B1 bay 52 row 3 tier 1, size_ft: 40, weight: 19}
+- {id: TR05-L20, container: LNOU5661163, from: block B1 bay 52 row 1 tier 3, to: flatcar TR05W12 slot B, size_ft: 40, weight: 19.7}
+- {id: TR05-U21, container: DZTU0013293, from: flatcar TR05W13 slot A, to: block B1 bay 54 row 1 tier 3, size_ft: 40, weight: 12.7}
+- {id: TR05-L21, container: YUZU3866073, from: lane L1 x 422.6, to: flatcar TR05W13 slot A, size_ft: 40, weight: 24.8, release: 53758.2, truck: TRK00102}
+- {id: TR05-U22, container: RBUU9179061, from: flatcar TR05W13 slot B, to: block B1 bay 56 row 2 tier 3, size_ft: 40, weight: 13.7}
+- {id: TR05-L22, container: XTJU6206802, from: block B1 bay 56 row 1 tier 3, to: flatcar TR05W13 slot B, size_ft: 40, weight: 7.9}
+- {id: TR05-U23, container: IPEU8839759, from: flatcar TR05W14 slot A, to: lane L1 x 458.6, size_ft: 40, weight: 13.5, release: 56110.8, truck: TRK00103}
+- {id: TR05-U24, container: WKWU9145871, from: flatcar TR05W14 slot B, to: block B1 bay 60 row 3 tier 1, size_ft: 40, weight: 9.3}
+- {id: TR05-L23, container: XTKU2446640, from: lane L1 x 460.4, to: flatcar TR05W14 slot B, size_ft: 40, weight: 29.6, release: 59456.8, truck: TRK00104}
+- {id: TR05-U25, container: ZWHU4255827, from: flatcar TR05W15 slot A, to: lane L1 x 474.9, size_ft: 40, weight: 18.3, release: 50429.9, truck: TRK00105}
+- {id: TR05-L24, container: KIZU1656935, from: lane L1 x 469.7, to: flatcar TR05W15 slot A, size_ft: 40, weight: 18.8, release: 53363.4, truck: TRK00106}
+- {id: TR05-U26, container: MGGU8823342, from: flatcar TR05W15 slot B, to: lane L1 x 501.5, size_ft: 40, weight: 15, release: 52082.2, truck: TRK00107}
+- {id: TR05-L25, container: YPMU1282486, from: block B1 bay 64 row 3 tier 2, to: flatcar TR05W15 slot B, size_ft: 40, weight: 21.6}
+- {id: TR05-U27, container: IIYU1617409, from: flatcar TR05W16 slot A, to: block B1 bay 66 row 2 tier 1, size_ft: 40, weight: 17.2}
+- {id: TR05-L26, container: LJZU5746591, from: block B1 bay 66 row 1 tier 1, to: flatcar TR05W16 slot A, size_ft: 40, weight: 9.9}
+- {id: TR05-U28, container: BTXU4971600, from: flatcar TR05W16 slot B, to: block B1 bay 68 row 1 tier 1, size_ft: 40, weight: 10.8}
+- {id: TR05-L27, container: JJCU7888515, from: block B1 bay 68 row 1 tier 3, to: flatcar TR05W16 slot B, size_ft: 40, weight: 27.3}
+- {id: TR05-U29, container: PMUU0163745, from: flatcar TR05W17 slot A, to: block B1 bay 70 row 1 tier 3, size_ft: 40, weight: 23.9}
+- {id: TR05-U30, container: GOXU9903349, from: flatcar TR05W17 slot B, to: block B1 bay 72 row 1 tier 1, size_ft: 40, weight: 18.7}
+- {id: TR05-L28, container: ILDU6591202, from: lane L1 x 543.4, to: flatcar TR05W17 slot B, size_ft: 40, weight: 9.1, release: 60777.6, truck: TRK00108}
+- {id: TR05-U31, container: RMWU7503539, from: flatcar TR05W18 slot A, to: lane L1 x 557, size_ft: 40, weight: 24.7, release: 49505.5, truck: TRK00109}
+- {id: TR05-L29, container: MKEU2298508, from: block B1 bay 74 row 1 tier 2, to: flatcar TR05W18 slot A, size_ft: 40, weight: 17.6}
+- {id: TR05-U32, container: YHSU3932611, from: flatcar TR05W18 slot B, to: block B1 bay 76 row 1 tier 3, size_ft: 40, weight: 26.4}
+- {id: TR05-U33, container: BVRU4089784, from: flatcar TR05W19 slot A, to: lane L1 x 579.9, size_ft: 40, weight: 21.1, release: 56333.3, truck: TRK00110}
+- {id: TR05-U34, container: HPMU1782292, from: flatcar TR05W19 slot B, to: lane L1 x 588.8, size_ft: 40, weight: 19.5, release: 53187.4, truck: TRK00111}
+- {id: TR05-L30, container: CTOU1931648, from: lane L1 x 593.7, to: flatcar TR05W19 slot B, size_ft: 40, weight: 16.7, release: 55822.2, truck: TRK00112}
+- {id: TR05-U35, container: ZNCU4406174, from: flatcar TR05W20 slot A, to: block B1 bay 82 row 2 tier 2, size_ft: 40, weight: 22.9}
+- {id: TR05-L31, container: VNVU0517766, from: lane L1 x 602.3, to: flatcar TR05W20 slot A, size_ft: 40, weight: 27.9, release: 49573.5, truck: TRK00113}
+- {id: TR05-U36, container: SVLU8538694, from: flatcar TR05W20 slot B, to: lane L1 x 619.7, size_ft: 40, weight: 8.3, release: 54682.2, truck: TRK00114}
+- {id: TR05-L32, container: ASJU4693399, from: lane L1 x 611.7, to: flatcar TR05W20 slot B, size_ft: 40, weight: 29.5, release: 58415.9, truck: TRK00115}
+- {id: TR08-U01, container: ERZU6666011, from: flatcar TR08W01 slot A, to: lane L1 x 88, size_ft: 40, weight: 13.1, release: 56904.7, truck: TRK00116}
+- {id: TR08-L01, container: XAYU8173155, from: block B1 bay 2 row 1 tier 1, to: flatcar TR08W01 slot A, size_ft: 40, weight: 16}
+- {id: TR08-U02, container: JFWU4777762, from: flatcar TR08W01 slot B, to: lane L1 x 101.4, size_ft: 40, weight: 28.4, release: 59343.4, truck: TRK00117}
+- {id: TR08-U03, container: ELKU2077245, from: flatcar TR08W02 slot A, to: lane L1 x 124.6, size_ft: 40, weight: 21.7, release: 54790.1, truck: TRK00118}
+- {id: TR08-L02, container: THYU1715708, from: block B1 bay 6 row 3 tier 3, to: flatcar TR08W02 slot A, size_ft: 40, weight: 8.1}
+- {id: TR08-U04, container: RJHU5504218, from: flatcar TR08W02 slot B, to: lane L1 x 130.6, size_ft: 40, weight: 25.4, release: 55205.9, truck: TRK00119}
+- {id: TR08-L03, container: WSJU5986618, from: lane L1 x 133.6, to: flatcar TR08W02 slot B, size_ft: 40, weight: 21.4, release: 59034.3, truck: TRK00120}
+- {id: TR08-U05, container: ROGU4873467, from: flatcar TR08W03 slot A, to: block B1 bay 10 row 3 tier 2, size_ft: 40, weight: 29.9}
+- {id: TR08-L04, container: ESPU4630756, from: lane L1 x 144.2, to: flatcar TR08W03 slot A, size_ft: 40, weight: 19.4, release: 54643.2, truck: TRK00121}
+- {id: TR08-U06, container: HBIU9924864, from: flatcar TR08W03 slot B, to: lane L1 x 151.5, size_ft: 40, weight: 13.4, release: 55695.8, truck: TRK00122}
+- {id: TR08-L05, container: JPAU8888493, from: lane L1 x 159.3, to: flatcar TR08W03 slot B, size_ft: 40, weight: 16.2, release: 57510.8, truck: TRK00123}
+- {id: TR08-U07, container: BTFU1230071, from: flatcar TR08W04 slot A, to: block B1 bay 15 row 2 tier 1, size_ft: 40, weight: 20.3}
+- {id: TR08-L06, container: JASU7366016, from: block B1 bay 15 row 3 tier 3, to: flatcar TR08W04 slot A, size_ft: 40, weight: 17.2}
+- {id: TR08-U08, container: DMDU7039747, from: flatcar TR08W04 slot B, to: lane L1 x 180.9, size_ft: 40, weight: 21.4, release: 54116.1, truck: TRK00124}
+- {id: TR08-L07, container: HPSU2222372, from: block B1 bay 17 row 3 tier 1, to: flatcar TR08W04 slot B, size_ft: 40, weight: 10.6}
+- {id: TR08-U09, container: IWEU2483726, from: flatcar TR08W05 slot A, to: block B1 bay 19 row 1 tier 3, size_ft: 40, weight: 14.9}
+- {id: TR08-L08, container: CAFU8448286, from: block B1 bay 19 row 3 tier 2, to: flatcar TR08W05 slot A, size_ft: 40, weight: 12.3}
+- {id: TR08-U10, container: EPRU1007002, from: flatcar TR08W05 slot B, to: block B1 bay 21 row 3 tier 3, size_ft: 40, weight: 13.4}
+- {id: TR08-L09, container: JZHU5908292, from: block B1 bay 21 row 1 tier 1, to: flatcar TR08W05 slot B, size_ft: 40, weight: 24.5}
+- {id: TR08-U11, container: TWKU3551747, from: flatcar TR08W06 slot A, to: block B1 bay 23 row 2 tier 2, size_ft: 40, weight: 13.1}
+- {id: TR08-L10, container: YJMU5733213, from: lane L1 x 214.7, to: flatcar TR08W06 slot A, size_ft: 40, weight: 20.6, release: 59405.8, truck: TRK00125}
+- {id: TR08-U12, container: AVVU1355693, from: flatcar TR08W06 slot B, to: block B1 bay 25 row 2 tier 1, size_ft: 40, weight: 14.7}
+- {id: TR08-L11, container: RHPU3350335, from: block B1 bay 25 row 1 tier 2, to: flatcar TR08W06 slot B, size_ft: 40, weight: 16.7}
+- {id: TR08-U13, container: OVYU3631586, from: flatcar TR08W07 slot A, to: block B1 bay 27 row 2 tier 2, size_ft: 40, weight: 7.6}
+- {id: TR08-L12, container: RFAU6135150, from: block B1 bay 27 row 2 tier 3, to: flatcar TR08W07 slot A, size_ft: 40, weight: 13.3}
+- {id: TR08-U14, container: BBTU7858058, from: flatcar TR08W07 slot B, to: lane L1 x 260.3, size_ft: 40, weight: 10.8, release: 54790, truck: TRK00126}
+- {id: TR08-U15, container: FPZU8024333, from: flatcar TR08W08 slot A, to: lane L1 x 269.5, size_ft: 40, weight: 19.9, release: 54749.4, truck: TRK00127}
+- {id: TR08-U16, container: DECU2115796, from: flatcar TR08W08 slot B, to: lane L1 x 290.2, size_ft: 40, weight: 13.6, release: 55862.2, truck: TRK00128}
+- {id: TR08-L13, container: CKTU9056975, from: lane L1 x 294.3, to: flatcar TR08W08 slot B, size_ft: 40, weight: 9.3, release: 59381.8, truck: TRK00129}
+- {id: TR08-U17, container: ZPWU9189842, from: flatcar TR08W09 slot A, to: lane L1 x 304.5, size_ft: 40, weight: 27.6, release: 56818.4, truck: TRK00130}
+- {id: TR08-L14, container: ZYYU8591425, from: block B1 bay 35 row 3 tier 2, to: flatcar TR08W09 slot A, size_ft: 40, weight: 15.4}
+- {id: TR08-L15, container: YICU9758376, from: block B1 bay 37 row 2 tier 2, to: flatcar TR08W09 slot B, size_ft: 40, weight: 6.4}
+- {id: TR08-L16, container: JZXU4589821, from: lane L1 x 326.5, to: flatcar TR08W10 slot A, size_ft: 40, weight: 24.7, release: 54648.9, truck: TRK00131}
+- {id: TR08-U18, container: DZDU8355979, from: flatcar TR08W10 slot B, to: block B1 bay 41 row 3 tier 3, size_ft: 40, weight: 27.3}
+- {id: TR08-L17, container: VHIU6677234, from: block B1 bay 41 row 2 tier 1, to: flatcar TR08W10 slot B, size_ft: 40, weight: 7.6}
+- {id: TR08-U19, container: CJIU7712348, from: flatcar TR08W11 slot A, to: block B1 bay 43 row 1 tier 2, size_ft: 40, weight: 13.2}
+- {id: TR08-U20, container: DCPU8737551, from: flatcar TR08W11 slot B, to: block B1 bay 45 row 2 tier 2, size_ft: 40, weight: 9.9}
+- {id: TR08-L18, container: DYVU2415362, from: block B1 bay 45 row 1 tier 3, to: flatcar TR08W11 slot B, size_ft: 40, weight: 9.5}
+- {id: TR08-L19, container: EXCU2978571, from: block B1 bay 47 row 2 tier 3, to: flatcar TR08W12 slot A, size_ft: 40, weight: 23.1}
+- {id: TR08-U21, container: AGMU5350441, from: flatcar TR08W12 slot B, to: lane L1 x 396.8, size_ft: 40, weight: 16.8, release: 57143.8, truck: TRK00132}
+- {id: TR08-L20, container: MSUU6431588, from: block B1 bay 49 row 2 tier 3, to: flatcar TR08W12 slot B, size_ft: 40, weight: 13.3}
+- {id: TR08-U22, container: PLVU6967508, from: flatcar TR08W13 slot A, to: block B1 bay 51 row 3 tier 2, size_ft: 40, weight: 25.6}
+- {id: TR08-L21, container: GXWU5235952, from: block B1 bay 51 row 1 tier 1, to: flatcar TR08W13 slot A, size_ft: 40, weight: 29.4}
+- {id: TR08-U23, container: HPLU3183724, from: flatcar TR08W13 slot B, to: block B1 bay 53 row 2 tier 1, size_ft: 40, weight: 21.9}
+- {id: TR08-L22, container: BNJU8285429, from: block B1 bay 53 row 1 tier 2, to: flatcar TR08W13 slot B, size_ft: 40, weight: 26.5}
+- {id: TR08-U24, container: VISU4088096, from: flatcar TR08W14 slot A, to: block B1 bay 55 row 1 tier 1, size_ft: 40, weight: 22.2}
+- {id: TR08-L23, container: WBKU0575182, from: lane L1 x 430, to: flatcar TR08W14 slot A, size_ft: 40, weight: 14.6, release: 56954.9, truck: TRK00133}
+- {id: TR08-U25, container: UUFU6137939, from: flatcar TR08W14 slot B, to: block B1 bay 57 row 3 tier 2, size_ft: 40, weight: 24.4}
+- {id: TR08-U26, container: GPAU6546534, from: flatcar TR08W15 slot A, to: block B1 bay 59 row 3 tier 2, size_ft: 40, weight: 25.1}
+- {id: TR08-L24, container: HXLU3136862, from: block B1 bay 59 row 2 tier 1, to: flatcar TR08W15 slot A, size_ft: 40, weight: 26.7}
+- {id: TR08-U27, container: SDOU0844402, from: flatcar TR08W15 slot B, to: lane L1 x 472.4, size_ft: 40, weight: 14.8, release: 56554.6, truck: TRK00134}
+- {id: TR08-L25, container: DPSU9064217, from: lane L1 x 476.4, to: flatcar TR08W15 slot B, size_ft: 40, weight: 9.5, release: 58896.5, truck: TRK00135}
+- {id: TR08-U28, container: WBAU3992401, from: flatcar TR08W16 slot A, to: block B1 bay 63 row 3 tier 1, size_ft: 40, weight: 8.3}
+- {id: TR08-L26, container: GCXU7337690, from: block B1 bay 63 row 3 tier 2, to: flatcar TR08W16 slot A, size_ft: 40, weight: 23.9}
+- {id: TR08-U29, container: RZAU3436461, from: flatcar TR08W16 slot B, to: block B1 bay 65 row 1 tier 1, size_ft: 40, weight: 28.7}
+- {id: TR08-L27, container: DATU1010702, from: lane L1 x 497, to: flatcar TR08W16 slot B, size_ft: 40, weight: 7.4, release: 51813.4, truck: TRK00136}
+- {id: TR08-U30, container: RHNU4337935, from: flatcar TR08W17 slot A, to: lane L1 x 518.9, size_ft: 40, weight: 24.3, release: 53173.1, truck: TRK00137}
+- {id: TR08-U31, container: SAFU2868734, from: flatcar TR08W18 slot A, to: lane L1 x 537.8, size_ft: 40, weight: 18.9, release: 51484.3, truck: TRK00138}
+- {id: TR08-L28, container: PFAU0815486, from: block B1 bay 71 row 1 tier 3, to: flatcar TR08W18 slot A, size_ft: 40, weight: 17.2}
+- {id: TR08-L29, container: CMHU6919621, from: block B1 bay 73 row 1 tier 3, to: flatcar TR08W18 slot B, size_ft: 40, weight: 14.9}
+- {id: TR08-U32, container: APWU7034186, from: flatcar TR08W19 slot A, to: lane L1 x 556, size_ft: 40, weight: 17.4, release: 53818.1, truck: TRK00139}
+- {id: TR08-L30, container: FVVU5385838, from: lane L1 x 563.4, to: flatcar TR08W19 slot A, size_ft: 40, weight: 12.7, release: 59207.7, truck: TRK00140}
+- {id: TR08-U33, container: KRMU3923464, from: flatcar TR08W19 slot B, to: block B1 bay 77 row 1 tier 1, size_ft: 40, weight: 17.2}
+- {id: TR08-L31, container: DFNU7957831, from: block B1 bay 77 row 3 tier 3, to: flatcar TR08W19 slot B, size_ft: 40, weight: 28.7}
+- {id: TR08-U34, container: RAEU4225528, from: flatcar TR08W20 slot A, to: block B1 bay 79 row 1 tier 2, size_ft: 40, weight: 22.6}
+- {id: TR08-L32, container: MCBU4359997, from: lane L1 x 599.8, to: flatcar TR08W20 slot A, size_ft: 40, weight: 24.3, release: 59000.1, truck: TRK00141}
+- {id: TR08-U35, container: EIZU4393810, from: flatcar TR08W20 slot B, to: lane L1 x 601, size_ft: 40, weight: 10.5, release: 59354.9, truck: TRK00142}
+- {id: TR08-L33, container: JGAU1728496, from: block B1 bay 82 row 1 tier 2, to: flatcar TR08W20 slot B, size_ft: 40, weight: 19.2}
+- {id: TR06-U01, container: IOVU4361351, from: flatcar TR06W01 slot A, to: lane L1 x 87, size_ft: 40, weight: 26.9, release: 54947.8, truck: TRK00143}
+- {id: TR06-L01, container: ZXTU7222134, from: block B1 bay 2 row 3 tier 1, to: flatcar TR06W01 slot A, size_ft: 40, weight: 6.2}
+- {id: TR06-U02, container: WLNU7867968, from: flatcar TR06W01 slot B, to: block B1 bay 4 row 2 tier 3, size_ft: 40, weight: 19.5}
+- {id: TR06-L02, container: WIAU6355916, from: lane L1 x 103.1, to: flatcar TR06W01 slot B, size_ft: 40, weight: 29.9, release: 55734.3, truck: TRK00144}
+- {id: TR06-U03, container: HTVU6702224, from: flatcar TR06W02 slot A, to: block B1 bay 6 row 2 tier 2, size_ft: 40, weight: 12.7}
+- {id: TR06-U04, container: GUKU8119756, from: flatcar TR06W02 slot B, to: lane L1 x 130.3, size_ft: 40, weight: 23.1, release: 56724.8, truck: TRK00145}
+- {id: TR06-L03, container: XUWU2103485, from: block B1 bay 8 row 2 tier 1, to: flatcar TR06W02 slot B, size_ft: 40, weight: 28.2}
+- {id: TR06-U05, container: LGVU7889847, from: flatcar TR06W03 slot A, to: block B1 bay 10 row 1 tier 3, size_ft: 40, weight: 27.2}
+- {id: TR06-L04, container: SNLU1519861, from: lane L1 x 149, to: flatcar TR06W03 slot A, size_ft: 40, weight: 7.6, release: 53160.7, truck: TRK00146}
+- {id: TR06-U06, container: IGTU4396042, from: flatcar TR06W03 slot B, to: block B1 bay 12 row 1 tier 2, size_ft: 40, weight: 9.9}
+- {id: TR06-L05, container: AGSU6936933, from: block B1 bay 12 row 2 tier 2, to: flatcar TR06W03 slot B, size_ft: 40, weight: 14.4}
+- {id: TR06-L06, container: WWLU4467268, from: block B1 bay 14 row 1 tier 1, to: flatcar TR06W04 slot A, size_ft: 40, weight: 20}
+- {id: TR06-U07, container: ACSU6716771, from: flatcar TR06W04 slot B, to: block B1 bay 16 row 2 tier 3, size_ft: 40, weight: 20.8}
+- {id: TR06-L07, container: PFJU9543675, from: block B1 bay 16 row 3 tier 2, to: flatcar TR06W04 slot B, size_ft: 40, weight: 24.7}
+- {id: TR06-U08, container: MOHU2828654, from: flatcar TR06W05 slot A, to: lane L1 x 197.9, size_ft: 40, weight: 25.7, release: 56360.4, truck: TRK00147}
+- {id: TR06-L08, container: TIFU1478251, from: block B1 bay 18 row 1 tier 2, to: flatcar TR06W05 slot A, size_ft: 40, weight: 9.4}
+- {id: TR06-L09, container: AFRU3380696, from: lane L1 x 207.8, to: flatcar TR06W05 slot B, size_ft: 40, weight: 6, release: 53872.2, truck: TRK00148}
+- {id: TR06-U09, container: NNVU3041220, from: flatcar TR06W06 slot A, to: lane L1 x 230.5, size_ft: 40, weight: 7.6, release: 53851.3, truck: TRK00149}
+- {id: TR06-L10, container: SDBU6741444, from: lane L1 x 232, to: flatcar TR06W06 slot A, size_ft: 40, weight: 27.3, release: 55625.6, truck: TRK00150}
+- {id: TR06-U10, container: NOXU6927308, from: flatcar TR06W06 slot B, to: block B1 bay 24 row 2 tier 3, size_ft: 40, weight: 20.7}
+- {id: TR06-U11, container: GPVU8990551, from: flatcar TR06W07 slot A, to: block B1 bay 26 row 2 tier 1, size_ft: 40, weight: 23.8}
+- {id: TR06-L11, container: REMU3133974, from: lane L1 x 254.5, to: flatcar TR06W07 slot A, size_ft: 40, weight: 22.7, release: 52578.6, truck: TRK00151}
+- {id: TR06-U12, container: AVOU0440382, from: flatcar TR06W07 slot B, to: lane L1 x 264.3, size_ft: 40, weight: 25.6, release: 53146, truck: TRK00152}
+- {id: TR06-L12, container: WTJU0211782, from: block B1 bay 28 row 3 tier 2, to: flatcar TR06W07 slot B, size_ft: 40, weight: 22.9}
+- {id: TR06-U13, container: OKYU5399447, from: flatcar TR06W08 slot A, to: block B1 bay 31 row 3 tier 1, size_ft: 40, weight: 9.3}
+- {id: TR06-L13, container: WTCU7115041, from: block B1 bay 31 row 3 tier 3, to: flatcar TR06W08 slot A, size_ft: 40, weight: 12.8}
+- {id: TR06-U14, container: VFKU3323240, from: flatcar TR06W08 slot B, to: block B1 bay 33 row 2 tier 3, size_ft: 40, weight: 6.5}
+- {id: TR06-L14, container: CGXU5017203, from: block B1 bay 33 row 2 tier 1, to: flatcar TR06W08 slot B, size_ft: 40, weight: 14.2}
+- {id: TR06-U15, container: EEPU7790881, from: flatcar TR06W09 slot A, to: block B1 bay 35 row 2 tier 2, size_ft: 40, weight: 12.8}
+- {id: TR06-L15, container: UGWU9762491, from: block B1 bay 35 row 1 tier 3, to: flatcar TR06W09 slot A, size_ft: 40, weight: 13.6}
+- {id: TR06-U16, container: BRHU2839627, from: flatcar TR06W09 slot B, to: lane L1 x 312.3, size_ft: 40, weight: 12.5, release: 53947.5, truck: TRK00153}
+- {id: TR06-L16, container: IVTU6664365, from: block B1 bay 37 row 1 tier 3, to: flatcar TR06W09 slot B, size_ft: 40, weight: 20.1}
+- {id: TR06-U17, container: EFEU6499072, from: flatcar TR06W10 slot A, to: lane L1 x 329.2, size_ft: 40, weight: 19.3, release: 54630.9, truck: TRK00154}
+- {id: TR06-L17, container: JJYU4494271, from: lane L1 x 330.3, to: flatcar TR06W10 slot A, size_ft: 40, weight: 24.6, release: 55288.5, truck: TRK00155}
+- {id: TR06-L18, container: OFIU9154464, from: block B1 bay 41 row 1 tier 2, to: flatcar TR06W10 slot B, size_ft: 40, weight: 15.8}
+- {id: TR06-L19, container: CHIU1349909, from: block B1 bay 43 row 2 tier 1, to: flatcar TR06W11 slot A, size_ft: 40, weight: 27.9}
+- {id: TR06-L20, container: KHHU2497223, from: block B1 bay 45 row 2 tier 3, to: flatcar TR06W11 slot B, size_ft: 40, weight: 25.1}
+- {id: TR06-L21, container: TXNU1033527, from: block B1 bay 47 row 1 tier 2, to: flatcar TR06W12 slot A, size_ft: 40, weight: 24.4}
+- {id: TR06-U18, container: EMLU2020853, from: flatcar TR06W12 slot B, to: block B1 bay 49 row 3 tier 1, size_ft: 40, weight: 22.9}
+- {id: TR06-L22, container: AHMU1387291, from: block B1 bay 49 row 3 tier 2, to: flatcar TR06W12 slot B, size_ft: 40, weight: 29.7}
+- {id: TR06-U19, container: KUWU3540549, from: flatcar TR06W13 slot A, to: block B1 bay 51 row 3 tier 3, size_ft: 40, weight: 14.3}
+- {id: TR06-L23, container: SLNU5583391, from: block B1 bay 51 row 3 tier 1, to: flatcar TR06W13 slot A, size_ft: 40, weight: 25.1}
+- {id: TR06-U20, container: RBIU8376770, from: flatcar TR06W13 slot B, to: block B1 bay 53 row 3 tier 1, size_ft: 40, weight: 17.2}
+- {id: TR06-L24, container: NAVU8232149, from: lane L1 x 421.6, to: flatcar TR06W13 slot B, size_ft: 40, weight: 29.3, release: 56284.5, truck: TRK00156}
+- {id: TR06-U21, container: YBJU6961984, from: flatcar TR06W14 slot A, to: block B1 bay 55 row 1 tier 2, size_ft: 40, weight: 21.6}
+- {id: TR06-L25, container: XKYU4331355, from: block B1 bay 55 row 2 tier 2, to: flatcar TR06W14 slot A, size_ft: 40, weight: 18.1}
+- {id: TR06-U22, container: HLSU1522458, from: flatcar TR06W14 slot B, to: lane L1 x 450.1, size_ft: 40, weight: 19.2, release: 56503.3, truck: TRK00157}
+- {id: TR06-U23, container: SNLU1637857, from: flatcar TR06W15 slot A, to: block B1 bay 59 row 1 tier 1, size_ft: 40, weight: 18}
+- {id: TR06-L26, container: WOJU4775142, from: block B1 bay 59 row 1 tier 2, to: flatcar TR06W15 slot A, size_ft: 40, weight: 10.4}
+- {id: TR06-U24, container: TDCU8390094, from: flatcar TR06W15 slot B, to: block B1 bay 61 row 1 tier 3, size_ft: 40, weight: 17.3}
+- {id: TR06-L27, container: UXKU5325018, from: block B1 bay 61 row 2 tier 1, to: flatcar TR06W15 slot B, size_ft: 40, weight: 8.8}
+- {id: TR06-U25, container: UVCU8123338, from: flatcar TR06W16 slot A, to: block B1 bay 63 row 1 tier 3, size_ft: 40, weight: 26.7}
+- {id: TR06-L28, container: VDKU8800331, from: block B1 bay 63 row 1 tier 2, to: flatcar TR06W16 slot A, size_ft: 40, weight: 22.1}
+- {id: TR06-U26, container: FJFU9117794, from: flatcar TR06W16 slot B, to: lane L1 x 494.6, size_ft: 40, weight: 26.5, release: 57829, truck: TRK00158}
+- {id: TR06-L29, container: MUSU0572519, from: block B1 bay 65 row 3 tier 1, to: flatcar TR06W16 slot B, size_ft: 40, weight: 26.9}
+- {id: TR06-U27, container: SRIU6744518, from: flatcar TR06W17 slot A, to: block B1 bay 67 row 2 tier 3, size_ft: 40, weight: 9.3}
+- {id: TR06-L30, container: ZGNU9689207, from: lane L1 x 506.4, to: flatcar TR06W17 slot A, size_ft: 40, weight: 16.8, release: 59176.3, truck: TRK00159}
+- {id: TR06-U28, container: PSXU7612845, from: flatcar TR06W17 slot B, to: block B1 bay 69 row 1 tier 3, size_ft: 40, weight: 17.3}
+- {id: TR06-L31, container: AFGU3812987, from: block B1 bay 69 row 2 tier 3, to: flatcar TR06W17 slot B, size_ft: 40, weight: 9.8}
+- {id: TR06-U29, container: SUBU1891466, from: flatcar TR06W18 slot A, to: block B1 bay 71 row 3 tier 2, size_ft: 40, weight: 6.9}
+- {id: TR06-U30, container: NTOU7899435, from: flatcar TR06W18 slot B, to: block B1 bay 73 row 2 tier 1, size_ft: 40, weight: 18.7}
+- {id: TR06-L32, container: CTUU4201402, from: lane L1 x 555.2, to: flatcar TR06W18 slot B, size_ft: 40, weight: 24, release: 58716.3, truck: TRK00160}
+- {id: TR06-U31, container: APXU3812214, from: flatcar TR06W19 slot A, to: block B1 bay 75 row 2 tier 1, size_ft: 40, weight: 26.4}
+- {id: TR06-L33, container: KUDU3646029, from: block B1 bay 75 row 2 tier 2, to: flatcar TR06W19 slot A, size_ft: 40, weight: 9.6}
+- {id: TR06-U32, container: KGDU8596552, from: flatcar TR06W19 slot B, to: lane L1 x 575.8, size_ft: 40, weight: 9.4, release: 58982, truck: TRK00161}
+- {id: TR06-U33, container: VKTU9520570, from: flatcar TR06W20 slot A, to: block B1 bay 79 row 3 tier 3, size_ft: 40, weight: 8.5}
+- {id: TR06-L34, container: XENU7949703, from: lane L1 x 587, to: flatcar TR06W20 slot A, size_ft: 40, weight: 24.7, release: 53510.4, truck: TRK00162}
+- {id: TR06-U34, container: CBYU1796487, from: flatcar TR06W20 slot B, to: lane L1 x 603.7, size_ft: 40, weight: 17.1, release: 57613.8, truck: TRK00163}
+- {id: TR06-L35, container: ULEU2232460, from: lane L1 x 605.8, to: flatcar TR06W20 slot B, size_ft: 40, weight: 16.1, release: 56557.1, truck: TRK00164}
+- {id: TR07-U01, container: NURU0379442, from: flatcar TR07W01 slot A, to: block B1 bay 16 row 2 tier 2, size_ft: 40, weight: 11}
+- {id: TR07-L01, container: IEHU2493702, from: block B1 bay 16 row 1 tier 3, to: flatcar TR07W01 slot A, size_ft: 40, weight: 11}
+- {id: TR07-U02, container: DSVU6506383, from: flatcar TR07W01 slot B, to: block B1 bay 18 row 3 tier 3, size_ft: 40, weight: 29.4}
+- {id: TR07-L02, container: JXEU0377070, from: block B1 bay 18 row 2 tier 1, to: flatcar TR07W01 slot B, size_ft: 40, weight: 23.6}
+- {id: TR07-U03, container: IHKU9658636, from: flatcar TR07W02 slot A, to: lane L1 x 201.9, size_ft: 40, weight: 10.6, release: 53853.8, truck: TRK00165}
+- {id: TR07-L03, container: SLWU7635199, from: block B1 bay 20 row 1 tier 3, to: flatcar TR07W02 slot A, size_ft: 40, weight: 19.7}
+- {id: TR07-U04, container: DMPU7918437, from: flatcar TR07W02 slot B, to: lane L1 x 223, size_ft: 40, weight: 19.1, release: 57912, truck: TRK00166}
+- {id: TR07-L04, container: WTJU3170578, from: lane L1 x 214, to: flatcar TR07W02 slot B, size_ft: 40, weight: 24.5, release: 55788.5, truck: TRK00167}
+- {id: TR07-U05, container: LVEU2135336, from: flatcar TR07W03 slot A, to: lane L1 x 237, size_ft: 40, weight: 22.1, release: 53684.4, truck: TRK00168}
+- {id: TR07-L05, container: ZUVU7677572, from: block B1 bay 24 row 2 tier 2, to: flatcar TR07W03 slot A, size_ft: 40, weight: 17.6}
+- {id: TR07-U06, container: LLWU3380026, from: flatcar TR07W03 slot B, to: block B1 bay 26 row 1 tier 2, size_ft: 40, weight: 8.6}
+- {id: TR07-L06, container: CMMU1747759, from: block B1 bay 26 row 2 tier 2, to: flatcar TR07W03 slot B, size_ft: 40, weight: 12.4}
+- {id: TR07-U07, container: RKVU5741885, from: flatcar TR07W04 slot A, to: lane L1 x 243.5, size_ft: 40, weight: 14.5, release: 58109.9, truck: TRK00169}
+- {id: TR07-L07, container: ACVU5672629, from: lane L1 x 256, to: flatcar TR07W04 slot A, size_ft: 40, weight: 14, release: 57664.9, truck: TRK00170}
+- {id: TR07-U08, container: ZVNU1209293, from: flatcar TR07W04 slot B, to: block B1 bay 30 row 3 tier 2, size_ft: 40, weight: 12.9}
+- {id: TR07-L08, container: ANUU5731698, from: lane L1 x 277.9, to: flatcar TR07W04 slot B, size_ft: 40, weight: 24.1, release: 54267.8, truck: TRK00171}
+- {id: TR07-U09, container: RNEU4097119, from: flatcar TR07W05 slot A, to: block B1 bay 32 row 3 tier 3, size_ft: 40, weight: 15.2}
+- {id: TR07-L09, container: VXFU2543028, from: block B1 bay 32 row 2 tier 1, to: flatcar TR07W05 slot A, size_ft: 40, weight: 9.2}
+- {id: TR07-U10, container: RZVU9212584, from: flatcar TR07W05 slot B, to: lane L1 x 299.9, size_ft: 40, weight: 8.3, release: 56704.1, truck: TRK00172}
+- {id: TR07-L10, container: WJTU2391589, from: block B1 bay 36 row 3 tier 1, to: flatcar TR07W06 slot A, size_ft: 40, weight: 13.8}
+- {id: TR07-U11, container: JZNU5884992, from: flatcar TR07W06 slot B, to: block B1 bay 38 row 3 tier 2, size_ft: 40, weight: 10.3}
+- {id: TR07-L11, container: IIPU9790910, from: block B1 bay 38 row 2 tier 3, to: flatcar TR07W06 slot B, size_ft: 40, weight: 11.8}
+- {id: TR07-U12, container: EVGU2397995, from: flatcar TR07W07 slot A, to: lane L1 x 344.3, size_ft: 40, weight: 13.9, release: 52557.9, truck: TRK00173}
+- {id: TR07-L12, container: UXCU7286419, from: lane L1 x 329.6, to: flatcar TR07W07 slot A, size_ft: 40, weight: 28.8, release: 59412.1, truck: TRK00174}
+- {id: TR07-U13, container: XWEU1217948, from: flatcar TR07W07 slot B, to: lane L1 x 354.6, size_ft: 40, weight: 14.5, release: 56863.3, truck: TRK00175}
+- {id: TR07-L13, container: GPCU5578002, from: block B1 bay 42 row 2 tier 3, to: flatcar TR07W07 slot B, size_ft: 40, weight: 11.4}
+- {id: TR07-L14, container: IRRU4640695, from: block B1 bay 44 row 1 tier 3, to: flatcar TR07W08 slot A, size_ft: 40, weight: 20.2}
+- {id: TR07-U14, container: IBVU1213125, from: flatcar TR07W08 slot B, to: block B1 bay 46 row 2 tier 2, size_ft: 40, weight: 7.2}
+- {id: TR07-L15, container: KKGU4484976, from: lane L1 x 381.8, to: flatcar TR07W08 slot B, size_ft: 40, weight: 16.5, release: 56323.9, truck: TRK00176}
+- {id: TR07-U15, container: IOPU5815485, from: flatcar TR07W09 slot A, to: block B1 bay 48 row 1 tier 2, size_ft: 40, weight: 15.1}
+- {id: TR07-L16, container: CZWU2317133, from: block B1 bay 48 row 2 tier 3, to: flatcar TR07W09 slot A, size_ft: 40, weight: 15.8}
+- {id: TR07-U16, container: LEOU3655778, from: flatcar TR07W09 slot B, to: block B1 bay 50 row 3 tier 1, size_ft: 40, weight: 10.3}
+- {id: TR07-L17, container: ZDFU7740424, from: block B1 bay 50 row 1 tier 3, to: flatcar TR07W09 slot B, size_ft: 40, weight: 17.8}
+- {id: TR07-U17, container: XYXU6576534, from: flatcar TR07W10 slot A, to: block B1 bay 52 row 2 tier 1, size_ft: 40, weight: 25.4}
+- {id: TR07-L18, container: IKPU8576691, from: block B1 bay 52 row 2 tier 2, to: flatcar TR07W10 slot A, size_ft: 40, weight: 18.7}
+- {id: TR07-U18, container: KFZU9769463, from: flatcar TR07W10 slot B, to: lane L1 x 429.7, size_ft: 40, weight: 26.8, release: 57607.5, truck: TRK00177}
+- {id: TR07-L19, container: YCIU2860617, from: block B1 bay 54 row 2 tier 1, to: flatcar TR07W10 slot B, size_ft: 40, weight: 24.3}
+- {id: TR07-U19, container: LLNU2769734, from: flatcar TR07W11 slot A, to: block B1 bay 56 row 3 tier 2, size_ft: 40, weight: 12.1}
+- {id: TR07-L20, container: SADU9697755, from: block B1 bay 56 row 2 tier 2, to: flatcar TR07W11 slot A, size_ft: 40, weight: 17.2}
+- {id: TR07-U20, container: VHRU2878697, from: flatcar TR07W11 slot B, to: block B1 bay 58 row 2 tier 3, size_ft: 40, weight: 16.3}
+- {id: TR07-U21, container: MOHU1342723, from: flatcar TR07W12 slot A, to: block B1 bay 60 row 2 tier 1, size_ft: 40, weight: 11.9}
+- {id: TR07-L21, container: DTSU9081951, from: block B1 bay 60 row 2 tier 2, to: flatcar TR07W12 slot A, size_ft: 40, weight: 8.1}
+- {id: TR07-L22, container: NSNU2794126, from: lane L1 x 481.8, to: flatcar TR07W12 slot B, size_ft: 40, weight: 23.2, release: 52716.6, truck: TRK00178}
+- {id: TR07-U22, container: ZOZU8747103, from: flatcar TR07W13 slot A, to: block B1 bay 64 row 1 tier 2, size_ft: 40, weight: 7.3}
+- {id: TR07-L23, container: KXLU1086415, from: block B1 bay 64 row 1 tier 1, to: flatcar TR07W13 slot A, size_ft: 40, weight: 25.1}
+- {id: TR07-U23, container: ZYAU0822532, from: flatcar TR07W13 slot B, to: block B1 bay 66 row 1 tier 2, size_ft: 40, weight: 18.2}
+- {id: TR07-L24, container: RVVU1451843, from: block B1 bay 66 row 1 tier 3, to: flatcar TR07W13 slot B, size_ft: 40, weight: 16.2}
+- {id: TR07-U24, container: TSFU3601851, from: flatcar TR07W14 slot A, to: block B1 bay 68 row 2 tier 1, size_ft: 40, weight: 6.4}
+- {id: TR07-L25, container: XKGU2753943, from: block B1 bay 68 row 3 tier 3, to: flatcar TR07W14 slot A, size_ft: 40, weight: 6.2}
+- {id: TR07-U25, container: ONAU5908122, from: flatcar TR07W14 slot B, to: block B1 bay 70 row 2 tier 3, size_ft: 40, weight: 22}
+- {id: TR07-L26, container: OCSU1661375, from: lane L1 x 535.1, to: flatcar TR07W14 slot B, size_ft: 40, weight: 8.1, release: 53121.5, truck: TRK00179}
+- {id: TR07-U26, container: IGTU5169719, from: flatcar TR07W15 slot A, to: block B1 bay 73 row 1 tier 1, size_ft: 40, weight: 6.6}
+- {id: TR07-L27, container: FPSU3240364, from: block B1 bay 73 row 3 tier 2, to: flatcar TR07W15 slot A, size_ft: 40, weight: 15.6}
+- {id: TR07-U27, container: BZRU8683893, from: flatcar TR07W15 slot B, to: lane L1 x 559.9, size_ft: 40, weight: 26, release: 56841.1, truck: TRK00180}
+- {id: TR07-L28, container: PZDU6674172, from: lane L1 x 575.6, to: flatcar TR07W16 slot A, size_ft: 40, weight: 20.3, release: 53157.6, truck: TRK00181}
+- {id: TR07-U28, container: UNLU9171293, from: flatcar TR07W16 slot B, to: block B1 bay 79 row 3 tier 2, size_ft: 40, weight: 7.2}
+- {id: TR07-L29, container: AOGU6815917, from: lane L1 x 582.1, to: flatcar TR07W16 slot B, size_ft: 40, weight: 6.7, release: 58880.1, truck: TRK00182}
+- {id: TR07-U29, container: WWAU9272469, from: flatcar TR07W17 slot A, to: block B1 bay 81 row 2 tier 3, size_ft: 40, weight: 22.9}
+- {id: TR07-U30, container: YLYU4235817, from: flatcar TR07W17 slot B, to: block B1 bay 83 row 1 tier 1, size_ft: 40, weight: 12.8}
+- {id: TR07-L30, container: OAXU2449758, from: block B1 bay 83 row 1 tier 2, to: flatcar TR07W17 slot B, size_ft: 40, weight: 16.5}
+- {id: TR07-U31, container: ESHU3078213, from: flatcar TR07W18 slot B, to: block B1 bay 87 row 3 tier 3, size_ft: 40, weight: 7.2}
+- {id: TR07-U32, container: UBOU4892587, from: flatcar TR07W19 slot A, to: block B1 bay 89 row 3 tier 3, size_ft: 40, weight: 14.9}
+- {id: TR07-L31, container: PEFU6617627, from: block B1 bay 89 row 2 tier 2, to: flatcar TR07W19 slot A, size_ft: 40, weight: 25.6}
+- {id: TR07-U33, container: ENDU2599821, from: flatcar TR07W19 slot B, to: block B1 bay 91 row 2 tier 2, size_ft: 40, weight: 28.2}
+- {id: TR07-L32, container: TGAU0572202, from: block B1 bay 91 row 1 tier 3, to: flatcar TR07W19 slot B, size_ft: 40, weight: 10.7}
+- {id: TR07-U34, container: OELU7522846, from: flatcar TR07W20 slot A, to: block B1 bay 93 row 3 tier 2, size_ft: 40, weight: 14.7}
+- {id: TR07-L33, container: EJAU6974705, from: block B1 bay 93 row 2 tier 3, to: flatcar TR07W20 slot A, size_ft: 40, weight: 26.8}
+- {id: TR07-L34, container: BVBU4388057, from: block B1 bay 95 row 3 tier 3, to: flatcar TR07W20 slot B, size_ft: 40, weight: 12}
+- {id: G0001, container: PLFU8655570, from: block B1 bay 79 row 1 tier 3, to: lane L1 x 588.7, size_ft: 40, weight: 13.7, release: 5336.9, truck: TRK00183}
+- {id: G0002, container: UUSU0142051, from: lane L1 x 84.6, to: block B1 bay 1 row 1 tier 3, size_ft: 40, weight: 18.4, release: 10473.3, truck: TRK00184}
+- {id: G0003, container: CJDU2143319, from: block B1 bay 14 row 1 tier 2, to: lane L1 x 161.6, size_ft: 40, weight: 17.2, release: 35397.1, truck: TRK00185}
+- {id: G0004, container: YLDU8343412, from: lane L1 x 422.8, to: block B1 bay 53 row 3 tier 2, size_ft: 40, weight: 20.5, release: 66739.1, truck: TRK00186}
+- {id: G0005, container: LAOU9675563, from: block B1 bay 53 row 1 tier 1, to: lane L1 x 418.8, size_ft: 40, weight: 21.4, release: 71343.2, truck: TRK00187}
+- {id: G0006, container: XYOU5147628, from: lane L1 x 618, to: block B1 bay 83 row 3 tier 1, size_ft: 40, weight: 20.2, release: 77851.4, truck: TRK00188}
+- {id: G0007, container: HMZU3596557, from: lane L1 x 553.8, to: block B1 bay 73 row 1 tier 2, size_ft: 40, weight: 26.2, release: 85245.7, truck: TRK00189}
+- {id: G0008, container: GYOU8430953, from: block B1 bay 18 row 1 tier 1, to: lane L1 x 183.9, size_ft: 40, weight: 24, release: 66559.1, truck: TRK00190}
+- {id: G0009, container: CYTU2074677, from: block B1 bay 84 row 2 tier 3, to: lane L1 x 629, size_ft: 40, weight: 26.2, release: 56336, truck: TRK00191}
+- {id: G0010, container: YZUU0464192, from: lane L1 x 443.8, to: block B1 bay 58 row 3 tier 3, size_ft: 40, weight: 29.1, release: 8102.7, truck: TRK00192}
+- {id: G0011, container: DPIU1301351, from: lane L1 x 616.8, to: block B1 bay 82 row 2 tier 1, size_ft: 40, weight: 10.3, release: 75284.4, truck: TRK00193}
+- {id: G0012, container: MUMU4471467, from: block B1 bay 41 row 3 tier 1, to: lane L1 x 335.4, size_ft: 40, weight: 21.7, release: 58514.4, truck: TRK00194}
+- {id: G0013, container: GLWU7033313, from: lane L1 x 356.6, to: block B1 bay 43 row 1 tier 1, size_ft: 40, weight: 16, release: 34911.4, truck: TRK00195}
+- {id: G0014, container: HFFU0694414, from: lane L1 x 613.5, to: block B1 bay 83 row 2 tier 1, size_ft: 40, weight: 15.6, release: 28366.7, truck: TRK00196}
+- {id: G0015, container: ABLU9713246, from: block B1 bay 7 row 3 tier 3, to: lane L1 x 132.4, size_ft: 40, weight: 29.9, release: 12200.2, truck: TRK00197}
+- {id: G0016, container: KNCU6875806, from: lane L1 x 116, to: block B1 bay 6 row 3 tier 1, size_ft: 40, weight: 27, release: 85188.2, truck: TRK00198}
+- {id: G0017, container: RJUU9054433, from: block B1 bay 37 row 1 tier 2, to: lane L1 x 317.6, size_ft: 40, weight: 25, release: 51051, truck: TRK00199}
+- {id: G0018, container: SFNU5250031, from: lane L1 x 534.3, to: block B1 bay 71 row 1 tier 2, size_ft: 40, weight: 12.8, release: 58239.1, truck: TRK00200}
+- {id: G0019, container: SGCU8650342, from: lane L1 x 382.3, to: block B1 bay 46 row 1 tier 3, size_ft: 40, weight: 14.6, release: 84005.3, truck: TRK00201}
+- {id: G0020, container: WENU3627730, from: block B1 bay 15 row 3 tier 1, to: lane L1 x 177.4, size_ft: 40, weight: 24.6, release: 34869.1, truck: TRK00202}
+- {id: G0021, container: AYFU5372190, from: block B1 bay 68 row 3 tier 1, to: lane L1 x 514.5, size_ft: 40, weight: 10.9, release: 45392.1, truck: TRK00203}
+- {id: G0022, container: HRXU5746420, from: block B1 bay 107 row 3 tier 3, to: lane L1 x 771, size_ft: 40, weight: 23.1, release: 82383.6, truck: TRK00204}
+- {id: G0023, container: YRRU1352217, from: block B1 bay 61 row 1 tier 1, to: lane L1 x 471.4, size_ft: 40, weight: 11.4, release: 20727.3, truck: TRK00205}
+- {id: G0024, container: DYGU9240878, from: block B1 bay 40 row 3 tier 2, to: lane L1 x 334.6, size_ft: 40, weight: 10.1, release: 21347.4, truck: TRK00206}
+- {id: G0025, container: BUXU4117883, from: lane L1 x 183.2, to: block B1 bay 17 row 1 tier 1, size_ft: 40, weight: 24.2, release: 61818, truck: TRK00207}
+- {id: G0026, container: GMCU9987300, from: block B1 bay 37 row 1 tier 1, to: lane L1 x 322.9, size_ft: 40, weight: 6.7, release: 53353.7, truck: TRK00208}
+- {id: G0027, container: VBTU8237235, from: block B1 bay 94 row 3 tier 1, to: lane L1 x 687.8, size_ft: 40, weight: 24.6, release: 12895.1, truck: TRK00209}
+- {id: G0028, container: GWGU9051399, from: block B1 bay 36 row 3 tier 3, to: lane L1 x 297.9, size_ft: 40, weight: 10.7, release: 4350.1, truck: TRK00210}
+- {id: G0029, container: TRLU3521414, from: block B1 bay 87 row 2 tier 3, to: lane L1 x 640.5, size_ft: 40, weight: 12, release: 37261.8, truck: TRK00211}
+- {id: G0030, container: HBLU0390637, from: lane L1 x 215.6, to: block B1 bay 21 row 2 tier 2, size_ft: 40, weight: 25.5, release: 24695.3, truck: TRK00212}
+- {id: G0031, container: LLTU5297972, from: block B1 bay 89 row 2 tier 1, to: lane L1 x 654.3, size_ft: 40, weight: 9.1, release: 74047.3, truck: TRK00213}
+- {id: G0032, container: JPKU4323030, from: lane L1 x 533.9, to: block B1 bay 71 row 2 tier 3, size_ft: 40, weight: 11.5, release: 14194.4, truck: TRK00214}
+- {id: G0033, container: XBTU1447692, from: lane L1 x 579.8, to: block B1 bay 78 row 1 tier 2, size_ft: 40, weight: 15.7, release: 20687.8, truck: TRK00215}
+- {id: G0034, container: LZGU6000656, from: lane L1 x 204, to: block B1 bay 21 row 3 tier 1, size_ft: 40, weight: 20.3, release: 37869.1, truck: TRK00216}
+- {id: G0035, container: CIVU5593965, from: block B1 bay 58 row 1 tier 1, to: lane L1 x 456.6, size_ft: 40, weight: 13.2, release: 25327.8, truck: TRK00217}
+- {id: G0036, container: IXAU7539715, from: lane L1 x 359.3, to: block B1 bay 42 row 3 tier 3, size_ft: 40, weight: 15.8, release: 51498.6, truck: TRK00218}
+- {id: G0037, container: KXTU9557848, from: block B1 bay 37 row 2 tier 3, to: lane L1 x 307.3, size_ft: 40, weight: 11.7, release: 35005.2, truck: TRK00219}
+- {id: G0038, container: ITUU6638420, from: lane L1 x 505.6, to: block B1 bay 66 row 2 tier 2, size_ft: 40, weight: 8.2, release: 58191.6, truck: TRK00220}
+- {id: G0039, container: ZOIU8075671, from: lane L1 x 627.6, to: block B1 bay 86 row 1 tier 1, size_ft: 40, weight: 19, release: 2702.3, truck: TRK00221}
+- {id: G0040, container: ABTU8295892, from: block B1 bay 4 row 2 tier 2, to: lane L1 x 106.6, size_ft: 40, weight: 18.9, release: 76268.7, truck: TRK00222}
+- {id: G0041, container: VHFU7099894, from: lane L1 x 322.9, to: block B1 bay 39 row 2 tier 3, size_ft: 40, weight: 13.3, release: 3750.6, truck: TRK00223}
+- {id: G0042, container: TAXU1893485, from: block B1 bay 48 row 3 tier 3, to: lane L1 x 390.2, size_ft: 40, weight: 6.1, release: 18053.8, truck: TRK00224}
+- {id: G0043, container: HLNU6066150, from: block B1 bay 69 row 3 tier 2, to: lane L1 x 525.6, size_ft: 40, weight: 25.3, release: 20532.2, truck: TRK00225}
+- {id: G0044, container: IMSU8087767, from: block B1 bay 7 row 2 tier 2, to: lane L1 x 123.3, size_ft: 40, weight: 14.7, release: 61789.6, truck: TRK00226}
+- {id: G0045, container: IPMU1655463, from: lane L1 x 449.9, to: block B1 bay 57 row 1 tier 3, size_ft: 40, weight: 23.2, release: 10397.5, truck: TRK00227}
+- {id: G0046, container: MRMU2387664, from: block B1 bay 80 row 3 tier 1, to: lane L1 x 586.8, size_ft: 40, weight: 19.7, release: 79462.3, truck: TRK00228}
+- {id: G0047, container: SXPU1714342, from: block B1 bay 6 row 1 tier 2, to: lane L1 x 117.7, size_ft: 40, weight: 6.5, release: 33283.6, truck: TRK00229}
+- {id: G0048, container: OFYU5229034, from: lane L1 x 679.1, to: block B1 bay 93 row 1 tier 1, size_ft: 40, weight: 25.5, release: 3678.9, truck: TRK00230}
+- {id: G0049, container: MKRU0014877, from: block B1 bay 10 row 1 tier 2, to: lane L1 x 139.7, size_ft: 40, weight: 11.1, release: 47658.8, truck: TRK00231}
+- {id: G0050, container: UEVU7763604, from: block B1 bay 45 row 1 tier 1, to: lane L1 x 367.5, size_ft: 40, weight: 28.1, release: 9520.7, truck: TRK00232}
+- {id: G0051, container: FOEU5076082, from: block B1 bay 62 row 2 tier 2, to: lane L1 x 484.4, size_ft: 40, weight: 8.1, release: 10973.8, truck: TRK00233}
+- {id: G0052, container: GPUU6504445, from: lane L1 x 607.1, to: block B1 bay 81 row 1 tier 3, size_ft: 40, weight: 25.3, release: 1263, truck: TRK00234}
+- {id: G0053, container: NGPU4061770, from: block B1 bay 81 row 2 tier 1, to: lane L1 x 604, size_ft: 40, weight: 22, release: 60981.8, truck: TRK00235}
+- {id: G0054, container: VLMU9188225, from: block B1 bay 74 row 2 tier 1, to: lane L1 x 564.4, size_ft: 40, weight: 29.6, release: 341.9, truck: TRK00236}
+- {id: G0055, container: LFGU2287863, from: block B1 bay 82 row 3 tier 2, to: lane L1 x 606.7, size_ft: 40, weight: 24.5, release: 65712.7, truck: TRK00237}
+- {id: G0056, container: BWBU7047966, from: lane L1 x 547, to: block B1 bay 72 row 1 tier 2, size_ft: 40, weight: 21.2, release: 27276.9, truck: TRK00238}
+- {id: G0057, container: FWTU0585652, from: lane L1 x 670.4, to: block B1 bay 92 row 1 tier 2, size_ft: 40, weight: 14.8, release: 48741.9, truck: TRK00239}
+- {id: G0058, container: COTU7138404, from: block B1 bay 62 row 2 tier 3, to: lane L1 x 483.9, size_ft: 40, weight: 12.7, release: 30539.5, truck: TRK00240}
+- {id: G0059, container: KMHU1231221, from: block B1 bay 4 row 3 tier 1, to: lane L1 x 99.5, size_ft: 40, weight: 14.3, release: 47635.5, truck: TRK00241}
+- {id: G0060, container: DDWU1553489, from: block B1 bay 57 row 2 tier 1, to: lane L1 x 450.7, size_ft: 40, weight: 24.3, release: 68269, truck: TRK00242}
+- {id: G0061, container: XSKU7403397, from: lane L1 x 428.6, to: block B1 bay 54 row 3 tier 1, size_ft: 40, weight: 8.7, release: 10052.8, truck: TRK00243}
+- {id: G0062, container: ZHFU4329154, from: lane L1 x 312.2, to: block B1 bay 36 row 3 tier 2, size_ft: 40, weight: 28.6, release: 2991.8, truck: TRK00244}
+- {id: G0063, container: NDRU8174971, from: lane L1 x 132.7, to: block B1 bay 9 row 3 tier 2, size_ft: 40, weight: 8.8, release: 39578.9, truck: TRK00245}
+- {id: G0064, container: WXRU8904961, from: block B1 bay 25 row 3 tier 2, to: lane L1 x 241, size_ft: 40, weight: 17.6, release: 72098.8, truck: TRK00246}
+- {id: G0065, container: OGVU1828928, from: block B1 bay 15 row 1 tier 1, to: lane L1 x 182.4, size_ft: 40, weight: 21.6, release: 9184.6, truck: TRK00247}
+- {id: G0066, container: EWEU7913938, from: lane L1 x 626, to: block B1 bay 85 row 1 tier 1, size_ft: 40, weight: 20.6, release: 12208.2, truck: TRK00248}
+- {id: G0067, container: OGZU7930537, from: block B1 bay 21 row 3 tier 2, to: lane L1 x 208.8, size_ft: 40, weight: 7.4, release: 40732.5, truck: TRK00249}
+- {id: G0068, container: OXOU5876316, from: block B1 bay 99 row 1 tier 2, to: lane L1 x 731.8, size_ft: 40, weight: 25.5, release: 67372.2, truck: TRK00250}
+- {id: G0069, container: CIEU1800473, from: block B1 bay 48 row 2 tier 2, to: lane L1 x 391, size_ft: 40, weight: 19.3, release: 27965.5, truck: TRK00251}
+- {id: G0070, container: WGMU2689292, from: lane L1 x 613.4, to: block B1 bay 82 row 3 tier 1, size_ft: 40, weight: 16.3, release: 25012.6, truck: TRK00252}
+- {id: G0071, container: RPOU5809027, from: block B1 bay 85 row 3 tier 3, to: lane L1 x 635.4, size_ft: 40, weight: 20.6, release: 66938.4, truck: TRK00253}
+- {id: G0072, container: MXWU4123042, from: block B1 bay 46 row 2 tier 1, to: lane L1 x 388.5, size_ft: 40, weight: 27.8, release: 11960.3, truck: TRK00254}
+- {id: G0073, container: HSEU5948313, from: block B1 bay 48 row 1 tier 1, to: lane L1 x 400.3, size_ft: 40, weight: 21.4, release: 31362, truck: TRK00255}
+- {id: G0074, container: YRFU6318148, from: lane L1 x 756.2, to: block B1 bay 104 row 1 tier 1, size_ft: 40, weight: 26.7, release: 30804.6, truck: TRK00256}
+- {id: G0075, container: RWUU2219590, from: lane L1 x 703.6, to: block B1 bay 96 row 1 tier 1, size_ft: 40, weight: 23.3, release: 2953.4, truck: TRK00257}
+- {id: G0076, container: IXYU3840925, from: block B1 bay 3 row 3 tier 3, to: lane L1 x 100.6, size_ft: 40, weight: 10.6, release: 52140.2, truck: TRK00258}
+- {id: G0077, container: BMVU2557333, from: block B1 bay 55 row 3 tier 3, to: lane L1 x 432.7, size_ft: 40, weight: 11.3, release: 2587, truck: TRK00259}
+- {id: G0078, container: CUVU1888384, from: lane L1 x 319.9, to: block B1 bay 38 row 2 tier 1, size_ft: 40, weight: 27.7, release: 10646, truck: TRK00260}
+- {id: G0079, container: HDTU2428764, from: lane L1 x 310, to: block B1 bay 35 row 1 tier 2, size_ft: 40, weight: 17, release: 55422.9, truck: TRK00261}
+- {id: G0080, container: FYUU6018597, from: lane L1 x 427.6, to: block B1 bay 54 row 2 tier 2, size_ft: 40, weight: 16.9, release: 36948.4, truck: TRK00262}
+- {id: G0081, container: FAIU1036898, from: block B1 bay 98 row 2 tier 2, to: lane L1 x 718.1, size_ft: 40, weight: 11.4, release: 80168.6, truck: TRK00263}
+- {id: G0082, container: OZAU4362623, from: lane L1 x 661.7, to: block B1 bay 89 row 1 tier 3, size_ft: 40, weight: 14.3, release: 28081, truck: TRK00264}
+- {id: G0083, container: GMHU5589287, from: block B1 bay 92 row 1 tier 1, to: lane L1 x 668.1, size_ft: 40, weight: 16.5, release: 31915.1, truck: TRK00265}
+- {id: G0084, container: VANU9706618, from: block B1 bay 10 row 3 tier 3, to: lane L1 x 148.6, size_ft: 40, weight: 25.9, release: 58407.4, truck: TRK00266}
+- {id: G0085, container: MWJU6235739, from: lane L1 x 396.7, to: block B1 bay 48 row 2 tier 1, size_ft: 40, weight: 24.4, release: 74524.3, truck: TRK00267}
+- {id: G0086, container: KMLU1547187, from: lane L1 x 323.2, to: block B1 bay 38 row 3 tier 1, size_ft: 40, weight: 9.4, release: 29015.6, truck: TRK00268}
+- {id: G0087, container: XFJU9838276, from: lane L1 x 262.2, to: block B1 bay 29 row 3 tier 1, size_ft: 40, weight: 13, release: 17640.8, truck: TRK00269}
+- {id: G0088, container: UNIU5600287, from: lane L1 x 648.7, to: block B1 bay 88 row 3 tier 3, size_ft: 40, weight: 9.8, release: 44585.8, truck: TRK00270}
+- {id: G0089, container: GJVU5263893, from: block B1 bay 36 row 2 tier 3, to: lane L1 x 316.9, size_ft: 40, weight: 14, release: 15414, truck: TRK00271}
+- {id: G0090, container: LTRU0672383, from: block B1 bay 56 row 2 tier 1, to: lane L1 x 433.9, size_ft: 40, weight: 12, release: 15400.2, truck: TRK00272}
+- {id: G0091, container: WMUU4912482, from: lane L1 x 105, to: block B1 bay 6 row 1 tier 1, size_ft: 40, weight: 16.4, release: 80215.8, truck: TRK00273}
+- {id: G0092, container: DUCU5761843, from: lane L1 x 449.8, to: block B1 bay 58 row 1 tier 3, size_ft: 40, weight: 18.1, release: 73076.5, truck: TRK00274}
+- {id: G0093, container: WVCU5612093, from: block B1 bay 70 row 2 tier 2, to: lane L1 x 529.2, size_ft: 40, weight: 17.4, release: 69452.3, truck: TRK00275}
+- {id: G0094, container: NKSU5170197, from: block B1 bay 93 row 2 tier 2, to: lane L1 x 680.9, size_ft: 40, weight: 25.6, release: 5440.8, truck: TRK00276}
+- {id: G0095, container: ZDAU0003381, from: lane L1 x 536.5, to: block B1 bay 70 row 1 tier 2, size_ft: 40, weight: 15.3, release: 28664.1, truck: TRK00277}
+- {id: G0096, container: XUWU6267325, from: block B1 bay 97 row 2 tier 2, to: lane L1 x 703.4, size_ft: 40, weight: 9.5, release: 16542.9, truck: TRK00278}
+- {id: G0097, container: GTCU7821778, from: block B1 bay 35 row 3 tier 1, to: lane L1 x 302, size_ft: 40, weight: 8.3, release: 52691, truck: TRK00279}
+- {id: G0098, container: HSIU2800123, from: lane L1 x 499.2, to: block B1 bay 64 row 2 tier 3, size_ft: 40, weight: 13.7, release: 6731.1, truck: TRK00280}
+- {id: G0099, container: BDYU9460672, from: lane L1 x 536.4, to: block B1 bay 70 row 3 tier 2, size_ft: 40, weight: 22.7, release: 80682.9, truck: TRK00281}
+- {id: G0100, container: GEPU8531955, from: block B1 bay 101 row 1 tier 2, to: lane L1 x 737.7, size_ft: 40, weight: 14.9, release: 42245.4, truck: TRK00282}
+- {id: G0101, container: XDAU8775420, from: lane L1 x 504.5, to: block B1 bay 66 row 2 tier 3, size_ft: 40, weight: 17.2, release: 64925.1, truck: TRK00283}
+- {id: G0102, container: EHGU3847699, from: lane L1 x 565.9, to: block B1 bay 77 row 1 tier 3, size_ft: 40, weight: 13.4, release: 62573.7, truck: TRK00284}
+- {id: G0103, container: WUUU8704993, from: block B1 bay 25 row 2 tier 3, to: lane L1 x 238, size_ft: 40, weight: 19.3, release: 22271.6, truck: TRK00285}
+- {id: G0104, container: APBU8300655, from: lane L1 x 399, to: block B1 bay 50 row 2 tier 1, size_ft: 40, weight: 21.4, release: 4741.7, truck: TRK00286}
+- {id: G0105, container: NBYU8270353, from: lane L1 x 355.3, to: block B1 bay 42 row 1 tier 1, size_ft: 40, weight: 23.7, release: 23090.7, truck: TRK00287}
+- {id: G0106, container: DBOU6747271, from: lane L1 x 571.2, to: block B1 bay 77 row 3 tier 2, size_ft: 40, weight: 28.6, release: 6994.7, truck: TRK00288}
+- {id: G0107, container: ZSTU5057141, from: lane L1 x 498.6, to: block B1 bay 64 row 3 tier 1, size_ft: 40, weight: 21, release: 11740.4, truck: TRK00289}
+- {id: G0108, container: SEZU0900703, from: lane L1 x 221.4, to: block B1 bay 21 row 1 tier 2, size_ft: 40, weight: 10.5, release: 62935.3, truck: TRK00290}
+- {id: G0109, container: YOXU8024120, from: lane L1 x 266.3, to: block B1 bay 28 row 1 tier 3, size_ft: 40, weight: 23.8, release: 82920.8, truck: TRK00291}
+- {id: G0110, container: PKTU9960575, from: lane L1 x 239.3, to: block B1 bay 25 row 1 tier 3, size_ft: 40, weight: 24.6, release: 75429.9, truck: TRK00292}
+- {id: G0111, container: NGZU4892968, from: block B1 bay 20 row 3 tier 1, to: lane L1 x 215.1, size_ft: 40, weight: 13.7, release: 8492.9, truck: TRK00293}
+- {id: G0112, container: SKBU8179153, from: lane L1 x 678.3, to: block B1 bay 93 row 3 tier 3, size_ft: 40, weight: 29, release: 21181, truck: TRK00294}
+- {id: G0113, container: LECU1918390, from: lane L1 x 745.2, to: block B1 bay 102 row 1 tier 3, size_ft: 40, weight: 29.8, release: 71769.4, truck: TRK00295}
+- {id: G0114, container: HVOU6146453, from: block B1 bay 104 row 2 tier 2, to: lane L1 x 756.2, size_ft: 40, weight: 22.6, release: 81730.3, truck: TRK00296}
+- {id: G0115, container: CUCU6686148, from: block B1 bay 70 row 2 tier 1, to: lane L1 x 532.3, size_ft: 40, weight: 26.4, release: 7716.2, truck: TRK00297}
+- {id: G0116, container: HUHU7248013, from: block B1 bay 17 row 1 tier 2, to: lane L1 x 185.7, size_ft: 40, weight: 7.8, release: 48487, truck: TRK00298}
+- {id: G0117, container: ZCIU4048045, from: block B1 bay 74 row 3 tier 2, to: lane L1 x 556.1, size_ft: 40, weight: 7.3, release: 69134.5, truck: TRK00299}
+- {id: G0118, container: YVMU2252340, from: block B1 bay 64 row 2 tier 1, to: lane L1 x 487.2, size_ft: 40, weight: 8.1, release: 29315.2, truck: TRK00300}
+- {id: G0119, container: AZVU1778423, from: block B1 bay 72 row 2 tier 2, to: lane L1 x 553.3, size_ft: 40, weight: 13.8, release: 10192.6, truck: TRK00301}
+- {id: G0120, container: NKSU4626635, from: lane L1 x 186.9, to: block B1 bay 17 row 2 tier 1, size_ft: 40, weight: 28.6, release: 79156.3, truck: TRK00302}
+- {id: G0121, container: ECIU7724188, from: lane L1 x 148.9, to: block B1 bay 10 row 2 tier 2, size_ft: 40, weight: 29, release: 7487.7, truck: TRK00303}
+- {id: G0122, container: ZBOU1562519, from: lane L1 x 544, to: block B1 bay 71 row 3 tier 3, size_ft: 40, weight: 10.1, release: 66546.4, truck: TRK00304}
+- {id: G0123, container: BHUU3799856, from: block B1 bay 92 row 2 tier 3, to: lane L1 x 675.3, size_ft: 40, weight: 16.3, release: 48351.7, truck: TRK00305}
+- {id: G0124, container: MNXU8595395, from: block B1 bay 72 row 2 tier 3, to: lane L1 x 563.6, size_ft: 40, weight: 11.5, release: 20642.7, truck: TRK00306}
+- {id: G0125, container: TYVU4039175, from: lane L1 x 491.5, to: block B1 bay 62 row 3 tier 3, size_ft: 40, weight: 14.7, release: 70493.5, truck: TRK00307}
+- {id: G0126, container: ZWMU4286334, from: block B1 bay 14 row 3 tier 1, to: lane L1 x 162.6, size_ft: 40, weight: 16.7, release: 12350, truck: TRK00308}
+- {id: G0127, container: TGDU5943511, from: lane L1 x 687.7, to: block B1 bay 92 row 3 tier 3, size_ft: 40, weight: 13.1, release: 15370.4, truck: TRK00309}
+- {id: G0128, container: CAGU0897846, from: block B1 bay 33 row 3 tier 2, to: lane L1 x 292, size_ft: 40, weight: 27.9, release: 78690.7, truck: TRK00310}
+- {id: G0129, container: DZBU8044649, from: lane L1 x 545, to: block B1 bay 72 row 3 tier 2, size_ft: 40, weight: 12, release: 69118.4, truck: TRK00311}
+- {id: G0130, container: ZEVU9907247, from: lane L1 x 129.6, to: block B1 bay 7 row 1 tier 2, size_ft: 40, weight: 13.7, release: 19053.4, truck: TRK00312}
+- {id: G0131, container: ZNTU9833907, from: block B1 bay 27 row 1 tier 1, to: lane L1 x 253.6, size_ft: 40, weight: 27.5, release: 34812.1, truck: TRK00313}
+- {id: G0132, container: UYTU7073915, from: block B1 bay 69 row 1 tier 2, to: lane L1 x 526.1, size_ft: 40, weight: 6.8, release: 81700.7, truck: TRK00314}
+- {id: G0133, container: GRPU5019425, from: lane L1 x 74.2, to: block B1 bay 1 row 3 tier 1, size_ft: 40, weight: 6.5, release: 26727, truck: TRK00315}
+- {id: G0134, container: SKDU5550110, from: block B1 bay 22 row 1 tier 1, to: lane L1 x 222.7, size_ft: 40, weight: 9.1, release: 73985.3, truck: TRK00316}
+- {id: G0135, container: UNVU9085358, from: block B1 bay 96 row 2 tier 1, to: lane L1 x 696.6, size_ft: 40, weight: 8.2, release: 72795.1, truck: TRK00317}
+- {id: G0136, container: PNDU8222916, from: lane L1 x 371.9, to: block B1 bay 44 row 2 tier 3, size_ft: 40, weight: 18.2, release: 38943.5, truck: TRK00318}
+- {id: G0137, container: YLTU1777217, from: lane L1 x 679.9, to: block B1 bay 92 row 3 tier 1, size_ft: 40, weight: 19.9, release: 39984.1, truck: TRK00319}
+- {id: G0138, container: XSGU1233704, from: block B1 bay 75 row 2 tier 3, to: lane L1 x 570, size_ft: 40, weight: 20.8, release: 30546.1, truck: TRK00320}
+- {id: G0139, container: HMYU2195029, from: block B1 bay 11 row 3 tier 3, to: lane L1 x 142.2, size_ft: 40, weight: 15.8, release: 85071.9, truck: TRK00321}
+- {id: G0140, container: XEOU9211803, from: lane L1 x 564.9, to: block B1 bay 75 row 1 tier 2, size_ft: 40, weight: 25.6, release: 56883.6, truck: TRK00322}
+- {id: G0141, container: UNUU0615005, from: block B1 bay 44 row 1 tier 2, to: lane L1 x 377.6, size_ft: 40, weight: 14.8, release: 37436.8, truck: TRK00323}
+- {id: G0142, container: OLIU7571286, from: block B1 bay 33 row 1 tier 3, to: lane L1 x 285.5, size_ft: 40, weight: 19.8, release: 42462.3, truck: TRK00324}
+- {id: G0143, container: IIMU6456830, from: lane L1 x 205.2, to: block B1 bay 20 row 3 tier 2, size_ft: 40, weight: 23.5, release: 10794.5, truck: TRK00325}
+- {id: G0144, container: ZYNU6889066, from: block B1 bay 99 row 2 tier 3, to: lane L1 x 727.2, size_ft: 40, weight: 22.8, release: 76680.5, truck: TRK00326}
+- {id: G0145, container: RPLU8388825, from: lane L1 x 566.5, to: block B1 bay 75 row 3 tier 2, size_ft: 40, weight: 23.3, release: 49949.8, truck: TRK00327}
+- {id: G0146, container: NENU0841593, from: block B1 bay 13 row 2 tier 1, to: lane L1 x 157.1, size_ft: 40, weight: 26.6, release: 121.2, truck: TRK00328}
+- {id: G0147, container: PUJU0071617, from: lane L1 x 398.5, to: block B1 bay 50 row 3 tier 2, size_ft: 40, weight: 10, release: 46972.2, truck: TRK00329}
+- {id: G0148, container: RISU8651070, from: block B1 bay 7 row 1 tier 3, to: lane L1 x 124, size_ft: 40, weight: 23.3, release: 60304.8, truck: TRK00330}
+- {id: G0149, container: JUPU9670102, from: block B1 bay 1 row 3 tier 3, to: lane L1 x 78.1, size_ft: 40, weight: 24.7, release: 23118.9, truck: TRK00331}
+- {id: G0150, container: UIIU8960538, from: lane L1 x 326, to: block B1 bay 39 row 1 tier 3, size_ft: 40, weight: 17.3, release: 85151.6, truck: TRK00332}
+- {id: G0151, container: AVJU0772503, from: lane L1 x 337.4, to: block B1 bay 40 row 1 tier 3, size_ft: 40, weight: 24.1, release: 77416.4, truck: TRK00333}
+- {id: G0152, container: YUZU8743192, from: block B1 bay 36 row 1 tier 3, to: lane L1 x 308.2, size_ft: 40, weight: 28.5, release: 18270.9, truck: TRK00334}
+- {id: G0153, container: CVEU0743184, from: lane L1 x 520.3, to: block B1 bay 67 row 1 tier 2, size_ft: 40, weight: 28.1, release: 8427.9, truck: TRK00335}
+- {id: G0154, container: BUDU9278016, from: lane L1 x 720.6, to: block B1 bay 100 row 2 tier 3, size_ft: 40, weight: 8.7, release: 2740.3, truck: TRK00336}
+- {id: G0155, container: TYCU2309742, from: block B1 bay 12 row 2 tier 1, to: lane L1 x 156.6, size_ft: 40, weight: 21.7, release: 6599.2, truck: TRK00337}
+- {id: G0156, container: HXUU0846055, from: block B1 bay 48 row 3 tier 2, to: lane L1 x 399.5, size_ft: 40, weight: 18.9, release: 69890.9, truck: TRK00338}
+- {id: G0157, container: FWEU5826615, from: block B1 bay 28 row 2 tier 2, to: lane L1 x 251.9, size_ft: 40, weight: 20.3, release: 67652.2, truck: TRK00339}
+- {id: G0158, container: CGAU9892331, from: lane L1 x 746.3, to: block B1 bay 102 row 1 tier 2, size_ft: 40, weight: 27.6, release: 48308.4, truck: TRK00340}
+- {id: G0159, container: ELFU9672464, from: block B1 bay 53 row 2 tier 3, to: lane L1 x 426.4, size_ft: 40, weight: 14.1, release: 4990.9, truck: TRK00341}
+- {id: G0160, container: FZYU0468658, from: block B1 bay 70 row 1 tier 1, to: lane L1 x 528.9, size_ft: 40, weight: 25.4, release: 24985, truck: TRK00342}
+- {id: G0161, container: SVGU5450144, from: block B1 bay 54 row 3 tier 2, to: lane L1 x 442.6, size_ft: 40, weight: 26.1, release: 33189.7, truck: TRK00343}
+- {id: G0162, container: RHRU4213708, from: lane L1 x 686, to: block B1 bay 92 row 1 tier 3, size_ft: 40, weight: 20.8, release: 47911, truck: TRK00344}
+- {id: G0163, container: UNMU1574700, from: lane L1 x 611.3, to: block B1 bay 83 row 2 tier 3, size_ft: 40, weight: 17.9, release: 47427.6, truck: TRK00345}
+- {id: G0164, container: XCJU8251771, from: block B1 bay 23 row 1 tier 2, to: lane L1 x 228.7, size_ft: 40, weight: 17.3, release: 31246.7, truck: TRK00346}
+- {id: G0165, container: CGCU6183827, from: lane L1 x 463.4, to: block B1 bay 60 row 2 tier 3, size_ft: 40, weight: 20.1, release: 63974, truck: TRK00347}
+- {id: G0166, container: OHCU0840380, from: lane L1 x 179.2, to: block B1 bay 16 row 3 tier 3, size_ft: 40, weight: 10.2, release: 51070.9, truck: TRK00348}
+- {id: G0167, container: YDKU6164710, from: lane L1 x 134.8, to: block B1 bay 9 row 2 tier 2, size_ft: 40, weight: 23, release: 82257.9, truck: TRK00349}
+- {id: G0168, container: EDIU8481563, from: lane L1 x 311.9, to: block B1 bay 36 row 2 tier 1, size_ft: 40, weight: 12.9, release: 51941.6, truck: TRK00350}
+- {id: G0169, container: ARWU8464340, from: block B1 bay 28 row 1 tier 2, to: lane L1 x 259.4, size_ft: 40, weight: 7.8, release: 22737.2, truck: TRK00351}
+- {id: G0170, container: FEXU5476534, from: block B1 bay 52 row 1 tier 2, to: lane L1 x 416.8, size_ft: 40, weight: 19.4, release: 33135.5, truck: TRK00352}
+- {id: G0171, container: YFNU3711524, from: block B1 bay 63 row 2 tier 2, to: lane L1 x 490.8, size_ft: 40, weight: 14.4, release: 4208.2, truck: TRK00353}
+- {id: G0172, container: CMHU6158312, from: lane L1 x 222, to: block B1 bay 22 row 3 tier 2, size_ft: 40, weight: 19, release: 77580, truck: TRK00354}
+- {id: G0173, container: VNZU8061265, from: block B1 bay 88 row 1 tier 2, to: lane L1 x 652.8, size_ft: 40, weight: 18, release: 15376.8, truck: TRK00355}
+- {id: G0174, container: RJOU0696872, from: block B1 bay 99 row 1 tier 1, to: lane L1 x 722.2, size_ft: 40, weight: 16.6, release: 57621.3, truck: TRK00356}
+- {id: G0175, container: MURU4357062, from: block B1 bay 67 row 2 tier 1, to: lane L1 x 518.1, size_ft: 40, weight: 9.9, release: 75304.2, truck: TRK00357}
+- {id: G0176, container: RJPU5215027, from: lane L1 x 239.5, to: block B1 bay 25 row 2 tier 2, size_ft: 40, weight: 27.3, release: 60806.4, truck: TRK00358}
+- {id: G0177, container: ZEFU0213361, from: block B1 bay 90 row 3 tier 1, to: lane L1 x 666.8, size_ft: 40, weight: 23.6, release: 69387.6, truck: TRK00359}
+- {id: G0178, container: EXBU1499637, from: block B1 bay 91 row 1 tier 2, to: lane L1 x 669.5, size_ft: 40, weight: 14.4, release: 16161.5, truck: TRK00360}
+- {id: G0179, container: CVZU5749866, from: block B1 bay 42 row 3 tier 2, to: lane L1 x 361.5, size_ft: 40, weight: 27.1, release: 20343.9, truck: TRK00361}
+- {id: G0180, container: NJRU9125423, from: block B1 bay 47 row 2 tier 1, to: lane L1 x 380.9, size_ft: 40, weight: 17.4, release: 83435.1, truck: TRK00362}
+- {id: G0181, container: ZMSU9244615, from: lane L1 x 555.9, to: block B1 bay 74 row 1 tier 3, size_ft: 40, weight: 21.7, release: 69789.6, truck: TRK00363}
+- {id: G0182, container: LBHU2173062, from: lane L1 x 534, to: block B1 bay 70 row 3 tier 1, size_ft: 40, weight: 7.3, release: 69232.4, truck: TRK00364}
+- {id: G0183, container: FCMU8183253, from: lane L1 x 736.2, to: block B1 bay 102 row 2 tier 2, size_ft: 40, weight: 15.6, release: 72672.5, truck: TRK00365}
+- {id: G0184, container: UKWU7592299, from: block B1 bay 103 row 3 tier 2, to: lane L1 x 747.8, size_ft: 40, weight: 22.9, release: 23623.9, truck: TRK00366}
+- {id: G0185, container: HUAU1245258, from: block B1 bay 5 row 3 tier 2, to: lane L1 x 114.9, size_ft: 40, weight: 19.5, release: 40090.3, truck: TRK00367}
+- {id: G0186, container: WBPU6193229, from: lane L1 x 752.8, to: block B1 bay 105 row 2 tier 2, size_ft: 40, weight: 23.6, release: 58301, truck: TRK00368}
+- {id: G0187, container: TGUU2775633, from: block B1 bay 13 row 3 tier 3, to: lane L1 x 170, size_ft: 40, weight: 10.3, release: 67017.6, truck: TRK00369}
+- {id: G0188, container: UAPU1692818, from: block B1 bay 11 row 2 tier 2, to: lane L1 x 149.6, size_ft: 40, weight: 21.5, release: 44878.6, truck: TRK00370}
+- {id: G0189, container: HONU6217808, from: block B1 bay 77 row 3 tier 1, to: lane L1 x 576, size_ft: 40, weight: 14.4, release: 17316.9, truck: TRK00371}
+- {id: G0190, container: LYBU5937999, from: lane L1 x 513.5, to: block B1 bay 66 row 3 tier 1, size_ft: 40, weight: 25.5, release: 55841.3, truck: TRK00372}
+- {id: G0191, container: YYTU4719413, from: lane L1 x 272, to: block B1 bay 30 row 2 tier 3, size_ft: 40, weight: 20, release: 43642.8, truck: TRK00373}
+- {id: G0192, container: OFMU5890344, from: lane L1 x 358.8, to: block B1 bay 44 row 3 tier 2, size_ft: 40, weight: 7, release: 43935.3, truck: TRK00374}
+- {id: G0193, container: ADCU3605265, from: block B1 bay 90 row 1 tier 3, to: lane L1 x 669.1, size_ft: 40, weight: 6.7, release: 50273.7, truck: TRK00375}
+- {id: G0194, container: LSGU4241413, from: lane L1 x 363.9, to: block B1 bay 44 row 1 tier 1, size_ft: 40, weight: 28.8, release: 59591.7, truck: TRK00376}
+- {id: G0195, container: ACPU8030060, from: lane L1 x 488.6, to: block B1 bay 63 row 2 tier 1, size_ft: 40, weight: 21.5, release: 17714.1, truck: TRK00377}
+- {id: G0196, container: COOU2042314, from: block B1 bay 5 row 1 tier 1, to: lane L1 x 108.3, size_ft: 40, weight: 14.9, release: 70887.1, truck: TRK00378}
+- {id: G0197, container: MFUU8836613, from: block B1 bay 50 row 2 tier 2, to: lane L1 x 404.7, size_ft: 40, weight: 23.7, release: 17935.3, truck: TRK00379}
+- {id: G0198, container: LMMU8895591, from: lane L1 x 503.7, to: block B1 bay 66 row 3 tier 3, size_ft: 40, weight: 25.6, release: 76164.9, truck: TRK00380}
+- {id: G0199, container: ZHDU4046147, from: block B1 bay 105 row 2 tier 1, to: lane L1 x 759, size_ft: 40, weight: 9.1, release: 38329.6, truck: TRK00381}
+- {id: G0200, container: FKUU7796473, from: block B1 bay 6 row 2 tier 1, to: lane L1 x 115.6, size_ft: 40, weight: 10.8, release: 11337.1, truck: TRK00382}
+- {id: G0201, container: RHSU4571405, from: lane L1 x 170.6, to: block B1 bay 14 row 2 tier 2, size_ft: 40, weight: 12.5, release: 44429.4, truck: TRK00383}
+- {id: G0202, container: CXUU9491984, from: block B1 bay 17 row 2 tier 2, to: lane L1 x 180.5, size_ft: 40, weight: 14.9, release: 23102.9, truck: TRK00384}
+- {id: G0203, container: PWNU1081047, from: lane L1 x 107.7, to: block B1 bay 4 row 1 tier 3, size_ft: 40, weight: 9.8, release: 4216.8, truck: TRK00385}
+- {id: G0204, container: BDEU9378547, from: lane L1 x 711.1, to: block B1 bay 98 row 1 tier 2, size_ft: 40, weight: 7.8, release: 53351.9, truck: TRK00386}
+- {id: G0205, container: JSLU8941965, from: lane L1 x 97.5, to: block B1 bay 4 row 1 tier 1, size_ft: 40, weight: 7.7, release: 49571.4, truck: TRK00387}
+- {id: G0206, container: NZOU4317497, from: block B1 bay 103 row 1 tier 2, to: lane L1 x 739.1, size_ft: 40, weight: 29, release: 45283.9, truck: TRK00388}
+- {id: G0207, container: LLZU1820115, from: lane L1 x 122.2, to: block B1 bay 7 row 2 tier 1, size_ft: 40, weight: 9.9, release: 21991.5, truck: TRK00389}
+- {id: G0208, container: SIDU9705015, from: lane L1 x 241.3, to: block B1 bay 26 row 3 tier 2, size_ft: 40, weight: 8.8, release: 56377.1, truck: TRK00390}
+- {id: G0209, container: KNWU1765902, from: block B1 bay 24 row 3 tier 2, to: lane L1 x 233.6, size_ft: 40, weight: 13.9, release: 46750.4, truck: TRK00391}
+- {id: G0210, container: RVZU0898362, from: lane L1 x 305.1, to: block B1 bay 34 row 3 tier 1, size_ft: 40, weight: 28.7, release: 76481.6, truck: TRK00392}
+- {id: G0211, container: MSDU0947614, from: block B1 bay 74 row 3 tier 1, to: lane L1 x 556.1, size_ft: 40, weight: 19.3, release: 54747.3, truck: TRK00393}
+- {id: G0212, container: NOAU5991267, from: block B1 bay 28 row 3 tier 3, to: lane L1 x 258.8, size_ft: 40, weight: 10.9, release: 13467.2, truck: TRK00394}
+- {id: G0213, container: JOMU9660877, from: lane L1 x 511.8, to: block B1 bay 68 row 3 tier 2, size_ft: 40, weight: 27.1, release: 43604.5, truck: TRK00395}
+- {id: G0214, container: TOFU8715008, from: lane L1 x 573, to: block B1 bay 77 row 2 tier 1, size_ft: 40, weight: 28.7, release: 75280.8, truck: TRK00396}
+- {id: G0215, container: XLUU1102472, from: block B1 bay 24 row 1 tier 2, to: lane L1 x 240.1, size_ft: 40, weight: 23, release: 44634.6, truck: TRK00397}
+- {id: G0216, container: GIPU8184461, from: lane L1 x 539.3, to: block B1 bay 69 row 2 tier 1, size_ft: 40, weight: 10, release: 29909.4, truck: TRK00398}
+- {id: G0217, container: SJPU0308436, from: block B1 bay 9 row 2 tier 3, to: lane L1 x 137.1, size_ft: 40, weight: 19.3, release: 46820.5, truck: TRK00399}
+- {id: G0218, container: VZZU7328255, from: block B1 bay 50 row 3 tier 3, to: lane L1 x 398.2, size_ft: 40, weight: 26.9, release: 53113.8, truck: TRK00400}
+- {id: G0219, container: BUNU2815535, from: block B1 bay 98 row 1 tier 3, to: lane L1 x 719.9, size_ft: 40, weight: 17.9, release: 42275.7, truck: TRK00401}
+- {id: G0220, container: FYBU8504039, from: block B1 bay 18 row 3 tier 2, to: lane L1 x 189.1, size_ft: 40, weight: 22.8, release: 74743.6, truck: TRK00402}
+- {id: G0221, container: CLUU1562226, from: lane L1 x 560.1, to: block B1 bay 75 row 1 tier 1, size_ft: 40, weight: 14.6, release: 79663.9, truck: TRK00403}
+- {id: G0222, container: MORU0861021, from: lane L1 x 394.3, to: block B1 bay 50 row 2 tier 3, size_ft: 40, weight: 16.1, release: 65910, truck: TRK00404}
+- {id: G0223, container: IJHU4767169, from: lane L1 x 661.4, to: block B1 bay 90 row 1 tier 1, size_ft: 40, weight: 12.3, release: 32000.6, truck: TRK00405}
+- {id: G0224, container: KLFU1940198, from: block B1 bay 2 row 2 tier 2, to: lane L1 x 88.5, size_ft: 40, weight: 28.3, release: 15917.2, truck: TRK00406}
+- {id: G0225, container: EXRU8542991, from: lane L1 x 684.7, to: block B1 bay 92 row 3 tier 2, size_ft: 40, weight: 18.2, release: 53867.4, truck: TRK00407}
+- {id: G0226, container: NJAU1277259, from: lane L1 x 407.3, to: block B1 bay 52 row 2 tier 3, size_ft: 40, weight: 10.7, release: 53571.4, truck: TRK00408}
+- {id: G0227, container: IISU5392203, from: lane L1 x 686.1, to: block B1 bay 92 row 2 tier 1, size_ft: 40, weight: 19.2, release: 3338.4, truck: TRK00409}
+- {id: G0228, container: DWTU8213072, from: lane L1 x 183, to: block B1 bay 16 row 1 tier 1, size_ft: 40, weight: 28.4, release: 19416.6, truck: TRK00410}
+- {id: G0229, container: VMIU4532768, from: block B1 bay 47 row 3 tier 1, to: lane L1 x 391.9, size_ft: 40, weight: 22.2, release: 81159.1, truck: TRK00411}
+- {id: G0230, container: MZWU3402238, from: lane L1 x 649, to: block B1 bay 87 row 2 tier 2, size_ft: 40, weight: 23.3, release: 4957.2, truck: TRK00412}
+- {id: G0231, container: RTPU5493378, from: lane L1 x 78, to: block B1 bay 2 row 3 tier 2, size_ft: 40, weight: 26.4, release: 7855.3, truck: TRK00413}
+- {id: G0232, container: IJAU4154474, from: lane L1 x 442.5, to: block B1 bay 58 row 3 tier 1, size_ft: 40, weight: 10.1, release: 74623.5, truck: TRK00414}
+- {id: G0233, container: JOMU6601350, from: block B1 bay 31 row 1 tier 1, to: lane L1 x 278.2, size_ft: 40, weight: 14.8, release: 43556.1, truck: TRK00415}
+- {id: G0234, container: NENU4005248, from: block B1 bay 24 row 1 tier 3, to: lane L1 x 243.6, size_ft: 40, weight: 18.9, release: 29020.4, truck: TRK00416}
+- {id: G0235, container: JONU5229450, from: block B1 bay 46 row 1 tier 2, to: lane L1 x 384, size_ft: 40, weight: 22.2, release: 44584.8, truck: TRK00417}
+- {id: G0236, container: WNPU9000515, from: lane L1 x 314.4, to: block B1 bay 36 row 2 tier 2, size_ft: 40, weight: 9.2, release: 49323.3, truck: TRK00418}
+- {id: G0237, container: HSSU6640036, from: lane L1 x 281.5, to: block B1 bay 32 row 2 tier 2, size_ft: 40, weight: 8, release: 17962.4, truck: TRK00419}
+- {id: G0238, container: CBEU4662143, from: block B1 bay 65 row 3 tier 3, to: lane L1 x 497.4, size_ft: 40, weight: 25.4, release: 10082.4, truck: TRK00420}
+- {id: G0239, container: RDMU4469855, from: lane L1 x 703, to: block B1 bay 96 row 3 tier 3, size_ft: 40, weight: 25.7, release: 48865.1, truck: TRK00421}
+- {id: G0240, container: HIMU8720158, from: lane L1 x 127.7, to: block B1 bay 8 row 3 tier 1, size_ft: 40, weight: 17.9, release: 84785.8, truck: TRK00422}
+- {id: G0241, container: FWTU9198456, from: lane L1 x 121.3, to: block B1 bay 7 row 3 tier 2, size_ft: 40, weight: 19, release: 8876.8, truck: TRK00423}
+- {id: G0242, container: BFRU3091589, from: block B1 bay 40 row 2 tier 1, to: lane L1 x 332.3, size_ft: 40, weight: 23.8, release: 86133.4, truck: TRK00424}
+- {id: G0243, container: JSWU0444389, from: block B1 bay 51 row 1 tier 3, to: lane L1 x 403.2, size_ft: 40, weight: 25, release: 40676.1, truck: TRK00425}
+- {id: G0244, container: SEVU9792098, from: lane L1 x 613.9, to: block B1 bay 83 row 2 tier 2, size_ft: 40, weight: 22.2, release: 37067.2, truck: TRK00426}
+- {id: G0245, container: JJXU1815774, from: lane L1 x 720.2, to: block B1 bay 99 row 2 tier 1, size_ft: 40, weight: 26.9, release: 36890.9, truck: TRK00427}
+- {id: G0246, container: VWOU8199431, from: block B1 bay 54 row 2 tier 3, to: lane L1 x 427, size_ft: 40, weight: 25.7, release: 29988.4, truck: TRK00428}
+- {id: G0247, container: CUDU8236536, from: lane L1 x 662.3, to: block B1 bay 91 row 3 tier 1, size_ft: 40, weight: 17.3, release: 68664.7, truck: TRK00429}
+- {id: G0248, container: CCJU5356083, from: block B1 bay 6 row 3 tier 2, to: lane L1 x 114.4, size_ft: 40, weight: 13.1, release: 73997.1, truck: TRK00430}
+- {id: G0249, container: MKJU8477761, from: block B1 bay 33 row 3 tier 3, to: lane L1 x 288.9, size_ft: 40, weight: 22.7, release: 9013, truck: TRK00431}
+- {id: G0250, container: VOGU2417178, from: lane L1 x 371.6, to: block B1 bay 44 row 2 tier 1, size_ft: 40, weight: 22.6, release: 49427, truck: TRK00432}
