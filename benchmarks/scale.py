@@ -133,7 +133,7 @@ def main() -> None:
     print(
         f"# {len(frame)} runs, {time.perf_counter() - started:.0f} s; {platform.machine()}, "
         f"{os.cpu_count()} cores, python {platform.python_version()}, numpy {np.__version__}; "
-        f"peak RSS of this driver {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB\n"
+        f"driver peak RSS {resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB\n"
     )
     print(markdown_table(frame[columns], digits=1))
 

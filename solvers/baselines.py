@@ -7,6 +7,7 @@ optimise it) and any number of cranes (each works its own zone of the rails).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import ClassVar
 
 import numpy as np
@@ -20,7 +21,7 @@ _ANY = Capabilities(several_cranes=True, release_times=True, precedence=True, le
 
 
 def _zoned(problem: Problem, order: str) -> tuple[tuple[int, ...], ...]:
-    from solvers.fleet import arrival_order, greedy_order, respect_precedence, zones
+    from solvers.fleet import arrival_order, respect_precedence, zones
 
     routes = []
     for k, nodes in enumerate(zones(problem)):
@@ -89,19 +90,25 @@ class NearestNeighbour(SolverBase):
         )
 
 
-def greedy_route(problem: Problem, crane: int = 0, start: int = 0) -> tuple[int, ...]:
-    """The nearest-next route from ``start`` over every node crane ``crane`` may serve."""
+def greedy_order(problem: Problem, crane: int, nodes: Sequence[int] | np.ndarray) -> list[int]:
+    """``nodes`` on crane ``crane`` from its start, next always the move it can pick
+    soonest (release counted), ties to the shorter travel, then the lower node."""
     from solvers.baselines_kernels import greedy_kernel
 
-    open_nodes = np.array(problem.eligible[crane], dtype=np.bool_)
+    open_nodes = np.zeros(problem.n_nodes, np.bool_)
+    open_nodes[np.asarray(nodes, np.int64)] = True
     open_nodes[0] = False
-    open_nodes[start] = False
     route = greedy_kernel(
         problem.matrices[problem.matrix_of[crane]],
         problem.start_travel[crane],
         problem.service[crane],
         problem.release,
         open_nodes,
-        start,
+        0,
     )
-    return tuple(int(v) for v in route)
+    return [int(v) for v in route]
+
+
+def greedy_route(problem: Problem, crane: int = 0) -> tuple[int, ...]:
+    """The nearest-next route over every move crane ``crane`` may serve."""
+    return tuple(greedy_order(problem, crane, np.flatnonzero(problem.eligible[crane])))

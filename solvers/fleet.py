@@ -37,6 +37,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from solvers.baselines import greedy_order
 from solvers.fleet_kernels import (
     current_levels,
     full_timing,
@@ -130,23 +131,6 @@ def respect_precedence(route: Sequence[int], pairs: np.ndarray) -> list[int]:
     if len(out) != len(route):
         raise UnsupportedProblem("the precedences between moves contain a cycle")
     return out
-
-
-def greedy_order(problem: Problem, crane: int, nodes: Sequence[int]) -> list[int]:
-    """The crane's moves, next always the one it can start soonest (release counted)."""
-    from solvers.baselines_kernels import greedy_kernel
-
-    open_nodes = np.zeros(problem.n_nodes, np.bool_)
-    open_nodes[np.asarray(nodes, np.int64)] = True
-    route = greedy_kernel(
-        problem.matrices[problem.matrix_of[crane]],
-        problem.start_travel[crane],
-        problem.service[crane],
-        problem.release,
-        open_nodes,
-        0,
-    )
-    return [int(v) for v in route]
 
 
 def arrival_order(problem: Problem, nodes: Sequence[int]) -> list[int]:

@@ -35,7 +35,7 @@ def test_the_day_is_what_was_asked_for(small_day):
         trains = list(trains)
         assert all(a.departure <= b.arrival for a, b in itertools.pairwise(trains)), track
     # unloading is released at the arrival, every box of a train due at its departure
-    for i, move in enumerate(inst.moves):
+    for i in range(inst.n_moves):
         train = inst.train_of(i)
         if train is None:
             continue
@@ -173,9 +173,7 @@ def test_late_trains_are_named_with_the_reason():
 
     train = inst.terminal.trains[0]
     tight = dataclasses.replace(train, departure=train.arrival + 300)
-    late = dataclasses.replace(
-        inst, terminal=dataclasses.replace(inst.terminal, trains=(tight,))
-    )
+    late = dataclasses.replace(inst, terminal=dataclasses.replace(inst.terminal, trains=(tight,)))
     result = yardopt.solve(late, "nearest")
     assert result.trains is not None and result.trains.iloc[0]["late"] > 0
     lines = result.late_trains()

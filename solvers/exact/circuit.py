@@ -18,10 +18,10 @@ from typing import Any
 import numpy as np
 from ortools.sat.python import cp_model
 
-from solvers.exact.common import solve_levels
+from solvers.exact.common import solve_levels, waiting_and_lateness
 from yardopt.bounds import subtour_lp
 from yardopt.errors import UnsupportedProblem
-from yardopt.problem import NO_DUE, Problem
+from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import SolveContext
 
@@ -188,22 +188,6 @@ def _timing(
         components["empty_travel"] = sum(
             int(travel[i, j]) * lit for (i, j), lit in arcs.items() if j != 0
         )
-    if "truck_waiting" in uses:
-        waiting = []
-        for j in range(1, problem.n_nodes):
-            role = int(problem.truck_moves[j])
-            arrival = int(problem.truck_arrival[j])
-            if role == 1:
-                waiting.append(pick[j] - arrival)
-            elif role == 2:
-                waiting.append(pick[j] + int(service[j]) - arrival)
-        components["truck_waiting"] = sum(waiting)
-    if "lateness" in uses:
-        late = []
-        for j in range(1, problem.n_nodes):
-            if problem.due[j] < NO_DUE:
-                over = model.NewIntVar(0, horizon, f"late{j}")
-                model.Add(over >= pick[j] + int(service[j]) - int(problem.due[j]))
-                late.append(over)
-        components["lateness"] = sum(late)
+    ends = [pick[j] + int(service[j]) for j in range(problem.n_nodes)]
+    components.update(waiting_and_lateness(model, problem, pick, ends, horizon))
     return components

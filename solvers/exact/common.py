@@ -21,6 +21,37 @@ DEFAULT_TIME_LIMIT = 60.0
 Expr = Any  # a CP-SAT linear expression
 
 
+def waiting_and_lateness(
+    model: cp_model.CpModel, problem: Any, starts: Sequence[Expr], ends: Sequence[Expr],
+    horizon: int,
+) -> dict[str, Expr]:  # fmt: skip
+    """Truck waiting and lateness over per-node start (pick) and end expressions, as far
+    as the objective uses them."""
+    from yardopt.problem import NO_DUE
+
+    out: dict[str, Expr] = {}
+    uses = problem.objective.uses
+    nodes = range(1, problem.n_nodes)
+    if "truck_waiting" in uses:
+        waiting = []
+        for j in nodes:
+            role, arrival = int(problem.truck_moves[j]), int(problem.truck_arrival[j])
+            if role == 1:
+                waiting.append(starts[j] - arrival)
+            elif role == 2:
+                waiting.append(ends[j] - arrival)
+        out["truck_waiting"] = sum(waiting)
+    if "lateness" in uses:
+        late = []
+        for j in nodes:
+            if problem.due[j] < NO_DUE:
+                over = model.NewIntVar(0, horizon, f"late{j}")
+                model.Add(over >= ends[j] - int(problem.due[j]))
+                late.append(over)
+        out["lateness"] = sum(late)
+    return out
+
+
 def integer_level(
     level: Sequence[tuple[str, float]], components: dict[str, Expr]
 ) -> tuple[Expr, int]:

@@ -20,10 +20,10 @@ from typing import Any
 import numpy as np
 from ortools.sat.python import cp_model
 
-from solvers.exact.common import solve_levels
+from solvers.exact.common import solve_levels, waiting_and_lateness
 from yardopt.errors import UnsupportedProblem
 from yardopt.interference_kernels import clearance, ticks
-from yardopt.problem import NO_DUE, Problem
+from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import SolveContext
 
@@ -276,24 +276,7 @@ def _components(
         out["empty_travel"] = sum(
             int(travel[c, i, j]) * lit for (c, i, j), lit in arcs.items() if j
         )
-    if "truck_waiting" in uses:
-        waiting = []
-        for j in range(1, problem.n_nodes):
-            role = int(problem.truck_moves[j])
-            arrival = int(problem.truck_arrival[j])
-            if role == 1:
-                waiting.append(begin[j] - arrival)
-            elif role == 2:
-                waiting.append(finish_at[j] - arrival)
-        out["truck_waiting"] = sum(waiting)
-    if "lateness" in uses:
-        late = []
-        for j in range(1, problem.n_nodes):
-            if problem.due[j] < NO_DUE:
-                over = model.NewIntVar(0, horizon, f"late{j}")
-                model.Add(over >= finish_at[j] - int(problem.due[j]))
-                late.append(over)
-        out["lateness"] = sum(late)
+    out.update(waiting_and_lateness(model, problem, begin, finish_at, horizon))
     return out
 
 
