@@ -472,9 +472,20 @@ def truck_role(move: Move) -> int:
     return 2 if move.destination.kind == "lane" else 0
 
 
-def to_units(seconds: np.ndarray | float, unit: float = TIME_UNIT) -> np.ndarray:
-    """Seconds rounded to integer cost units (the one place rounding happens)."""
-    return np.asarray(np.rint(np.asarray(seconds, dtype=float) / unit), dtype=np.int64)
+#: Slack against float noise when rounding up (``10.000000001 s`` is 100 units, not 101).
+ROUNDING_SLACK = 1e-9
+
+
+def to_units(
+    seconds: np.ndarray | float, unit: float = TIME_UNIT, *, up: bool = True
+) -> np.ndarray:
+    """Seconds as integer cost units (the one place rounding happens): durations and
+    releases rounded up, so a plan is never faster than the travel-time model nor
+    earlier than a truck (the evaluator times several cranes the same way); due times
+    rounded down (``up=False``), so a plan on time in units is on time in seconds."""
+    scaled = np.asarray(seconds, dtype=float) / unit
+    rounded = np.ceil(scaled - ROUNDING_SLACK) if up else np.floor(scaled + ROUNDING_SLACK)
+    return np.asarray(rounded, dtype=np.int64)
 
 
 #: The reach every crane's motion key shares (travel times do not depend on it).
@@ -536,7 +547,7 @@ def build_problem(
         release[i] = to_units(window[0])
         arrival[i] = to_units(move.release if move.release is not None else window[0])
         if window[1] is not None:
-            due[i] = to_units(window[1])
+            due[i] = to_units(window[1], up=False)
     eligible = np.ones((len(cranes), n + 1), bool)
     for k, crane in enumerate(cranes):
         eligible[k, 1:] = [instance.crane_can_serve(crane, i) for i in range(n)]

@@ -64,8 +64,8 @@ def _lowers(to, travel_height, hoist_speed, hoist_acc):
 def travel_matrix(frm, to, axes, tables, travel_height, hoist_speed, hoist_acc, same_spot, unit):
     """``(m, n)`` travel from each of ``frm`` to each of ``to``: lift, gantry and trolley
     together, lower (a straight hoist where both ends share a spot). In seconds when
-    ``unit`` is 0, else in whole ``unit``s, rounded half to even as
-    :func:`yardopt.problem.to_units` rounds (an ``int32`` array: no float copy).
+    ``unit`` is 0, else in whole ``unit``s, rounded up as :func:`yardopt.problem.to_units`
+    rounds durations (an ``int32`` array: no float copy).
 
     ``axes`` is ``(4,)``: gantry speed and acceleration, trolley speed and acceleration,
     used where ``tables`` is empty; else ``tables`` holds the gantry and trolley duration
@@ -85,5 +85,5 @@ def travel_matrix(frm, to, axes, tables, travel_height, hoist_speed, hoist_acc, 
         else:
             for j in range(n):
                 # clamped, never wrapped: the problem refuses what is out of range
-                units[i, j] = min(np.rint(row[j] / unit), 2147483647.0)
+                units[i, j] = min(np.ceil(row[j] / unit - 1e-9), 2147483647.0)
     return seconds, units
