@@ -83,3 +83,42 @@ def test_subtour_lp_below_held_karp(n, seed):
         value + reduced[a, b] <= optimum + 1e-6
         for a, b in zip(tour, tour[1:] + tour[:1], strict=True)
     )
+
+
+@st.composite
+def truck_problems(draw):
+    """Random one- or two-crane problems whose moves have trucks at one end."""
+    n = draw(st.integers(2, 9)) + 1
+    k = draw(st.integers(1, 2))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    travel = rng.integers(0, 80, (k, n, n))
+    service = np.concatenate([np.zeros((k, 1)), rng.integers(5, 60, (k, n - 1))], axis=1)
+    release = np.concatenate([[0], rng.integers(0, 400, n - 1)])
+    trucks = np.concatenate([[0], rng.integers(0, 3, n - 1)])
+    return Problem.from_travel(
+        travel,
+        name="trucks",
+        service=service,
+        release=release,
+        due=np.full(n, np.iinfo(np.int64).max // 4),
+        eligible=np.ones((k, n), bool),
+        objective=yardopt.parse_objective("truck_waiting"),
+        truck_moves=trucks,
+    )
+
+
+@settings(max_examples=60, deadline=None)
+@given(truck_problems(), st.integers(0, 2**32 - 1))
+def test_the_queue_bound_is_below_every_plan(problem, seed):
+    from yardopt.bounds import queue_bound
+
+    rng = np.random.default_rng(seed)
+    nodes = rng.permutation(np.arange(1, problem.n_nodes))
+    cut = int(rng.integers(0, nodes.size + 1)) if problem.n_cranes > 1 else nodes.size
+    routes = [list(nodes[:cut]), list(nodes[cut:])][: problem.n_cranes]
+    if problem.n_cranes == 1:
+        routes = [list(nodes)]
+    # one crane: its own timeline; two: each alone (no rails, so no interference)
+    start, end = problem.times(routes)
+    waiting = problem.timed_components(start, end)["truck_waiting"]
+    assert queue_bound(problem) <= waiting + 1e-6

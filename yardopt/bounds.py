@@ -186,15 +186,68 @@ def component_bounds(
             kind = problem.truck_moves[nodes]
             arrival = problem.truck_arrival[nodes]
             starts = done[nodes] - service[nodes]
-            values["truck_waiting"] = float(
+            free_flow = float(
                 np.maximum(starts - arrival, 0)[kind == 1].sum()
                 + np.maximum(done[nodes] - arrival, 0)[kind == 2].sum()
             )
-            methods["truck_waiting"] = "earliest completion"
+            queue = queue_bound(problem)
+            values["truck_waiting"] = max(free_flow, queue)
+            methods["truck_waiting"] = (
+                "trucks queueing for the cranes (SRPT)" if queue > free_flow
+                else "earliest completion"
+            )  # fmt: skip
         if "lateness" in uses:
             values["lateness"] = float(np.maximum(done[nodes] - problem.due[nodes], 0).sum())
             methods["lateness"] = "earliest completion"
     return values, methods
+
+
+def queue_bound(problem: Problem) -> float:
+    """Truck waiting when trucks queue for the cranes: the trucks' moves alone, on one
+    machine as fast as all cranes together, scheduled preemptively shortest-remaining-
+    first (SRPT: the least total completion time any schedule of them can have; Schrage
+    1968). Each move is its cheapest way in and its fastest service; the way in may come
+    before the truck (the crane waits at the lane), so the move is released its way in
+    before the truck. Dropping the other moves and the cranes' places along the rails
+    only relaxes the plan, so the waiting this implies bounds every plan's."""
+    import heapq
+
+    nodes = np.flatnonzero(problem.truck_moves[1:] > 0) + 1
+    if nodes.size == 0:
+        return 0.0
+    speed = float(problem.n_cranes)
+    way_in = cheapest_in(problem)[nodes].astype(float)
+    work = (_fastest_service(problem)[nodes] + way_in) / speed
+    truck_ready = problem.release[nodes].astype(float)
+    release = np.maximum(truck_ready - way_in, 0.0)
+    order = np.argsort(release, kind="stable")
+    clock, total, i = 0.0, 0.0, 0
+    queue: list[tuple[float, int]] = []
+    count = nodes.size
+    while i < count or queue:
+        if not queue:
+            clock = max(clock, release[order[i]])
+        while i < count and release[order[i]] <= clock:
+            heapq.heappush(queue, (work[order[i]], int(order[i])))
+            i += 1
+        remaining, job = heapq.heappop(queue)
+        next_release = release[order[i]] if i < count else np.inf
+        if clock + remaining <= next_release:
+            clock += remaining
+            total += clock  # the job completes
+        else:
+            heapq.heappush(queue, (remaining - (next_release - clock), job))
+            clock = next_release
+    # completion, on the fast machine, is no later than in any plan; a job's own service
+    # at one crane's pace also bounds it from below: C_j >= r_j + p_j
+    individual = float((truck_ready + _fastest_service(problem)[nodes]).sum())
+    completions = max(total, individual)
+    kind = problem.truck_moves[nodes]
+    arrival = problem.truck_arrival[nodes].astype(float)
+    service = _fastest_service(problem)[nodes].astype(float)
+    # delivering trucks wait until the pick (completion minus service), collecting ones
+    # until the end
+    return max(0.0, completions - float(service[kind == 1].sum()) - float(arrival.sum()))
 
 
 def lower_bound(problem: Problem, *, time_budget: float | None = None) -> Cost:
