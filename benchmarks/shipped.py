@@ -56,7 +56,7 @@ def main() -> None:
                         else "unbounded"
                         if math.isinf(gap)
                         else f"{100 * gap:.2f} % ({_level(result)})"
-                    ),  # fmt: skip
+                    ),
                 }
             )
     print(
