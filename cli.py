@@ -615,7 +615,12 @@ def _add_solve_options(
     p: argparse.ArgumentParser, *, solver: str, time_limit: float | None
 ) -> None:
     """The options of every command that solves: solver, limits, seed, objective."""
-    p.add_argument("--solver", default=solver, help="solver name (see 'yardopt solvers')")
+    p.add_argument(
+        "--solver",
+        default=solver,
+        help="solver name (see 'yardopt solvers'), or auto: aco for one crane's tour-like "
+        "objectives, fleet otherwise",
+    )
     p.add_argument(
         "--time-limit",
         type=_positive_float,
