@@ -241,6 +241,19 @@ class Engine:
             order = list(timing.order) if timing is not None else list(routes[0])
         return self.load(order, crane_of)
 
+    def focus(self) -> np.ndarray:
+        """Cumulative weight per place of the current list: what its move costs the
+        objective's time components (its truck's wait, its lateness), plus one."""
+        problem = self.problem
+        order, start, end = self.S[0], self.S[3], self.S[4]
+        truck, arrival = problem.truck_moves[order], problem.truck_arrival[order]
+        wait = np.where(truck == 1, start[order] - arrival, 0) + np.where(
+            truck == 2, end[order] - arrival, 0
+        )
+        late = np.maximum(end[order] - problem.due[order], 0)
+        weights = 1.0 + np.maximum(wait, 0) + 10.0 * late
+        return read_only(np.cumsum(weights))
+
     def levels(self) -> np.ndarray:
         out = np.empty(self.levels_count)
         current_levels(self.P, self.S, out)
@@ -419,10 +432,10 @@ class Fleet(SolverBase):
         while problem.n_moves > 1 and not context.stopped(steps):
             left = context.iterations_left()
             chunk = self.chunk if left is None else max(1, min(self.chunk, left))
-            uniforms = rng.random((chunk, 4))
+            uniforms = rng.random((chunk, 5))
             cursor, found = late_acceptance(
-                engine.P, engine.S, engine.T, problem.eligible, window, uniforms, history,
-                cursor, current, best, best_order, best_crane,
+                engine.P, engine.S, engine.T, problem.eligible, window, uniforms,
+                engine.focus(), history, cursor, current, best, best_order, best_crane,
             )  # fmt: skip
             steps += chunk
             if found:

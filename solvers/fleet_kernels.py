@@ -325,17 +325,23 @@ def current_levels(P, S, out):
 
 
 @njit(cache=True)
-def _propose(S, eligible, window, u, seg, seg_crane):
+def _propose(S, eligible, window, u, focus, seg, seg_crane):
     """A random neighbour of the current list as ``(p, q)`` and the new ``seg`` /
     ``seg_crane`` for those positions; ``q < p`` when the draw is void.
 
     Moves: relocate a move (keeping its crane, or with another), swap two moves'
     places (who goes first), give a move to another crane, or swap two moves' cranes.
+    The place changed is drawn uniformly half the time, else from ``focus`` (a
+    cumulative weight per place, e.g. how long its truck waits), so the search spends
+    its steps where the plan costs.
     """
     order, crane_of = S[0], S[2]
     n = order.shape[0]
     n_cranes = eligible.shape[0]
-    a = min(int(u[1] * n), n - 1)
+    if u[4] < 0.5 or focus.shape[0] != n:
+        a = min(int(u[1] * n), n - 1)
+    else:
+        a = min(int(np.searchsorted(focus, u[1] * focus[n - 1], side="right")), n - 1)
     offset = min(int(u[2] * (2 * window + 1)), 2 * window) - window
     b = min(max(a + offset, 0), n - 1)
     kind = u[0]
@@ -399,8 +405,9 @@ def _propose(S, eligible, window, u, seg, seg_crane):
 
 @njit(cache=True)
 def late_acceptance(
-    P, S, T, eligible, window, uniforms, history, cursor, current, best, best_order, best_crane
-):
+    P, S, T, eligible, window, uniforms, focus, history, cursor, current, best, best_order,
+    best_crane,
+):  # fmt: skip
     """``uniforms.shape[0]`` steps of late-acceptance hill climbing (Burke & Bykov 2017)
     over the dispatch list: a neighbour is kept when it is no worse (lexicographically,
     on the objective's levels) than the current plan or than the plan ``len(history)``
@@ -412,7 +419,7 @@ def late_acceptance(
     cost = np.empty(levels)
     found = False
     for step in range(uniforms.shape[0]):
-        p, q = _propose(S, eligible, window, uniforms[step], seg, seg_crane)
+        p, q = _propose(S, eligible, window, uniforms[step], focus, seg, seg_crane)
         if q < p:
             continue
         met = trial_levels(P, S, T, p, q, seg, seg_crane, cost)
