@@ -66,7 +66,7 @@ def run(moves: int, solver: str, time_limit: float, seed: int) -> dict[str, obje
         lex_gap=result.gap,
         wall_s=wall,
         rss_mib=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
-        note=result.message[:60],
+        note=result.message[:90],
     )
     return row
 
