@@ -22,7 +22,7 @@ from typing import Any, NoReturn
 import pandas as pd
 
 import yardopt
-from yardopt.errors import SolverError, YardoptError
+from yardopt.errors import ModelError, SolverError, YardoptError
 from yardopt.evaluate import KPI_UNITS, is_count
 from yardopt.io import atomic_write
 from yardopt.motion.profiles import FAMILIES
@@ -551,6 +551,105 @@ def cmd_generate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _clock(text: str) -> float:
+    """A time of the day: seconds (``5400``) or ``HH:MM[:SS]`` from the day's start."""
+    parts = text.strip().split(":")
+    try:
+        if len(parts) == 1:
+            value = float(parts[0])
+        elif len(parts) in (2, 3) and all(p.strip().isdigit() for p in parts):
+            h, m, sec = (int(p) for p in (*parts, "0")[:3])
+            if m >= 60 or sec >= 60:
+                raise ValueError
+            value = 3600.0 * h + 60.0 * m + sec
+        else:
+            raise ValueError
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a time (seconds or HH:MM[:SS]): {text!r}") from None
+    if not (math.isfinite(value) and value >= 0):
+        raise argparse.ArgumentTypeError(f"must be a time >= 0, got {text!r}")
+    return value
+
+
+def cmd_replan(args: argparse.Namespace) -> int:
+    instance = yardopt.read_instance(args.instance)
+    plan = yardopt.read_plan(args.plan)
+    events = yardopt.read_events(args.events) if args.events else []
+    try:
+        result = yardopt.replan(
+            instance,
+            plan,
+            events,
+            args.now,
+            solver=args.solver,
+            time_limit=args.time_limit,
+            max_iterations=args.iterations,
+            seed=args.seed,
+            objective=args.objective,
+            stability=args.stability,
+            horizon=args.horizon,
+            callbacks=_progress_printer(args.quiet, None),
+            started=args.started,
+        )
+    except ModelError as err:  # the plan or the events do not fit the day: say which file
+        if err.source:
+            raise
+        named = {"events": args.events, "plan": args.plan, "now": "--now"}.get(err.field)
+        raise ModelError(err.field, err.problem, named or args.plan) from None
+    _write_schedule(result, Path(args.out))
+    if args.json:
+        payload = result.to_dict()
+        payload.pop("schedule", None)
+        print(json.dumps(payload, indent=1, default=str))
+    else:
+        print(f"{instance.name}: {result.message}")
+        print(f"solver {result.solver}: {result.status} in {result.runtime:.2f} s (the whole call)")
+        for line in result.late_trains():
+            print(line)
+        print(_kpi_table({"whole day": result}))
+    _note(args, f"schedule written to {args.out}")
+    return 0
+
+
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from yardopt.simulation import POLICIES, summary
+
+    instance = yardopt.read_instance(args.instance)
+    policies = [p.strip() for p in args.policy.split(",") if p.strip()]
+    unknown = [p for p in policies if p not in POLICIES]
+    if unknown or not policies:
+        raise BadInput(f"--policy: unknown {unknown[0] if unknown else '(none)'!r} "
+                       f"(one or more of {', '.join(POLICIES)})")  # fmt: skip
+    deviations = yardopt.parse_deviations(args.deviation)
+    progress = None if args.quiet else (lambda text: print(text, file=sys.stderr))
+    runs = yardopt.simulate_runs(
+        instance,
+        policies,
+        deviations,
+        runs=args.runs,
+        seed=args.seed,
+        plan_time=args.plan_time,
+        replan_time=args.replan_time,
+        every=args.every,
+        stability=args.stability,
+        progress=progress,
+    )
+    buffer = io.StringIO()
+    runs.to_csv(buffer, index=False)
+    atomic_write(Path(args.out), buffer.getvalue())
+    table = summary(runs)
+    if args.json:
+        print(table.to_json(orient="records", indent=1))
+    else:
+        print(f"{instance.name}: {args.runs} drawn days ({deviations}) per policy")
+        print(table.set_index("policy").T.to_string(float_format=lambda v: f"{v:,.2f}"))
+    _note(args, f"runs written to {args.out}")
+    if args.plot:
+        _save_png(_plotting().plot_runs(runs), Path(args.plot))
+        _note(args, f"figure written to {args.plot}")
+    return 0
+
+
 # ---------------------------------------------------------------- parser
 
 
@@ -735,6 +834,51 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", action="store_true", help="put the moves in a CSV beside the file")
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_generate)
+
+    p = command("replan", "plan the rest of the day again after events, keeping what is under way")
+    p.add_argument("instance", help="the day's instance file (.yaml or .json)")
+    p.add_argument("--plan", required=True, help="the plan being worked (yardopt solve --out CSV)")
+    p.add_argument("--events", help="what has changed: events CSV or JSON (docs/replanning.md)")
+    p.add_argument("--now", type=_clock, required=True, help="time of the re-plan (s or HH:MM)")
+    p.add_argument("--out", required=True, help="write the whole day's new schedule (.csv/.json)")
+    _add_solve_options(p, solver="fleet", time_limit=1.0)
+    p.add_argument(
+        "--stability",
+        type=float,
+        default=300.0,
+        help="seconds of truck waiting a work order of the next hour is worth keeping on "
+        "its crane (0: free to move)",
+    )
+    p.add_argument("--horizon", type=_positive_float, default=3600.0,
+                   help="work orders issued this far ahead (s)")  # fmt: skip
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.set_defaults(run=cmd_replan)
+
+    p = command("simulate", "run drawn days under dispatch policies and compare what they realise")
+    p.add_argument("instance", help="the day's instance file (.yaml or .json)")
+    p.add_argument("--policy", default="static,replan,fcfs,nearest",
+                   help="comma list of static, replan, fcfs, nearest")  # fmt: skip
+    p.add_argument(
+        "--deviation",
+        default="truck=N(0,600),train=N(0,900)",
+        help="what differs from the plan: truck=N(mean,sd), train=N(mean,sd), noshow=SHARE, "
+        "breakdown=PER_CRANE_DAY@REPAIR_S, delay=SHARE@EXTRA_S, truck_notice=S, train_notice=S",
+    )
+    p.add_argument(
+        "--seed", type=_seed, default=0, help="first run's seed (runs: seed, seed+1, ...)"
+    )
+    p.add_argument("--runs", type=_count, default=30)
+    p.add_argument("--plan-time", type=_positive_float, default=30.0,
+                   help="seconds for the morning plan (fleet)")  # fmt: skip
+    p.add_argument("--replan-time", type=_positive_float, default=0.5,
+                   help="seconds per re-plan (policy replan)")  # fmt: skip
+    p.add_argument("--every", type=float, default=300.0,
+                   help="the planner's cycle (s): news is planned in at its next tick")  # fmt: skip
+    p.add_argument("--stability", type=float, default=300.0, help="as in yardopt replan")
+    p.add_argument("--out", default="runs.csv", help="the runs table (CSV)")
+    p.add_argument("--plot", help="write a PNG comparing the policies across runs")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON")
+    p.set_defaults(run=cmd_simulate)
     return parser
 
 

@@ -12,12 +12,20 @@ from typing import ClassVar
 
 import numpy as np
 
+from yardopt.objectives import COMPONENTS
 from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
 
-#: What both baselines handle.
-_ANY = Capabilities(several_cranes=True, release_times=True, precedence=True, lexicographic=True)
+#: What both baselines handle (they do not optimise: any objective only scores them).
+_ANY = Capabilities(
+    several_cranes=True,
+    release_times=True,
+    precedence=True,
+    lexicographic=True,
+    held_cranes=True,
+    components=frozenset(COMPONENTS),
+)
 
 
 def _zoned(problem: Problem, order: str) -> tuple[tuple[int, ...], ...]:
@@ -105,6 +113,7 @@ def greedy_order(problem: Problem, crane: int, nodes: Sequence[int] | np.ndarray
         problem.release,
         open_nodes,
         0,
+        int(problem.ready[crane]),
     )
     return [int(v) for v in route]
 

@@ -8,8 +8,9 @@ from numba import njit
 
 
 @njit(cache=True)
-def greedy_kernel(matrix, start_row, service, release, open_nodes, start):
-    """The move picked soonest next, from ``start``, over ``open_nodes`` (a mask); ties
+def greedy_kernel(matrix, start_row, service, release, open_nodes, start, ready):
+    """The move picked soonest next, from node ``start`` free at ``ready``, over
+    ``open_nodes`` (a mask); ties
     to the shorter travel, then the lower node. ``matrix`` holds the travel between
     moves, ``start_row`` the travel from the crane's start (node 0)."""
     n = open_nodes.shape[0]
@@ -19,7 +20,7 @@ def greedy_kernel(matrix, start_row, service, release, open_nodes, start):
             remaining += 1
     route = np.empty(remaining, np.int64)
     current = start
-    clock = 0
+    clock = ready
     for step in range(remaining):
         best = -1
         best_pick = 0

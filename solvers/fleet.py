@@ -44,7 +44,7 @@ from solvers.fleet_kernels import (
     initial_clearance,
     late_acceptance,
 )
-from solvers.levels import read_only
+from solvers.levels import N_COMPONENTS, read_only
 from yardopt.errors import UnsupportedProblem
 from yardopt.interference_kernels import crossing_ticks
 from yardopt.objectives import Cost
@@ -150,15 +150,19 @@ class Engine:
         n, k = problem.n_nodes, problem.n_cranes
         if problem.rails is not None:
             rails = problem.rails
-            start_x = np.asarray(rails.start_x, float)
+            holds = (rails.hold_until, rails.hold_park, rails.hold_low, rails.hold_high)
+            extent = rails.extent
             safety, speed = float(rails.safety), float(rails.speed)
             pick_x = np.asarray(problem.pick_x, float)
             drop_x = np.asarray(problem.drop_x, float)
         else:  # one crane, nothing to meet: the clearance never binds
-            start_x, safety, speed = np.zeros(k), 0.0, 1.0
+            zeros = np.zeros(k)
+            holds = (problem.ready, zeros, zeros, zeros)
+            extent, safety, speed = zeros, 0.0, 1.0
             pick_x = drop_x = np.zeros(n)
         lo, hi = np.minimum(pick_x, drop_x), np.maximum(pick_x, drop_x)
-        horizon = crossing_ticks(pick_x, drop_x, start_x, safety, speed) + 1 if n > 1 else 1
+        horizon = crossing_ticks(pick_x, drop_x, extent, k, safety, speed) + 1 if n > 1 else 1
+        until, park, low, high = (np.asarray(v) for v in holds)
         ptr, idx = problem.predecessors
         # every array read-only, whatever the problem's kind: numba compiles one
         # specialisation per mutability, and prepare() has compiled this one
@@ -182,8 +186,20 @@ class Engine:
                 safety,
                 speed,
                 int(horizon),
-                initial_clearance(pick_x, lo, hi, start_x, safety, speed, problem.eligible),
+                initial_clearance(
+                    pick_x,
+                    lo,
+                    hi,
+                    until.astype(np.int64),
+                    park.astype(float),
+                    low.astype(float),
+                    high.astype(float),
+                    safety,
+                    speed,
+                    problem.eligible,
+                ),
                 problem.objective.matrix(),
+                problem.reassign,
             )
         )
         m = n - 1
@@ -194,11 +210,12 @@ class Engine:
             np.zeros(n, np.int64),  # start
             np.zeros(n, np.int64),  # end
             np.zeros(n, np.int64),  # hop
-            np.zeros((m + 1, k), np.int64),  # ck_ready
+            # a crane busy when the plan begins (re-planning) is free at ``ready``
+            np.repeat(problem.ready[None, :].astype(np.int64), m + 1, axis=0),  # ck_ready
             np.zeros((m + 1, k), np.int64),  # ck_last
             np.zeros((m + 1, k), np.int64),  # ck_len
             np.zeros((k, m), np.int64),  # route
-            np.zeros((m + 1, 3), np.int64),  # pre
+            np.zeros((m + 1, 4), np.int64),  # pre
             np.zeros(m + 1, np.int64),  # pre_max
             np.zeros(m + 1, np.int64),  # suf_max
             np.zeros(m + 1, np.int64),  # suf_min_start
@@ -213,7 +230,7 @@ class Engine:
             np.zeros(k, np.int64),  # ready
             np.zeros(k, np.int64),  # last
             np.zeros(1, np.int64),  # counter
-            np.zeros(5),  # components
+            np.zeros(N_COMPONENTS),  # components
         )
         self.levels_count = problem.objective.matrix().shape[0]
 
@@ -313,10 +330,13 @@ class Fleet(SolverBase):
         several_cranes=True,
         release_times=True,
         precedence=True,
-        components=frozenset({"makespan", "truck_waiting", "lateness", "empty_travel"}),
+        components=frozenset(
+            {"makespan", "truck_waiting", "lateness", "empty_travel", "reassigned"}
+        ),
         lexicographic=True,
         closed_tours=False,
         warm_start=True,
+        held_cranes=True,
     )
     kernels: ClassVar[str | None] = "fleet"
     stochastic: ClassVar[bool] = True

@@ -32,6 +32,7 @@ from solvers.levels import (
     LATENESS,
     MAKESPAN,
     N_COMPONENTS,
+    REASSIGNED,
     TRAVEL,
     WAITING,
     levels_of,
@@ -44,7 +45,7 @@ from yardopt.interference_kernels import clearance, ticks
 # Problem data ("P"), in this order, as a tuple:
 #   0 matrices, 1 matrix_of, 2 start_travel, 3 service, 4 release, 5 due, 6 truck,
 #   7 arrival, 8 pred_ptr, 9 pred_idx, 10 pick_x, 11 drop_x, 12 lo, 13 hi, 14 safety,
-#   15 speed, 16 horizon, 17 init_clear, 18 weights
+#   15 speed, 16 horizon, 17 init_clear, 18 weights, 19 reassign
 # The current plan ("S"), as a tuple:
 #   0 order, 1 pos_of, 2 crane_of, 3 start, 4 end, 5 hop, 6 ck_ready, 7 ck_last,
 #   8 ck_len, 9 route, 10 pre, 11 pre_max, 12 suf_max, 13 suf_min_start
@@ -70,10 +71,11 @@ def _truck_wait(truck, arrival, j, start, end):
 
 
 @njit(cache=True)
-def initial_clearance(pick_x, lo, hi, start_x, safety, speed, eligible):
+def initial_clearance(pick_x, lo, hi, until, park, low, high, safety, speed, eligible):
     """``(K, N)`` the earliest start of each move on each crane that the other cranes'
-    start positions allow (they must make room first)."""
-    n_cranes = start_x.shape[0]
+    holds allow (what they are busy with when the plan begins, or their start
+    positions: they must make room first)."""
+    n_cranes = until.shape[0]
     n = pick_x.shape[0]
     out = np.zeros((n_cranes, n), np.int64)
     for k in range(n_cranes):
@@ -83,10 +85,9 @@ def initial_clearance(pick_x, lo, hi, start_x, safety, speed, eligible):
             e = 0
             for u in range(n_cranes):
                 if u != k:
-                    x0 = start_x[u]
-                    d = clearance(u, k, x0, x0, x0, pick_x[j], lo[j], hi[j], safety)
+                    d = clearance(u, k, park[u], low[u], high[u], pick_x[j], lo[j], hi[j], safety)
                     if d >= 0:
-                        e = max(e, ticks(d, speed))
+                        e = max(e, until[u] + ticks(d, speed))
             out[k, j] = e
     return out
 
@@ -132,7 +133,7 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
     -1 if the change breaks a precedence: ``out`` is then ``INFEASIBLE``)."""
     matrices, matrix_of, start_travel, service = P[0], P[1], P[2], P[3]
     release, due, truck, arrival, pred_ptr, pred_idx = P[4], P[5], P[6], P[7], P[8], P[9]
-    horizon, weights = P[16], P[18]
+    horizon, weights, reassign = P[16], P[18], P[19]
     order, pos_of, crane_of, start, end, hop_of = S[0], S[1], S[2], S[3], S[4], S[5]
     ck_ready, ck_last, pre, pre_max, suf_max = S[6], S[7], S[10], S[11], S[12]
     suf_min_start = S[13]
@@ -149,6 +150,7 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
     late = pre[p, 0]
     waiting = pre[p, 1]
     moving = pre[p, 2]
+    moved = pre[p, 3]
     latest = pre_max[p]
     changed_end = -1  # the latest end (new or old) of a move whose timing changed
     met = n
@@ -178,6 +180,7 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
         ready[k] = e
         last[k] = j
         moving += hop
+        moved += reassign[k, j]
         late += max(e - due[j], 0)
         waiting += _truck_wait(truck, arrival, j, s, e)
         latest = max(latest, e)
@@ -194,6 +197,7 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
                 late += pre[n, 0] - pre[met, 0]
                 waiting += pre[n, 1] - pre[met, 1]
                 moving += pre[n, 2] - pre[met, 2]
+                moved += pre[n, 3] - pre[met, 3]
                 latest = max(latest, suf_max[met])
                 break
     comp[:] = 0.0
@@ -201,6 +205,7 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
     comp[WAITING] = waiting
     comp[TRAVEL] = moving
     comp[MAKESPAN] = latest
+    comp[REASSIGNED] = moved
     levels_of(comp, weights, out)
     return met
 
@@ -211,7 +216,7 @@ def rebuild(P, S, start_pos, met):
     figures) after its times changed at positions ``start_pos..met - 1`` only (the rest
     kept its times): in full there, and beyond only what the change shifts (route
     lengths where a move changed crane, prefix sums, suffix figures below)."""
-    due, truck, arrival = P[5], P[6], P[7]
+    due, truck, arrival, reassign = P[5], P[6], P[7], P[19]
     order, pos_of, crane_of, start, end, hop_of = S[0], S[1], S[2], S[3], S[4], S[5]
     ck_ready, ck_last, ck_len, route, pre, pre_max, suf_max = (
         S[6], S[7], S[8], S[9], S[10], S[11], S[12],
@@ -235,6 +240,7 @@ def rebuild(P, S, start_pos, met):
         pre[r + 1, 0] = pre[r, 0] + max(end[j] - due[j], 0)
         pre[r + 1, 1] = pre[r, 1] + _truck_wait(truck, arrival, j, start[j], end[j])
         pre[r + 1, 2] = pre[r, 2] + hop_of[j]
+        pre[r + 1, 3] = pre[r, 3] + reassign[k, j]
         pre_max[r + 1] = max(pre_max[r], end[j])
     # beyond ``met`` times, cranes' ready times and last moves are the old ones; route
     # lengths differ only for cranes that gained or lost a move
@@ -255,6 +261,7 @@ def rebuild(P, S, start_pos, met):
             pre[r + 1, 0] = pre[r, 0] + max(end[j] - due[j], 0)
             pre[r + 1, 1] = pre[r, 1] + _truck_wait(truck, arrival, j, start[j], end[j])
             pre[r + 1, 2] = pre[r, 2] + hop_of[j]
+            pre[r + 1, 3] = pre[r, 3] + reassign[k, j]
             pre_max[r + 1] = max(pre_max[r], end[j])
     if met >= n:
         suf_max[n] = 0
@@ -318,6 +325,7 @@ def current_levels(P, S, out):
     comp[WAITING] = pre[n, 1]
     comp[TRAVEL] = pre[n, 2]
     comp[MAKESPAN] = pre_max[n]
+    comp[REASSIGNED] = pre[n, 3]
     levels_of(comp, P[18], out)
 
 

@@ -1,7 +1,7 @@
 """Compiled helpers shared by the solvers' kernels: plan components and objective levels.
 
 Components are held in the order of :data:`yardopt.objectives.COMPONENTS` (lateness,
-truck waiting, empty travel, makespan, tour); an objective's levels are the rows of
+truck waiting, empty travel, makespan, tour, reassigned); an objective's levels are the rows of
 :meth:`yardopt.objectives.Objective.matrix` times that vector, compared
 lexicographically. Integer components and integer weights make the comparisons exact.
 """
@@ -13,8 +13,8 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-LATENESS, WAITING, TRAVEL, MAKESPAN, TOUR = range(5)
-N_COMPONENTS = 5
+LATENESS, WAITING, TRAVEL, MAKESPAN, TOUR, REASSIGNED = range(6)
+N_COMPONENTS = 6
 #: The value of a plan that breaks a precedence (no level reaches it).
 INFEASIBLE = 1e300
 

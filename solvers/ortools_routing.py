@@ -70,6 +70,7 @@ class OrToolsRouting(SolverBase):
         precedence=True,
         lexicographic=True,
         warm_start=True,
+        held_cranes=True,
     )
     stochastic: ClassVar[bool] = False
 
@@ -195,7 +196,7 @@ class OrToolsRouting(SolverBase):
         problem: Problem, manager: Any, routing: Any, weights: dict[str, int]
     ) -> None:
         horizon = int(
-            problem.release.max()
+            max(problem.release.max(), problem.ready.max())
             + sum(
                 problem.service[c].sum() + problem.travel_matrix(c).max(axis=0).sum()
                 for c in range(problem.n_cranes)
@@ -210,6 +211,8 @@ class OrToolsRouting(SolverBase):
             indices.append(routing.RegisterTransitMatrix(transit.tolist()))
         routing.AddDimensionWithVehicleTransits(indices, horizon, horizon, True, "time")
         dimension = routing.GetDimensionOrDie("time")
+        for crane in range(problem.n_cranes):  # busy when the plan begins (re-planning)
+            dimension.CumulVar(routing.Start(crane)).SetMin(int(problem.ready[crane]))
         service = problem.service.min(axis=0)
         for node in range(1, problem.n_nodes):
             index = manager.NodeToIndex(node)

@@ -143,3 +143,98 @@ def test_tsp_rejects_a_malformed_file(capsys):
     bad = str(DATA / "tsplib" / "bad" / "short_matrix.atsp")
     assert main(["tsp", bad]) == 2
     assert "matrix too short" in capsys.readouterr().err
+
+
+# ---------------------------------------------------------------- replan, simulate
+
+DAY = str(DATA / "day_small.yaml")
+
+
+@pytest.fixture(scope="module")
+def day_plan(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("replan")
+    plan = folder / "plan.csv"
+    assert main(["solve", DAY, "--out", str(plan), "-q"]) == 0
+    return folder, plan
+
+
+def test_replan_writes_the_whole_day_valid_after_the_events(day_plan, capsys):
+    import yardopt
+    from yardopt.events import apply_events
+    from yardopt.validate import schedule_problems
+
+    folder, plan = day_plan
+    schedule = pd.read_csv(plan)
+    gone = str(schedule[schedule["pick"] > 4000].iloc[0]["move"])
+    events = folder / "events.csv"
+    events.write_text(
+        "time,kind,move,crane,until\n"
+        f"3500,cancel,{gone},,\n"
+        "3600,crane_down,,RMG1,5400\n"
+    )
+    out = folder / "new.csv"
+    args = ["replan", DAY, "--plan", str(plan), "--events", str(events), "--now", "01:00",
+            "--out", str(out), "--time-limit", "2"]  # fmt: skip
+    assert main(args) == 0
+    printed = capsys.readouterr().out
+    assert "re-planned at 3600 s" in printed and "reassigned_moves" in printed
+    new = pd.read_csv(out)
+    assert gone not in set(new["move"].astype(str))
+    paths = pd.read_csv(folder / "new.trajectories.csv", keep_default_na=False)
+    day = yardopt.read_instance(DAY)
+    state = apply_events(day, yardopt.read_events(events), 3600)
+    assert schedule_problems(state.instance, new, trajectories=paths, outages=state.outages) == []
+    # the new plan is a plan: re-planning it again works too
+    again = folder / "again.csv"
+    assert main(["replan", DAY, "--plan", str(out), "--events", str(events), "--now", "5400",
+                 "--out", str(again), "-q", "--solver", "nearest"]) == 0  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("extra", "needle"),
+    [
+        (["--now", "25:99"], "--now"),
+        (["--now", "-5"], "--now"),
+        (["--now", "60", "--events", "no/such.csv"], "no such file"),
+        (["--now", "60", "--stability", "-1"], "stability"),
+        (["--now", "60", "--solver", "aco"], "aco"),
+    ],
+)
+def test_replan_bad_input_exits_2_with_one_line(day_plan, extra, needle, capsys):
+    folder, plan = day_plan
+    args = ["replan", DAY, "--plan", str(plan), "--out", str(folder / "x.csv"), *extra]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err and needle in err
+
+
+def test_replan_event_errors_name_the_file_and_row(day_plan, capsys):
+    folder, plan = day_plan
+    events = folder / "bad_events.csv"
+    events.write_text("time,kind,crane,until\n100,crane_down,NOPE,900\n")
+    args = ["replan", DAY, "--plan", str(plan), "--events", str(events), "--now", "200",
+            "--out", str(folder / "x.csv")]  # fmt: skip
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert "bad_events.csv row 2" in err and "NOPE" in err
+
+
+def test_simulate_writes_the_runs_and_a_figure(tmp_path, capsys):
+    out, png = tmp_path / "runs.csv", tmp_path / "runs.png"
+    args = ["simulate", DAY, "--policy", "static,nearest", "--runs", "2", "--plan-time", "0.5",
+            "--every", "600", "--out", str(out), "--plot", str(png), "-q"]  # fmt: skip
+    assert main(args) == 0
+    runs = pd.read_csv(out)
+    assert list(runs["policy"]) == ["static", "nearest", "static", "nearest"]
+    assert list(runs["seed"]) == [0, 0, 1, 1]
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert "truck_wait_mean_mean" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("extra", "needle"),
+    [(["--policy", "magic"], "--policy"), (["--deviation", "truck=5"], "truck=N(mean,sd)")],
+)
+def test_simulate_bad_input_exits_2(tmp_path, extra, needle, capsys):
+    assert main(["simulate", DAY, "--out", str(tmp_path / "r.csv"), *extra]) == 2
+    assert needle in capsys.readouterr().err

@@ -43,8 +43,22 @@ def _kind(name: str):
         "two cranes, lexicographic": (with_cranes(ten, 2), "terminal"),
         "two cranes, train": (with_cranes(train, 2), "terminal"),
         "gcspet": (gcspet(8, 2, 0.4, seed=3), None),
+        "two cranes, re-planning": (_replanned(with_cranes(ten, 2)), "replan"),
     }
     return kinds[name]
+
+
+def _replanned(day: yardopt.Instance) -> yardopt.Instance:
+    """The rest of a day at a re-plan: cranes busy or out of service, work orders."""
+    from yardopt.events import Event, apply_events
+    from yardopt.replanning import Plan, residual
+
+    plan = yardopt.solve(day, "nearest")
+    now = float(plan.schedule.sort_values("pick")["pick"].iloc[2]) + 1.0
+    events = [Event(now, "crane_down", crane=day.cranes[1].id, until=now + 120)]
+    rest = residual(apply_events(day, events, now), Plan.of(plan), stability=60.0)
+    assert rest.instance is not None and rest.instance.work_orders
+    return rest.instance
 
 
 KINDS = (
@@ -58,6 +72,7 @@ KINDS = (
     "two cranes, lexicographic",
     "two cranes, train",
     "gcspet",
+    "two cranes, re-planning",
 )
 SOLVERS = sorted(solvers())
 #: Keep CI quick: the exact solver's workers and hint.

@@ -23,6 +23,7 @@ from yardopt.errors import (
     YardoptError,
 )
 from yardopt.evaluate import Schedule, evaluate, kpis
+from yardopt.events import Event, apply_events, read_events
 from yardopt.io import read_instance, write_instance
 from yardopt.model import (
     AxisLimits,
@@ -43,7 +44,9 @@ from yardopt.model import (
 )
 from yardopt.objectives import OBJECTIVES, Cost, Objective, parse_objective
 from yardopt.problem import TIME_UNIT, Problem, build_problem
+from yardopt.replanning import Plan, read_plan, replan
 from yardopt.result import Result
+from yardopt.simulation import Deviations, parse_deviations, simulate, simulate_runs
 from yardopt.sources import attach_schedule, read_source
 from yardopt.validate import check_schedule, schedule_problems
 
@@ -58,6 +61,8 @@ __all__ = [
     "Block",
     "Cost",
     "Crane",
+    "Deviations",
+    "Event",
     "Flatcar",
     "HoistLimits",
     "Instance",
@@ -68,6 +73,7 @@ __all__ = [
     "Move",
     "Objective",
     "Place",
+    "Plan",
     "Problem",
     "Reach",
     "Result",
@@ -80,16 +86,23 @@ __all__ = [
     "Train",
     "UnsupportedProblem",
     "YardoptError",
+    "apply_events",
     "attach_schedule",
     "available_solvers",
     "build_problem",
     "check_schedule",
     "evaluate",
     "kpis",
+    "parse_deviations",
     "parse_objective",
+    "read_events",
     "read_instance",
+    "read_plan",
     "read_source",
+    "replan",
     "schedule_problems",
+    "simulate",
+    "simulate_runs",
     "solve",
     "write_instance",
 ]

@@ -144,7 +144,18 @@ def evaluate(
         frames = [_time_route(instance, legs[0])] if orders[0] else []
     timeline = pd.concat([f for f in frames if len(f)], ignore_index=True)
     timeline = timeline[list(SCHEDULE_COLUMNS)]
-    return Schedule(timeline, kpis(timeline), paths)
+    figures = kpis(timeline)
+    if instance.work_orders:
+        figures.update(reassignments(instance, timeline))
+    return Schedule(timeline, figures, paths)
+
+
+def reassignments(instance: Instance, timeline: pd.DataFrame) -> dict[str, float]:
+    """Work orders (:attr:`Instance.work_orders`) a plan gives to another crane: how
+    many, and their price in seconds (``reassign_cost`` each)."""
+    crane_of = dict(zip(timeline["move"].astype(str), timeline["crane"].astype(str), strict=True))
+    moved = sum(1 for m, c in instance.work_orders if crane_of.get(m, c) != c)
+    return {"reassigned_moves": float(moved), "reassigned": moved * instance.reassign_cost}
 
 
 @dataclass(frozen=True)
@@ -196,11 +207,19 @@ def _time_route(instance: Instance, legs: _Legs) -> pd.DataFrame:
     release = np.array([instance.window(i)[0] for i in legs.order])
     n = len(legs.order)
     pick, end = np.empty(n), np.empty(n)
-    clock = 0.0
+    # a crane still busy when the plan begins starts its first travel when it is free,
+    # in the integer units solvers plan in (rounded up)
+    clock = _ready_seconds(crane)
     for pos in range(n):  # the max() makes this a recursion, not a cumsum
         pick[pos] = max(clock + legs.empty[pos], release[pos])
         end[pos] = clock = pick[pos] + crane.lock_time + legs.loaded[pos] + crane.unlock_time
     return _frame(instance, legs, pick, end, np.zeros(n))
+
+
+def _ready_seconds(crane: Crane) -> float:
+    from yardopt.problem import TIME_UNIT, to_units
+
+    return float(to_units(crane.ready)) * TIME_UNIT if crane.ready > 0 else 0.0
 
 
 def _time_on_rails(
@@ -272,7 +291,7 @@ def _frame(
     # a truck waits from its own arrival (the move's release), a train's box from 0
     arrival = np.array([m.release if m.release is not None else w[0] for m, w in
                         zip(moves, windows, strict=True)])  # fmt: skip
-    start = np.concatenate([[0.0], end[:-1]]) if n else np.zeros(0)
+    start = np.concatenate([[_ready_seconds(crane)], end[:-1]]) if n else np.zeros(0)
     empty, loaded = legs.empty, legs.loaded
     arrive = start + empty
     drop = pick + crane.lock_time + loaded
@@ -403,7 +422,7 @@ def components(figures: Mapping[str, float]) -> dict[str, float]:
 
 
 #: KPIs that count things (printed as whole numbers).
-COUNTS = frozenset({"moves", "due_violations", "late_trains", "double_cycles"})
+COUNTS = frozenset({"moves", "due_violations", "late_trains", "double_cycles", "reassigned_moves"})
 
 
 def is_count(key: str) -> bool:
@@ -434,4 +453,6 @@ KPI_UNITS = {
     "swing_overhead": "s",
     "double_cycles": "",
     "double_cycle_saving": "s",
+    "reassigned_moves": "",
+    "reassigned": "s",
 }

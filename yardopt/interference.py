@@ -73,6 +73,12 @@ class Rails:
     x_min, x_max
         ``(K,)`` the part of the rails each crane may use. The effective ranges
         (:attr:`low`, :attr:`high`) also leave room for the cranes beside it.
+    hold_since, hold_arrives, hold_until, hold_park, hold_low, hold_high
+        ``(K,)`` what each crane is still busy with when the plan begins (re-planning,
+        :class:`yardopt.model.Hold`; times in time units): from ``hold_since`` it runs
+        from ``start_x`` to ``hold_park``, arriving at ``hold_arrives``, stands there
+        until ``hold_until`` and occupies ``[hold_low, hold_high]`` meanwhile. By default
+        every crane is free at ``start_x`` from time 0.
     """
 
     start_x: np.ndarray
@@ -80,6 +86,13 @@ class Rails:
     speed: float
     x_min: np.ndarray
     x_max: np.ndarray
+    # None (the default) is filled in when built: every crane free at start_x from 0
+    hold_since: np.ndarray = None  # type: ignore[assignment]
+    hold_arrives: np.ndarray = None  # type: ignore[assignment]
+    hold_until: np.ndarray = None  # type: ignore[assignment]
+    hold_park: np.ndarray = None  # type: ignore[assignment]
+    hold_low: np.ndarray = None  # type: ignore[assignment]
+    hold_high: np.ndarray = None  # type: ignore[assignment]
     #: The effective range of each crane (set when built).
     low: np.ndarray = field(init=False, repr=False)
     high: np.ndarray = field(init=False, repr=False)
@@ -114,9 +127,43 @@ class Rails:
             value.setflags(write=False)
             object.__setattr__(self, name, value)
 
+        def fill(name: str, given: object, kind: type) -> np.ndarray:
+            value: np.ndarray = np.array(np.broadcast_to(np.asarray(given), (k,)), kind)
+            value.setflags(write=False)
+            object.__setattr__(self, name, value)
+            return value
+
+        def given(name: str, default: object) -> object:
+            value = getattr(self, name)
+            return default if value is None else value
+
+        since = fill("hold_since", given("hold_since", 0), np.int64)
+        arrives = fill("hold_arrives", given("hold_arrives", since), np.int64)
+        fill("hold_until", given("hold_until", arrives), np.int64)
+        park = fill("hold_park", given("hold_park", start), float)
+        fill("hold_low", given("hold_low", np.minimum(start, park)), float)
+        fill("hold_high", given("hold_high", np.maximum(start, park)), float)
+        if (
+            (self.hold_since > self.hold_arrives).any()
+            or (self.hold_arrives > self.hold_until).any()
+            or (self.hold_low > np.minimum(start, self.hold_park) + EPS).any()
+            or (self.hold_high < np.maximum(start, self.hold_park) - EPS).any()
+        ):
+            raise ModelError("hold", "needs since <= arrives <= until and low <= x, park <= high")
+
     @property
     def n_cranes(self) -> int:
         return int(self.start_x.size)
+
+    @property
+    def held(self) -> bool:
+        """Whether a crane is still busy when the plan begins (re-planning)."""
+        return bool((self.hold_until > self.hold_since).any())
+
+    @property
+    def extent(self) -> np.ndarray:
+        """Every rail position the cranes start from or hold (for crossing times)."""
+        return np.concatenate([self.start_x, self.hold_low, self.hold_high])
 
     def can_hold(self, crane: int, lo: float, hi: float) -> bool:
         """Whether ``crane`` can sweep ``[lo, hi]`` with room for its neighbours."""
@@ -263,7 +310,8 @@ def schedule(
     for repairs in range(MAX_REPAIRS + 1):  # noqa: B007 - the count is reported
         start, end, free, crane, dispatched, ok = dispatch_kernel(
             packed, lengths, travel, service, rel, base, ptr, idx, pick, drop,
-            rails.start_x, float(rails.safety), float(rails.speed), fixed,
+            rails.start_x, rails.hold_until, rails.hold_park, rails.hold_low, rails.hold_high,
+            float(rails.safety), float(rails.speed), fixed,
         )  # fmt: skip
         if not ok:
             raise ScheduleError(
@@ -272,12 +320,18 @@ def schedule(
             )
         if not realise:
             return Timing(start, end, free, crane, dispatched, (), 0)
-        longest = crossing_ticks(pick, drop, rails.start_x, float(rails.safety), float(rails.speed))
-        idle = IdleTime(start[1:], end[1:], longest + 2)
+        longest = crossing_ticks(
+            pick, drop, rails.extent, k, float(rails.safety), float(rails.speed)
+        )
+        busy_start = np.concatenate([start[1:], rails.hold_since])
+        busy_end = np.concatenate([end[1:], rails.hold_until])
+        idle = IdleTime(busy_start, busy_end, longest + 2)
         short_start, short_end = idle.compress(start), idle.compress(end)
         x, bad_crane, bad_time, forward = realise_kernel(
             packed, lengths, short_start, short_end, pick, drop, rails.start_x,
             rails.low, rails.high, float(rails.safety), float(rails.speed),
+            idle.compress(rails.hold_since), idle.compress(rails.hold_arrives),
+            idle.compress(rails.hold_until), rails.hold_park, rails.hold_low, rails.hold_high,
         )  # fmt: skip
         if bad_crane < 0:
             break
@@ -422,5 +476,5 @@ def prepare() -> None:
         rails=rails,
     )
     route_times(
-        np.ones(1, np.int64), np.ones(2, np.int64), np.zeros(2, np.int64), np.ones(1, np.int64)
+        np.ones(1, np.int64), np.ones(2, np.int64), np.zeros(2, np.int64), np.ones(1, np.int64), 0
     )

@@ -40,12 +40,13 @@ def ticks(distance, speed):
 
 
 @njit(cache=True)
-def crossing_ticks(pick_x, drop_x, start_x, safety, speed):
-    """Time to cross every move's range and the starts, with room for all cranes:
-    no clearance (nor repair delay) is ever longer. Node 0 is not a move."""
-    hi = max(max(pick_x[1:].max(), drop_x[1:].max()), start_x.max())
-    lo = min(min(pick_x[1:].min(), drop_x[1:].min()), start_x.min())
-    return max(1, ticks(hi - lo + safety * start_x.shape[0], speed))
+def crossing_ticks(pick_x, drop_x, extent, n_cranes, safety, speed):
+    """Time to cross every move's range and ``extent`` (where the cranes start or hold),
+    with room for all cranes: no clearance (nor repair delay) is ever longer. Node 0 is
+    not a move."""
+    hi = max(max(pick_x[1:].max(), drop_x[1:].max()), extent.max())
+    lo = min(min(pick_x[1:].min(), drop_x[1:].min()), extent.min())
+    return max(1, ticks(hi - lo + safety * n_cranes, speed))
 
 
 @njit(cache=True)
@@ -61,6 +62,10 @@ def dispatch_kernel(
     pick_x,
     drop_x,
     start_x,
+    hold_until,
+    hold_park,
+    hold_low,
+    hold_high,
     safety,
     speed,
     order,
@@ -71,6 +76,9 @@ def dispatch_kernel(
     toward ``free_start``. ``order`` (length 0 for greedy) fixes the dispatch order;
     greedily, the crane
     whose next move can start first goes next (ties to the lower crane index).
+    Each crane ``u`` begins free at ``hold_until[u]`` and holds ``[hold_low[u],
+    hold_high[u]]`` until then, leaving from ``hold_park[u]`` (its start when it is free
+    from time 0): a move of another crane clears that as it clears a move.
     Returns ``start, end, free_start, crane, dispatched, ok``; ``ok`` is False when
     the routes contradict the precedences (a deadlock).
     """
@@ -87,10 +95,11 @@ def dispatch_kernel(
             pos_of[routes[k, p]] = p
     lo = np.minimum(pick_x, drop_x)
     hi = np.maximum(pick_x, drop_x)
-    horizon = crossing_ticks(pick_x, drop_x, start_x, safety, speed) + 1
+    extent = np.concatenate((start_x, hold_low, hold_high))
+    horizon = crossing_ticks(pick_x, drop_x, extent, n_cranes, safety, speed) + 1
     done = np.zeros(n, np.bool_)
     ptr = np.zeros(n_cranes, np.int64)
-    ready = np.zeros(n_cranes, np.int64)
+    ready = hold_until.copy()
     est = np.full(n_cranes, -1, np.int64)  # cached earliest start of the next move
     dispatched = np.empty(n - 1, np.int64)
     total = 0
@@ -127,16 +136,16 @@ def dispatch_kernel(
                         d = clearance(
                             u,
                             k,
-                            start_x[u],
-                            start_x[u],
-                            start_x[u],
+                            hold_park[u],
+                            hold_low[u],
+                            hold_high[u],
                             pick_x[j],
                             lo[j],
                             hi[j],
                             safety,
                         )
                         if d >= 0:
-                            e = max(e, ticks(d, speed))
+                            e = max(e, hold_until[u] + ticks(d, speed))
                 for u in range(n_cranes):
                     if u == k:
                         continue
@@ -191,17 +200,38 @@ def _extent(leg, x, t, horizon, side):
 
 
 @njit(cache=True)
-def realise_kernel(routes, lengths, start, end, pick_x, drop_x, start_x, low, high, safety, speed):
+def realise_kernel(
+    routes,
+    lengths,
+    start,
+    end,
+    pick_x,
+    drop_x,
+    start_x,
+    low,
+    high,
+    safety,
+    speed,
+    hold_since,
+    hold_arrives,
+    hold_until,
+    hold_park,
+    hold_low,
+    hold_high,
+):
     """Trajectories on the integer time grid for a fixed timing.
 
     Positions live on grid points; a move in progress occupies its whole range
     on the open unit intervals it spans, so two cranes may hand over a place at
-    the same instant. Returns ``(x, failed_crane, failed_time, forward)``; ``x``
-    is ``(K, T + 1)`` and ``failed_crane`` is -1 when the timing is realisable.
+    the same instant. A crane still busy when the plan begins (``hold_*``) is pinned
+    to its hold's path and occupies the hold's range until it is free. Returns
+    ``(x, failed_crane, failed_time, forward)``; ``x`` is ``(K, T + 1)`` and
+    ``failed_crane`` is -1 when the timing is realisable.
     """
     n_cranes = routes.shape[0]
     horizon = 1
     for k in range(n_cranes):
+        horizon = max(horizon, hold_until[k])
         if lengths[k] > 0:
             horizon = max(horizon, end[routes[k, lengths[k] - 1]])
     pin = np.full((n_cranes, horizon + 1), np.nan)
@@ -211,6 +241,14 @@ def realise_kernel(routes, lengths, start, end, pick_x, drop_x, start_x, low, hi
     x = np.empty((n_cranes, horizon + 1))
     for k in range(n_cranes):
         pin[k, 0] = start_x[k]
+        s, a, e = hold_since[k], hold_arrives[k], hold_until[k]
+        pin[k, s] = start_x[k]
+        for t in range(s + 1, e + 1):
+            frac = 1.0 if t >= a else (t - s) / (a - s)
+            pin[k, t] = start_x[k] + (hold_park[k] - start_x[k]) * frac
+        for t in range(s, e):
+            leg_lo[k, t] = hold_low[k]
+            leg_hi[k, t] = hold_high[k]
         for p in range(lengths[k]):
             j = routes[k, p]
             s, e = start[j], end[j]
@@ -302,12 +340,12 @@ def realise_kernel(routes, lengths, start, end, pick_x, drop_x, start_x, low, hi
 
 
 @njit(cache=True)
-def route_times(arc_travel, service, release, nodes):
-    """Pick and end times along one crane's route on its own (no other crane): each
-    pick as soon as the crane arrives and the move is released."""
+def route_times(arc_travel, service, release, nodes, ready):
+    """Pick and end times along one crane's route on its own (no other crane), from
+    ``ready`` on: each pick as soon as the crane arrives and the move is released."""
     picks = np.empty(nodes.shape[0], np.int64)
     ends = np.empty(nodes.shape[0], np.int64)
-    clock = 0
+    clock = ready
     for p in range(nodes.shape[0]):
         j = nodes[p]
         pick = max(clock + arc_travel[p], release[j])

@@ -560,6 +560,51 @@ class Reach:
 
 
 @dataclass(frozen=True)
+class Hold:
+    """What a crane is doing when a plan begins in the middle of the day (re-planning).
+
+    From ``since`` to ``until`` the crane cannot start a new move: it finishes the move in
+    progress (its gantry runs from ``x`` at ``since`` to ``park`` at ``arrives``) and may
+    then stand out of service at ``park`` until ``until``. Meanwhile it may occupy the
+    rails from ``low`` to ``high`` (the move's whole range), so the other cranes keep
+    clear of that. A crane free at once has ``until == since``: it stands at ``x``, and
+    its next empty travel is timed from its ``start`` (where it last put a box down).
+    """
+
+    since: float
+    until: float
+    x: float
+    park: float
+    arrives: float
+    low: float
+    high: float
+
+    def __post_init__(self) -> None:
+        for name in ("since", "until", "x", "park", "arrives", "low", "high"):
+            _finite(getattr(self, name), f"hold.{name}")
+        _non_negative(self.since, "hold.since")
+        if not self.since <= self.arrives <= self.until:
+            raise ModelError(
+                "hold",
+                f"needs since <= arrives <= until, got {self.since:g}, {self.arrives:g}, "
+                f"{self.until:g}",
+            )
+        if self.low > min(self.x, self.park) + 1e-9 or self.high < max(self.x, self.park) - 1e-9:
+            raise ModelError(
+                "hold", f"[low, high] = [{self.low:g}, {self.high:g}] must contain x and park"
+            )
+
+    @classmethod
+    def free(cls, since: float, x: float) -> Hold:
+        """A crane free from ``since``, its gantry at ``x``."""
+        return cls(since, since, x, x, since, x, x)
+
+    @property
+    def busy(self) -> bool:
+        return self.until > self.since
+
+
+@dataclass(frozen=True)
 class Crane:
     """One rail-mounted gantry crane.
 
@@ -590,6 +635,9 @@ class Crane:
         How much lower the centre of mass hangs with a box on (m).
     capacity
         Safe working load (t); a move heavier than this is rejected.
+    hold
+        When the plan begins after the day has started: what the crane is still busy
+        with (:class:`Hold`); ``None`` for a crane free at ``start`` from time 0.
     """
 
     id: str
@@ -610,6 +658,7 @@ class Crane:
     cable_length: float = 6.0
     payload_offset: float = 1.3
     empty_swing_limit_deg: float | None = None
+    hold: Hold | None = None
 
     def __post_init__(self) -> None:
         _identifier(self.id, "id")
@@ -644,6 +693,21 @@ class Crane:
             raise ModelError(
                 "start.z", f"{z:g} m is above the travel height {self.travel_height:g} m"
             )
+        if self.hold is not None:
+            for name in ("x", "park", "low", "high"):
+                value = getattr(self.hold, name)
+                if not self.reach.x_min - 1e-9 <= value <= self.reach.x_max + 1e-9:
+                    raise ModelError(f"hold.{name}", f"x {value:g} lies outside the crane's reach")
+
+    @property
+    def ready(self) -> float:
+        """When the crane may begin its first empty travel (s)."""
+        return self.hold.until if self.hold is not None else 0.0
+
+    @property
+    def rail_x(self) -> float:
+        """Its gantry position when the plan begins."""
+        return self.hold.x if self.hold is not None else float(self.start[0])
 
 
 # --------------------------------------------------------------------------- moves
@@ -658,7 +722,9 @@ class Move:
     cut-off). Both in seconds from the start of the plan. A move to or from a
     train's wagon also waits for the train's arrival and is due at its departure
     (:meth:`Instance.window`). ``cranes`` names the cranes allowed to do it (empty:
-    any that can reach and lift it).
+    any that can reach and lift it). ``not_before`` is an earliest pick for any other
+    reason (when re-planning: a box it waits for is still on a crane's spreader); it
+    does not change when the truck's waiting begins.
     """
 
     id: str
@@ -671,10 +737,13 @@ class Move:
     due: float | None = None
     truck: str | None = None
     cranes: tuple[str, ...] = ()
+    not_before: float | None = None
 
     def __post_init__(self) -> None:
         _identifier(self.id, "id")
         _identifier(self.container, "container")
+        if self.not_before is not None:
+            _non_negative(self.not_before, "not_before")
         object.__setattr__(self, "cranes", tuple(self.cranes))
         for crane in self.cranes:
             _identifier(crane, "cranes")
@@ -717,6 +786,11 @@ class Instance:
     assumptions: tuple[str, ...] = ()
     best_known: float | None = None
     metadata: dict[str, object] = field(default_factory=dict, compare=False, hash=False)
+    #: ``(move, crane)`` pairs: work orders already given to the cranes' drivers (when
+    #: re-planning); a plan that gives such a move to another crane pays
+    #: ``reassign_cost`` seconds (counted with truck waiting) for each.
+    work_orders: tuple[tuple[str, str], ...] = ()
+    reassign_cost: float = 0.0
     #: ``(first, second)`` move indices: ``second`` drops where ``first`` picks, so
     #: ``first`` ends before ``second`` starts (derived when built).
     precedences: tuple[tuple[int, int], ...] = field(default=(), init=False)
@@ -747,6 +821,10 @@ class Instance:
                 )
         if len(self.cranes) > 1:
             self._check_rail_order()
+        _non_negative(self.reassign_cost, "reassign_cost")
+        object.__setattr__(
+            self, "work_orders", tuple((str(m), str(c)) for m, c in self.work_orders)
+        )
         picks, drops = self._resolve()
         dropped: dict[Place, int] = {}
         for i, move in enumerate(self.moves):
@@ -802,13 +880,19 @@ class Instance:
                         f"{getattr(move, end)} at height "
                         f"{point[2]:g} m is above the cranes' travel height",
                     )
+        move_ids, crane_ids = {m.id for m in self.moves}, {c.id for c in self.cranes}
+        for i, (move_id, crane_id) in enumerate(self.work_orders):
+            if move_id not in move_ids:
+                raise ModelError(f"work_orders[{i}]", f"no move {move_id!r} in the instance")
+            if crane_id not in crane_ids:
+                raise ModelError(f"work_orders[{i}]", f"no crane {crane_id!r} in the instance")
         object.__setattr__(self, "assumptions", tuple(self.assumptions))
 
     def window(self, move_index: int) -> tuple[float, float | None]:
         """``(release, due)`` of a move in seconds: its own, narrowed by the train it
         unloads or loads (no earlier than the arrival, due by the departure)."""
         move = self.moves[move_index]
-        release = move.release or 0.0
+        release = max(move.release or 0.0, move.not_before or 0.0)
         due = move.due
         for place in (move.origin, move.destination):
             train = self.terminal.train_at(place)
@@ -816,6 +900,12 @@ class Instance:
                 release = max(release, train.arrival)
                 due = train.departure if due is None else min(due, train.departure)
         return release, due
+
+    def window_of_trains(self, move_index: int) -> float:
+        """When the trains a move unloads or loads have arrived (0 without one)."""
+        move = self.moves[move_index]
+        trains = [self.terminal.train_at(p) for p in (move.origin, move.destination)]
+        return max((t.arrival for t in trains if t is not None), default=0.0)
 
     def train_of(self, move_index: int) -> str | None:
         """The id of the train a move unloads or loads, if any."""
@@ -831,6 +921,10 @@ class Instance:
             return
         for i, move in enumerate(self.moves):
             release, due = self.window(i)
+            if move.not_before is not None:
+                # waiting for a box still on a spreader (re-planning) may make it late;
+                # only its truck and its train must leave it time
+                release = max(move.release or 0.0, self.window_of_trains(i))
             if due is not None and due < release:
                 raise ModelError(
                     f"moves[{i}]",
@@ -846,11 +940,12 @@ class Instance:
             )
         for i in range(1, len(self.cranes)):
             left, right = self.cranes[i - 1], self.cranes[i]
-            if right.start[0] - left.start[0] < gap - 1e-9:
+            if right.rail_x - left.rail_x < gap - 1e-9:
+                where = "hold.x" if right.hold is not None else "start"
                 raise ModelError(
-                    f"cranes[{i}].start",
-                    f"x {right.start[0]:g} m is not {gap:g} m (the safety distance) right of "
-                    f"crane {left.id} at {left.start[0]:g} m; list cranes in rail order",
+                    f"cranes[{i}].{where}",
+                    f"x {right.rail_x:g} m is not {gap:g} m (the safety distance) right of "
+                    f"crane {left.id} at {left.rail_x:g} m; list cranes in rail order",
                 )
 
     def _resolve(self) -> tuple[np.ndarray, np.ndarray]:

@@ -14,6 +14,10 @@ time unit inside the solvers):
     When the last move ends.
 ``tour``
     A closed tour's length (TSPLIB matrices only).
+``reassigned``
+    When re-planning: the price of the work orders given to another crane than the one
+    whose driver already has them (``reassign_cost`` seconds each), counted with truck
+    waiting by the ``replan`` objective.
 
 An :class:`Objective` is a sequence of *levels* compared lexicographically, each level a
 weighted sum of components. A terminal judges a day lexicographically (domain brief,
@@ -39,7 +43,14 @@ import numpy as np
 from yardopt.errors import ModelError
 
 #: Plan components in the order kernels hold them (index = position in this tuple).
-COMPONENTS: tuple[str, ...] = ("lateness", "truck_waiting", "empty_travel", "makespan", "tour")
+COMPONENTS: tuple[str, ...] = (
+    "lateness",
+    "truck_waiting",
+    "empty_travel",
+    "makespan",
+    "tour",
+    "reassigned",
+)
 #: What each component measures, for help texts and docs.
 COMPONENT_HELP: dict[str, str] = {
     "lateness": "total time past due times (trains' departures)",
@@ -47,6 +58,7 @@ COMPONENT_HELP: dict[str, str] = {
     "empty_travel": "total empty crane travel time",
     "makespan": "when the last move ends",
     "tour": "closed tour length (TSPLIB)",
+    "reassigned": "work orders moved to another crane, priced in seconds (re-planning)",
 }
 #: The KPI (:func:`yardopt.evaluate.kpis`) that measures each component, in seconds.
 KPI_OF: dict[str, str] = {
@@ -54,6 +66,7 @@ KPI_OF: dict[str, str] = {
     "truck_waiting": "truck_wait_total",
     "empty_travel": "empty_travel",
     "makespan": "makespan",
+    "reassigned": "reassigned",
 }
 #: Components whose value depends on when moves happen (not only on their order).
 TIMED: frozenset[str] = frozenset({"lateness", "truck_waiting", "makespan"})
@@ -185,6 +198,15 @@ OBJECTIVES: dict[str, Objective] = {
             (("makespan", 1.0),),
         ),
     ),
+    "replan": Objective(
+        "replan",
+        (
+            (("lateness", 1.0),),
+            (("truck_waiting", 1.0), ("reassigned", 1.0)),
+            (("empty_travel", 1.0),),
+            (("makespan", 1.0),),
+        ),
+    ),
     "makespan": _single("makespan"),
     "makespan_waiting": Objective(
         "makespan_waiting", ((("makespan", 1.0), ("truck_waiting", 1.0)),)
@@ -198,6 +220,8 @@ OBJECTIVES: dict[str, Objective] = {
 OBJECTIVE_HELP: dict[str, str] = {
     "terminal": "no train late, then truck waiting, then empty travel, then the makespan "
     "(lexicographic; the default for yard instances)",
+    "replan": "terminal, with each work order moved to another crane priced as truck "
+    "waiting (the default of yardopt replan)",
     "makespan": "when the last move ends",
     "makespan_waiting": "makespan + waiting_weight x truck waiting (Guo et al. 2018; the "
     "default for GCSPET files)",

@@ -30,7 +30,7 @@ import numpy as np
 
 from yardopt.errors import ModelError, ScheduleError
 from yardopt.interference import Rails, Timing, schedule
-from yardopt.model import Crane, Instance, Move, Reach
+from yardopt.model import Crane, Hold, Instance, Move, Reach
 from yardopt.motion import empty_matrix, loaded_times, model_for
 from yardopt.motion.travel import TravelTimeModel
 from yardopt.objectives import TIMED, Cost, Objective
@@ -88,6 +88,12 @@ class Problem:
         ``(N,)`` gantry position where each move starts and ends (with ``rails``).
     precedence
         ``(P, 2)`` node pairs: the first move ends before the second starts.
+    ready
+        ``(K,)`` when each crane may begin its first empty travel (re-planning: the end
+        of what it is still busy with; with rails the same as ``rails.hold_until``).
+    reassign
+        ``(K, N)`` the price (integer units, counted as ``reassigned``) of doing node
+        ``j`` on crane ``k``: a work order already given to another crane's driver.
     """
 
     name: str
@@ -110,6 +116,8 @@ class Problem:
     pick_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
     drop_x: np.ndarray = field(default_factory=lambda: np.zeros(0))
     precedence: np.ndarray = field(default_factory=lambda: np.zeros((0, 2), np.int64))
+    ready: np.ndarray = field(default_factory=lambda: np.zeros(0, np.int64))
+    reassign: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), np.int64))
 
     def __post_init__(self) -> None:
         matrices = np.asarray(self.matrices)
@@ -160,6 +168,16 @@ class Problem:
                 if value.shape != (n,):
                     raise ModelError(name, f"must have shape {(n,)} with rails")
                 object.__setattr__(self, name, _frozen(value))
+        ready = np.zeros(k, np.int64) if not np.size(self.ready) else np.asarray(self.ready)
+        if ready.shape != (k,) or (ready < 0).any():
+            raise ModelError("ready", f"must be {k} times >= 0, got {self.ready!r}")
+        if self.rails is not None and not np.array_equal(ready, self.rails.hold_until):
+            raise ModelError("ready", "must equal the rails' hold_until (when cranes are free)")
+        object.__setattr__(self, "ready", _frozen(ready, np.int64))
+        reassign = self.reassign if np.size(self.reassign) else np.zeros((k, n), np.int64)
+        if np.shape(reassign) != (k, n) or (np.asarray(reassign) < 0).any():
+            raise ModelError("reassign", f"must be ({k}, {n}) prices >= 0")
+        object.__setattr__(self, "reassign", _frozen(reassign, np.int64))
         truck = self.truck_moves if np.size(self.truck_moves) else np.zeros(n, dtype=np.int8)
         object.__setattr__(self, "truck_moves", _frozen(truck, np.int8))
         arrival = self.truck_arrival if np.size(self.truck_arrival) else self.release
@@ -198,6 +216,11 @@ class Problem:
     @property
     def has_release_times(self) -> bool:
         return bool((self.release[1:] > 0).any())
+
+    @property
+    def held(self) -> bool:
+        """Whether a crane is still busy when the plan begins (re-planning)."""
+        return bool(self.ready.any()) or (self.rails is not None and self.rails.held)
 
     @property
     def has_due_times(self) -> bool:
@@ -299,7 +322,13 @@ class Problem:
         from yardopt.interference_kernels import route_times
 
         nodes = np.asarray(route, np.int64)
-        return route_times(self.arc_travel(crane, nodes), self.service[crane], self.release, nodes)
+        return route_times(
+            self.arc_travel(crane, nodes),
+            self.service[crane],
+            self.release,
+            nodes,
+            int(self.ready[crane]),
+        )
 
     def interference_timing(
         self,
@@ -370,6 +399,10 @@ class Problem:
         if "empty_travel" in uses:
             out["empty_travel"] = float(
                 sum(int(self.arc_travel(k, r).sum()) for k, r in enumerate(routes))
+            )
+        if "reassigned" in uses:
+            out["reassigned"] = float(
+                sum(int(self.reassign[k, list(r)].sum()) for k, r in enumerate(routes))
             )
         if "tour" in uses:
             total = 0
@@ -493,8 +526,9 @@ _SHARED_REACH = Reach(0.0, 1.0, 0.0, 1.0)
 
 
 def _motion_key(crane: Crane) -> Crane:
-    """What a crane's travel times depend on: everything but its name, start and reach."""
-    return dataclasses.replace(crane, id="-", start=(0.0, 0.0, 0.0), reach=_SHARED_REACH)
+    """What a crane's travel times depend on: everything but its name, start, reach and
+    what it is busy with."""
+    return dataclasses.replace(crane, id="-", start=(0.0, 0.0, 0.0), reach=_SHARED_REACH, hold=None)
 
 
 def build_problem(
@@ -561,6 +595,15 @@ def build_problem(
         low, high = np.minimum(pick_x, drop_x), np.maximum(pick_x, drop_x)
         for k in range(len(cranes)):
             eligible[k, 1:] &= [rails.can_hold(k, low[j], high[j]) for j in range(1, n + 1)]
+    ready = np.array([to_units(c.ready) for c in cranes], np.int64)
+    reassign = np.zeros((len(cranes), n + 1), np.int64)
+    if instance.work_orders and instance.reassign_cost > 0:
+        price = int(to_units(instance.reassign_cost))
+        crane_index = {c.id: k for k, c in enumerate(cranes)}
+        for move_id, crane_id in instance.work_orders:
+            j = instance.move_index(move_id) + 1
+            reassign[:, j] = price
+            reassign[crane_index[crane_id], j] = 0
     orphans = np.flatnonzero(~eligible[:, 1:].any(axis=0))
     if orphans.size:
         raise ModelError(
@@ -589,6 +632,8 @@ def build_problem(
         pick_x=pick_x,
         drop_x=drop_x,
         precedence=precedence,
+        ready=ready,
+        reassign=reassign,
     )
 
 
@@ -621,10 +666,21 @@ def instance_rails(instance: Instance, unit: float = TIME_UNIT) -> Rails:
     (precedences), so the same timing applies.
     """
     cranes = instance.cranes
+    holds = [c.hold if c.hold is not None else Hold.free(0.0, c.rail_x) for c in cranes]
+
+    def times(name: str) -> np.ndarray:
+        return np.array([to_units(getattr(h, name)) for h in holds], np.int64)
+
     return Rails(
-        start_x=np.array([c.start[0] for c in cranes], float),
+        start_x=np.array([c.rail_x for c in cranes], float),
         safety=float(instance.terminal.safety_distance or 0.0),
         speed=min(c.gantry.speed for c in cranes) * unit,
         x_min=np.array([c.reach.x_min for c in cranes], float),
         x_max=np.array([c.reach.x_max for c in cranes], float),
+        hold_since=times("since"),
+        hold_arrives=times("arrives"),
+        hold_until=times("until"),
+        hold_park=np.array([h.park for h in holds], float),
+        hold_low=np.array([h.low for h in holds], float),
+        hold_high=np.array([h.high for h in holds], float),
     )

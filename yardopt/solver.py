@@ -63,6 +63,8 @@ class Capabilities:
         Starts from a given plan and never returns a worse one.
     optimality_proof
         Can prove a plan optimal.
+    held_cranes
+        Cranes still busy, or out of service, when the plan begins (re-planning).
     max_moves
         The largest problem it takes, if limited.
     """
@@ -70,12 +72,14 @@ class Capabilities:
     several_cranes: bool = False
     release_times: bool = False
     precedence: bool = False
-    components: frozenset[str] = frozenset(COMPONENTS)
+    # a solver optimises the price of moved work orders only where it says so
+    components: frozenset[str] = frozenset(COMPONENTS) - {"reassigned"}
     lexicographic: bool = False
     open_paths: bool = True
     closed_tours: bool = True
     warm_start: bool = False
     optimality_proof: bool = False
+    held_cranes: bool = False
     max_moves: int | None = None
 
     def reason(self, name: str, problem: Problem) -> str | None:
@@ -86,6 +90,8 @@ class Capabilities:
             return f"{name} does not handle moves that wait for others (precedences)"
         if problem.timed and problem.has_release_times and not self.release_times:
             return f"{name} does not handle release times (truck or train arrivals)"
+        if problem.held and not self.held_cranes:
+            return f"{name} does not plan cranes still busy when the plan begins (re-planning)"
         if problem.closed and not self.closed_tours:
             return f"{name} plans open crane paths, not closed tours"
         if not problem.closed and not self.open_paths:
@@ -110,6 +116,7 @@ class Capabilities:
             ("lexicographic", self.lexicographic),
             ("warm start", self.warm_start),
             ("optimality proof", self.optimality_proof),
+            ("re-planning", self.held_cranes),
         )
         out = [word for word, on in flags if on]
         if self.max_moves is not None:

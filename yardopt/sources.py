@@ -62,6 +62,10 @@ class YardSource:
     instance: Any  # yardopt.model.Instance
     kind: str = "yard"
     default_objective: str = "terminal"
+    #: Validate each plan and add the comparisons (single cycling, no swing control);
+    #: off only where a caller validates the whole of what it builds from the plans
+    #: (the day simulation validates the realised day).
+    checked: bool = True
 
     @property
     def name(self) -> str:
@@ -81,7 +85,9 @@ class YardSource:
         return build_problem(self.instance, objective=objective or self.default_objective)
 
     def attach(self, problem: Problem, result: Result) -> Result:
-        attached = attach_schedule(self.instance, result, objective=problem.objective)
+        attached = attach_schedule(
+            self.instance, result, objective=problem.objective, checked=self.checked
+        )
         if not self.instance.terminal.trains or attached.schedule is None:
             return attached
         return replace(attached, trains=train_table(self.instance, problem, attached.schedule))
@@ -130,9 +136,14 @@ def train_table(instance: Any, problem: Problem, schedule: pd.DataFrame) -> pd.D
 
 
 def attach_schedule(
-    instance: Any, result: Result, *, objective: Objective | str | None = None
+    instance: Any,
+    result: Result,
+    *,
+    objective: Objective | str | None = None,
+    checked: bool = True,
 ) -> Result:
-    """Re-cost a result with the evaluator, check it with the validator, attach both.
+    """Re-cost a result with the evaluator, check it with the validator, attach both
+    (``checked=False``: the evaluator only, for callers that validate what they build).
 
     Raises
     ------
@@ -148,18 +159,21 @@ def attach_schedule(
     routes = [[n - 1 for n in route] for route in result.routes]
     order = None if result.order is None else [n - 1 for n in result.order]
     schedule = evaluate(instance, routes, order=order)
-    problems = schedule_problems(instance, schedule.timeline, trajectories=schedule.trajectories)
-    if problems:
-        raise SolverError(f"{result.solver} produced an invalid schedule: {problems[0]}")
+    if checked:
+        problems = schedule_problems(
+            instance, schedule.timeline, trajectories=schedule.trajectories
+        )
+        if problems:
+            raise SolverError(f"{result.solver} produced an invalid schedule: {problems[0]}")
     figures = dict(schedule.kpis)
     sides = {train_side(instance, i) for i in range(instance.n_moves)}
-    if {-1, 1} <= sides and not instance.precedences:
+    if checked and {-1, 1} <= sides and not instance.precedences:
         # unloading and loading mix: how much pairing them saves (single cycling is
         # only comparable where no move waits for another)
         figures["double_cycles"] = float(double_cycles(instance, routes))
         single = evaluate(instance, single_cycle_routes(instance, routes), trajectories=False)
         figures["double_cycle_saving"] = single.kpis["makespan"] - figures["makespan"]
-    if any(not plain_motion(c.motion) for c in instance.cranes):
+    if checked and any(not plain_motion(c.motion) for c in instance.cranes):
         # the same order timed without swing control: what the control costs
         plain = evaluate(
             instance,

@@ -55,12 +55,15 @@ def schedule_problems(
     *,
     models: Sequence[TravelTimeModel] | None = None,
     trajectories: pd.DataFrame | None = None,
+    outages: Sequence[tuple[str, float, float]] = (),
     tolerance: float = TOLERANCE,
 ) -> list[str]:
     """Every constraint the schedule breaks, as one line each (empty if valid).
 
     ``trajectories`` (columns crane, t, x, move; ``move`` empty when none) are
-    needed when the instance has several cranes.
+    needed when the instance has several cranes. ``outages`` are ``(crane, from,
+    until)`` periods out of service: the crane finishes a move it has picked, then
+    starts none and stands still until ``until``.
     """
     missing = [c for c in REQUIRED if c not in schedule.columns]
     if missing:
@@ -84,10 +87,12 @@ def schedule_problems(
             )
         problems += _rail_problems(instance, schedule, trajectories, tolerance)
     problems += _precedence_problems(instance, schedule, tolerance)
+    problems += _hold_problems(instance, trajectories, tolerance)
+    problems += _outage_problems(schedule, trajectories, outages, tolerance)
     models = list(models) if models is not None else [model_for(c) for c in instance.cranes]
     for crane_id, rows in schedule.groupby(schedule["crane"].astype(str), sort=False):
         problems += _check_crane(
-            instance, cranes[crane_id], rows, models[cranes[crane_id]], tolerance
+            instance, cranes[crane_id], rows, models[cranes[crane_id]], tolerance, trajectories
         )
     return problems
 
@@ -117,8 +122,126 @@ def _precedence_problems(instance: Instance, schedule: pd.DataFrame, tol: float)
     return problems
 
 
+def _gantry_at(trajectories: pd.DataFrame, crane: str, times: np.ndarray) -> np.ndarray:
+    rows = trajectories[trajectories["crane"].astype(str) == crane]
+    t, x = rows["t"].to_numpy(float), rows["x"].to_numpy(float)
+    return np.interp(times, t, x)
+
+
+def _still(
+    trajectories: pd.DataFrame, crane: str, since: float, until: float, x: float
+) -> float | None:
+    """Where a crane's gantry leaves ``x`` in ``[since, until]`` (None if it never does)."""
+    rows = trajectories[trajectories["crane"].astype(str) == crane]
+    t = rows["t"].to_numpy(float)
+    inside = t[(t > since) & (t < until)]
+    checks = np.concatenate([[since, until], inside])
+    away = np.abs(_gantry_at(trajectories, crane, checks) - x)
+    return None if not (away > 1e-6).any() else float(checks[int(np.argmax(away))])
+
+
+def _hold_problems(instance: Instance, trajectories: pd.DataFrame | None, tol: float) -> list[str]:
+    """A crane busy when the plan begins keeps to its hold: inside its range until it is
+    free, standing still where it parks (:class:`yardopt.model.Hold`)."""
+    if trajectories is None:
+        return []
+    problems = []
+    for crane in instance.cranes:
+        hold = crane.hold
+        if hold is None or not hold.busy:
+            continue
+        rows = trajectories[trajectories["crane"].astype(str) == crane.id]
+        t = rows["t"].to_numpy(float)
+        inside = np.concatenate([[hold.since, hold.until], t[(t > hold.since) & (t < hold.until)]])
+        x = _gantry_at(trajectories, crane.id, inside)
+        if (x < hold.low - tol).any() or (x > hold.high + tol).any():
+            problems.append(
+                f"crane {crane.id}: leaves [{hold.low:g}, {hold.high:g}] before it is free at "
+                f"{hold.until:g} s"
+            )
+        moved = _still(trajectories, crane.id, hold.arrives, hold.until, hold.park)
+        if moved is not None:
+            problems.append(
+                f"crane {crane.id}: moves at {moved:g} s, while it stands at x={hold.park:g} "
+                f"until {hold.until:g} s"
+            )
+    return problems
+
+
+def _outage_problems(
+    schedule: pd.DataFrame,
+    trajectories: pd.DataFrame | None,
+    outages: Sequence[tuple[str, float, float]],
+    tol: float,
+) -> list[str]:
+    problems = []
+    for crane, since, until in outages:
+        rows = schedule[schedule["crane"].astype(str) == str(crane)]
+        stops = since
+        for row in rows.itertuples(index=False):
+            if row.end <= since + tol or row.start >= until - tol:
+                continue
+            if row.pick < since - tol:  # picked before the outage: it is finished
+                stops = max(stops, float(row.end))
+                continue
+            problems.append(
+                f"crane {crane} move {row.move}: works from {row.start:g} s to {row.end:g} s, "
+                f"while it is out of service from {since:g} to {until:g} s"
+            )
+        if trajectories is not None and stops < until:
+            x = float(_gantry_at(trajectories, str(crane), np.array([stops]))[0])
+            moved = _still(trajectories, str(crane), stops, until, x)
+            if moved is not None:
+                problems.append(
+                    f"crane {crane}: moves at {moved:g} s, while it is out of service from "
+                    f"{since:g} to {until:g} s"
+                )
+    return problems
+
+
+def _origin(row: Any) -> tuple[float, float, float] | None:
+    """Where the row says its empty travel leaves from (``from_*``), if it says."""
+    values = [getattr(row, f"from_{axis}", None) for axis in "xyz"]
+    if any(v is None or not math.isfinite(float(v)) for v in values):
+        return None
+    return (float(values[0]), float(values[1]), float(values[2]))  # type: ignore[arg-type]
+
+
+def _reached(
+    crane: Any,
+    model: TravelTimeModel,
+    position: tuple[float, ...],
+    free_at: float,
+    origin: tuple[float, float, float],
+    row: Any,
+    trajectories: pd.DataFrame | None,
+    tag: str,
+    tol: float,
+) -> list[str]:
+    """Whether the crane can be at ``origin`` when the row starts, coming from
+    ``position`` free at ``free_at``: along its trajectory (several cranes; the
+    trajectory's speed is checked with the rails) and with the trolley and hoist in
+    time; alone, by a rest-to-rest move."""
+    if trajectories is not None:
+        x_then = float(_gantry_at(trajectories, crane.id, np.array([float(row.start)]))[0])
+        if abs(x_then - origin[0]) > 1e-3:
+            return [f"{tag}: leaves from x={origin[0]:g} at {row.start:g} s, but its "
+                    f"trajectory has it at x={x_then:g}"]  # fmt: skip
+        position = (origin[0], *position[1:])
+    need = float(model.duration(crane, np.array(position), np.array(origin), loaded=False))
+    if row.start - free_at < need - tol:
+        here, there = (tuple(round(v, 3) for v in p) for p in (position, origin))
+        return [f"{tag}: cannot get from {here} to {there} between {free_at:g} and {row.start:g} s"]
+    return []
+
+
 def _check_crane(
-    instance: Instance, k: int, rows: pd.DataFrame, model: TravelTimeModel, tol: float
+    instance: Instance,
+    k: int,
+    rows: pd.DataFrame,
+    model: TravelTimeModel,
+    tol: float,
+    trajectories: pd.DataFrame | None = None,
 ) -> list[str]:
     crane = instance.cranes[k]
     rows = rows.sort_values("seq")
@@ -126,7 +249,9 @@ def _check_crane(
     if list(rows["seq"]) != list(range(len(rows))):
         problems.append(f"crane {crane.id}: seq is not 0..{len(rows) - 1}")
     position = tuple(float(v) for v in crane.start)
-    free_at = 0.0
+    free_at = crane.ready  # still busy when the plan begins (re-planning)
+    # first the places and the chain of positions, then every travel time at once
+    legs: list[tuple[Any, str, tuple[float, ...], tuple[float, ...], tuple[float, ...]]] = []
     for row in rows.itertuples(index=False):
         move = instance.moves[instance.move_index(str(row.move))]
         tag = f"crane {crane.id} move {move.id}"
@@ -149,7 +274,26 @@ def _check_crane(
             problems.append(
                 f"{tag}: starts at {row.start:.3f} s, before the crane is free at {free_at:.3f} s"
             )
-        need_empty = float(model.duration(crane, np.array(position), np.array(pick), loaded=False))
+        origin = _origin(row)
+        if (
+            origin is not None
+            and max(abs(a - b) for a, b in zip(origin, position, strict=True)) > 1e-3
+        ):
+            # it left from elsewhere than its last drop (a re-plan caught it on its way)
+            problems += _reached(
+                crane, model, position, free_at, origin, row, trajectories, tag, tol
+            )
+            position = origin
+        legs.append((row, tag, position, pick, drop))
+        position, free_at = drop, float(row.end)
+    if not legs:
+        return problems
+    starts = np.array([leg[2] for leg in legs])
+    picks = np.array([leg[3] for leg in legs])
+    drops = np.array([leg[4] for leg in legs])
+    empty = np.atleast_1d(model.duration(crane, starts, picks, loaded=False))
+    loaded = np.atleast_1d(model.duration(crane, picks, drops, loaded=True))
+    for (row, tag, _, _, _), need_empty, need_loaded in zip(legs, empty, loaded, strict=True):
         if row.arrive - row.start < need_empty - tol:
             problems.append(
                 f"{tag}: empty travel takes {row.arrive - row.start:.3f} s, the "
@@ -159,12 +303,11 @@ def _check_crane(
             problems.append(
                 f"{tag}: picks at {row.pick:.3f} s before arriving at {row.arrive:.3f} s"
             )
-        release = instance.window(i)[0]
+        release = instance.window(instance.move_index(str(row.move)))[0]
         if row.pick < release - tol:
             problems.append(
                 f"{tag}: picks at {row.pick:.3f} s, before its release at {release:.3f} s"
             )
-        need_loaded = float(model.duration(crane, np.array(pick), np.array(drop), loaded=True))
         if row.drop - row.pick < crane.lock_time + need_loaded - tol:
             problems.append(
                 f"{tag}: lock and loaded travel take {row.drop - row.pick:.3f} s, "
@@ -175,7 +318,6 @@ def _check_crane(
                 f"{tag}: unlock takes {row.end - row.drop:.3f} s, the crane "
                 f"needs {crane.unlock_time:.3f} s"
             )
-        position, free_at = drop, float(row.end)
     return problems
 
 
@@ -190,10 +332,10 @@ def _rail_problems(
         release = instance.window(instance.move_index(m.id))[0]
         moves.append((m.id, float(pick[0]), float(drop[0]), float(release)))
     jobs = pd.DataFrame(moves, columns=["job", "pick_x", "drop_x", "release"])
-    planned = schedule.set_index(schedule["move"].astype(str))
-    jobs["start"] = [float(planned.loc[j, "pick"]) for j in jobs["job"]]
-    jobs["end"] = [float(planned.loc[j, "end"]) for j in jobs["job"]]
-    jobs["crane"] = [str(planned.loc[j, "crane"]) for j in jobs["job"]]
+    planned = schedule.set_index(schedule["move"].astype(str)).reindex(jobs["job"])
+    jobs["start"] = planned["pick"].to_numpy(float)
+    jobs["end"] = planned["end"].to_numpy(float)
+    jobs["crane"] = planned["crane"].astype(str).to_numpy()
     paths = {}
     for c in instance.cranes:
         rows = trajectories[trajectories["crane"].astype(str) == c.id]
@@ -205,7 +347,7 @@ def _rail_problems(
     return trajectory_problems(
         jobs,
         paths,
-        starts=[float(c.start[0]) for c in instance.cranes],
+        starts=[c.rail_x for c in instance.cranes],
         safety=instance.terminal.safety_distance or 0.0,
         speeds=[c.gantry.speed for c in instance.cranes],
         ranges=[(c.reach.x_min, c.reach.x_max) for c in instance.cranes],

@@ -58,6 +58,7 @@ MOVE_COLUMNS = (
     "due",
     "truck",
     "cranes",
+    "not_before",
 )
 
 Reader = Callable[[Any, str], Any]
@@ -319,17 +320,23 @@ def _place(value: Any, path: str) -> Place:
     raise ModelError(path, f"must be a place like 'flatcar W07 slot A', got {value!r}")
 
 
+def parse_move(raw: Mapping[str, Any], path: str) -> Move:
+    """A move from its mapping (the fields of an instance file's ``moves`` entry);
+    errors name ``path``."""
+    return _move(raw, path)
+
+
 def _move(raw: Mapping[str, Any], p: str) -> Move:
     m = _mapping(
         raw,
         p,
         ("id", "container", "from", "to"),
-        ("size_ft", "weight", "release", "due", "truck", "cranes"),
+        ("size_ft", "weight", "release", "due", "truck", "cranes", "not_before"),
     )
     options: dict[str, Any] = {}
     if m.get("size_ft") is not None:
         options["size_ft"] = _integer(m["size_ft"], f"{p}.size_ft")
-    for key in ("weight", "release", "due"):
+    for key in ("weight", "release", "due", "not_before"):
         if m.get(key) is not None:
             options[key] = _number(m[key], f"{p}.{key}")
     if m.get("truck") is not None:
@@ -371,7 +378,7 @@ def _csv_moves(path: Path) -> list[Move]:
             cell = cell.strip()
             if not cell:
                 continue
-            if key in ("size_ft", "weight", "release", "due"):
+            if key in ("size_ft", "weight", "release", "due", "not_before"):
                 try:
                     raw[key] = float(cell)
                 except ValueError:
@@ -512,6 +519,12 @@ def _num(value: float) -> float | int:
 
 def instance_to_dict(instance: Instance, *, moves_csv: str | None = None) -> dict[str, Any]:
     """The canonical mapping for an instance (what :func:`write_instance` writes)."""
+    if instance.work_orders or any(c.hold is not None for c in instance.cranes):
+        raise ModelError(
+            "cranes.hold",
+            "a re-planning state (cranes still busy, work orders) is not written to "
+            "instance files: write the day, and re-plan it with yardopt replan",
+        )
     t = instance.terminal
     terminal: dict[str, Any] = {
         "rails_length": _num(t.rails_length),
@@ -622,6 +635,11 @@ def instance_to_dict(instance: Instance, *, moves_csv: str | None = None) -> dic
     return out
 
 
+def move_to_dict(move: Move) -> dict[str, Any]:
+    """A move's fields as an instance file writes them (places as text)."""
+    return _move_out(move)
+
+
 def _move_out(m: Move) -> dict[str, Any]:
     row: dict[str, Any] = {
         "id": m.id,
@@ -631,7 +649,7 @@ def _move_out(m: Move) -> dict[str, Any]:
         "size_ft": m.size_ft,
         "weight": _num(m.weight),
     }
-    for key in ("release", "due"):
+    for key in ("release", "due", "not_before"):
         if getattr(m, key) is not None:
             row[key] = _num(getattr(m, key))
     if m.truck is not None:

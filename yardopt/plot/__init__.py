@@ -2,6 +2,7 @@
 
 from yardopt.plot.bench import plot_bench, plot_convergence, plot_gaps
 from yardopt.plot.motion import plot_motion
+from yardopt.plot.replan import plot_runs
 from yardopt.plot.schedule import plot_gantt, plot_time_space
 from yardopt.plot.yard import plot_yard_compare, plot_yard_map
 
@@ -11,6 +12,7 @@ __all__ = [
     "plot_gantt",
     "plot_gaps",
     "plot_motion",
+    "plot_runs",
     "plot_time_space",
     "plot_yard_compare",
     "plot_yard_map",

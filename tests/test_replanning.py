@@ -1,0 +1,235 @@
+"""Re-planning: what started stays, the rest is planned again from where cranes stand.
+
+Every whole day a re-plan returns is checked here by the validator directly (with the
+outages), besides the check ``replan`` makes itself.
+"""
+
+from __future__ import annotations
+
+import pandas as pd
+import pytest
+
+import yardopt
+from tests.conftest import DATA
+from yardopt.errors import ModelError
+from yardopt.events import Event, apply_events
+from yardopt.replanning import Plan, read_plan, replan, residual
+from yardopt.validate import schedule_problems
+
+NOW = 3000.0
+
+
+@pytest.fixture(scope="module")
+def day():
+    return yardopt.read_instance(DATA / "day_small.yaml")
+
+
+@pytest.fixture(scope="module")
+def morning(day):
+    return yardopt.solve(day, "nearest")
+
+
+@pytest.fixture(scope="module")
+def one_crane(prncs_55):
+    return prncs_55, yardopt.solve(prncs_55, "nearest")
+
+
+def _valid(instance, events, now, result):
+    state = apply_events(instance, events, now)
+    problems = schedule_problems(
+        state.instance, result.schedule, trajectories=result.trajectories, outages=state.outages
+    )
+    assert problems == []
+
+
+def _started(plan, now):
+    return plan.schedule[plan.schedule["pick"] < now]
+
+
+def _key(frame):
+    cols = ["move", "crane", "start", "pick", "drop", "end"]
+    return frame[cols].sort_values("move").reset_index(drop=True)
+
+
+@pytest.mark.parametrize("solver", ["fleet", "nearest", "fcfs", "static"])
+def test_frozen_moves_never_move(day, morning, solver):
+    result = replan(day, morning, [], NOW, solver=solver, time_limit=2.0)
+    before = _started(morning, NOW)
+    after = result.schedule[result.schedule["move"].isin(before["move"])]
+    assert len(before) > 0
+    pd.testing.assert_frame_equal(_key(before), _key(after))
+    _valid(day, [], NOW, result)
+    # everything else starts no earlier than now on a crane free by then
+    rest = result.schedule[~result.schedule["move"].isin(before["move"])]
+    assert (rest["pick"] >= NOW - 1e-6).all()
+
+
+def test_a_cancelled_move_disappears(day, morning):
+    open_ = morning.schedule[morning.schedule["pick"] > NOW + 600]
+    gone = str(open_.sort_values("pick").iloc[0]["move"])
+    events = [Event(NOW - 60, "cancel", move=gone)]
+    result = replan(day, morning, events, NOW, time_limit=1.0)
+    assert gone not in set(result.schedule["move"])
+    assert len(result.schedule) == day.n_moves - 1
+    _valid(day, events, NOW, result)
+
+
+def test_a_crane_out_of_service_does_nothing_in_its_window(day, morning):
+    crane = day.cranes[0].id
+    events = [Event(NOW, "crane_down", crane=crane, until=NOW + 3600)]
+    result = replan(day, morning, events, NOW, time_limit=1.0)
+    mine = result.schedule[result.schedule["crane"] == crane]
+    during = mine[(mine["pick"] >= NOW) & (mine["pick"] < NOW + 3600)]
+    assert during.empty
+    # its gantry stands still through the window
+    path = result.trajectories[result.trajectories["crane"] == crane]
+    inside = path[(path["t"] > NOW) & (path["t"] < NOW + 3600)]
+    x_now = float(pd.Series(path["x"].values, index=path["t"].values).loc[:NOW].iloc[-1])
+    assert (inside["x"] - x_now).abs().max() < 1e-6 if len(inside) else True
+    _valid(day, events, NOW, result)
+
+
+def test_an_outage_that_begins_later_asks_to_replan_then(day, morning):
+    events = [Event(NOW, "crane_down", crane=day.cranes[0].id, at=NOW + 600, until=NOW + 900)]
+    with pytest.raises(ModelError, match="re-plan when it begins"):
+        replan(day, morning, events, NOW)
+
+
+def test_a_late_truck_is_waited_for_and_the_day_stays_valid(day, morning):
+    move = morning.schedule[(morning.schedule["pick"] > NOW + 300)]
+    move = move[move["truck"].fillna("") != ""].sort_values("pick").iloc[0]
+    events = [Event(NOW, "truck_arrival", move=str(move["move"]), at=float(move["pick"]) + 1800)]
+    result = replan(day, morning, events, NOW, time_limit=1.0)
+    row = result.schedule[result.schedule["move"] == move["move"]].iloc[0]
+    assert row["pick"] >= float(move["pick"]) + 1800 - 1e-6
+    _valid(day, events, NOW, result)
+
+
+def test_a_new_move_is_planned(day, morning):
+    from yardopt.io.instance_file import parse_move
+
+    new = parse_move(
+        {
+            "id": "X1",
+            "container": "ABCU1234560",
+            "from": "block B1 bay 20 row 1 tier 3",
+            "to": "lane L1 x 210",
+            "release": NOW + 400,
+        },
+        "",
+    )
+    events = [Event(NOW - 100, "new_move", move="X1", new=new)]
+    result = replan(day, morning, events, NOW, time_limit=1.0)
+    assert "X1" in set(result.schedule["move"])
+    assert "1 new" in result.message
+    _valid(day, events, NOW, result)
+
+
+def test_a_delayed_move_ends_later_and_the_crane_waits_for_it(day, morning):
+    under_way = morning.schedule[(morning.schedule["pick"] < NOW) & (morning.schedule["end"] > NOW)]
+    if under_way.empty:  # pick a time inside a move instead
+        row = morning.schedule[morning.schedule["pick"] > NOW].iloc[0]
+    else:
+        row = under_way.iloc[0]
+    now = float(row["pick"]) + 1.0
+    events = [Event(now, "move_delay", move=str(row["move"]), extra=120.0)]
+    result = replan(day, morning, events, now, time_limit=1.0)
+    done = result.schedule[result.schedule["move"] == row["move"]].iloc[0]
+    assert done["end"] == pytest.approx(float(row["end"]) + 120.0)
+    assert done["delay"] == pytest.approx(120.0)
+    _valid(day, events, now, result)
+    # a second re-plan does not add the delay again
+    again = replan(day, result, events, now + 10, time_limit=1.0)
+    second = again.schedule[again.schedule["move"] == row["move"]].iloc[0]
+    assert second["end"] == pytest.approx(done["end"])
+
+
+def test_stability_keeps_work_orders_on_their_cranes(day, morning):
+    # a crane's outage pushes its hour's work elsewhere unless keeping it is worth more
+    crane = day.cranes[1].id
+    events = [Event(NOW, "crane_down", crane=crane, until=NOW + 1200)]
+    runs = {
+        price: replan(
+            day, morning, events, NOW, time_limit=None, max_iterations=400, stability=price, seed=1
+        )
+        for price in (0.0, 5000.0)
+    }
+    assert runs[5000.0].kpis["reassigned_moves"] <= runs[0.0].kpis["reassigned_moves"]
+    assert "reassigned" in "".join(runs[5000.0].cost.names)
+    assert "work orders" in runs[5000.0].message
+    for result in runs.values():
+        _valid(day, events, NOW, result)
+
+
+def test_same_seed_same_plan(day, morning):
+    events = [Event(NOW, "crane_down", crane=day.cranes[0].id, until=NOW + 900)]
+    a, b = (
+        replan(day, morning, events, NOW, time_limit=None, max_iterations=300, seed=3)
+        for _ in range(2)
+    )
+    assert a.routes == b.routes
+    pd.testing.assert_frame_equal(a.schedule, b.schedule)
+
+
+def test_one_crane_on_its_way_reaches_its_pick_first(one_crane):
+    instance, plan = one_crane
+    rows = plan.schedule
+    row = rows[rows["arrive"] - rows["start"] > 20].iloc[3]
+    now = float(row["start"]) + 5.0  # on its way to row's pick
+    result = replan(instance, plan, [], now, solver="nearest")
+    _valid(instance, [], now, result)
+    done = result.schedule
+    first = done[done["pick"] >= now].sort_values("pick").iloc[0]
+    # it gets to that pick first (one rest-to-rest motion), and the travel there is
+    # booked on its next move
+    assert first["start"] >= float(row["arrive"]) - 1e-6
+    assert first["empty_travel"] >= float(row["arrive"] - row["start"]) - 1e-6
+
+
+def test_the_plan_file_round_trips(tmp_path, day, morning):
+    path = tmp_path / "plan.csv"
+    morning.schedule.to_csv(path, index=False)
+    morning.trajectories.to_csv(tmp_path / "plan.trajectories.csv", index=False)
+    plan = read_plan(path)
+    assert plan.trajectories is not None
+    result = replan(day, plan, [], NOW, solver="static")
+    _valid(day, [], NOW, result)
+
+
+@pytest.mark.parametrize(
+    ("content", "problem"),
+    [("crane,seq\nRMG1,0\n", "column missing"), ("", "not a readable CSV")],
+)
+def test_bad_plan_files(tmp_path, content, problem):
+    path = tmp_path / "plan.csv"
+    path.write_text(content)
+    with pytest.raises(ModelError, match=problem):
+        read_plan(path)
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "problem"),
+    [({"now": -1.0}, "now"), ({"now": float("nan")}, "now"), ({"stability": -5.0}, "stability")],
+)
+def test_bad_arguments(day, morning, kwargs, problem):
+    with pytest.raises(ModelError, match=problem):
+        replan(day, morning, [], **({"now": NOW} | kwargs))
+
+
+def test_an_event_contradicting_what_was_done_is_refused(day, morning):
+    done = _started(morning, NOW)
+    train_move = done[done["train"].fillna("") != ""].iloc[0]
+    events = [Event(NOW, "train_arrival", train=str(train_move["train"]), at=NOW + 100)]
+    with pytest.raises(ModelError, match="before the events let it start"):
+        replan(day, morning, events, NOW)
+
+
+def test_the_residual_holds_cranes_where_they_are(day, morning):
+    state = apply_events(day, [], NOW)
+    rest = residual(state, Plan.of(morning))
+    assert rest.instance is not None
+    for crane in rest.instance.cranes:
+        assert crane.hold is not None and crane.hold.since == NOW
+        assert crane.ready >= NOW
+    assert set(rest.frozen["move"]) == set(_started(morning, NOW)["move"])
+    assert rest.instance.n_moves + len(rest.frozen) == day.n_moves

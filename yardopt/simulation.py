@@ -1,0 +1,490 @@
+"""A day as it really happens: deviations drawn, the day run under a planning policy.
+
+:func:`simulate` draws what really happens on a planned day (trucks early or late or
+not at all, trains early or late, cranes breaking down, moves taking longer) from
+:class:`Deviations`, then runs the day under a policy and returns what was realised:
+
+``static``
+    the morning plan (``fleet``) dispatched as it stands: every crane keeps its order
+    and waits where the plan waits; new facts only re-time it.
+``replan``
+    the same morning plan, planned again (``fleet``, warm-started) whenever the day
+    changes (:func:`yardopt.replanning.replan`).
+``fcfs`` / ``nearest``
+    the dispatch rules terminals use today, applied again to what is left whenever the
+    day changes.
+
+The planner learns each fact ahead of time: a truck's real arrival ``truck_notice``
+seconds before it arrives or before its appointment, whichever is first (gate
+appointment systems and trucks' ETAs), a train's ``train_notice`` seconds before
+(railway delay notices); a breakdown when it happens (it lasts its drawn repair time);
+a stuck twistlock when the move begins. Notices are planned in at the next ``every``
+seconds (a planner's cycle), breakdowns and delays at once. Every policy sees the same
+draws for a seed (common random numbers), so the policies' figures compare run by run.
+The realised day passes the validator against the day as it turned out, outages
+included.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+import numpy as np
+import pandas as pd
+
+from yardopt.errors import ModelError
+from yardopt.events import Event, apply_events
+from yardopt.model import Instance
+
+#: The policies :func:`simulate` runs.
+POLICIES = ("static", "replan", "fcfs", "nearest")
+#: The solver each policy plans with.
+POLICY_SOLVER = {"static": "fleet", "replan": "fleet", "fcfs": "fcfs", "nearest": "nearest"}
+
+
+@dataclass(frozen=True)
+class Deviations:
+    """What differs from the plan, drawn per run.
+
+    Parameters
+    ----------
+    truck
+        ``(mean, sd)`` seconds added to each truck's appointment (normal).
+    train
+        ``(mean, sd)`` seconds added to each train's arrival and departure (normal; a
+        train never arrives before the one ahead of it on its track has left).
+    noshow
+        Share of delivering trucks that do not come (their moves are cancelled).
+    breakdown
+        ``(per crane per day, mean repair s)``: breakdowns come as a Poisson process,
+        repairs last an exponential time.
+    delay
+        ``(share of moves, mean extra s)``: moves that take longer (exponential extra).
+    truck_notice, train_notice
+        How long before it the planner learns a truck's or a train's real time (s).
+    """
+
+    truck: tuple[float, float] = (0.0, 600.0)
+    train: tuple[float, float] = (0.0, 900.0)
+    noshow: float = 0.0
+    breakdown: tuple[float, float] = (0.0, 1800.0)
+    delay: tuple[float, float] = (0.0, 120.0)
+    truck_notice: float = 900.0
+    train_notice: float = 3600.0
+
+    def __post_init__(self) -> None:
+        for name in ("truck", "train"):
+            mean, sd = getattr(self, name)
+            if not (math.isfinite(mean) and math.isfinite(sd) and sd >= 0):
+                raise ModelError(
+                    name, f"needs a finite mean and a standard deviation >= 0, got {(mean, sd)}"
+                )
+        if not 0 <= self.noshow <= 1:
+            raise ModelError("noshow", f"must be a share in [0, 1], got {self.noshow:g}")
+        rate, repair = self.breakdown
+        if rate < 0 or repair <= 0 or not math.isfinite(rate * repair):
+            raise ModelError(
+                "breakdown", f"needs a rate >= 0 and a repair time > 0, got {self.breakdown}"
+            )
+        share, extra = self.delay
+        if not 0 <= share <= 1 or extra <= 0 or not math.isfinite(extra):
+            raise ModelError("delay", f"needs a share in [0, 1] and a mean > 0 s, got {self.delay}")
+        for name in ("truck_notice", "train_notice"):
+            if not (math.isfinite(getattr(self, name)) and getattr(self, name) > 0):
+                raise ModelError(name, f"must be > 0 seconds, got {getattr(self, name)!r}")
+
+    def __str__(self) -> str:
+        return (
+            f"truck=N({self.truck[0]:g},{self.truck[1]:g}),train=N({self.train[0]:g},"
+            f"{self.train[1]:g}),noshow={self.noshow:g},breakdown={self.breakdown[0]:g}@"
+            f"{self.breakdown[1]:g},delay={self.delay[0]:g}@{self.delay[1]:g}"
+        )
+
+
+_DEVIATION_KEYS = ("truck", "train", "noshow", "breakdown", "delay", "truck_notice", "train_notice")
+_NORMAL = re.compile(r"^N\(\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*\)$")
+_AT = re.compile(r"^([-+0-9.eE]+)\s*@\s*([-+0-9.eE]+)$")
+
+
+def parse_deviations(text: str) -> Deviations:
+    """Deviations from their text, e.g. ``truck=N(0,600),train=N(0,900),noshow=0.02,
+    breakdown=0.5@1800,delay=0.05@120`` (breakdowns per crane per day @ mean repair
+    seconds; delays: share of moves @ mean extra seconds). Unnamed parts keep their
+    defaults (:class:`Deviations`)."""
+    values: dict[str, Any] = {}
+    parts = [p.strip() for p in re.split(r",(?![^(]*\))", text or "") if p.strip()]
+    for part in parts:
+        key, _, raw = part.partition("=")
+        key, raw = key.strip(), raw.strip()
+        if key not in _DEVIATION_KEYS:
+            raise ModelError("deviation", f"unknown {key!r} ({', '.join(_DEVIATION_KEYS)})")
+        try:
+            if key in ("truck", "train"):
+                match = _NORMAL.match(raw)
+                if match is None:
+                    raise ValueError
+                values[key] = (float(match[1]), float(match[2]))
+            elif key in ("breakdown", "delay"):
+                match = _AT.match(raw)
+                if match is None:
+                    raise ValueError
+                values[key] = (float(match[1]), float(match[2]))
+            else:
+                values[key] = float(raw)
+        except ValueError:
+            form = {"truck": "N(mean,sd)", "train": "N(mean,sd)", "breakdown": "RATE@REPAIR_S",
+                    "delay": "SHARE@EXTRA_S"}.get(key, "a number")  # fmt: skip
+            raise ModelError("deviation", f"{part!r}: write {key}={form}") from None
+    return Deviations(**values)
+
+
+@dataclass(frozen=True)
+class Draw:
+    """What really happens on one run: the events as the planner learns them, and the
+    extra seconds of the moves that take longer (learnt when each begins)."""
+
+    events: tuple[Event, ...]
+    delays: dict[str, float] = field(default_factory=dict)
+
+
+def draw(instance: Instance, deviations: Deviations, seed: int) -> Draw:
+    """Draw one run's deviations (the same ``seed`` gives the same day)."""
+    rng = np.random.default_rng(seed)
+    events: list[Event] = []
+    events += _trucks(instance, deviations, rng)
+    events += _trains(instance, deviations, rng)
+    events += _breakdowns(instance, deviations, rng)
+    share, extra = deviations.delay
+    delays = {}
+    for move in instance.moves:
+        hit, amount = rng.random(), rng.exponential(extra)
+        if hit < share:
+            delays[move.id] = float(np.ceil(amount))
+    events.sort(key=lambda e: e.time)
+    return Draw(tuple(events), delays)
+
+
+def _trucks(instance: Instance, dev: Deviations, rng: np.random.Generator) -> list[Event]:
+    groups: dict[str, list[Any]] = {}
+    for m in instance.moves:
+        if m.release is None or "lane" not in (m.origin.kind, m.destination.kind):
+            continue
+        groups.setdefault(m.truck or f"move:{m.id}", []).append(m)
+    events = []
+    mean, sd = dev.truck
+    for key in sorted(groups):
+        moves = groups[key]
+        appointment = min(float(m.release) for m in moves)
+        actual = max(0.0, appointment + rng.normal(mean, sd))
+        delivering = all(m.origin.kind == "lane" for m in moves)
+        absent = rng.random() < dev.noshow
+        learnt = max(0.0, min(appointment, actual) - dev.truck_notice)
+        if absent and delivering:
+            events += [Event(learnt, "cancel", move=m.id) for m in moves]
+        elif key.startswith("move:"):
+            events.append(Event(learnt, "truck_arrival", move=moves[0].id, at=actual))
+        else:
+            events.append(Event(learnt, "truck_arrival", truck=key, at=actual))
+    return events
+
+
+def _trains(instance: Instance, dev: Deviations, rng: np.random.Generator) -> list[Event]:
+    events = []
+    mean, sd = dev.train
+    by_track: dict[str, list[Any]] = {}
+    for t in instance.terminal.trains:
+        by_track.setdefault(t.track, []).append(t)
+    for track in sorted(by_track):
+        free_from, told = 0.0, math.inf
+        for t in sorted(by_track[track], key=lambda t: t.arrival):
+            shift = rng.normal(mean, sd)
+            arrival = max(0.0, t.arrival + shift, free_from)
+            departure = arrival + (t.departure - t.arrival)
+            learnt = max(0.0, min(t.arrival, arrival) - dev.train_notice)
+            if arrival > t.arrival + shift + 1e-9:  # held back by the train ahead
+                learnt = min(learnt, told)
+            told = learnt
+            free_from = departure
+            arrive = Event(learnt, "train_arrival", train=t.id, at=arrival)
+            leave = Event(learnt, "train_departure", train=t.id, at=departure)
+            # in the order that keeps the arrival before the departure on the way
+            events += [leave, arrive] if arrival > t.arrival else [arrive, leave]
+    return events
+
+
+def _breakdowns(instance: Instance, dev: Deviations, rng: np.random.Generator) -> list[Event]:
+    rate, repair = dev.breakdown
+    events: list[Event] = []
+    if rate <= 0:
+        return events
+    horizon = _day_end(instance)
+    for crane in instance.cranes:
+        t = 0.0
+        while True:
+            t += rng.exponential(86_400.0 / rate)
+            if t >= horizon:
+                break
+            until = t + max(60.0, float(np.ceil(rng.exponential(repair))))
+            events.append(Event(float(np.ceil(t)), "crane_down", crane=crane.id, until=until))
+            t = until
+    return events
+
+
+def _day_end(instance: Instance) -> float:
+    times = [w for i in range(instance.n_moves) for w in instance.window(i) if w is not None]
+    return max(times, default=0.0) + 7200.0
+
+
+@dataclass(frozen=True)
+class DayRun:
+    """What one policy realised on one drawn day."""
+
+    policy: str
+    seed: int
+    schedule: pd.DataFrame
+    trajectories: pd.DataFrame | None
+    kpis: dict[str, float]
+    trains: pd.DataFrame
+    latencies: tuple[float, ...]
+    events: int
+    notes: tuple[str, ...] = ()
+
+    def row(self) -> dict[str, Any]:
+        """One row of the runs table."""
+        lat = np.asarray(self.latencies) if self.latencies else np.zeros(1)
+        return {
+            "policy": self.policy,
+            "seed": self.seed,
+            **self.kpis,
+            "events": self.events,
+            "replans": len(self.latencies),
+            "latency_median_s": float(np.median(lat)),
+            "latency_p95_s": float(np.quantile(lat, 0.95)),
+            "latency_max_s": float(lat.max()),
+        }
+
+
+def simulate(
+    instance: Instance,
+    policy: str,
+    deviations: Deviations | str = "",
+    seed: int = 0,
+    *,
+    plan_time: float = 30.0,
+    replan_time: float = 0.5,
+    iterations: tuple[int, int] | None = None,
+    every: float = 300.0,
+    stability: float = 300.0,
+    morning: Any = None,
+    progress: Callable[[str], None] | None = None,
+) -> DayRun:
+    """Run one drawn day under ``policy`` (see the module docstring).
+
+    Parameters
+    ----------
+    plan_time
+        Seconds for the morning plan (``static``, ``replan``).
+    replan_time
+        Seconds for each re-plan (``replan``).
+    iterations
+        ``(morning, re-plan)`` iteration limits instead of the time limits: the run
+        then does not depend on the machine's speed (same seed, same day).
+    every
+        The planner's cycle: notices are planned in at the next multiple of it (0: at
+        once). Must be shorter than both notices.
+    morning
+        A morning plan to start from (a :class:`~yardopt.result.Result`), so several
+        policies share one; by default made here.
+    """
+    from yardopt.replanning import Plan, check_day, replan
+
+    if policy not in POLICIES:
+        raise ModelError("policy", f"unknown policy {policy!r} (one of {', '.join(POLICIES)})")
+    dev = parse_deviations(deviations) if isinstance(deviations, str) else deviations
+    if not 0 <= every < min(dev.truck_notice, dev.train_notice):
+        raise ModelError("every", f"must be >= 0 and shorter than the notices, got {every:g}")
+    drawn = draw(instance, dev, seed)
+    solver = POLICY_SOLVER[policy]
+    known = [e for e in drawn.events if e.time <= 0]
+    pending = [e for e in drawn.events if e.time > 0]
+    start = apply_events(instance, known, 0.0).instance
+    if morning is None or policy in ("fcfs", "nearest"):
+        morning = _morning(start, solver, plan_time, iterations, seed)
+    current = Plan.of(morning)
+    revealed: set[str] = set()
+    latencies: list[float] = []
+    now = 0.0
+    notes: list[str] = []
+    while True:
+        end_of_day = float(current.schedule["end"].max())
+        urgent = [e.time for e in pending if e.kind == "crane_down"]
+        notices = [e.time for e in pending if e.kind != "crane_down"]
+        t_notice = min(notices, default=math.inf)
+        if every > 0 and math.isfinite(t_notice):
+            t_notice = math.ceil(t_notice / every - 1e-9) * every
+        t_delay, delayed = _next_delay(current.schedule, drawn.delays, revealed, now)
+        t_next = min(t_notice, min(urgent, default=math.inf), t_delay)
+        if not math.isfinite(t_next) or t_next >= end_of_day:
+            break
+        arrived = [e for e in pending if e.time <= t_next]
+        pending = [e for e in pending if e.time > t_next]
+        arrived = [replace(e, time=t_next) for e in arrived]
+        if delayed is not None and t_delay <= t_next:
+            revealed.add(delayed)
+            arrived.append(Event(t_next, "move_delay", move=delayed, extra=drawn.delays[delayed]))
+        known += arrived
+        began = time.perf_counter()
+        rule = "static" if policy == "static" else solver
+        result = replan(instance, current, known, t_next, solver=rule,
+                        time_limit=None if iterations else replan_time,
+                        max_iterations=iterations[1] if iterations else None,
+                        seed=seed, stability=stability, checked=False)  # fmt: skip
+        latencies.append(time.perf_counter() - began)
+        current = Plan.of(result)
+        now = t_next
+        if progress is not None:
+            progress(f"{policy} seed {seed}: {now:,.0f} s, {len(latencies)} re-plans, "
+                     f"{len(pending)} events to come")  # fmt: skip
+    day = apply_events(instance, known, math.inf)
+    check_day(day, current.schedule, current.trajectories)
+    notes += day.notes
+    figures = _realised(day.instance, current.schedule, len(instance.moves) - day.instance.n_moves)
+    return DayRun(
+        policy=policy,
+        seed=seed,
+        schedule=current.schedule,
+        trajectories=current.trajectories,
+        kpis=figures,
+        trains=_train_lateness(day.instance, current.schedule),
+        latencies=tuple(latencies),
+        events=len(drawn.events) + len(revealed),
+        notes=tuple(notes),
+    )
+
+
+def _morning(
+    start: Instance, solver: str, plan_time: float, iterations: tuple[int, int] | None, seed: int
+) -> Any:
+    """The plan made before the day begins, with what is known then."""
+    import yardopt
+
+    if solver != "fleet":  # the dispatch rules take no time to speak of
+        return yardopt.solve(start, solver, seed=seed)
+    if iterations:
+        return yardopt.solve(start, solver, max_iterations=iterations[0], seed=seed)
+    return yardopt.solve(start, solver, time_limit=plan_time, seed=seed)
+
+
+def _next_delay(
+    schedule: pd.DataFrame, delays: dict[str, float], revealed: set[str], now: float
+) -> tuple[float, str | None]:
+    """When the next drawn delay shows (a tick after its move is picked), and its move."""
+    if not delays:
+        return math.inf, None
+    rows = schedule[schedule["move"].isin(delays.keys()) & ~schedule["move"].isin(revealed)]
+    rows = rows[rows["pick"] >= now - 1e-9]
+    if not len(rows):
+        return math.inf, None
+    first = rows.sort_values("pick").iloc[0]
+    return float(first["pick"]) + 0.1, str(first["move"])
+
+
+def _realised(instance: Instance, schedule: pd.DataFrame, dropped: int) -> dict[str, float]:
+    from yardopt.evaluate import kpis
+
+    figures = kpis(schedule)
+    cranes = len(instance.cranes)
+    span = float(schedule["end"].max() - min(0.0, float(schedule["start"].min())))
+    work = figures["empty_travel"] + figures["loaded_travel"] + figures["handling"]
+    keep = (
+        "due_violations", "late_trains", "lateness", "truck_wait_mean", "truck_wait_p95",
+        "truck_wait_max", "empty_travel", "makespan",
+    )  # fmt: skip
+    out = {k: float(figures[k]) for k in keep}
+    out["utilisation"] = work / (cranes * span) if span > 0 else 0.0
+    out["dropped_moves"] = float(dropped)
+    return out
+
+
+def _train_lateness(instance: Instance, schedule: pd.DataFrame) -> pd.DataFrame:
+    rows = []
+    for train in instance.terminal.trains:
+        mine = schedule[schedule["train"] == train.id]
+        if mine.empty:
+            continue
+        finish = float(mine["end"].max())
+        rows.append({"train": train.id, "departure": train.departure, "finish": finish,
+                     "late": max(0.0, finish - train.departure)})  # fmt: skip
+    return pd.DataFrame(rows, columns=["train", "departure", "finish", "late"])
+
+
+def simulate_runs(
+    instance: Instance,
+    policies: Sequence[str] = POLICIES,
+    deviations: Deviations | str = "",
+    runs: int = 30,
+    seed: int = 0,
+    *,
+    plan_time: float = 30.0,
+    replan_time: float = 0.5,
+    iterations: tuple[int, int] | None = None,
+    every: float = 300.0,
+    stability: float = 300.0,
+    progress: Callable[[str], None] | None = None,
+) -> pd.DataFrame:
+    """``runs`` drawn days (seeds ``seed``, ``seed + 1``, ...) under every policy: one
+    row per run and policy. ``static`` and ``replan`` share each day's morning plan."""
+    rows = []
+    for r in range(runs):
+        s = seed + r
+        shared = None
+        for policy in policies:
+            if policy in ("static", "replan") and shared is None:
+                known = [e for e in draw(instance, _as_dev(deviations), s).events if e.time <= 0]
+                start = apply_events(instance, known, 0.0).instance
+                shared = _morning(start, "fleet", plan_time, iterations, s)
+            run = simulate(instance, policy, deviations, s, plan_time=plan_time,
+                           replan_time=replan_time, iterations=iterations, every=every,
+                           stability=stability,
+                           morning=shared, progress=progress)  # fmt: skip
+            rows.append(run.row())
+            if progress is not None:
+                progress(f"run {r + 1}/{runs} {policy}: truck wait mean "
+                         f"{run.kpis['truck_wait_mean']:,.1f} s, lateness "
+                         f"{run.kpis['lateness']:,.0f} s")  # fmt: skip
+    return pd.DataFrame(rows)
+
+
+def _as_dev(deviations: Deviations | str) -> Deviations:
+    return parse_deviations(deviations) if isinstance(deviations, str) else deviations
+
+
+#: The realised figures the summary reports (mean and spread across runs).
+SUMMARY = (
+    "late_trains", "lateness", "truck_wait_mean", "truck_wait_p95", "empty_travel",
+    "utilisation", "latency_median_s", "latency_p95_s", "latency_max_s",
+)  # fmt: skip
+
+
+def summary(runs: pd.DataFrame) -> pd.DataFrame:
+    """Per policy: the mean and standard deviation of each realised figure, and the
+    latency's median, 95th percentile and maximum over every re-plan's run figures."""
+    out = []
+    for policy, rows in runs.groupby("policy", sort=False):
+        row: dict[str, Any] = {"policy": policy, "runs": len(rows)}
+        for key in SUMMARY:
+            if key.startswith("latency"):
+                continue
+            row[f"{key}_mean"] = float(rows[key].mean())
+            row[f"{key}_sd"] = float(rows[key].std(ddof=1)) if len(rows) > 1 else 0.0
+        row["replans_mean"] = float(rows["replans"].mean())
+        row["latency_median_s"] = float(rows["latency_median_s"].median())
+        row["latency_p95_s"] = float(rows["latency_p95_s"].quantile(0.95))
+        row["latency_max_s"] = float(rows["latency_max_s"].max())
+        out.append(row)
+    return pd.DataFrame(out)
