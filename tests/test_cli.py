@@ -168,9 +168,7 @@ def test_replan_writes_the_whole_day_valid_after_the_events(day_plan, capsys):
     gone = str(schedule[schedule["pick"] > 4000].iloc[0]["move"])
     events = folder / "events.csv"
     events.write_text(
-        "time,kind,move,crane,until\n"
-        f"3500,cancel,{gone},,\n"
-        "3600,crane_down,,RMG1,5400\n"
+        f"time,kind,move,crane,until\n3500,cancel,{gone},,\n3600,crane_down,,RMG1,5400\n"
     )
     out = folder / "new.csv"
     args = ["replan", DAY, "--plan", str(plan), "--events", str(events), "--now", "01:00",
