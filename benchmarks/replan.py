@@ -57,14 +57,18 @@ def _day(moves: int) -> yardopt.Instance:
 
 
 def _changes(
-    instance: yardopt.Instance, plan: Plan, now: float, seed: int, breakdown: bool
+    instance: yardopt.Instance, plans: list[Plan], now: float, seed: int, breakdown: bool
 ) -> list[Event]:
     """What the planner learns at ``now`` about the rest of the day, never about a move
     already picked: five trucks' real times (N(0, 600) s off their appointments) and a
     cancelled delivery (a planner's five-minute cycle), and with ``breakdown`` also a
     crane down for 30 min and a train 15 min late."""
     rng = np.random.default_rng(seed)
-    rows = plan.schedule[plan.schedule["pick"] >= now + 60]
+    # about moves none of the plans has picked yet
+    picked = set().union(
+        *(set(p.schedule.loc[p.schedule["pick"] < now + 60, "move"]) for p in plans)
+    )
+    rows = plans[0].schedule[~plans[0].schedule["move"].isin(picked)]
     events: list[Event] = []
     trucks = rows[(rows["truck"].fillna("") != "") & (rows["train"].fillna("") == "")]
     trucks = trucks[trucks["release"] <= now + 3600]  # the next hour's
@@ -95,47 +99,66 @@ def latency(scratch_time: float, plan_time: float, cases: int) -> pd.DataFrame:
         instance = _day(moves)
         morning = yardopt.solve(instance, "fleet", time_limit=plan_time, seed=0)
         picks = np.sort(morning.schedule["pick"].to_numpy(float))
-        now = float(picks[max(0, len(picks) - open_moves)]) - 1.0
-        now = max(now, 60.0)
+        now = max(60.0, float(picks[max(0, len(picks) - open_moves)]) - 1.0)
         for case in range(cases):
             at = now + 120.0 * case  # a few different moments near the same load
             breakdown = case % 2 == 1
-            events = _changes(instance, Plan.of(morning), at, case, breakdown)
-            started = time.perf_counter()
-            result = replan(instance, morning, events, at, time_limit=limit, seed=case)
-            wall = time.perf_counter() - started
-            static = replan(instance, morning, events, at, solver="static", time_limit=None)
-            state = apply_events(instance, events, at)
-            rest = residual(state, Plan.of(morning))
-            assert rest.instance is not None
-            scratch = yardopt.solve(rest.instance, "fleet", time_limit=scratch_time, seed=case,
-                                    objective=result.objective_name)  # fmt: skip
-            row: dict[str, Any] = {
-                "day": f"{instance.n_moves} moves, {len(instance.cranes)} cranes",
-                "change": "breakdown" if breakdown else "trucks",
-                "open": rest.instance.n_moves,
-                "now_s": at,
-                "limit_s": limit,
-                "wall_s": wall,
-                "reassigned": int(result.kpis["reassigned_moves"]) if result.kpis else 0,
-                "work_orders": len(rest.work_orders),
-            }
-            pairs = zip(result.cost.scaled(result.unit), scratch.cost.scaled(scratch.unit),
-                        strict=True)  # fmt: skip
-            kept = static.cost.scaled(static.unit)
-            for i, (name, (mine, theirs)) in enumerate(zip(result.cost.names, pairs, strict=True)):
-                row[f"{name}_s"] = mine
-                row[f"{name}_scratch_s"] = theirs
-                row[f"{name}_static_s"] = kept[i]
-                row[f"{name}_gap"] = (mine - theirs) / theirs if theirs > 1e-9 else (
-                    0.0 if mine <= 1e-9 else math.inf
-                )  # fmt: skip
-            rows.append(row)
-            print(f"latency {row['day']}, {row['open']} open at {at:,.0f} s: {wall:.2f} s "
-                  f"(limit {limit:g}); " + ", ".join(
-                      f"{n} {row[f'{n}_s']:,.0f} vs {row[f'{n}_scratch_s']:,.0f}"
-                      for n in result.cost.names), flush=True)  # fmt: skip
+            # a tool re-planning all day has refined the plan since the morning: here by
+            # one re-plan of scratch_time seconds five minutes before, with no news
+            refined = replan(instance, morning, [], max(0.0, at - 300.0),
+                             time_limit=scratch_time, seed=case)  # fmt: skip
+            worked = {"morning plan": Plan.of(morning), "refined at now - 300 s": Plan.of(refined)}
+            events = _changes(instance, list(worked.values()), at, case, breakdown)
+            for name, plan in worked.items():
+                rows.append(_latency_case(instance, plan, name, events, at, limit, breakdown,
+                                          scratch_time, case))  # fmt: skip
     return pd.DataFrame(rows)
+
+
+def _latency_case(
+    instance: yardopt.Instance,
+    plan: Plan,
+    worked: str,
+    events: list[Event],
+    at: float,
+    limit: float,
+    breakdown: bool,
+    scratch_time: float,
+    seed: int,
+) -> dict[str, Any]:
+    started = time.perf_counter()
+    result = replan(instance, plan, events, at, time_limit=limit, seed=seed)
+    wall = time.perf_counter() - started
+    static = replan(instance, plan, events, at, solver="static", time_limit=None)
+    rest = residual(apply_events(instance, events, at), plan)
+    assert rest.instance is not None
+    scratch = yardopt.solve(rest.instance, "fleet", time_limit=scratch_time, seed=seed,
+                            objective=result.objective_name)  # fmt: skip
+    row: dict[str, Any] = {
+        "day": f"{instance.n_moves} moves, {len(instance.cranes)} cranes",
+        "plan being worked": worked,
+        "change": "breakdown" if breakdown else "trucks",
+        "open": rest.instance.n_moves,
+        "now_s": at,
+        "limit_s": limit,
+        "wall_s": wall,
+        "reassigned": int(result.kpis["reassigned_moves"]) if result.kpis else 0,
+        "work_orders": len(rest.work_orders),
+    }
+    pairs = zip(result.cost.scaled(result.unit), scratch.cost.scaled(scratch.unit),
+                static.cost.scaled(static.unit), strict=True)  # fmt: skip
+    for name, (mine, theirs, kept) in zip(result.cost.names, pairs, strict=True):
+        row[f"{name}_s"] = mine
+        row[f"{name}_scratch_s"] = theirs
+        row[f"{name}_static_s"] = kept
+        row[f"{name}_gap"] = (mine - theirs) / theirs if theirs > 1e-9 else (
+            0.0 if mine <= 1e-9 else math.inf
+        )  # fmt: skip
+    print(f"latency {row['day']} ({worked}), {row['open']} open at {at:,.0f} s: {wall:.2f} s "
+          f"(limit {limit:g}); " + ", ".join(
+              f"{n} {row[f'{n}_s']:,.0f} vs {row[f'{n}_scratch_s']:,.0f}"
+              for n in result.cost.names), flush=True)  # fmt: skip
+    return row
 
 
 def latency_table(table: pd.DataFrame) -> str:
@@ -145,7 +168,8 @@ def latency_table(table: pd.DataFrame) -> str:
     out = []
     for row in table.to_dict("records"):
         line: dict[str, Any] = {
-            "day": row["day"], "change": row["change"], "open moves": row["open"],
+            "day": row["day"], "plan being worked": row["plan being worked"],
+            "change": row["change"], "open moves": row["open"],
             "limit s": row["limit_s"], "wall s": f"{row['wall_s']:.2f}",
             "work orders moved": f"{row['reassigned']} of {row['work_orders']}",
         }  # fmt: skip
@@ -244,7 +268,7 @@ def main() -> None:
     parser.add_argument("--replan-time", type=float, default=0.5)
     parser.add_argument("--every", type=float, default=300.0)
     parser.add_argument("--scratch-time", type=float, default=30.0)
-    parser.add_argument("--latency-cases", type=int, default=5)
+    parser.add_argument("--latency-cases", type=int, default=2)
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--out", default="replan_runs.csv")
     parser.add_argument("--markdown", help="write the tables here too")

@@ -42,6 +42,7 @@ from typing import Any
 import pandas as pd
 
 from yardopt.errors import ModelError
+from yardopt.io.instance_file import MOVE_COLUMNS
 from yardopt.model import Instance, Move
 
 #: Event kinds and the fields each needs (besides ``time`` and ``kind``).
@@ -55,28 +56,14 @@ KINDS: dict[str, tuple[str, ...]] = {
     "crane_up": ("crane",),
     "move_delay": ("move", "extra"),
 }
+#: The fields of a new move (as the moves of an instance file's CSV, but its id: ``move``).
+_MOVE_FIELDS = tuple(c for c in MOVE_COLUMNS if c != "id")
 #: Every column an events file may have.
 FIELDS = (
-    "time",
-    "kind",
-    "move",
-    "truck",
-    "train",
-    "crane",
-    "at",
-    "until",
-    "extra",
-    "container",
-    "from",
-    "to",
-    "size_ft",
-    "weight",
-    "release",
-    "due",
-    "cranes",
-)
+    "time", "kind", "move", "truck", "train", "crane", "at", "until", "extra",
+    *(c for c in _MOVE_FIELDS if c != "truck"),
+)  # fmt: skip
 _NUMBERS = ("time", "at", "until", "extra", "size_ft", "weight", "release", "due")
-_MOVE_FIELDS = ("container", "from", "to", "size_ft", "weight", "release", "due", "truck", "cranes")
 
 
 @dataclass(frozen=True)

@@ -568,7 +568,7 @@ class Hold:
     then stand out of service at ``park`` until ``until``. Meanwhile it may occupy the
     rails from ``low`` to ``high`` (the move's whole range), so the other cranes keep
     clear of that. A crane free at once has ``until == since``: it stands at ``x``, and
-    its next empty travel is timed from its ``start`` (where it last put a box down).
+    its next empty travel is timed from its ``start`` (where it stands still).
     """
 
     since: float

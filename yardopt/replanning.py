@@ -37,8 +37,9 @@ from yardopt.model import Hold, Instance
 from yardopt.result import Result
 
 #: Seconds per move of the day kept back from the solver for merging and validating the
-#: whole day (measured: 0.49 s for a day of 804 moves and 3 cranes, 2-core x86_64).
-MERGE_SECONDS_PER_MOVE = 6e-4
+#: whole day (measured, 2-core x86_64: 0.06 s for a day of 804 moves on 3 cranes, 0.13 to
+#: 0.17 s for 2,003 moves on 4; with a margin).
+MERGE_SECONDS_PER_MOVE = 1e-4
 #: The columns a plan needs (a schedule written by ``yardopt solve --out`` has them).
 PLAN_COLUMNS = (
     "crane", "seq", "move", "start", "pick", "drop", "end",
