@@ -25,6 +25,7 @@ import yardopt
 from yardopt.errors import ModelError, SolverError, YardoptError
 from yardopt.evaluate import KPI_UNITS, is_count
 from yardopt.io import atomic_write
+from yardopt.io.atomic import regular_file
 from yardopt.motion.profiles import FAMILIES
 from yardopt.objectives import COMPONENTS, OBJECTIVE_HELP
 
@@ -146,6 +147,44 @@ def _trajectory_path(schedule: Path) -> Path:
     return schedule.with_name(schedule.stem + ".trajectories.csv")
 
 
+# ---------------------------------------------------------------- inputs and outputs
+
+#: Per command, the arguments naming files it reads and files it writes.
+READS = {
+    "solve": ("instance",), "report": ("instance",), "validate": ("instance", "schedule"),
+    "tsp": ("file",), "replan": ("instance", "plan", "events"), "simulate": ("instance",),
+    "bench": ("instances",),
+}  # fmt: skip
+WRITES = {
+    "solve": ("out",), "report": ("out",), "tsp": ("tour",), "replan": ("out",),
+    "simulate": ("out", "plot"), "bench": ("out", "markdown", "plot"), "generate": ("out",),
+    "motion": ("csv", "plot"),
+}  # fmt: skip
+
+
+def _files(args: argparse.Namespace, names: Sequence[str]) -> list[Path]:
+    paths: list[Path] = []
+    for name in names:
+        value = getattr(args, name, None)
+        for item in value if isinstance(value, list) else [value]:
+            if item:
+                path = Path(item)
+                paths.append(path)
+                if path.suffix.lower() == ".csv":  # a schedule's trajectories ride along
+                    paths.append(_trajectory_path(path))
+    return paths
+
+
+def _refuse_overwriting_inputs(args: argparse.Namespace) -> None:
+    """An output that is one of the command's inputs would destroy it: refused."""
+    inputs = [p for p in _files(args, READS.get(args.command, ())) if p.exists()]
+    for out in _files(args, WRITES.get(args.command, ())):
+        for source in inputs:
+            same = out.exists() and os.path.samefile(out, source)
+            if same or out.resolve() == source.resolve():
+                raise BadInput(f"{out}: is an input of this command ({source}); write elsewhere")
+
+
 # ---------------------------------------------------------------- commands
 
 
@@ -247,8 +286,10 @@ def _plotting() -> Any:
 
 
 def _write_figures(source: Any, results: dict[str, Any], folder: Path) -> list[Path]:
-    """The plan's figures as PNG files in ``folder`` (atomically, one by one)."""
+    """The plan's figures as PNG files in ``folder`` (made if missing; atomically, one by
+    one)."""
     plot = _plotting()
+    folder.mkdir(parents=True, exist_ok=True)
     main = next(iter(results.values()))
     if source.kind == "gcspet":  # no yard layout: the cranes along the rails only
         inst = source.instance
@@ -298,7 +339,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
     )
     if not args.schedule:
         return 0
-    path = Path(args.schedule)
+    path = regular_file(args.schedule)
     try:
         schedule = pd.read_csv(path)
     except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as err:
@@ -897,6 +938,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     log.addHandler(handler)
     log.setLevel(logging.INFO if args.verbose else logging.ERROR if args.quiet else logging.WARNING)
     try:
+        _refuse_overwriting_inputs(args)
         return int(args.run(args))
     except YardoptError as err:
         print(f"yardopt: error: {err}".splitlines()[0], file=sys.stderr)

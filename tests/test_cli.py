@@ -236,3 +236,39 @@ def test_simulate_writes_the_runs_and_a_figure(tmp_path, capsys):
 def test_simulate_bad_input_exits_2(tmp_path, extra, needle, capsys):
     assert main(["simulate", DAY, "--out", str(tmp_path / "r.csv"), *extra]) == 2
     assert needle in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["solve", "{input}", "--out", "{input}"],
+        ["report", "{input}", "--out", "{input}"],
+        ["solve", "{input}", "--out", "{link}"],
+    ],
+)
+def test_an_output_that_is_an_input_is_refused(tmp_path, command, capsys):
+    source = tmp_path / "day.yaml"
+    source.write_text((INSTANCES / "ten_moves.yaml").read_text())
+    link = tmp_path / "link.yaml"
+    link.symlink_to(source)
+    before = source.read_text()
+    args = [a.format(input=source, link=link) for a in command]
+    assert main(args) == 2
+    assert "is an input" in capsys.readouterr().err
+    assert source.read_text() == before
+
+
+def test_a_tour_written_over_its_tsplib_file_is_refused(tmp_path, capsys):
+    path = tmp_path / "tiny.atsp"
+    path.write_text((DATA / "tsplib" / "tiny.atsp").read_text())
+    before = path.read_text()
+    assert main(["tsp", str(path), "--tour", str(path)]) == 2
+    assert "is an input" in capsys.readouterr().err
+    assert path.read_text() == before
+
+
+def test_replan_refuses_to_write_over_its_plan(day_plan, capsys):
+    _, plan = day_plan
+    before = plan.read_text()
+    assert main(["replan", DAY, "--plan", str(plan), "--now", "60", "--out", str(plan)]) == 2
+    assert plan.read_text() == before

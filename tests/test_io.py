@@ -9,6 +9,7 @@ import pytest
 import yaml
 
 import yardopt
+from yardopt.errors import ModelError
 from yardopt.io import instance_to_dict, parse_instance, read_instance, write_instance
 
 from .conftest import DATA, INSTANCES
@@ -144,3 +145,60 @@ def test_write_is_atomic_when_serialising_fails(tmp_path, monkeypatch):
         write_instance(inst, out)
     assert out.read_text() == "old content"
     assert [p.name for p in tmp_path.iterdir()] == ["kept.yaml"]
+
+
+def test_a_symbolic_link_is_written_through(tmp_path):
+    from yardopt.io import atomic_write
+
+    real = tmp_path / "real.csv"
+    real.write_text("old")
+    link = tmp_path / "link.csv"
+    link.symlink_to(real)
+    atomic_write(link, "new")
+    assert link.is_symlink() and real.read_text() == "new"
+
+
+@pytest.mark.parametrize("target", ["fifo", "folder", "missing/x.csv"])
+def test_outputs_that_are_not_files_are_refused(tmp_path, target):
+    import os
+
+    from yardopt.io import atomic_write
+
+    path = tmp_path / target
+    if target == "fifo":
+        os.mkfifo(path)
+    elif target == "folder":
+        path.mkdir()
+    with pytest.raises(ModelError) as caught:
+        atomic_write(path, "x")
+    assert str(path) in str(caught.value) and ".tmp" not in str(caught.value)
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+@pytest.mark.parametrize(
+    "reader", ["read_instance", "read_events", "read_plan", "read_source", "read_dat", "tsplib"]
+)
+def test_inputs_that_are_not_regular_files_are_refused(tmp_path, reader):
+    """A pipe would hang the reader and a device feed it without end."""
+    import os
+
+    import yardopt
+    from yardopt.io.gcspet import read_gcspet
+    from yardopt.io.tsplib import read_tsplib
+
+    suffix = {"read_events": ".csv", "read_plan": ".csv", "read_dat": ".dat", "tsplib": ".tsp"}
+    fifo = tmp_path / f"pipe{suffix.get(reader, '.yaml')}"
+    os.mkfifo(fifo)
+    read = {"read_dat": read_gcspet, "tsplib": read_tsplib}.get(reader) or getattr(yardopt, reader)
+    with pytest.raises(ModelError, match="not a regular file"):
+        read(fifo)
+
+
+def test_a_moves_csv_that_is_a_device_is_refused(tmp_path):
+    import yardopt
+
+    text = (INSTANCES / "mixed_150.yaml").read_text()
+    path = tmp_path / "x.yaml"
+    path.write_text(text.replace("mixed_150.moves.csv", "/dev/zero"))
+    with pytest.raises(ModelError, match="moves_csv: is not a regular file"):
+        yardopt.read_instance(path)

@@ -42,6 +42,7 @@ from typing import Any
 import pandas as pd
 
 from yardopt.errors import ModelError
+from yardopt.io.atomic import regular_file
 from yardopt.io.instance_file import MOVE_COLUMNS
 from yardopt.model import Instance, Move
 
@@ -178,9 +179,7 @@ def read_events(path: str | Path) -> tuple[Event, ...]:
         One line naming the file, the row (CSV: counting the header as row 1; JSON: the
         list index) and the field.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise ModelError("", "no such file", str(path))
+    path = regular_file(path)
     if path.suffix.lower() == ".json":
         try:
             data = json.loads(path.read_text(encoding="utf-8"))

@@ -33,6 +33,7 @@ import pandas as pd
 from yardopt.errors import ModelError, ScheduleError, SolverError
 from yardopt.evaluate import SCHEDULE_COLUMNS, kpis
 from yardopt.events import DayState, Event, apply_events
+from yardopt.io.atomic import regular_file
 from yardopt.model import Hold, Instance
 from yardopt.result import Result
 
@@ -80,7 +81,7 @@ class Plan:
 
 def read_plan(path: str | Path) -> Plan:
     """A schedule CSV written by ``yardopt solve --out`` (and its ``.trajectories.csv``)."""
-    path = Path(path)
+    path = regular_file(path)
     try:
         schedule = pd.read_csv(path, keep_default_na=False, na_values=[""])
     except FileNotFoundError:

@@ -31,7 +31,7 @@ import numpy as np
 
 from yardopt.errors import ModelError
 from yardopt.interference import Rails
-from yardopt.io.atomic import atomic_write
+from yardopt.io.atomic import atomic_write, regular_file
 from yardopt.objectives import Objective
 from yardopt.objectives import objective as resolve_objective
 from yardopt.problem import NO_DUE, Problem
@@ -207,6 +207,7 @@ def _coded(values: np.ndarray, where: str) -> np.ndarray:
 
 
 def _split(path: Path) -> list[str]:
+    regular_file(path)
     try:
         text = path.read_text()
     except OSError as err:

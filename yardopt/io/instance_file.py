@@ -18,7 +18,7 @@ import pandas as pd
 import yaml
 
 from yardopt.errors import ModelError
-from yardopt.io.atomic import atomic_write
+from yardopt.io.atomic import atomic_write, regular_file
 from yardopt.model import (
     AxisLimits,
     Block,
@@ -360,6 +360,8 @@ def _move(raw: Mapping[str, Any], p: str) -> Move:
 
 
 def _csv_moves(path: Path) -> list[Move]:
+    if path.exists():
+        regular_file(path, "moves_csv")
     try:
         frame = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
     except FileNotFoundError:
@@ -481,7 +483,7 @@ def read_instance(path: str | Path) -> Instance:
     ModelError
         With a one-line message naming the file, the field and the problem.
     """
-    path = Path(path)
+    path = regular_file(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:

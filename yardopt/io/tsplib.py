@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from yardopt.errors import ModelError
-from yardopt.io.atomic import atomic_write
+from yardopt.io.atomic import atomic_write, regular_file
 from yardopt.problem import Problem
 
 EXPLICIT_FORMATS = ("FULL_MATRIX", "UPPER_ROW", "LOWER_ROW", "UPPER_DIAG_ROW", "LOWER_DIAG_ROW")
@@ -47,6 +47,7 @@ class TsplibInstance:
 
 
 def _split(path: Path) -> tuple[dict[str, str], dict[str, list[str]]]:
+    regular_file(path)
     try:
         text = path.read_text(encoding="utf-8", errors="replace")
     except FileNotFoundError:
