@@ -44,6 +44,9 @@ INVALID = {
     "not_a_mapping": ("", "must be a mapping"),
     "missing_csv": ("moves_csv", "does not exist"),
     "bad_csv": ("row 2.weight", "must be a number"),
+    "cut_csv": ("row 3", "has 3 cells, the header 5 (a line cut short?)"),
+    "empty_csv": ("", "is empty"),
+    "duplicate_key": ("", "key 'weight' given twice"),
     "unknown_move_crane": ("moves[1].cranes", "no crane 'C9'"),
     "missing_safety_distance": ("terminal.safety_distance", "required when several cranes"),
     "cranes_out_of_order": ("cranes[1].start", "list cranes in rail order"),
@@ -64,7 +67,8 @@ def test_invalid_file_is_rejected_naming_file_field_and_problem(name):
     assert "\n" not in message
     assert problem in message
     assert f"{field}:" in message if field else True
-    source = "bad_csv.moves.csv" if name == "bad_csv" else f"{name}.yaml"
+    in_csv = name.endswith("_csv") and name != "missing_csv"
+    source = f"{name}.moves.csv" if in_csv else f"{name}.yaml"
     assert message.startswith(str(DATA / "invalid" / source)), message
 
 

@@ -121,6 +121,15 @@ class Residual:
         The old plan's dispatch order over the open moves.
     cut
         Per crane, the time from which the new plan's trajectory replaces the old one.
+    positions
+        Per crane, its gantry position at ``now``.
+    new_moves
+        The open moves the old plan did not have.
+    work_orders
+        The old plan's ``(move, crane)`` pairs picked within the horizon.
+    lead
+        Per crane, the empty travel it did before ``now`` toward a pick it has not
+        reached (booked on its first new move).
     """
 
     instance: Instance | None

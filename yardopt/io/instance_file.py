@@ -7,6 +7,7 @@ free-form notes belong under ``metadata``.
 
 from __future__ import annotations
 
+import csv
 import io
 import json
 import re
@@ -359,14 +360,32 @@ def _move(raw: Mapping[str, Any], p: str) -> Move:
     )
 
 
+def _whole_rows(path: Path) -> None:
+    """Every row as long as the header: a file cut mid-row (a copy interrupted) would
+    otherwise load with the last move's cells missing, defaulted without a word."""
+    with path.open(newline="", encoding="utf-8") as handle:
+        rows = csv.reader(handle)
+        header = next(rows, None)
+        for number, row in enumerate(rows, start=2):
+            if row and header is not None and len(row) != len(header):
+                raise ModelError(
+                    f"row {number}",
+                    f"has {len(row)} cells, the header {len(header)} (a line cut short?)",
+                    str(path),
+                )
+
+
 def _csv_moves(path: Path) -> list[Move]:
     if path.exists():
         regular_file(path, "moves_csv")
     try:
+        _whole_rows(path)
         frame = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
     except FileNotFoundError:
         raise ModelError("moves_csv", f"file {path} does not exist") from None
-    except (pd.errors.ParserError, UnicodeDecodeError) as err:
+    except pd.errors.EmptyDataError:
+        raise ModelError("", "is empty (a header row and one move a row)", str(path)) from None
+    except (pd.errors.ParserError, UnicodeDecodeError, csv.Error) as err:
         raise ModelError("", f"not a readable CSV file: {err}".splitlines()[0], str(path)) from None
     unknown = [c for c in frame.columns if c not in MOVE_COLUMNS]
     if unknown:
@@ -465,14 +484,39 @@ def _parse_instance(data: Any, base: Path | None, name: str) -> Instance:
     )
 
 
+class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
+    """The safe loader, in C where libyaml is there (five times faster on a big day's
+    file than the pure-Python one), refusing a key given twice in one mapping (YAML
+    would keep the last silently)."""
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        seen: set[Any] = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if isinstance(key, str | int | float | bool):
+                if key in seen:
+                    raise yaml.constructor.ConstructorError(
+                        None, None, f"key {key!r} given twice", key_node.start_mark
+                    )
+                seen.add(key)
+        return super().construct_mapping(node, deep)
+
+
 def _load_yaml(text: str) -> Any:
-    """YAML with the safe loader, in C where libyaml is there (five times faster on a
-    big day's file than the pure-Python one)."""
-    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)(text)
+    loader = _Loader(text)
     try:
         return loader.get_single_data()
     finally:
         loader.dispose()
+
+
+def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"key {key!r} given twice")
+        out[key] = value
+    return out
 
 
 def read_instance(path: str | Path) -> Instance:
@@ -492,11 +536,15 @@ def read_instance(path: str | Path) -> Instance:
         raise ModelError("", f"cannot read: {err.__class__.__name__}", str(path)) from None
     try:
         if path.suffix.lower() == ".json":
-            data = json.loads(text)
+            data = json.loads(text, object_pairs_hook=_unique_keys)
         else:
             data = _load_yaml(text)
     except json.JSONDecodeError as err:
         raise ModelError("", f"not valid JSON: line {err.lineno}: {err.msg}", str(path)) from None
+    except ValueError as err:  # a duplicate key (JSON)
+        raise ModelError("", f"not valid JSON: {err}", str(path)) from None
+    except RecursionError:
+        raise ModelError("", "nested too deeply to be an instance", str(path)) from None
     except yaml.YAMLError as err:
         mark = getattr(err, "problem_mark", None)
         where = f"line {mark.line + 1}: " if mark is not None else ""
