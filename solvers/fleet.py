@@ -320,6 +320,12 @@ class Fleet(SolverBase):
         a kick (default ``max(20000, 1000 n)``; 0: never).
     kick
         Share of the moves the kick relocates at random (at least two).
+    warm_order
+        The warm start's dispatch order (move ids), as the plan it comes from has it:
+        with several cranes it decides who yields, which the routes alone do not say.
+    keep_warm_start
+        Search from the warm start even where a constructed start is better
+        lexicographically.
     """
 
     name: ClassVar[str] = "fleet"
@@ -348,6 +354,8 @@ class Fleet(SolverBase):
         chunk: int = 2000,
         restart_after: int | None = None,
         kick: float = 0.1,
+        warm_order: Sequence[str] | None = None,
+        keep_warm_start: bool = False,
     ) -> None:
         for label, value in (("history", history), ("window", window)):
             if value is not None and (not isinstance(value, int) or value < 1):
@@ -363,6 +371,8 @@ class Fleet(SolverBase):
         self.chunk = chunk
         self.restart_after = restart_after
         self.kick = kick
+        self.warm_order = None if warm_order is None else tuple(str(m) for m in warm_order)
+        self.keep_warm_start = keep_warm_start
 
     @classmethod
     def prepare(cls) -> None:
@@ -395,6 +405,14 @@ class Fleet(SolverBase):
             for build in builds
         ]
 
+    def _warm_nodes(self, problem: Problem) -> list[int] | None:
+        """The warm order as nodes (``None`` without one, or if it is not every move)."""
+        if self.warm_order is None:
+            return None
+        index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
+        nodes = [index[m] for m in self.warm_order if m in index]
+        return nodes if len(nodes) == problem.n_moves else None
+
     def _kick(self, engine: Engine, rng: np.random.Generator) -> None:
         """Relocate a few moves at random (within a wide window, to any eligible crane);
         a draw that breaks a precedence is drawn again."""
@@ -426,7 +444,8 @@ class Fleet(SolverBase):
         best_plan: tuple[np.ndarray, np.ndarray] | None = None
         candidates: list[tuple[Routes, Any]] = [(r, None) for r in self.starts(problem)]
         if context.warm_start is not None:
-            candidates.append((context.warm_start, None))
+            warm = (context.warm_start, self._warm_nodes(problem))
+            candidates = [warm] if self.keep_warm_start else [*candidates, warm]
         for routes, order in candidates:
             if engine.load_routes(routes, order):
                 cost = engine.cost()

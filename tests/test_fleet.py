@@ -125,3 +125,31 @@ def test_moves_restricted_to_a_crane_stay_on_it(ten_moves, tmp_path):
     for solver in ("fleet", "nearest", "ortools"):
         result = yardopt.solve(again, solver, time_limit=1, seed=0)
         assert {moves[i].id for i in chosen} <= set(result.sequences["RMG2"])
+
+
+def test_a_kept_warm_start_with_its_dispatch_order_is_where_the_search_begins(ten_moves):
+    # two cranes: who yields is the dispatch order's, which the routes alone do not say
+    day = with_cranes(ten_moves, 2)
+    plan = yardopt.solve(day, "fcfs")
+    order = list(plan.schedule.sort_values(["pick", "crane"])["move"])
+    problem = yardopt.build_problem(day)
+    index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
+    warm = list(plan.sequences.values())
+    routes = [[index[m] for m in r] for r in warm]
+    worked = problem.objective_value(routes, [index[m] for m in order])
+    options = {"warm_order": order, "keep_warm_start": True}
+    first = yardopt.solve(day, "fleet", max_iterations=1, warm_start=warm, options=options)
+    assert first.history[0][2] == worked  # the search began at the plan, not another start
+    longer = yardopt.solve(day, "fleet", max_iterations=2000, seed=3, warm_start=warm,
+                           options=options)  # fmt: skip
+    assert longer.cost <= worked
+
+
+def test_a_warm_order_that_is_not_every_move_is_ignored(ten_moves):
+    day = with_cranes(ten_moves, 2)
+    plan = yardopt.solve(day, "fcfs")
+    partial = list(plan.schedule["move"])[:3]
+    warm = list(plan.sequences.values())
+    result = yardopt.solve(day, "fleet", max_iterations=200, warm_start=warm,
+                           options={"warm_order": partial, "keep_warm_start": True})  # fmt: skip
+    assert result.status in ("feasible", "optimal")

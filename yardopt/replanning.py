@@ -654,8 +654,25 @@ def _plan_rest(
         limit = max(0.01, time_limit - reserve - (time.perf_counter() - started))
     solver_cls = yardopt.available_solvers().get(solver)
     warm = rest.warm_start if solver_cls is None or solver_cls.capabilities.warm_start else None
+    args = dict(solve_args)
+    if solver_cls is not None and _takes(solver_cls, "warm_order", "keep_warm_start"):
+        # search from the plan being worked, with its dispatch order (who yields): a
+        # start built afresh may win on lateness and lose truck waiting that a search
+        # of a second cannot win back (measured: a crane down for 30 min on a day of
+        # 2,003 moves, 500 open: truck waiting 388,596 s from the best start, 134,186 s
+        # from the old plan, both with no train late; benchmarks/replan.py)
+        args["options"] = {"warm_order": rest.order, "keep_warm_start": True,
+                           **(args.get("options") or {})}  # fmt: skip
     return yardopt.solve(source, solver, time_limit=limit, objective=chosen, warm_start=warm,
-                         **solve_args)  # fmt: skip
+                         **args)  # fmt: skip
+
+
+def _takes(solver_cls: Any, *names: str) -> bool:
+    """Whether a solver's constructor takes these options."""
+    import inspect
+
+    parameters = inspect.signature(solver_cls.__init__).parameters
+    return all(name in parameters for name in names)
 
 
 def _static(source: Any, rest: Residual, objective: str) -> Result:
