@@ -272,3 +272,14 @@ def test_replan_refuses_to_write_over_its_plan(day_plan, capsys):
     before = plan.read_text()
     assert main(["replan", DAY, "--plan", str(plan), "--now", "60", "--out", str(plan)]) == 2
     assert plan.read_text() == before
+
+
+def test_validate_reports_a_time_that_is_not_a_number(tmp_path, capsys):
+    out = tmp_path / "plan.csv"
+    main(["solve", TEN, "--out", str(out), "-q"])
+    frame = pd.read_csv(out).astype({"drop": object})
+    frame.loc[2, "drop"] = "abc"
+    frame.to_csv(out, index=False)
+    assert main(["validate", TEN, "--schedule", str(out)]) == 1
+    captured = capsys.readouterr()
+    assert "is not a finite number" in captured.out and "Traceback" not in captured.err

@@ -45,7 +45,20 @@ BROKEN = {
     "wrong position": (lambda t: _shift(t, 8, ["pick_x"], 3.0), "pick position"),
     "bad sequence numbers": (lambda t: t.assign(seq=[0, 1, 2, 3, 4, 5, 6, 7, 8, 10]), "seq is not"),
     "missing column": (lambda t: t.drop(columns=["pick"]), "lacks column"),
+    "position left empty": (lambda t: _set(t, 4, "pick_x", np.nan), "is not a finite number"),
+    "time not a number": (lambda t: _set(t, 2, "drop", "abc"), "'abc' is not a finite number"),
+    "destination edited": (
+        lambda t: _set(t, 1, "destination", "block B1 bay 9 row 9 tier 9"),
+        "destination 'block B1 bay 9 row 9 tier 9' is not",
+    ),
+    "container edited": (lambda t: _set(t, 0, "container", "XXXU0000000"), "container 'XXXU"),
 }
+
+
+def _set(frame: pd.DataFrame, row: int, column: str, value: object) -> pd.DataFrame:
+    frame = frame.copy().astype({column: object})
+    frame.loc[row, column] = value
+    return frame
 
 
 def test_good_schedule_passes(ten_moves, good):
@@ -152,3 +165,15 @@ def test_a_crane_outside_its_part_of_the_rails_is_caught():
     assert _check(paths, jobs) == []
     problems = _check(paths, jobs, ranges=[(0, 2.5), (4, 10)])
     assert any("leaves its part of the rails" in p for p in problems)
+
+
+def test_trajectories_of_a_crane_the_instance_lacks_are_caught():
+    import yardopt
+    from yardopt.generate import with_cranes
+
+    day = with_cranes(yardopt.read_instance(DATA.parent.parent / "instances" / "ten_moves.yaml"), 2)
+    result = yardopt.solve(day, "fcfs")
+    paths = result.trajectories.copy()
+    ghost = paths[paths["crane"] == paths["crane"].iloc[0]].assign(crane="RMG9")
+    problems = schedule_problems(day, result.schedule, trajectories=pd.concat([paths, ghost]))
+    assert "trajectories: unknown crane RMG9" in problems

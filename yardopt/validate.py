@@ -78,6 +78,11 @@ def schedule_problems(
     cranes = {c.id: k for k, c in enumerate(instance.cranes)}
     used = sorted(set(map(str, schedule["crane"])))
     problems += [f"unknown crane {c}" for c in used if c not in cranes]
+    if trajectories is not None and "crane" in trajectories:
+        moving = sorted(set(map(str, trajectories["crane"])))
+        problems += [f"trajectories: unknown crane {c}" for c in moving if c not in cranes]
+    problems += _number_problems(schedule)
+    problems += _text_problems(instance, schedule)
     if problems:
         return problems
     if len(instance.cranes) > 1:
@@ -94,6 +99,45 @@ def schedule_problems(
         problems += _check_crane(
             instance, cranes[crane_id], rows, models[cranes[crane_id]], tolerance, trajectories
         )
+    return problems
+
+
+#: Columns that must hold finite numbers.
+NUMERIC = tuple(c for c in REQUIRED if c not in ("crane", "move"))
+#: Text columns that, when the schedule has them, must say what the instance says.
+TEXTS = ("container", "origin", "destination")
+
+
+def _number_problems(schedule: pd.DataFrame) -> list[str]:
+    """A time or a position that is not a finite number (an empty cell, ``abc``)."""
+    problems = []
+    for column in NUMERIC:
+        values = pd.to_numeric(schedule[column], errors="coerce").to_numpy(float)
+        bad = np.flatnonzero(~np.isfinite(values))
+        if len(bad):
+            row = int(bad[0])
+            problems.append(
+                f"move {schedule['move'].iloc[row]}: {column} {schedule[column].iloc[row]!r} "
+                "is not a finite number"
+            )
+    return problems
+
+
+def _text_problems(instance: Instance, schedule: pd.DataFrame) -> list[str]:
+    """The container and the places as the instance names them (a schedule edited by
+    hand must not pass as the instance's)."""
+    problems = []
+    moves = {m.id: m for m in instance.moves}
+    for column in (c for c in TEXTS if c in schedule):
+        for move_id, text in zip(schedule["move"].astype(str), schedule[column], strict=True):
+            move = moves.get(move_id)
+            if move is None:
+                continue
+            want = {"container": move.container, "origin": move.origin.label,
+                    "destination": move.destination.label}[column]  # fmt: skip
+            if str(text) != want:
+                problems.append(f"move {move_id}: {column} {text!r} is not {want!r}")
+                break
     return problems
 
 
