@@ -17,7 +17,7 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any, ClassVar, NoReturn
 
 import pandas as pd
 
@@ -804,6 +804,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = command("validate", "check an instance file (and a schedule against it)")
     p.add_argument("instance")
+    p.add_argument("--cranes", type=_count, help="as solve --cranes: check a plan made so")
     p.add_argument(
         "--schedule", help="schedule CSV (or GCSPET .sched) as written by 'yardopt solve --out'"
     )
@@ -923,7 +924,38 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _Printable(io.TextIOBase):
+    """A text stream that shows control characters as escapes: a name in a file cannot
+    move the cursor, clear the screen or retitle the terminal when it is printed."""
+
+    _CONTROL: ClassVar[dict[int, str]] = {
+        c: f"\\x{c:02x}" for c in [*range(32), 127] if chr(c) not in "\n\t"
+    }
+
+    def __init__(self, stream: Any) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        self._stream.write(text.translate(self._CONTROL))
+        return len(text)
+
+    def flush(self) -> None:
+        self._stream.flush()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._stream, name)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    streams = sys.stdout, sys.stderr
+    sys.stdout, sys.stderr = _Printable(sys.stdout), _Printable(sys.stderr)  # type: ignore[assignment]
+    try:
+        return _main(argv)
+    finally:
+        sys.stdout, sys.stderr = streams
+
+
+def _main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     started = time.perf_counter()
     try:

@@ -283,3 +283,19 @@ def test_validate_reports_a_time_that_is_not_a_number(tmp_path, capsys):
     assert main(["validate", TEN, "--schedule", str(out)]) == 1
     captured = capsys.readouterr()
     assert "is not a finite number" in captured.out and "Traceback" not in captured.err
+
+
+def test_control_characters_in_names_are_printed_as_escapes(tmp_path, capsys):
+    path = tmp_path / "odd.yaml"
+    text = (INSTANCES / "ten_moves.yaml").read_text()
+    path.write_text(text.replace("name: ten_moves", 'name: "ten\\e[2Jmoves"', 1))
+    assert main(["validate", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "\x1b" not in out and "ten\\x1b[2Jmoves" in out
+
+
+def test_validate_takes_cranes_like_solve(tmp_path, capsys):
+    out = tmp_path / "plan.csv"
+    assert main(["solve", TEN, "--cranes", "2", "--out", str(out), "-q"]) == 0
+    assert main(["validate", TEN, "--cranes", "2", "--schedule", str(out)]) == 0
+    assert "valid schedule" in capsys.readouterr().out

@@ -116,3 +116,18 @@ def test_figures_draw_on_a_given_axis(plans):
 def test_a_problem_without_schedule_is_refused():
     with pytest.raises(ValueError, match="no schedule"):
         plot_gantt(object())
+
+
+def test_a_dollar_in_a_name_is_a_dollar_sign(ten_moves):
+    import dataclasses
+
+    import yardopt
+    from yardopt.plot import plot_gantt
+
+    crane = dataclasses.replace(ten_moves.cranes[0], id="RMG$x$1")
+    inst = dataclasses.replace(ten_moves, cranes=(crane,))
+    fig = plot_gantt(yardopt.solve(inst, "nearest"))
+    labels = [t.get_text() for t in fig.axes[0].get_yticklabels()]
+    assert labels == ["RMG$x$1"]
+    fig.canvas.draw()  # mathtext would fail or swallow the label here
+    assert all(not t._parse_math for t in fig.axes[0].get_yticklabels())

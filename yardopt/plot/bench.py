@@ -8,13 +8,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from yardopt.plot.common import new_axes, subplots
+from yardopt.plot.common import new_axes, plain_text, subplots
 
 
 def _reference(row: Any) -> float:
     return row.optimum if row.optimum == row.optimum and row.optimum else row.bound
 
 
+@plain_text
 def plot_gaps(runs: pd.DataFrame, ax: Any = None) -> Any:
     """Final gap (%) against the time to the best solution, one colour per solver."""
     ax = new_axes(ax)
@@ -29,6 +30,7 @@ def plot_gaps(runs: pd.DataFrame, ax: Any = None) -> Any:
     return ax.figure
 
 
+@plain_text
 def plot_convergence(runs: pd.DataFrame, ax: Any = None) -> Any:
     """Best gap (%) over time for every run, one colour per solver."""
     ax = new_axes(ax)
@@ -58,6 +60,7 @@ def plot_convergence(runs: pd.DataFrame, ax: Any = None) -> Any:
     return ax.figure
 
 
+@plain_text
 def plot_bench(runs: pd.DataFrame) -> Any:
     """Both benchmark figures side by side."""
     fig, (left, right) = subplots(1, 2, figsize=(12, 4.5))

@@ -7,8 +7,26 @@ state, and works headless; a notebook shows the returned figure as usual.
 
 from __future__ import annotations
 
+import functools
 import io
-from typing import Any
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def plain_text(draw: F) -> F:
+    """Draw with every text taken as written: a ``$`` in a crane's or a move's name is
+    a dollar sign, not the start of a formula that swallows the rest of the label."""
+
+    @functools.wraps(draw)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        from matplotlib import rc_context
+
+        with rc_context({"text.parse_math": False}):
+            return draw(*args, **kwargs)
+
+    return wrapper  # type: ignore[return-value]
 
 
 def new_axes(ax: Any, figsize: tuple[float, float] = (7, 4.5)) -> Any:

@@ -8,9 +8,10 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from yardopt.plot.common import subplots
+from yardopt.plot.common import plain_text, subplots
 
 
+@plain_text
 def plot_motion(
     runs: Mapping[str, pd.DataFrame],
     axes: Sequence[Any] | None = None,

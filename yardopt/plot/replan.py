@@ -6,12 +6,13 @@ from typing import Any
 
 import pandas as pd
 
-from yardopt.plot.common import subplots
+from yardopt.plot.common import plain_text, subplots
 
 #: The two figures a planner compares policies on, with their axis labels.
 _PANELS = (("truck_wait_mean", "mean truck wait (s)"), ("lateness", "train lateness (s)"))
 
 
+@plain_text
 def plot_runs(runs: pd.DataFrame) -> Any:
     """Per policy, the spread across drawn days of the trucks' mean wait and of the
     trains' lateness (the table of :func:`yardopt.simulation.simulate_runs`)."""

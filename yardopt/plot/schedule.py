@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from yardopt.plot.common import new_axes, subplots
+from yardopt.plot.common import new_axes, plain_text, subplots
 
 #: Colours of the Gantt chart's parts, also its legend.
 PARTS = {
@@ -57,6 +57,7 @@ def _segments(row: Any) -> list[tuple[str, float, float]]:
     return [(part, s, d) for part, s, d in out if d > 1e-9]
 
 
+@plain_text
 def plot_gantt(plan: Any, ax: Any = None, *, labels: bool | None = None) -> Any:
     """Each crane's moves on a time line, every move split into its parts.
 
@@ -126,6 +127,7 @@ def _paths(timeline: pd.DataFrame, trajectories: pd.DataFrame | None) -> dict[st
     return out
 
 
+@plain_text
 def plot_time_space(
     plan: Any,
     ax: Any = None,

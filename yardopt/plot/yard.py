@@ -8,7 +8,7 @@ from typing import Any
 import numpy as np
 
 from yardopt.model import Instance
-from yardopt.plot.common import new_axes, subplots
+from yardopt.plot.common import new_axes, plain_text, subplots
 from yardopt.plot.schedule import _frames
 
 #: One colour per crane (paths), in rail order.
@@ -44,6 +44,7 @@ def _layout(instance: Instance, ax: Any) -> None:
     ax.set_ylabel("y across (m)")
 
 
+@plain_text
 def plot_yard_map(instance: Instance, plan: Any = None, ax: Any = None, *, title: str = "") -> Any:
     """The terminal seen from above, with each crane's path through its moves in order.
 
@@ -89,6 +90,7 @@ def plot_yard_map(instance: Instance, plan: Any = None, ax: Any = None, *, title
     return ax.figure
 
 
+@plain_text
 def plot_yard_compare(instance: Instance, plans: Mapping[str, Any], axes: Any = None) -> Any:
     """Yard maps side by side (stacked), one per plan, e.g. ``{"fcfs": a, "aco": b}``.
 
