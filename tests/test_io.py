@@ -198,11 +198,29 @@ def test_inputs_that_are_not_regular_files_are_refused(tmp_path, reader):
         read(fifo)
 
 
-def test_a_moves_csv_that_is_a_device_is_refused(tmp_path):
+def test_a_moves_csv_that_is_a_pipe_is_refused(tmp_path):
+    import os
+
     import yardopt
 
     text = (INSTANCES / "mixed_150.yaml").read_text()
+    os.mkfifo(tmp_path / "pipe.csv")
     path = tmp_path / "x.yaml"
-    path.write_text(text.replace("mixed_150.moves.csv", "/dev/zero"))
+    path.write_text(text.replace("mixed_150.moves.csv", "pipe.csv"))
     with pytest.raises(ModelError, match="moves_csv: is not a regular file"):
         yardopt.read_instance(path)
+
+
+@pytest.mark.parametrize("where", ["/proc/self/environ", "../outside.csv", "/etc/passwd"])
+def test_a_moves_csv_outside_the_instance_folder_is_refused(tmp_path, where):
+    import yardopt
+
+    folder = tmp_path / "day"
+    folder.mkdir()
+    (tmp_path / "outside.csv").write_text("SECRET=1\n")
+    text = (INSTANCES / "mixed_150.yaml").read_text()
+    path = folder / "x.yaml"
+    path.write_text(text.replace("mixed_150.moves.csv", where))
+    with pytest.raises(ModelError, match="in the instance's folder") as caught:
+        yardopt.read_instance(path)
+    assert "SECRET" not in str(caught.value) and "PATH" not in str(caught.value)

@@ -360,6 +360,19 @@ def _move(raw: Mapping[str, Any], p: str) -> Move:
     )
 
 
+def _inside(base: Path, relative: Path) -> Path:
+    """The moves file, which must lie in the instance's folder or below it: an instance
+    file from elsewhere must not make yardopt read (and quote in its errors) any file
+    the user can read, such as ``/proc/self/environ`` or ``../../secrets``."""
+    path = base / relative
+    if not path.resolve().is_relative_to(base.resolve()):
+        raise ModelError(
+            "moves_csv",
+            "must name a file in the instance's folder or below it (copy the CSV there)",
+        )
+    return path
+
+
 def _whole_rows(path: Path) -> None:
     """Every row as long as the header: a file cut mid-row (a copy interrupted) would
     otherwise load with the last move's cells missing, defaulted without a word."""
@@ -461,7 +474,7 @@ def _parse_instance(data: Any, base: Path | None, name: str) -> Instance:
     moves = [_move(m, f"moves[{i}]") for i, m in enumerate(_list(top.get("moves", []), "moves"))]
     if top.get("moves_csv") is not None:
         csv_path = Path(_text(top["moves_csv"], "moves_csv"))
-        moves += _csv_moves((base or Path(".")) / csv_path)
+        moves += _csv_moves(_inside((base or Path(".")), csv_path))
     if "moves" not in top and "moves_csv" not in top:
         raise ModelError("moves", "is required (or moves_csv)")
     assumptions = tuple(
