@@ -48,7 +48,15 @@ BAD = {
     "unknown_weight_type.tsp": ("EDGE_WEIGHT_TYPE", "unsupported type"),
     "unknown_format.tsp": ("EDGE_WEIGHT_FORMAT", "unsupported format"),
     "missing_coords.tsp": ("NODE_COORD_SECTION", "is missing"),
+    "fractional.atsp": ("EDGE_WEIGHT_SECTION", "entry 3.5 is not a whole number"),
+    "huge_weight.atsp": ("EDGE_WEIGHT_SECTION", "is too large: a tour of 4 of them overflows"),
+    "too_many_cities.atsp": ("DIMENSION", "more than the 10,000 cities"),
 }
+
+
+def test_a_line_starting_with_a_colon_is_a_header_line_not_a_crash():
+    inst = read_tsplib(HERE / "bad" / "colon_line.atsp")
+    assert inst.dimension == 4 and inst.matrix[0, 1] == 1
 
 
 @pytest.mark.parametrize("name", sorted(BAD))

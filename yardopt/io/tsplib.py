@@ -46,6 +46,10 @@ class TsplibInstance:
         return Problem.from_matrix(self.matrix, self.name, closed=True, optimum=self.optimum)
 
 
+#: The most cities read: the matrix is dense (10,000 cities: 0.8 GB as int64).
+MAX_DIMENSION = 10_000
+
+
 def _split(path: Path) -> tuple[dict[str, str], dict[str, list[str]]]:
     regular_file(path)
     try:
@@ -61,7 +65,8 @@ def _split(path: Path) -> tuple[dict[str, str], dict[str, list[str]]]:
             continue
         if line == "EOF":
             break
-        word = line.split(":")[0].strip().split()[0] if line else ""
+        head = line.split(":")[0].split()
+        word = head[0] if head else ""
         if word in SECTIONS:
             current = sections.setdefault(word, [])
             rest = line[len(word) :].strip().lstrip(":").strip()
@@ -184,6 +189,13 @@ def read_tsplib(path: str | Path, *, optimum: float | None = None) -> TsplibInst
         ) from None
     if n < 2:
         raise ModelError("DIMENSION", f"must be at least 2, got {n}", source)
+    if n > MAX_DIMENSION:
+        raise ModelError(
+            "DIMENSION",
+            f"{n} is more than the {MAX_DIMENSION:,} cities a dense matrix serves here "
+            f"({n * n * 8 / 2**30:.1f} GiB a matrix)",
+            source,
+        )
     weight_type = header.get("EDGE_WEIGHT_TYPE", "").upper()
     if weight_type == "EXPLICIT":
         fmt = header.get("EDGE_WEIGHT_FORMAT", "").upper()
@@ -196,6 +208,13 @@ def read_tsplib(path: str | Path, *, optimum: float | None = None) -> TsplibInst
         if "EDGE_WEIGHT_SECTION" not in sections:
             raise ModelError("EDGE_WEIGHT_SECTION", "is missing", source)
         values = _numbers(sections["EDGE_WEIGHT_SECTION"], "EDGE_WEIGHT_SECTION", source)
+        fractional = values[np.isfinite(values) & (values != np.round(values))]
+        if len(fractional):
+            raise ModelError(
+                "EDGE_WEIGHT_SECTION",
+                f"entry {fractional[0]:g} is not a whole number (TSPLIB weights are integers)",
+                source,
+            )
         matrix = _explicit(values, fmt, n, source)
     elif weight_type in COORD_TYPES:
         if "NODE_COORD_SECTION" not in sections:
@@ -210,8 +229,16 @@ def read_tsplib(path: str | Path, *, optimum: float | None = None) -> TsplibInst
         )
     if kind == "ATSP" and weight_type != "EXPLICIT":
         raise ModelError("EDGE_WEIGHT_TYPE", "an ATSP needs an EXPLICIT matrix", source)
+    if not np.isfinite(matrix).all():
+        raise ModelError("EDGE_WEIGHT_SECTION", "weights must be finite numbers", source)
     if (matrix < 0).any():
         raise ModelError("EDGE_WEIGHT_SECTION", "negative weights are not supported", source)
+    if matrix.max() * n >= 2**62:  # a tour's length must fit in 64-bit integers
+        raise ModelError(
+            "EDGE_WEIGHT_SECTION",
+            f"weight {matrix.max():g} is too large: a tour of {n} of them overflows",
+            source,
+        )
     matrix = np.asarray(matrix, dtype=np.int64)
     np.fill_diagonal(matrix, 0)  # TSPLIB diagonals hold placeholders
     name = header.get("NAME", path.stem).strip() or path.stem
