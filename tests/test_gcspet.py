@@ -57,6 +57,9 @@ def test_problem_from_the_example():
         ("truncated", "too few lines"),
         ("crane_count", "line 3 (crane start positions): has 1 values, expected 2"),
         ("cranes_too_close", "crane start positions: cranes must be listed in rail order"),
+        ("huge_integer", "line 4 (job positions): a value is beyond 64-bit integers"),
+        ("billion_jobs", "line 4 (job positions): has 3 values, expected 1000000000"),
+        ("not_utf8", "file: is not a text file (UTF-8)"),
     ],
 )
 def test_bad_files_are_named_with_the_line(name, message, capsys):

@@ -195,9 +195,10 @@ def _ints(text: str, where: str, *, strip_label: str | None = None) -> np.ndarra
     try:
         return np.array([int(v) for v in body.split(",") if v.strip() != ""], np.int64)
     except ValueError:
-        raise ModelError(
-            where, f"expected comma-separated integers, got {text.strip()!r}"
-        ) from None
+        shown = text.strip()[:60]
+        raise ModelError(where, f"expected comma-separated integers, got {shown!r}") from None
+    except OverflowError:
+        raise ModelError(where, "a value is beyond 64-bit integers") from None
 
 
 def _coded(values: np.ndarray, where: str) -> np.ndarray:
@@ -209,9 +210,11 @@ def _coded(values: np.ndarray, where: str) -> np.ndarray:
 def _split(path: Path) -> list[str]:
     regular_file(path)
     try:
-        text = path.read_text()
+        text = path.read_text(encoding="utf-8")
     except OSError as err:
         raise ModelError("file", f"cannot read: {err.strerror}").in_file(str(path)) from None
+    except UnicodeDecodeError:
+        raise ModelError("file", "is not a text file (UTF-8)").in_file(str(path)) from None
     lines = [re.sub(r"#.*", "", line).strip() for line in text.splitlines()]
     return [line for line in lines if line]
 
@@ -229,7 +232,7 @@ def _instance(lines: list[str], name: str, with_ids: bool) -> tuple[GcspetInstan
             "line 3 (crane start positions)", f"has {starts.size} values, expected {k}"
         )
     at = 3
-    ids = np.arange(n, dtype=np.int64)
+    ids = None
     if with_ids:
         ids = _ints(lines[at], "line 4 (job ids)")
         at += 1
@@ -241,6 +244,8 @@ def _instance(lines: list[str], name: str, with_ids: bool) -> tuple[GcspetInstan
             raise ModelError(f"line {line_no} ({label})", f"has {values.size} values, expected {n}")
         cols.append(values)
     positions, jtype, processing, mtype, arrival = cols
+    if ids is None:  # only now: the lines have shown the count is true (not 10^9)
+        ids = np.arange(n, dtype=np.int64)
     where = at + 2
     inst = GcspetInstance(
         name=name,
