@@ -299,3 +299,21 @@ def test_validate_takes_cranes_like_solve(tmp_path, capsys):
     assert main(["solve", TEN, "--cranes", "2", "--out", str(out), "-q"]) == 0
     assert main(["validate", TEN, "--cranes", "2", "--schedule", str(out)]) == 0
     assert "valid schedule" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("keep", ["header only", "one crane"])
+def test_validate_with_trajectories_cut_short(tmp_path, keep, capsys):
+    two = str(INSTANCES / "prncs_55_2rmg.yaml")
+    out = tmp_path / "plan.csv"
+    assert main(["solve", two, "--out", str(out), "-q"]) == 0
+    beside = tmp_path / "plan.trajectories.csv"
+    lines = beside.read_text().splitlines()
+    kept = (
+        lines[:1]
+        if keep == "header only"
+        else [lines[0], *(x for x in lines[1:] if "RMG2" not in x)]
+    )
+    beside.write_text("\n".join(kept) + "\n")
+    assert main(["validate", two, "--schedule", str(out)]) == 1
+    captured = capsys.readouterr()
+    assert "empty trajectory" in captured.out and "internal error" not in captured.err

@@ -496,6 +496,8 @@ def trajectory_problems(
     for first, second in precedence:
         if first in seen and second in seen and seen[second][1] < seen[first][2] - tol:
             problems.append(f"job {second} starts before job {first} ends (precedence)")
+    if any(paths[crane][0].size == 0 for crane in order):
+        return problems  # said above; crossings need every crane's path
     problems += _crossing_problems(paths, order, safety, tol)
     return problems
 
