@@ -93,8 +93,8 @@ def test_work_orders_match_the_schedule(two_crane_report):
     parsed = _Tables()
     parsed.feed(text)
     schedule = plan.schedule
-    for crane, rows in schedule.groupby("crane"):
-        table = parsed.tables[f"work-order-{crane}"]
+    for k, (crane, rows) in enumerate(schedule.groupby("crane")):
+        table = parsed.tables[f"work-order-{k + 1}-{crane}"]
         rows = rows.sort_values("seq")
         assert [r[1] for r in table] == list(rows["move"])
         assert [r[2] for r in table] == list(rows["container"])
@@ -104,7 +104,27 @@ def test_work_orders_match_the_schedule(two_crane_report):
             assert abs(3600 * h + 60 * m + s - pick) <= 0.5
             h, m, s = map(int, row[6].split(":"))
             assert abs(3600 * h + 60 * m + s - end) <= 0.5
-    assert sum(len(parsed.tables[f"work-order-{c}"]) for c in ("RMG1", "RMG2")) == 10
+    assert (
+        sum(len(parsed.tables[f"work-order-{k}-{c}"]) for k, c in ((1, "RMG1"), (2, "RMG2"))) == 10
+    )
+
+
+def test_crane_ids_differing_in_punctuation_get_distinct_html_ids(ten_moves):
+    import dataclasses
+    import re
+
+    import yardopt
+    from yardopt.generate import with_cranes
+    from yardopt.report import report_html
+
+    two = with_cranes(ten_moves, 2)
+    cranes = tuple(
+        dataclasses.replace(c, id=i) for c, i in zip(two.cranes, ("RMG-1", "RMG_1"), strict=True)
+    )
+    inst = dataclasses.replace(two, cranes=cranes)
+    text = report_html(inst, yardopt.solve(inst, "fcfs"), None)
+    ids = re.findall(r'id="([^"]+)"', text)
+    assert len(ids) == len(set(ids))
 
 
 def test_cli_report_and_plot(tmp_path, capsys):

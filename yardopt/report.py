@@ -189,8 +189,9 @@ def report_html(instance: Instance, result: Result, compare: Result | None = Non
         parts.append(f"<h3>{html.escape(caption)}</h3>")
         parts.append(f'<img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">')
     parts.append('</section><section id="work-orders"><h2>Work orders</h2>')
-    for crane, table in work_orders(result).items():
-        slug = "".join(ch if ch.isalnum() else "-" for ch in crane)
+    for k, (crane, table) in enumerate(work_orders(result).items()):
+        # the position keeps ids apart that differ only in punctuation (RMG-1, RMG_1)
+        slug = f"{k + 1}-" + "".join(ch if ch.isalnum() else "-" for ch in crane)
         parts.append(f'<section class="crane" id="crane-{slug}">')
         parts.append(f"<h3>Crane {html.escape(crane)}: {len(table)} moves</h3>")
         parts.append(_table(table, table_id=f"work-order-{slug}",
