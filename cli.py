@@ -518,6 +518,7 @@ def cmd_motion(args: argparse.Namespace) -> int:
     speed, accel = AXIS_DEFAULTS[args.axis]
     speed = args.speed or speed
     accel = args.acceleration or accel
+    yardopt.AxisLimits(speed, accel)  # the bounds of a crane's drives, before any table
     table, _, runs = compare_profiles(
         args.distance, speed, accel, args.cable_length, args.swing_limit, args.residual_limit
     )

@@ -20,6 +20,7 @@ INVALID = {
     "mistyped_field": ("moves[0].relase", "unknown field"),
     "wrong_type": ("cranes[0].gantry.speed", "must be a number"),
     "zero_speed": ("cranes[0].trolley.speed", "must be > 0"),
+    "tiny_acceleration": ("cranes[0].trolley.acceleration", "outside what a crane can do"),
     "negative_speed": ("cranes[0].hoist.speed_loaded", "must be > 0"),
     "unknown_flatcar": ("moves[0].to", "no flatcar 'W99'"),
     "unknown_slot": ("moves[1].to", "has no slot 'C'"),

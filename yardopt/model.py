@@ -522,6 +522,22 @@ class AxisLimits:
     def __post_init__(self) -> None:
         _positive(self.speed, "speed")
         _positive(self.acceleration, "acceleration")
+        _within(self.speed, "speed", 0.0, MAX_SPEED, "m/s")
+        _within(self.acceleration, "acceleration", MIN_ACCELERATION, MAX_ACCELERATION, "m/s^2")
+
+
+#: What a crane's drives can be (m/s, m/s^2): RMG gantries run at up to about 4.5 m/s
+#: and accelerate at 0.1 to 1 m/s^2 (domain brief, section 2); beyond these bounds an
+#: input is a typing error, and a tiny acceleration makes motion tables without end.
+MAX_SPEED = 20.0
+MIN_ACCELERATION = 0.01
+MAX_ACCELERATION = 20.0
+
+
+def _within(value: float, name: str, low: float, high: float, unit: str) -> None:
+    if not low <= value <= high:
+        bounds = f"[{low:g}, {high:g}]"
+        raise ModelError(name, f"{value:g} {unit} is outside what a crane can do {bounds}")
 
 
 @dataclass(frozen=True)
@@ -536,6 +552,9 @@ class HoistLimits:
         _positive(self.speed_loaded, "speed_loaded")
         _positive(self.speed_empty, "speed_empty")
         _positive(self.acceleration, "acceleration")
+        for name in ("speed_loaded", "speed_empty"):
+            _within(getattr(self, name), name, 0.0, MAX_SPEED, "m/s")
+        _within(self.acceleration, "acceleration", MIN_ACCELERATION, MAX_ACCELERATION, "m/s^2")
 
 
 @dataclass(frozen=True)
