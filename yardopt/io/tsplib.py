@@ -233,7 +233,7 @@ def read_tsplib(path: str | Path, *, optimum: float | None = None) -> TsplibInst
         raise ModelError("EDGE_WEIGHT_SECTION", "weights must be finite numbers", source)
     if (matrix < 0).any():
         raise ModelError("EDGE_WEIGHT_SECTION", "negative weights are not supported", source)
-    if matrix.max() * n >= 2**62:  # a tour's length must fit in 64-bit integers
+    if matrix.max() >= 2**62 / n:  # a tour's length must fit in 64-bit integers
         raise ModelError(
             "EDGE_WEIGHT_SECTION",
             f"weight {matrix.max():g} is too large: a tour of {n} of them overflows",
