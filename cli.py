@@ -157,8 +157,8 @@ READS = {
 }  # fmt: skip
 WRITES = {
     "solve": ("out",), "report": ("out",), "tsp": ("tour",), "replan": ("out",),
-    "simulate": ("out", "plot"), "bench": ("out", "markdown", "plot"), "generate": ("out",),
-    "motion": ("csv", "plot"),
+    "simulate": ("out", "trains_out", "plot"), "bench": ("out", "markdown", "plot"),
+    "generate": ("out",), "motion": ("csv", "plot"),
 }  # fmt: skip
 
 
@@ -664,6 +664,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
                        f"(one or more of {', '.join(POLICIES)})")  # fmt: skip
     deviations = yardopt.parse_deviations(args.deviation)
     progress = None if args.quiet else (lambda text: print(text, file=sys.stderr))
+    kept: list[Any] = []
     runs = yardopt.simulate_runs(
         instance,
         policies,
@@ -675,10 +676,18 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         every=args.every,
         stability=args.stability,
         progress=progress,
+        keep=kept,
     )
     buffer = io.StringIO()
     runs.to_csv(buffer, index=False)
     atomic_write(Path(args.out), buffer.getvalue())
+    if args.trains_out:
+        from yardopt.simulation import trains_table
+
+        buffer = io.StringIO()
+        trains_table(kept).to_csv(buffer, index=False)
+        atomic_write(Path(args.trains_out), buffer.getvalue())
+        _note(args, f"per-train lateness written to {args.trains_out}")
     table = summary(runs)
     if args.json:
         print(table.to_json(orient="records", indent=1))
@@ -919,6 +928,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="the planner's cycle (s): news is planned in at its next tick")  # fmt: skip
     p.add_argument("--stability", type=float, default=300.0, help="as in yardopt replan")
     p.add_argument("--out", default="runs.csv", help="the runs table (CSV)")
+    p.add_argument("--trains-out", help="also write every train's lateness per run (CSV)")
     p.add_argument("--plot", help="write a PNG comparing the policies across runs")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(run=cmd_simulate)

@@ -219,9 +219,14 @@ def test_replan_event_errors_name_the_file_and_row(day_plan, capsys):
 
 def test_simulate_writes_the_runs_and_a_figure(tmp_path, capsys):
     out, png = tmp_path / "runs.csv", tmp_path / "runs.png"
+    trains = tmp_path / "trains.csv"
     args = ["simulate", DAY, "--policy", "static,nearest", "--runs", "2", "--plan-time", "0.5",
-            "--every", "600", "--out", str(out), "--plot", str(png), "-q"]  # fmt: skip
+            "--every", "600", "--out", str(out), "--plot", str(png), "--trains-out",
+            str(trains), "-q"]  # fmt: skip
     assert main(args) == 0
+    per_train = pd.read_csv(trains)
+    assert set(per_train["policy"]) == {"static", "nearest"} and set(per_train["seed"]) == {0, 1}
+    assert (per_train["late"] >= 0).all() and len(per_train) == 2 * 2 * 3  # 3 trains
     runs = pd.read_csv(out)
     assert list(runs["policy"]) == ["static", "nearest", "static", "nearest"]
     assert list(runs["seed"]) == [0, 0, 1, 1]

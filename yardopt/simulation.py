@@ -436,9 +436,11 @@ def simulate_runs(
     every: float = 300.0,
     stability: float = 300.0,
     progress: Callable[[str], None] | None = None,
+    keep: list[DayRun] | None = None,
 ) -> pd.DataFrame:
     """``runs`` drawn days (seeds ``seed``, ``seed + 1``, ...) under every policy: one
-    row per run and policy. ``static`` and ``replan`` share each day's morning plan."""
+    row per run and policy. ``static`` and ``replan`` share each day's morning plan.
+    ``keep`` collects every :class:`DayRun` (schedules, per-train lateness)."""
     rows = []
     for r in range(runs):
         s = seed + r
@@ -453,6 +455,8 @@ def simulate_runs(
                            stability=stability,
                            morning=shared, progress=progress)  # fmt: skip
             rows.append(run.row())
+            if keep is not None:
+                keep.append(run)
             if progress is not None:
                 progress(f"run {r + 1}/{runs} {policy}: truck wait mean "
                          f"{run.kpis['truck_wait_mean']:,.1f} s, lateness "
@@ -488,3 +492,13 @@ def summary(runs: pd.DataFrame) -> pd.DataFrame:
         row["latency_max_s"] = float(rows["latency_max_s"].max())
         out.append(row)
     return pd.DataFrame(out)
+
+
+def trains_table(runs: Sequence[DayRun]) -> pd.DataFrame:
+    """Every train of every run: when it was due to leave, when its last box was done,
+    and how late (one row per policy, seed and train)."""
+    frames = [run.trains.assign(policy=run.policy, seed=run.seed) for run in runs]
+    columns = ["policy", "seed", "train", "departure", "finish", "late"]
+    if not frames:
+        return pd.DataFrame(columns=columns)
+    return pd.concat(frames, ignore_index=True)[columns]
