@@ -21,6 +21,7 @@ INVALID = {
     "wrong_type": ("cranes[0].gantry.speed", "must be a number"),
     "zero_speed": ("cranes[0].trolley.speed", "must be > 0"),
     "tiny_acceleration": ("cranes[0].trolley.acceleration", "outside what a crane can do"),
+    "endless_rails": ("terminal.rails_length", "outside what a terminal has"),
     "negative_speed": ("cranes[0].hoist.speed_loaded", "must be > 0"),
     "unknown_flatcar": ("moves[0].to", "no flatcar 'W99'"),
     "unknown_slot": ("moves[1].to", "has no slot 'C'"),

@@ -238,6 +238,7 @@ class Terminal:
 
     def __post_init__(self) -> None:
         _positive(self.rails_length, "rails_length")
+        _within(self.rails_length, "rails_length", 0.0, MAX_EXTENT, "m", "a terminal has")
         if self.safety_distance is not None:
             _finite(self.safety_distance, "safety_distance")
             if self.safety_distance < 0:
@@ -526,6 +527,9 @@ class AxisLimits:
         _within(self.acceleration, "acceleration", MIN_ACCELERATION, MAX_ACCELERATION, "m/s^2")
 
 
+#: The largest terminal (m): the longest rail terminals are 1 to 2 km; beyond 10 km a
+#: length is a typing error (and travel times would overflow the integer matrices).
+MAX_EXTENT = 10_000.0
 #: What a crane's drives can be (m/s, m/s^2): RMG gantries run at up to about 4.5 m/s
 #: and accelerate at 0.1 to 1 m/s^2 (domain brief, section 2); beyond these bounds an
 #: input is a typing error, and a tiny acceleration makes motion tables without end.
@@ -534,10 +538,11 @@ MIN_ACCELERATION = 0.01
 MAX_ACCELERATION = 20.0
 
 
-def _within(value: float, name: str, low: float, high: float, unit: str) -> None:
+def _within(
+    value: float, name: str, low: float, high: float, unit: str, what: str = "a crane can do"
+) -> None:
     if not low <= value <= high:
-        bounds = f"[{low:g}, {high:g}]"
-        raise ModelError(name, f"{value:g} {unit} is outside what a crane can do {bounds}")
+        raise ModelError(name, f"{value:g} {unit} is outside what {what} [{low:g}, {high:g}]")
 
 
 @dataclass(frozen=True)
@@ -569,6 +574,7 @@ class Reach:
     def __post_init__(self) -> None:
         for name in ("x_min", "x_max", "y_min", "y_max"):
             _finite(getattr(self, name), name)
+            _within(getattr(self, name), name, -MAX_EXTENT, MAX_EXTENT, "m", "a terminal has")
         if self.x_min >= self.x_max:
             raise ModelError("x", f"x range [{self.x_min:g}, {self.x_max:g}] is empty")
         if self.y_min >= self.y_max:
