@@ -233,3 +233,23 @@ def test_the_residual_holds_cranes_where_they_are(day, morning):
         assert crane.ready >= NOW
     assert set(rest.frozen["move"]) == set(_started(morning, NOW)["move"])
     assert rest.instance.n_moves + len(rest.frozen) == day.n_moves
+
+
+@pytest.mark.parametrize("solver", ["nearest", "static"])
+def test_a_move_the_old_plan_picks_exactly_at_now_is_planned_once(day, morning, solver):
+    # its old pick point at ``now`` must not stay in the path beside the new plan's
+    row = morning.schedule[morning.schedule["pick"] > NOW].sort_values("pick").iloc[0]
+    now = float(row["pick"])
+    result = replan(day, morning, [], now, solver=solver, time_limit=None)
+    _valid(day, [], now, result)
+    path = result.trajectories
+    assert (path["move"] == row["move"]).sum() == 2
+
+
+@pytest.mark.parametrize("solver", ["nearest", "static"])
+def test_a_move_ending_exactly_at_now_keeps_its_end(day, morning, solver):
+    row = morning.schedule[morning.schedule["end"] > NOW].sort_values("end").iloc[0]
+    now = float(row["end"])
+    result = replan(day, morning, [], now, solver=solver, time_limit=None)
+    _valid(day, [], now, result)
+    assert (result.trajectories["move"] == row["move"]).sum() == 2

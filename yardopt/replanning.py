@@ -489,8 +489,13 @@ def _merge_paths(day: DayState, plan: Plan, rest: Residual, result: Result | Non
             )  # fmt: skip
             pieces += [head, tail]
         else:
-            # up to and with ``now``: a move that ends at ``now`` keeps its end point
-            head = before[before["t"] <= day.now + 1e-9]
+            # up to and with ``now``: a move that ends at ``now`` keeps its end point,
+            # one the old plan picks at ``now`` is the new plan's (its pick point goes)
+            done = set(rest.frozen["move"].astype(str)) if len(rest.frozen) else set()
+            at_now = (before["t"] - day.now).abs() <= 1e-9
+            marked = before["move"].fillna("").astype(str)
+            keep = (before["t"] < day.now - 1e-9) | (at_now & ((marked == "") | marked.isin(done)))
+            head = before[keep]
             pieces.append(head)
             if not len(head) or float(head["t"].iloc[-1]) < day.now - 1e-9:
                 x_now = float(np.interp(day.now, t, x)) if len(t) else rest.positions[crane.id]
