@@ -30,7 +30,7 @@ import math
 import platform
 import resource
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from typing import Any
 
 import numpy as np
@@ -197,14 +197,34 @@ def _one(job: tuple[int, int, dict[str, Any]]) -> pd.DataFrame:
     return frame
 
 
-def simulation(sizes: list[int], runs: int, workers: int, args: dict[str, Any]) -> pd.DataFrame:
+def simulation(
+    sizes: list[int], runs: int, workers: int, args: dict[str, Any], out: str
+) -> tuple[pd.DataFrame, list[str]]:
+    """Every (day, seed) job; the runs table is rewritten after each job, so a failed or
+    interrupted sweep keeps what it has. A job that fails is reported, not dropped."""
     jobs = [(moves, seed, args) for moves in sizes for seed in range(runs)]
-    if workers > 1:
-        with ProcessPoolExecutor(workers) as pool:
-            frames = list(pool.map(_one, jobs))
-    else:
-        frames = [_one(job) for job in jobs]
-    return pd.concat(frames, ignore_index=True)
+    frames: list[pd.DataFrame] = []
+    failed: list[str] = []
+
+    def keep(job: tuple[int, int, dict[str, Any]], frame: pd.DataFrame | None, err: str) -> None:
+        if frame is None:
+            failed.append(f"day {job[0]} seed {job[1]}: {err}")
+            print(f"FAILED day {job[0]} seed {job[1]}: {err}", flush=True)
+            return
+        frames.append(frame)
+        atomic_write(out, pd.concat(frames, ignore_index=True).to_csv(index=False))
+
+    with ProcessPoolExecutor(max(1, workers)) as pool:
+        futures = {pool.submit(_one, job): job for job in jobs}
+        for future in as_completed(futures):
+            try:
+                keep(futures[future], future.result(), "")
+            except Exception as err:  # reported in the table's notes
+                keep(futures[future], None, f"{type(err).__name__}: {err}".splitlines()[0])
+    frame = pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+    if len(frame):
+        frame = frame.sort_values(["day", "seed"], kind="stable").reset_index(drop=True)
+    return frame, failed
 
 
 def _pm(rows: pd.DataFrame, key: str, digits: int = 0) -> str:
@@ -287,8 +307,9 @@ def main() -> None:
                     "plan_time": args.plan_time, "replan_time": args.replan_time,
                     "every": args.every}  # fmt: skip
         sizes = [int(s) for s in args.sizes.split(",")]
-        runs = simulation(sizes, args.runs, args.workers, sim_args)
-        atomic_write(args.out, runs.to_csv(index=False))
+        runs, failed = simulation(sizes, args.runs, args.workers, sim_args, args.out)
+        if failed:
+            text.append("Failed runs (not in the tables): " + "; ".join(failed) + "\n")
         text.append(f"\nSimulated days ({args.deviation}; planner cycle {args.every:g} s)\n")
         text.append(simulation_table(runs))
         text.append("\nWhat re-planning realises, run by run (replan minus the other)\n")
