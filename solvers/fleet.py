@@ -325,7 +325,8 @@ class Fleet(SolverBase):
         with several cranes it decides who yields, which the routes alone do not say.
     keep_warm_start
         Search from the warm start even where a constructed start is better
-        lexicographically.
+        lexicographically; the constructed starts are still compared with the search's
+        best at the end, so the result is never worse than they are.
     """
 
     name: ClassVar[str] = "fleet"
@@ -405,6 +406,19 @@ class Fleet(SolverBase):
             for build in builds
         ]
 
+    @staticmethod
+    def _best_of(
+        engine: Engine, candidates: list[tuple[Routes, Any]]
+    ) -> tuple[Cost, tuple[np.ndarray, np.ndarray]] | None:
+        """The lexicographically best of the starting plans that load (``None``: none)."""
+        best: tuple[Cost, tuple[np.ndarray, np.ndarray]] | None = None
+        for routes, order in candidates:
+            if engine.load_routes(routes, order):
+                cost = engine.cost()
+                if best is None or cost < best[0]:
+                    best = cost, (engine.S[0].copy(), engine.S[2].copy())
+        return best
+
     def _warm_nodes(self, problem: Problem) -> list[int] | None:
         """The warm order as nodes (``None`` without one, or if it is not every move)."""
         if self.warm_order is None:
@@ -440,19 +454,19 @@ class Fleet(SolverBase):
         problem = context.problem
         rng = context.rng()
         engine = Engine(problem)
-        best_cost: Cost | None = None
-        best_plan: tuple[np.ndarray, np.ndarray] | None = None
         candidates: list[tuple[Routes, Any]] = [(r, None) for r in self.starts(problem)]
+        fresh: tuple[Cost, tuple[np.ndarray, np.ndarray]] | None = None
         if context.warm_start is not None:
             warm = (context.warm_start, self._warm_nodes(problem))
-            candidates = [warm] if self.keep_warm_start else [*candidates, warm]
-        for routes, order in candidates:
-            if engine.load_routes(routes, order):
-                cost = engine.cost()
-                if best_cost is None or cost < best_cost:
-                    best_cost, best_plan = cost, (engine.S[0].copy(), engine.S[2].copy())
-        if best_plan is None or best_cost is None:
+            if self.keep_warm_start and engine.load_routes(*warm):
+                fresh = self._best_of(engine, candidates)
+                candidates = [warm]
+            else:
+                candidates = [*candidates, warm]
+        found_start = self._best_of(engine, candidates)
+        if found_start is None:
             raise UnsupportedProblem("fleet: no starting plan respects the precedences")
+        best_cost, best_plan = found_start
         engine.load(*best_plan)
         context.offer(best_cost, 0)
         current = engine.levels()
@@ -486,6 +500,11 @@ class Fleet(SolverBase):
                 current[:] = engine.levels()
                 history[:] = current
                 last_best, restarts = steps, restarts + 1
+        if fresh is not None and fresh[0] < Cost(best, problem.objective.level_names):
+            # the kept warm start's search ends worse than a start built afresh (a
+            # train it could not get on time, say): the fresh start it is
+            best_order, best_crane = fresh[1]
+            context.offer(fresh[0], steps)
         engine.load(best_order, best_crane)
         routes, order = engine.plan()
         return context.result(

@@ -153,3 +153,24 @@ def test_a_warm_order_that_is_not_every_move_is_ignored(ten_moves):
     result = yardopt.solve(day, "fleet", max_iterations=200, warm_start=warm,
                            options={"warm_order": partial, "keep_warm_start": True})  # fmt: skip
     assert result.status in ("feasible", "optimal")
+
+
+def test_a_kept_warm_start_never_ends_worse_than_a_fresh_start():
+    from solvers.fleet import Engine
+    from tests.conftest import DATA
+
+    day = yardopt.read_instance(DATA / "day_small.yaml")
+    plan = yardopt.solve(day, "nearest")
+    problem = yardopt.build_problem(day)
+    index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
+    backwards = [  # each crane's moves the wrong way round (as far as precedences let)
+        respect_precedence([index[m] for m in reversed(r)], problem.precedence)
+        for r in plan.sequences.values()
+    ]
+    engine = Engine(problem)
+    fresh = min(
+        engine.cost() for routes in Fleet().starts(problem) if engine.load_routes(routes, None)
+    )
+    result = yardopt.solve(day, "fleet", max_iterations=1, warm_start=backwards,
+                           options={"keep_warm_start": True})  # fmt: skip
+    assert result.cost <= fresh
