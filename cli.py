@@ -653,6 +653,19 @@ def cmd_replan(args: argparse.Namespace) -> int:
     return 0
 
 
+def _throttled(every: float) -> Callable[[str], None]:
+    """A progress line on stderr at most every ``every`` seconds (a run's end always)."""
+    last = [-math.inf]
+
+    def say(text: str) -> None:
+        now = time.perf_counter()
+        if text.startswith("run ") or now - last[0] >= every:
+            last[0] = now
+            print(text, file=sys.stderr)
+
+    return say
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
     from yardopt.simulation import POLICIES, summary
 
@@ -663,7 +676,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         raise BadInput(f"--policy: unknown {unknown[0] if unknown else '(none)'!r} "
                        f"(one or more of {', '.join(POLICIES)})")  # fmt: skip
     deviations = yardopt.parse_deviations(args.deviation)
-    progress = None if args.quiet else (lambda text: print(text, file=sys.stderr))
+    progress = None if args.quiet else _throttled(5.0)
     kept: list[Any] = []
     runs = yardopt.simulate_runs(
         instance,
@@ -919,7 +932,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--seed", type=_seed, default=0, help="first run's seed (runs: seed, seed+1, ...)"
     )
-    p.add_argument("--runs", type=_count, default=30)
+    p.add_argument("--runs", type=_count, default=30,
+                   help="drawn days per policy (800 moves: minutes a run)")  # fmt: skip
     p.add_argument("--plan-time", type=_positive_float, default=30.0,
                    help="seconds for the morning plan (fleet)")  # fmt: skip
     p.add_argument("--replan-time", type=_positive_float, default=0.5,
