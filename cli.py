@@ -630,6 +630,7 @@ def cmd_replan(args: argparse.Namespace) -> int:
             objective=args.objective,
             stability=args.stability,
             horizon=args.horizon,
+            slack=args.slack,
             callbacks=_progress_printer(args.quiet, None),
             started=args.started,
         )
@@ -688,6 +689,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         replan_time=args.replan_time,
         every=args.every,
         stability=args.stability,
+        slack=args.slack,
         progress=progress,
         keep=kept,
     )
@@ -916,6 +918,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--horizon", type=_positive_float, default=3600.0,
                    help="work orders issued this far ahead (s)")  # fmt: skip
+    p.add_argument("--slack", type=float, default=0.0,
+                   help="plan each due move (a train's) to end this many s early")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.set_defaults(run=cmd_replan)
 
@@ -941,6 +945,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--every", type=float, default=300.0,
                    help="the planner's cycle (s): news is planned in at its next tick")  # fmt: skip
     p.add_argument("--stability", type=float, default=300.0, help="as in yardopt replan")
+    p.add_argument("--slack", type=float, default=0.0, help="as in yardopt replan")
     p.add_argument("--out", default="runs.csv", help="the runs table (CSV)")
     p.add_argument("--trains-out", help="also write every train's lateness per run (CSV)")
     p.add_argument("--plot", help="write a PNG comparing the policies across runs")

@@ -253,3 +253,23 @@ def test_a_move_ending_exactly_at_now_keeps_its_end(day, morning, solver):
     result = replan(day, morning, [], now, solver=solver, time_limit=None)
     _valid(day, [], now, result)
     assert (result.trajectories["move"] == row["move"]).sum() == 2
+
+
+def test_slack_plans_due_moves_early_and_judges_on_the_real_times(day, morning):
+    state = apply_events(day, [], NOW)
+    rest = residual(state, Plan.of(morning), slack=900.0)
+    assert rest.instance is not None
+    for i, move in enumerate(rest.instance.moves):
+        release, due = state.instance.window(state.instance.move_index(move.id))
+        if due is not None:
+            planned = rest.instance.window(i)[1]
+            assert planned == pytest.approx(max(due - 900.0, max(release, move.not_before or 0)))
+    result = replan(day, morning, [], NOW, time_limit=None, max_iterations=200, slack=900.0)
+    _valid(day, [], NOW, result)
+    timeline = result.schedule.set_index("move")
+    for move in day.moves:
+        due = day.window(day.move_index(move.id))[1]
+        if due is not None:  # the whole day's rows carry the real due time
+            assert timeline.loc[move.id, "due"] == pytest.approx(due)
+    with pytest.raises(ModelError, match="slack"):
+        replan(day, morning, [], NOW, slack=-1.0)

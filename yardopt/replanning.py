@@ -34,7 +34,7 @@ from yardopt.errors import ModelError, ScheduleError, SolverError
 from yardopt.evaluate import SCHEDULE_COLUMNS, kpis
 from yardopt.events import DayState, Event, apply_events
 from yardopt.io.atomic import regular_file
-from yardopt.model import Hold, Instance
+from yardopt.model import Hold, Instance, Move
 from yardopt.result import Result
 
 #: Seconds per move of the day kept back from the solver for merging and validating the
@@ -144,7 +144,12 @@ class Residual:
 
 
 def residual(
-    day: DayState, plan: Plan, *, stability: float = 300.0, horizon: float = 3600.0
+    day: DayState,
+    plan: Plan,
+    *,
+    stability: float = 300.0,
+    horizon: float = 3600.0,
+    slack: float = 0.0,
 ) -> Residual:
     """Split ``plan`` at ``day.now`` into what stays and what is planned again.
 
@@ -225,6 +230,8 @@ def residual(
             waits[after] = max(waits.get(after, 0.0), ends[before])
     open_moves = [replace(m, not_before=max(waits[m.id], m.not_before or 0.0)) if m.id in waits
                   else m for m in open_moves]  # fmt: skip
+    if slack > 0:
+        open_moves = [_early(inst, m, slack) for m in open_moves]
     old = schedule[~schedule["move"].isin(frozen_ids)]
     old = old[old["move"].isin({m.id for m in open_moves})]
     soon = old[(old["pick"] >= now - 1e-9) & (old["pick"] <= now + horizon)]
@@ -258,6 +265,17 @@ def residual(
         work_orders,
         lead,
     )
+
+
+def _early(instance: Instance, move: Move, slack: float) -> Move:
+    """The move due ``slack`` seconds before its due time or its train's departure (but
+    not before it can start): the plan keeps that much time in hand for what the day
+    may still bring; the whole day is judged on the real times."""
+    release, due = instance.window(instance.move_index(move.id))
+    if due is None:
+        return move
+    release = max(release, move.not_before or 0.0)
+    return replace(move, due=max(due - slack, release))
 
 
 def _delayed(started: pd.DataFrame, delays: Mapping[str, float]) -> pd.DataFrame:
@@ -445,7 +463,8 @@ def merge(
         done = rest.frozen.groupby("crane").size() if len(rest.frozen) else pd.Series(dtype=int)
         new["seq"] = new["seq"] + new["crane"].map(lambda c: int(done.get(c, 0)))
         _book_lead(new, rest.lead)
-        frames.append(new)
+        # due times and lateness as the day has them (a re-plan may plan to finish early)
+        frames.append(_with_day_columns(day.instance, new))
     timeline = pd.concat([f for f in frames if len(f)], ignore_index=True)
     # what each move took longer than planned (so a later re-plan does not add it again)
     timeline["delay"] = timeline["delay"].fillna(0.0) if "delay" in timeline else 0.0
@@ -529,6 +548,7 @@ def replan(
     objective: str | None = None,
     stability: float = 300.0,
     horizon: float = 3600.0,
+    slack: float = 0.0,
     options: Mapping[str, Any] | None = None,
     callbacks: Sequence[Any] = (),
     started: float | None = None,
@@ -558,6 +578,10 @@ def replan(
     stability
         Seconds of truck waiting each work order of the next ``horizon`` seconds is
         worth keeping on its crane (0: no price for moving them).
+    slack
+        Plan every open move with a due time (a train's departure) to end this many
+        seconds early, so the plan keeps time in hand for breakdowns and delays still
+        to come; lateness in the result is against the real times.
     checked
         Validate the whole day (and the new plan); off only for a caller that validates
         what it builds from the result (:func:`yardopt.simulation.simulate` checks the
@@ -577,7 +601,9 @@ def replan(
         raise ModelError("stability", f"must be >= 0 seconds, got {stability!r}")
     day = apply_events(instance, events, now)
     old = Plan.of(plan)
-    rest = residual(day, old, stability=stability, horizon=horizon)
+    if slack < 0 or not math.isfinite(slack):
+        raise ModelError("slack", f"must be >= 0 seconds, got {slack!r}")
+    rest = residual(day, old, stability=stability, horizon=horizon, slack=slack)
     solve_args = {"seed": seed, "max_iterations": max_iterations, "options": options,
                   "callbacks": callbacks}  # fmt: skip
     result = _plan_rest(rest, solver, time_limit, started, checked, objective, solve_args)

@@ -280,6 +280,7 @@ def simulate(
     iterations: tuple[int, int] | None = None,
     every: float = 300.0,
     stability: float = 300.0,
+    slack: float = 0.0,
     morning: Any = None,
     progress: Callable[[str], None] | None = None,
 ) -> DayRun:
@@ -297,6 +298,9 @@ def simulate(
     every
         The planner's cycle: notices are planned in at the next multiple of it (0: at
         once). Must be shorter than both notices.
+    slack
+        The re-plans' time in hand before each due time (``replan``; see
+        :func:`yardopt.replanning.replan`).
     morning
         A morning plan to start from (a :class:`~yardopt.result.Result`), so several
         policies share one; by default made here.
@@ -343,7 +347,8 @@ def simulate(
         result = replan(instance, current, known, t_next, solver=rule,
                         time_limit=None if iterations else replan_time,
                         max_iterations=iterations[1] if iterations else None,
-                        seed=seed, stability=stability, checked=False)  # fmt: skip
+                        seed=seed, stability=stability, checked=False,
+                        slack=slack if policy == "replan" else 0.0)  # fmt: skip
         latencies.append(time.perf_counter() - began)
         current = Plan.of(result)
         now = t_next
@@ -435,6 +440,7 @@ def simulate_runs(
     iterations: tuple[int, int] | None = None,
     every: float = 300.0,
     stability: float = 300.0,
+    slack: float = 0.0,
     progress: Callable[[str], None] | None = None,
     keep: list[DayRun] | None = None,
 ) -> pd.DataFrame:
@@ -452,7 +458,7 @@ def simulate_runs(
                 shared = _morning(start, "fleet", plan_time, iterations, s)
             run = simulate(instance, policy, deviations, s, plan_time=plan_time,
                            replan_time=replan_time, iterations=iterations, every=every,
-                           stability=stability,
+                           stability=stability, slack=slack,
                            morning=shared, progress=progress)  # fmt: skip
             rows.append(run.row())
             if keep is not None:
