@@ -188,7 +188,7 @@ def _one(job: tuple[int, int, dict[str, Any]]) -> pd.DataFrame:
     moves, seed, args = job
     frame = simulate_runs(_day(moves), args["policies"], args["deviation"], runs=1, seed=seed,
                           plan_time=args["plan_time"], replan_time=args["replan_time"],
-                          every=args["every"])  # fmt: skip
+                          every=args["every"], slack=args.get("slack", 0.0))  # fmt: skip
     frame.insert(0, "day", moves)
     frame["rss_mib"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"simulated day {moves} seed {seed}: " + ", ".join(
@@ -287,6 +287,7 @@ def main() -> None:
     parser.add_argument("--plan-time", type=float, default=30.0)
     parser.add_argument("--replan-time", type=float, default=0.5)
     parser.add_argument("--every", type=float, default=300.0)
+    parser.add_argument("--slack", type=float, default=0.0, help="the replan policy's (s)")
     parser.add_argument("--scratch-time", type=float, default=30.0)
     parser.add_argument("--latency-cases", type=int, default=2)
     parser.add_argument("--workers", type=int, default=1)
@@ -305,7 +306,7 @@ def main() -> None:
     if "simulate" in parts:
         sim_args = {"policies": args.policies.split(","), "deviation": args.deviation,
                     "plan_time": args.plan_time, "replan_time": args.replan_time,
-                    "every": args.every}  # fmt: skip
+                    "every": args.every, "slack": args.slack}  # fmt: skip
         sizes = [int(s) for s in args.sizes.split(",")]
         runs, failed = simulation(sizes, args.runs, args.workers, sim_args, args.out)
         if failed:
