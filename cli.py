@@ -945,7 +945,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--every", type=float, default=300.0,
                    help="the planner's cycle (s): news is planned in at its next tick")  # fmt: skip
     p.add_argument("--stability", type=float, default=300.0, help="as in yardopt replan")
-    p.add_argument("--slack", type=float, default=0.0, help="as in yardopt replan")
+    p.add_argument("--slack", type=float, default=900.0,
+                   help="the replan policy's time in hand before due times (s)")  # fmt: skip
     p.add_argument("--out", default="runs.csv", help="the runs table (CSV)")
     p.add_argument("--trains-out", help="also write every train's lateness per run (CSV)")
     p.add_argument("--plot", help="write a PNG comparing the policies across runs")

@@ -287,7 +287,7 @@ def main() -> None:
     parser.add_argument("--plan-time", type=float, default=30.0)
     parser.add_argument("--replan-time", type=float, default=0.5)
     parser.add_argument("--every", type=float, default=300.0)
-    parser.add_argument("--slack", type=float, default=0.0, help="the replan policy's (s)")
+    parser.add_argument("--slack", type=float, default=900.0, help="the replan policy's (s)")
     parser.add_argument("--scratch-time", type=float, default=30.0)
     parser.add_argument("--latency-cases", type=int, default=2)
     parser.add_argument("--workers", type=int, default=1)

@@ -280,7 +280,7 @@ def simulate(
     iterations: tuple[int, int] | None = None,
     every: float = 300.0,
     stability: float = 300.0,
-    slack: float = 0.0,
+    slack: float = 900.0,
     morning: Any = None,
     progress: Callable[[str], None] | None = None,
 ) -> DayRun:
@@ -300,7 +300,8 @@ def simulate(
         once). Must be shorter than both notices.
     slack
         The re-plans' time in hand before each due time (``replan``; see
-        :func:`yardopt.replanning.replan`).
+        :func:`yardopt.replanning.replan`): 900 s kept every train on time on the
+        simulated days of 800 moves where none kept them all (benchmarks/README.md).
     morning
         A morning plan to start from (a :class:`~yardopt.result.Result`), so several
         policies share one; by default made here.
@@ -440,7 +441,7 @@ def simulate_runs(
     iterations: tuple[int, int] | None = None,
     every: float = 300.0,
     stability: float = 300.0,
-    slack: float = 0.0,
+    slack: float = 900.0,
     progress: Callable[[str], None] | None = None,
     keep: list[DayRun] | None = None,
 ) -> pd.DataFrame:
