@@ -54,6 +54,13 @@ def additive(problem: Problem) -> bool:
     )
 
 
+#: Seconds to build the CP-SAT model per arc (measured, 2-core x86_64, OR-Tools 9.15:
+#: 4.7 s for the 202,950 arcs of 450 moves with truck arrivals, the timed model; about a
+#: third of that for an additive objective), with a margin.
+BUILD_SECONDS_TIMED = 25e-6
+BUILD_SECONDS_ADDITIVE = 8e-6
+
+
 def solve_circuit(
     context: SolveContext,
     *,
@@ -98,6 +105,16 @@ def solve_circuit(
             f"subtour LP bound {lp_bound} ({len(cuts)} cuts); {int(keep.sum())} of "
             f"{n * (n - 1)} arcs kept by reduced costs"
         )
+    n_arcs = int(keep.sum())
+    building = n_arcs * (BUILD_SECONDS_ADDITIVE if additive(problem) else BUILD_SECONDS_TIMED)
+    left = budget - (time.perf_counter() - started)
+    if hint is not None and building > left:
+        # the model could not even be built in the time left: the hint is the answer
+        message.append(
+            f"CP-SAT not run: a model of {n_arcs:,} arcs takes about {building:.1f} s to "
+            f"build, {max(left, 0.0):.1f} s were left (the hint's plan)"
+        )
+        return context.result((hint,), message="; ".join(message), stop_reason="time_limit")
     model = cp_model.CpModel()
     arcs: dict[tuple[int, int], Any] = {}
     for i, j in zip(*np.nonzero(keep), strict=True):
