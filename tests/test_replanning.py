@@ -236,20 +236,12 @@ def test_the_residual_holds_cranes_where_they_are(day, morning):
 
 
 @pytest.mark.parametrize("solver", ["nearest", "static"])
-def test_a_move_the_old_plan_picks_exactly_at_now_is_planned_once(day, morning, solver):
-    # its old pick point at ``now`` must not stay in the path beside the new plan's
-    row = morning.schedule[morning.schedule["pick"] > NOW].sort_values("pick").iloc[0]
-    now = float(row["pick"])
-    result = replan(day, morning, [], now, solver=solver, time_limit=None)
-    _valid(day, [], now, result)
-    path = result.trajectories
-    assert (path["move"] == row["move"]).sum() == 2
-
-
-@pytest.mark.parametrize("solver", ["nearest", "static"])
-def test_a_move_ending_exactly_at_now_keeps_its_end(day, morning, solver):
-    row = morning.schedule[morning.schedule["end"] > NOW].sort_values("end").iloc[0]
-    now = float(row["end"])
+@pytest.mark.parametrize("at", ["pick", "end"])
+def test_a_move_picked_or_ending_exactly_at_now_is_in_the_path_once(day, morning, solver, at):
+    # picked at ``now``: its old pick point must not stay beside the new plan's;
+    # ending at ``now``: its end point must stay
+    row = morning.schedule[morning.schedule[at] > NOW].sort_values(at).iloc[0]
+    now = float(row[at])
     result = replan(day, morning, [], now, solver=solver, time_limit=None)
     _valid(day, [], now, result)
     assert (result.trajectories["move"] == row["move"]).sum() == 2

@@ -418,15 +418,12 @@ def _realised(instance: Instance, schedule: pd.DataFrame, dropped: int) -> dict[
 
 
 def _train_lateness(instance: Instance, schedule: pd.DataFrame) -> pd.DataFrame:
-    rows = []
-    for train in instance.terminal.trains:
-        mine = schedule[schedule["train"] == train.id]
-        if mine.empty:
-            continue
-        finish = float(mine["end"].max())
-        rows.append({"train": train.id, "departure": train.departure, "finish": finish,
-                     "late": max(0.0, finish - train.departure)})  # fmt: skip
-    return pd.DataFrame(rows, columns=["train", "departure", "finish", "late"])
+    """Each train of the realised day: due, finished, how late and why (the evaluator's
+    train table, judged against the day as it turned out)."""
+    from yardopt.problem import build_problem
+    from yardopt.sources import train_table
+
+    return train_table(instance, build_problem(instance), schedule)
 
 
 def simulate_runs(
