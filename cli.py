@@ -107,11 +107,15 @@ def _level_lines(result: yardopt.Result, unit: str) -> list[str]:
     return lines
 
 
-def _write_schedule(result: yardopt.Result, out: Path) -> None:
+def _write_schedule(result: yardopt.Result, out: Path, instance: Any = None) -> None:
     if result.schedule is None:
         raise BadInput("--out: this problem has no schedule to write")
     suffix = out.suffix.lower()
-    if suffix == ".json":
+    if suffix == ".xlsx":
+        from yardopt.io.excel import write_workbook
+
+        write_workbook(out, result, instance)
+    elif suffix == ".json":
         atomic_write(out, json.dumps(result.to_dict(), indent=1, default=str))
     elif suffix == ".csv":
         buffer = io.StringIO()
@@ -122,7 +126,7 @@ def _write_schedule(result: yardopt.Result, out: Path) -> None:
             result.trajectories.to_csv(buffer, index=False)
             atomic_write(_trajectory_path(out), buffer.getvalue())
     else:
-        raise BadInput(f"--out: unknown file type {suffix or '(none)'!r} (.csv or .json)")
+        raise BadInput(f"--out: unknown file type {suffix or '(none)'!r} (.csv, .json or .xlsx)")
 
 
 def _write_sched(source: Any, result: yardopt.Result, out: Path) -> None:
@@ -140,7 +144,7 @@ def _write_out(source: Any, result: yardopt.Result, out: Path) -> None:
             raise BadInput("--out: .sched files hold GCSPET schedules only")
         _write_sched(source, result, out)
     else:
-        _write_schedule(result, out)
+        _write_schedule(result, out, source.instance if source.kind == "yard" else None)
 
 
 def _trajectory_path(schedule: Path) -> Path:
@@ -232,7 +236,24 @@ def _save_png(fig: Any, path: Path) -> Path:
     return path
 
 
+#: What ``--out`` of solve and replan can write, by suffix.
+SCHEDULE_SUFFIXES = (".csv", ".json", ".xlsx")
+
+
+def _check_out(path: str | None, suffixes: Sequence[str]) -> None:
+    """Refuse an ``--out`` that cannot be written before any work is done."""
+    if not path:
+        return
+    out = Path(path)
+    if out.suffix.lower() not in suffixes:
+        shown = out.suffix or "(none)"
+        raise BadInput(f"--out: unknown file type {shown!r} ({', '.join(suffixes)})")
+    if not out.parent.is_dir():
+        raise BadInput(f"--out: {out}: the folder {out.parent} does not exist")
+
+
 def cmd_solve(args: argparse.Namespace) -> int:
+    _check_out(args.out, (*SCHEDULE_SUFFIXES, ".sched"))
     source = _source(args)
     solve_args = _solve_args(args)
     result = yardopt.solve(source, args.solver, **solve_args)
@@ -281,7 +302,7 @@ def _plotting() -> Any:
     try:
         import yardopt.plot as plot
     except ImportError:
-        raise BadInput("plots need matplotlib: pip install 'yardopt[plot]'") from None
+        raise BadInput("plots need matplotlib: pip install matplotlib") from None
     return plot
 
 
@@ -593,36 +614,22 @@ def cmd_generate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _clock(text: str) -> float:
-    """A time of the day: seconds (``5400``) or ``HH:MM[:SS]`` from the day's start."""
-    parts = text.strip().split(":")
-    try:
-        if len(parts) == 1:
-            value = float(parts[0])
-        elif len(parts) in (2, 3) and all(p.strip().isdigit() for p in parts):
-            h, m, sec = (int(p) for p in (*parts, "0")[:3])
-            if m >= 60 or sec >= 60:
-                raise ValueError
-            value = 3600.0 * h + 60.0 * m + sec
-        else:
-            raise ValueError
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a time (seconds or HH:MM[:SS]): {text!r}") from None
-    if not (math.isfinite(value) and value >= 0):
-        raise argparse.ArgumentTypeError(f"must be a time >= 0, got {text!r}")
-    return value
-
-
 def cmd_replan(args: argparse.Namespace) -> int:
+    from yardopt import clock
+
+    _check_out(args.out, SCHEDULE_SUFFIXES)
     instance = yardopt.read_instance(args.instance)
+    now = clock.seconds(args.now, "--now", instance.start)
+    if not (math.isfinite(now) and now >= 0):
+        raise BadInput(f"--now: must be at or after the instance's start, got {args.now!r}")
     plan = yardopt.read_plan(args.plan)
-    events = yardopt.read_events(args.events) if args.events else []
+    events = yardopt.read_events(args.events, instance.start) if args.events else []
     try:
         result = yardopt.replan(
             instance,
             plan,
             events,
-            args.now,
+            now,
             solver=args.solver,
             time_limit=args.time_limit,
             max_iterations=args.iterations,
@@ -639,7 +646,7 @@ def cmd_replan(args: argparse.Namespace) -> int:
             raise
         named = {"events": args.events, "plan": args.plan, "now": "--now"}.get(err.field)
         raise ModelError(err.field, err.problem, named or args.plan) from None
-    _write_schedule(result, Path(args.out))
+    _write_schedule(result, Path(args.out), instance)
     if args.json:
         payload = result.to_dict()
         payload.pop("schedule", None)
@@ -809,11 +816,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = command("solve", "optimise an instance's move order and print its KPIs")
     p.add_argument("instance", help="instance file (.yaml, .json, GCSPET .dat, TSPLIB)")
-    _add_solve_options(p, solver="nearest", time_limit=None)
+    _add_solve_options(p, solver="nearest", time_limit=30.0)
     p.add_argument("--cranes", type=_count, help="work a yard instance with this many cranes")
     p.add_argument("--compare", help="also run this solver (e.g. fcfs) and show the change")
     p.add_argument(
-        "--out", help="write the schedule (.csv, .json with the full result, .sched for GCSPET)"
+        "--out",
+        help="write the schedule (.csv, .json with the full result, .xlsx workbook with a "
+        "sheet per crane's work order, .sched for GCSPET)",
     )
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", help="write gantt.png, time_space.png and yard_map.png here")
@@ -906,7 +915,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("instance", help="the day's instance file (.yaml or .json)")
     p.add_argument("--plan", required=True, help="the plan being worked (yardopt solve --out CSV)")
     p.add_argument("--events", help="what has changed: events CSV or JSON (docs/replanning.md)")
-    p.add_argument("--now", type=_clock, required=True, help="time of the re-plan (s or HH:MM)")
+    p.add_argument("--now", required=True,
+                   help="time of the re-plan: seconds, HH:MM (a clock time when the instance "
+                   "has a start, else from 0) or a date-time")  # fmt: skip
     p.add_argument("--out", required=True, help="write the whole day's new schedule (.csv/.json)")
     _add_solve_options(p, solver="fleet", time_limit=1.0)
     p.add_argument(

@@ -56,7 +56,7 @@ def test_new_move_event_round_trips_through_a_table(tmp_path, day):
 INVALID = [
     ("time,kind\n10,explode\n", "row 2.kind", "unknown event"),
     ("time,kind,move\n,cancel,G1\n", "row 2.time", "is required"),
-    ("time,kind,move\nsoon,cancel,G1\n", "row 2.time", "must be a number"),
+    ("time,kind,move\nsoon,cancel,G1\n", "row 2.time", "must be a time"),
     ("time,kind,move\n-5,cancel,G1\n", "row 2.time", ">= 0"),
     ("time,kind,crane\n10,crane_down,RMG1\n", "row 2.until", "is required"),
     ("time,kind,crane,at,until\n10,crane_down,RMG1,50,40\n", "row 2.until", "not after"),

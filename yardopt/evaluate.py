@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from yardopt import clock
 from yardopt.interference import schedule as time_on_rails
 from yardopt.model import Crane, Instance
 from yardopt.motion import model_for
@@ -145,6 +146,8 @@ def evaluate(
     timeline = pd.concat([f for f in frames if len(f)], ignore_index=True)
     timeline = timeline[list(SCHEDULE_COLUMNS)]
     figures = kpis(timeline)
+    if instance.start is not None:  # the planner's clock beside the seconds
+        timeline = clock.with_clock(timeline, instance.start)
     if instance.work_orders:
         figures.update(reassignments(instance, timeline))
     return Schedule(timeline, figures, paths)

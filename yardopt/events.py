@@ -32,6 +32,7 @@ the row and the field.
 
 from __future__ import annotations
 
+import datetime as dt
 import json
 import math
 from collections.abc import Iterable, Mapping, Sequence
@@ -41,6 +42,7 @@ from typing import Any
 
 import pandas as pd
 
+from yardopt import clock
 from yardopt.errors import ModelError
 from yardopt.io.atomic import regular_file
 from yardopt.io.instance_file import MOVE_COLUMNS
@@ -65,6 +67,8 @@ FIELDS = (
     *(c for c in _MOVE_FIELDS if c != "truck"),
 )  # fmt: skip
 _NUMBERS = ("time", "at", "until", "extra", "size_ft", "weight", "release", "due")
+#: Of those, the times (seconds, or a clock time when the instance has a start).
+_TIMES = ("time", "at", "until", "release", "due")
 
 
 @dataclass(frozen=True)
@@ -119,8 +123,11 @@ class Event:
         return self.source or f"event at {self.time:g} s ({self.kind})"
 
 
-def event_from_mapping(raw: Mapping[str, Any], source: str = "") -> Event:
-    """An event from one row or object (keys :data:`FIELDS`); errors name ``source``."""
+def event_from_mapping(
+    raw: Mapping[str, Any], source: str = "", start: dt.datetime | None = None
+) -> Event:
+    """An event from one row or object (keys :data:`FIELDS`); errors name ``source``.
+    Times may be clock times against the instance's ``start`` (:mod:`yardopt.clock`)."""
     from yardopt.io.instance_file import parse_move
 
     unknown = [k for k in raw if k not in FIELDS]
@@ -132,6 +139,11 @@ def event_from_mapping(raw: Mapping[str, Any], source: str = "") -> Event:
             raise ModelError(key, "is required", source)
     for key in _NUMBERS:
         if key in values:
+            if key in _TIMES:
+                try:
+                    values[key] = clock.seconds(values[key], key, start)
+                except ModelError as err:
+                    raise ModelError(key, err.problem, source) from None
             values[key] = _number(values[key], key, source)
     try:
         if values["kind"] == "new_move":
@@ -170,8 +182,9 @@ def _number(value: Any, key: str, source: str) -> float:
     return number
 
 
-def read_events(path: str | Path) -> tuple[Event, ...]:
-    """Events from a ``.csv`` or ``.json`` file, in the file's order.
+def read_events(path: str | Path, start: dt.datetime | None = None) -> tuple[Event, ...]:
+    """Events from a ``.csv`` or ``.json`` file, in the file's order; times are seconds,
+    or clock times against ``start`` (the instance's :attr:`~yardopt.model.Instance.start`).
 
     Raises
     ------
@@ -203,7 +216,7 @@ def read_events(path: str | Path) -> tuple[Event, ...]:
         if not isinstance(row, Mapping):
             raise ModelError(where, "must be an object with time, kind, ...", str(path))
         try:
-            event = event_from_mapping(row)
+            event = event_from_mapping(row, start=start)
         except ModelError as err:
             field = f"{where}.{err.field}" if err.field else where
             raise ModelError(field, err.problem, str(path)) from None

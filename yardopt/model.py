@@ -12,6 +12,7 @@ are read by :func:`yardopt.io.read_instance`.
 
 from __future__ import annotations
 
+import datetime as dt
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass, field
@@ -328,6 +329,12 @@ class Terminal:
             return None
         car = self._flatcars[place.ref][1]
         return self._trains.get(car.train) if car.train is not None else None
+
+    def track_at(self, place: Place) -> str | None:
+        """The id of the track a flatcar ``place`` stands on, if it is one."""
+        if place.kind != "flatcar" or place.ref not in self._flatcars:
+            return None
+        return self._flatcars[place.ref][0].id
 
     def locate(self, place: Place) -> tuple[float, float, float]:
         """The spreader's (x, y, z) when it engages a box at ``place``.
@@ -816,6 +823,9 @@ class Instance:
     #: ``reassign_cost`` seconds (counted with truck waiting) for each.
     work_orders: tuple[tuple[str, str], ...] = ()
     reassign_cost: float = 0.0
+    #: When the instance's time 0 is on the clock (``None``: times are seconds from 0
+    #: only); see :mod:`yardopt.clock`.
+    start: dt.datetime | None = None
     #: ``(first, second)`` move indices: ``second`` drops where ``first`` picks, so
     #: ``first`` ends before ``second`` starts (derived when built).
     precedences: tuple[tuple[int, int], ...] = field(default=(), init=False)

@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from yardopt import clock
 from yardopt.errors import ModelError, ScheduleError, SolverError
 from yardopt.evaluate import SCHEDULE_COLUMNS, kpis
 from yardopt.events import DayState, Event, apply_events
@@ -471,6 +472,8 @@ def merge(
     columns = [*SCHEDULE_COLUMNS, "delay"]
     timeline = timeline[columns].sort_values(["crane", "seq"], kind="stable")
     timeline = timeline.reset_index(drop=True)
+    if day.instance.start is not None:
+        timeline = clock.with_clock(timeline, day.instance.start)
     paths = None
     if plan.trajectories is not None and (result is None or result.trajectories is not None):
         paths = _merge_paths(day, plan, rest, result)

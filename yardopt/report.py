@@ -123,30 +123,60 @@ def kpi_table(result: Result, compare: Result | None = None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def work_orders(result: Result) -> dict[str, pd.DataFrame]:
-    """Per crane, the moves in order: what the operator needs on paper."""
+def _clock_texts(times: pd.Series) -> list[str]:
+    """Clock times as a driver reads them: ``HH:MM:SS``, with the date when the plan
+    runs over more than one day."""
+    days = times.dropna().dt.date.nunique()
+    fmt = "%H:%M:%S" if days <= 1 else "%Y-%m-%d %H:%M:%S"
+    return ["" if pd.isna(v) else v.strftime(fmt) for v in times]
+
+
+def work_orders(result: Result, instance: Instance | None = None) -> dict[str, pd.DataFrame]:
+    """Per crane, the moves in order: what the driver needs on paper.
+
+    Times are clock times when the instance has a ``start`` (else ``HH:MM:SS`` from
+    the plan's time 0); with ``instance``, each move's track (where it serves a train);
+    a move that ends after its due time says by how much.
+    """
     timeline = result.schedule
     if timeline is None:
         raise ValueError("report: the result has no schedule")
     out = {}
     for crane, rows in timeline.groupby(timeline["crane"].astype(str), sort=False):
         rows = rows.sort_values("seq")
-        out[crane] = pd.DataFrame(
-            {
-                "#": rows["seq"].to_numpy() + 1,
-                "move": rows["move"].astype(str).to_numpy(),
-                "container": rows["container"].astype(str).to_numpy(),
-                "from": rows["origin"].astype(str).to_numpy(),
-                "to": rows["destination"].astype(str).to_numpy(),
-                "start": [_clock(v) for v in rows["pick"]],
-                "end": [_clock(v) for v in rows["end"]],
-                "truck": rows["truck"].fillna("").astype(str).to_numpy(),
-                "truck wait (s)": [
-                    f"{v:,.0f}" if v == v else "" for v in rows["truck_wait"].to_numpy(float)
-                ],
-            }
-        )
+        if "pick_clock" in rows:
+            start, end = _clock_texts(rows["pick_clock"]), _clock_texts(rows["end_clock"])
+        else:
+            start, end = [_clock(v) for v in rows["pick"]], [_clock(v) for v in rows["end"]]
+        table = {
+            "#": rows["seq"].to_numpy() + 1,
+            "move": rows["move"].astype(str).to_numpy(),
+            "container": rows["container"].astype(str).to_numpy(),
+            "from": rows["origin"].astype(str).to_numpy(),
+            "to": rows["destination"].astype(str).to_numpy(),
+            "start": start,
+            "end": end,
+            "truck": rows["truck"].fillna("").astype(str).to_numpy(),
+        }
+        if instance is not None:
+            index = {m.id: m for m in instance.moves}
+            table["track"] = [_track(instance, index.get(str(m))) for m in rows["move"]]
+        table["truck wait (s)"] = [
+            f"{v:,.0f}" if v == v else "" for v in rows["truck_wait"].to_numpy(float)
+        ]
+        table["late (s)"] = [f"{v:,.0f}" if v > 0.5 else "" for v in rows["lateness"]]
+        out[crane] = pd.DataFrame(table)
     return out
+
+
+def _track(instance: Instance, move: Any) -> str:
+    if move is None:
+        return ""
+    for place in (move.origin, move.destination):
+        track = instance.terminal.track_at(place)
+        if track is not None:
+            return track
+    return ""
 
 
 def report_html(instance: Instance, result: Result, compare: Result | None = None) -> str:
@@ -189,13 +219,13 @@ def report_html(instance: Instance, result: Result, compare: Result | None = Non
         parts.append(f"<h3>{html.escape(caption)}</h3>")
         parts.append(f'<img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">')
     parts.append('</section><section id="work-orders"><h2>Work orders</h2>')
-    for k, (crane, table) in enumerate(work_orders(result).items()):
+    for k, (crane, table) in enumerate(work_orders(result, instance).items()):
         # the position keeps ids apart that differ only in punctuation (RMG-1, RMG_1)
         slug = f"{k + 1}-" + "".join(ch if ch.isalnum() else "-" for ch in crane)
         parts.append(f'<section class="crane" id="crane-{slug}">')
         parts.append(f"<h3>Crane {html.escape(crane)}: {len(table)} moves</h3>")
-        parts.append(_table(table, table_id=f"work-order-{slug}",
-                            numeric={"#", "start", "end", "truck wait (s)"}))  # fmt: skip
+        numeric = {"#", "start", "end", "truck wait (s)", "late (s)"}
+        parts.append(_table(table, table_id=f"work-order-{slug}", numeric=numeric))
         parts.append("</section>")
     parts.append("</section></body></html>")
     return "\n".join(p for p in parts if p)

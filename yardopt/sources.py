@@ -417,7 +417,10 @@ def read_source(path: str | Path) -> Source:
 
 
 def as_source(thing: Any) -> Source:
-    """A source for what a caller passed: a source, an instance, or a problem."""
+    """A source for what a caller passed: a source, an instance, a problem, or the path
+    of an instance file (read by its suffix)."""
+    if isinstance(thing, str | Path):
+        return read_source(thing)
     from yardopt.io.gcspet import GcspetInstance
     from yardopt.io.tsplib import TsplibInstance
     from yardopt.model import Instance
@@ -438,5 +441,5 @@ def as_source(thing: Any) -> Source:
     raise ModelError(
         "instance",
         f"cannot solve a {type(thing).__name__}: pass an Instance, a GCSPET or TSPLIB "
-        "instance, a Problem, or a path read with yardopt.read_source",
+        "instance, a Problem, or an instance file's path",
     )

@@ -8,6 +8,7 @@ free-form notes belong under ``metadata``.
 from __future__ import annotations
 
 import csv
+import datetime as dt
 import io
 import json
 import re
@@ -18,6 +19,7 @@ from typing import Any
 import pandas as pd
 import yaml
 
+from yardopt import clock
 from yardopt.errors import ModelError
 from yardopt.io.atomic import atomic_write, regular_file
 from yardopt.model import (
@@ -129,7 +131,7 @@ def _range(value: Any, path: str) -> tuple[float, float]:
 # ------------------------------------------------------------------ sections
 
 
-def _terminal(data: Any) -> Terminal:
+def _terminal(data: Any, start: dt.datetime | None = None) -> Terminal:
     t = _mapping(
         data,
         "terminal",
@@ -192,8 +194,8 @@ def _terminal(data: Any) -> Terminal:
                 Train,
                 id=_text(tn["id"], f"{p}.id"),
                 track=_text(tn["track"], f"{p}.track"),
-                arrival=_number(tn["arrival"], f"{p}.arrival"),
-                departure=_number(tn["departure"], f"{p}.departure"),
+                arrival=clock.seconds(tn["arrival"], f"{p}.arrival", start),
+                departure=clock.seconds(tn["departure"], f"{p}.departure", start),
             )
         )
     extra: dict[str, Any] = {"trains": tuple(trains)}
@@ -321,13 +323,17 @@ def _place(value: Any, path: str) -> Place:
     raise ModelError(path, f"must be a place like 'flatcar W07 slot A', got {value!r}")
 
 
-def parse_move(raw: Mapping[str, Any], path: str) -> Move:
+def parse_move(raw: Mapping[str, Any], path: str, start: dt.datetime | None = None) -> Move:
     """A move from its mapping (the fields of an instance file's ``moves`` entry);
-    errors name ``path``."""
-    return _move(raw, path)
+    errors name ``path``; clock times are read against ``start``."""
+    return _move(raw, path, start)
 
 
-def _move(raw: Mapping[str, Any], p: str) -> Move:
+#: Move fields holding a time (seconds, or a clock time against the instance's start).
+TIME_FIELDS = ("release", "due", "not_before")
+
+
+def _move(raw: Mapping[str, Any], p: str, start: dt.datetime | None = None) -> Move:
     m = _mapping(
         raw,
         p,
@@ -337,9 +343,11 @@ def _move(raw: Mapping[str, Any], p: str) -> Move:
     options: dict[str, Any] = {}
     if m.get("size_ft") is not None:
         options["size_ft"] = _integer(m["size_ft"], f"{p}.size_ft")
-    for key in ("weight", "release", "due", "not_before"):
+    if m.get("weight") is not None:
+        options["weight"] = _number(m["weight"], f"{p}.weight")
+    for key in TIME_FIELDS:
         if m.get(key) is not None:
-            options[key] = _number(m[key], f"{p}.{key}")
+            options[key] = clock.seconds(m[key], f"{p}.{key}", start)
     if m.get("truck") is not None:
         options["truck"] = _text(m["truck"], f"{p}.truck")
     if m.get("cranes") is not None:
@@ -388,7 +396,7 @@ def _whole_rows(path: Path) -> None:
                 )
 
 
-def _csv_moves(path: Path) -> list[Move]:
+def _csv_moves(path: Path, start: dt.datetime | None = None) -> list[Move]:
     if path.exists():
         regular_file(path, "moves_csv")
     try:
@@ -412,7 +420,7 @@ def _csv_moves(path: Path) -> list[Move]:
             cell = cell.strip()
             if not cell:
                 continue
-            if key in ("size_ft", "weight", "release", "due", "not_before"):
+            if key in ("size_ft", "weight"):
                 try:
                     raw[key] = float(cell)
                 except ValueError:
@@ -422,7 +430,7 @@ def _csv_moves(path: Path) -> list[Move]:
             else:
                 raw[key] = cell
         try:
-            moves.append(_move(raw, f"row {row_no + 2}"))
+            moves.append(_move(raw, f"row {row_no + 2}", start))
         except ModelError as err:
             raise err.in_file(str(path)) from None
     return moves
@@ -460,6 +468,8 @@ def _parse_instance(data: Any, base: Path | None, name: str) -> Instance:
             "moves",
             "moves_csv",
             "metadata",
+            "start",
+            "timezone",
         ),
     )
     if "format" in top and top["format"] != FORMAT:
@@ -467,14 +477,20 @@ def _parse_instance(data: Any, base: Path | None, name: str) -> Instance:
     for key, unit in _mapping(top.get("units", {}), "units", (), tuple(UNITS)).items():
         if unit != UNITS[key]:
             raise ModelError(f"units.{key}", f"yardopt works in {UNITS[key]}, got {unit!r}")
-    terminal = _terminal(top["terminal"])
+    tz = clock.zone(top["timezone"], "timezone") if top.get("timezone") is not None else None
+    start = clock.parse_start(top["start"], "start", tz) if top.get("start") is not None else None
+    if tz is not None and start is None:
+        raise ModelError("timezone", "needs start: (the date-time of the instance's time 0)")
+    terminal = _terminal(top["terminal"], start)
     cranes = tuple(
         _crane(c, f"cranes[{i}]", terminal) for i, c in enumerate(_list(top["cranes"], "cranes"))
     )
-    moves = [_move(m, f"moves[{i}]") for i, m in enumerate(_list(top.get("moves", []), "moves"))]
+    moves = [
+        _move(m, f"moves[{i}]", start) for i, m in enumerate(_list(top.get("moves", []), "moves"))
+    ]
     if top.get("moves_csv") is not None:
         csv_path = Path(_text(top["moves_csv"], "moves_csv"))
-        moves += _csv_moves(_inside((base or Path(".")), csv_path))
+        moves += _csv_moves(_inside((base or Path(".")), csv_path), start)
     if "moves" not in top and "moves_csv" not in top:
         raise ModelError("moves", "is required (or moves_csv)")
     assumptions = tuple(
@@ -494,6 +510,7 @@ def _parse_instance(data: Any, base: Path | None, name: str) -> Instance:
         assumptions=assumptions,
         best_known=None if best is None else _number(best, "best_known"),
         metadata=dict(metadata),
+        start=start,
     )
 
 
@@ -688,6 +705,14 @@ def instance_to_dict(instance: Instance, *, moves_csv: str | None = None) -> dic
     }
     if instance.best_known is not None:
         out["best_known"] = _num(instance.best_known)
+    if instance.start is not None:
+        # times stay seconds from the start (exact); the start says when that is
+        name = getattr(instance.start.tzinfo, "key", None)
+        if name:
+            out["start"] = clock.iso(instance.start.replace(tzinfo=None))
+            out["timezone"] = name
+        else:
+            out["start"] = clock.iso(instance.start)
     out.update({"terminal": terminal, "cranes": cranes})
     if moves_csv is not None:
         out["moves_csv"] = moves_csv

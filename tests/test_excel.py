@@ -1,0 +1,53 @@
+"""--out plan.xlsx: a real workbook with the schedule, work orders and KPIs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import openpyxl
+import pandas as pd
+import pytest
+
+import yardopt
+from cli import main
+from yardopt.io.excel import _sheet_names, workbook_bytes
+
+DATA = Path(__file__).parent / "data"
+
+
+def test_workbook_sheets_match_the_result(tmp_path):
+    instance = yardopt.read_instance(DATA / "clock_day.yaml")
+    result = yardopt.solve(instance, "nearest")
+    out = tmp_path / "plan.xlsx"
+    out.write_bytes(workbook_bytes(result, instance))
+    book = openpyxl.load_workbook(out)
+    assert book.sheetnames == ["schedule", "RMG1", "KPIs"]
+    schedule = pd.read_excel(out, sheet_name="schedule")
+    assert list(schedule["move"]) == list(result.schedule["move"])
+    assert schedule["end"].tolist() == pytest.approx(result.schedule["end"].tolist())
+    # clock times as Excel date-times on the terminal's wall clock
+    first = result.schedule["pick_clock"].iloc[0]
+    assert schedule["pick_clock"].iloc[0] == first.tz_localize(None)
+    kpis = pd.read_excel(out, sheet_name="KPIs").set_index("kpi")["value"]
+    assert kpis["moves"] == 3 and kpis["makespan"] == pytest.approx(result.kpis["makespan"])
+    order = pd.read_excel(out, sheet_name="RMG1")
+    assert list(order["move"]) == result.sequences["RMG1"]
+
+
+def test_sheet_names_follow_excel_rules():
+    names = _sheet_names(["RMG/1", "rmg/1", "x" * 40, "KPIs"], {"schedule", "KPIs"})
+    assert names[0] == "RMG_1" and names[1] == "rmg_1 (2)"
+    assert len(names[2]) == 31 and names[3] == "KPIs (2)"
+    assert len({n.lower() for n in names} | {"schedule", "kpis"}) == 6
+
+
+def test_cli_writes_xlsx(tmp_path, capsys):
+    out = tmp_path / "plan.xlsx"
+    assert main(["solve", str(DATA / "clock_day.yaml"), "--out", str(out), "-q"]) == 0
+    assert openpyxl.load_workbook(out).sheetnames == ["schedule", "RMG1", "KPIs"]
+
+
+def test_cli_refuses_unknown_output_type(tmp_path, capsys):
+    assert main(["solve", str(DATA / "small.yaml"), "--out", str(tmp_path / "x.xls")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "unknown file type '.xls'" in err
