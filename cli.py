@@ -157,12 +157,12 @@ def _trajectory_path(schedule: Path) -> Path:
 READS = {
     "solve": ("instance",), "report": ("instance",), "validate": ("instance", "schedule"),
     "tsp": ("file",), "replan": ("instance", "plan", "events"), "simulate": ("instance",),
-    "bench": ("instances",),
+    "bench": ("instances",), "import": ("export", "mapping", "terminal"),
 }  # fmt: skip
 WRITES = {
     "solve": ("out",), "report": ("out",), "tsp": ("tour",), "replan": ("out",),
     "simulate": ("out", "trains_out", "plot"), "bench": ("out", "markdown", "plot"),
-    "generate": ("out",), "motion": ("csv", "plot"),
+    "generate": ("out",), "motion": ("csv", "plot"), "import": ("out",),
 }  # fmt: skip
 
 
@@ -614,6 +614,23 @@ def cmd_generate(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_import(args: argparse.Namespace) -> int:
+    from yardopt.io.tos import import_instance
+
+    if Path(args.out).suffix.lower() not in (".yaml", ".yml", ".json"):
+        raise BadInput(f"--out: an instance file is .yaml or .json, got {args.out!r}")
+    instance = import_instance(args.export, args.mapping, args.terminal, name=args.name)
+    yardopt.write_instance(instance, args.out, moves_csv=args.csv)
+    kept = sorted({k for m in instance.moves for k, _ in m.metadata})
+    start = f", day starts {instance.start.isoformat()}" if instance.start else ""
+    print(
+        f"wrote {args.out}: {instance.n_moves} moves from {args.export} on "
+        f"{len(instance.cranes)} cranes{start}"
+        + (f"; kept as move fields: {', '.join(kept)}" if kept else "")
+    )
+    return 0
+
+
 def cmd_replan(args: argparse.Namespace) -> int:
     from yardopt import clock
 
@@ -910,6 +927,23 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--csv", action="store_true", help="put the moves in a CSV beside the file")
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_generate)
+
+    p = command("import", "turn a terminal operating system's CSV export into an instance")
+    p.add_argument("export", help="the TOS's CSV export, one work order a row")
+    p.add_argument(
+        "--mapping",
+        required=True,
+        help="YAML: columns, place codes, time format (instances/tos/mapping.yaml)",
+    )
+    p.add_argument(
+        "--terminal",
+        required=True,
+        help="instance file with the layout, cranes, trains and start (its moves are replaced)",
+    )
+    p.add_argument("--out", required=True, help="the instance file to write (.yaml or .json)")
+    p.add_argument("--csv", action="store_true", help="put the moves in a CSV beside it")
+    p.add_argument("--name", help="the instance's name (default: the export's file name)")
+    p.set_defaults(run=cmd_import)
 
     p = command("replan", "plan the rest of the day again after events, keeping what is under way")
     p.add_argument("instance", help="the day's instance file (.yaml or .json)")

@@ -146,11 +146,30 @@ def evaluate(
     timeline = pd.concat([f for f in frames if len(f)], ignore_index=True)
     timeline = timeline[list(SCHEDULE_COLUMNS)]
     figures = kpis(timeline)
-    if instance.start is not None:  # the planner's clock beside the seconds
-        timeline = clock.with_clock(timeline, instance.start)
+    timeline = planner_columns(instance, timeline)
     if instance.work_orders:
         figures.update(reassignments(instance, timeline))
     return Schedule(timeline, figures, paths)
+
+
+def planner_columns(instance: Instance, timeline: pd.DataFrame) -> pd.DataFrame:
+    """``timeline`` with what the planner reads beside the evaluator's columns: clock
+    times (when the instance has a start) and each move's own fields
+    (:attr:`~yardopt.model.Move.metadata`; ``meta_<name>`` where a name is taken)."""
+    if instance.start is not None:
+        timeline = clock.with_clock(timeline, instance.start)
+    if any(m.metadata for m in instance.moves):
+        fields = {m.id: dict(m.metadata) for m in instance.moves}
+        names = dict.fromkeys(k for m in instance.moves for k, _ in m.metadata)
+        ids = timeline["move"].astype(str)
+        extra = {
+            (name if name not in timeline.columns else f"meta_{name}"): [
+                fields.get(i, {}).get(name, "") for i in ids
+            ]
+            for name in names
+        }
+        timeline = pd.concat([timeline, pd.DataFrame(extra, index=timeline.index)], axis=1)
+    return timeline
 
 
 def reassignments(instance: Instance, timeline: pd.DataFrame) -> dict[str, float]:

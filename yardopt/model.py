@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import datetime as dt
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Literal
@@ -756,7 +756,9 @@ class Move:
     (:meth:`Instance.window`). ``cranes`` names the cranes allowed to do it (empty:
     any that can reach and lift it). ``not_before`` is an earliest pick for any other
     reason (when re-planning: a box it waits for is still on a crane's spreader); it
-    does not change when the truck's waiting begins.
+    does not change when the truck's waiting begins. ``metadata`` holds the planner's
+    own fields (a terminal operating system's columns, as text), which come back as
+    columns of the schedule.
     """
 
     id: str
@@ -770,10 +772,16 @@ class Move:
     truck: str | None = None
     cranes: tuple[str, ...] = ()
     not_before: float | None = None
+    metadata: tuple[tuple[str, str], ...] = ()
 
     def __post_init__(self) -> None:
         _identifier(self.id, "id")
         _identifier(self.container, "container")
+        # a mapping is accepted and kept as pairs: a move stays hashable
+        items = self.metadata.items() if isinstance(self.metadata, Mapping) else self.metadata
+        object.__setattr__(self, "metadata", tuple((str(k), str(v)) for k, v in items))
+        if len({k for k, _ in self.metadata}) != len(self.metadata):
+            raise ModelError("metadata", "a field is given twice")
         if self.not_before is not None:
             _non_negative(self.not_before, "not_before")
         object.__setattr__(self, "cranes", tuple(self.cranes))

@@ -30,9 +30,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from yardopt import clock
 from yardopt.errors import ModelError, ScheduleError, SolverError
-from yardopt.evaluate import SCHEDULE_COLUMNS, kpis
+from yardopt.evaluate import SCHEDULE_COLUMNS, kpis, planner_columns
 from yardopt.events import DayState, Event, apply_events
 from yardopt.io.atomic import regular_file
 from yardopt.model import Hold, Instance, Move
@@ -472,8 +471,7 @@ def merge(
     columns = [*SCHEDULE_COLUMNS, "delay"]
     timeline = timeline[columns].sort_values(["crane", "seq"], kind="stable")
     timeline = timeline.reset_index(drop=True)
-    if day.instance.start is not None:
-        timeline = clock.with_clock(timeline, day.instance.start)
+    timeline = planner_columns(day.instance, timeline)
     paths = None
     if plan.trajectories is not None and (result is None or result.trajectories is not None):
         paths = _merge_paths(day, plan, rest, result)

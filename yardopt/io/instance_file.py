@@ -64,6 +64,9 @@ MOVE_COLUMNS = (
     "not_before",
 )
 
+#: Moves CSV columns ``meta.<name>`` hold the move's own fields (``Move.metadata``).
+META = "meta."
+
 Reader = Callable[[Any, str], Any]
 
 
@@ -338,7 +341,7 @@ def _move(raw: Mapping[str, Any], p: str, start: dt.datetime | None = None) -> M
         raw,
         p,
         ("id", "container", "from", "to"),
-        ("size_ft", "weight", "release", "due", "truck", "cranes", "not_before"),
+        ("size_ft", "weight", "release", "due", "truck", "cranes", "not_before", "metadata"),
     )
     options: dict[str, Any] = {}
     if m.get("size_ft") is not None:
@@ -350,6 +353,13 @@ def _move(raw: Mapping[str, Any], p: str, start: dt.datetime | None = None) -> M
             options[key] = clock.seconds(m[key], f"{p}.{key}", start)
     if m.get("truck") is not None:
         options["truck"] = _text(m["truck"], f"{p}.truck")
+    if m.get("metadata") is not None:
+        meta = m["metadata"]
+        if not isinstance(meta, Mapping):
+            raise ModelError(f"{p}.metadata", "must be a mapping of field: text")
+        options["metadata"] = tuple(
+            (str(k), "" if v is None else _text(v, f"{p}.metadata.{k}")) for k, v in meta.items()
+        )
     if m.get("cranes") is not None:
         cranes = m["cranes"]
         if isinstance(cranes, str):  # "RMG1 RMG2", as a CSV cell holds it
@@ -408,17 +418,23 @@ def _csv_moves(path: Path, start: dt.datetime | None = None) -> list[Move]:
         raise ModelError("", "is empty (a header row and one move a row)", str(path)) from None
     except (pd.errors.ParserError, UnicodeDecodeError, csv.Error) as err:
         raise ModelError("", f"not a readable CSV file: {err}".splitlines()[0], str(path)) from None
-    unknown = [c for c in frame.columns if c not in MOVE_COLUMNS]
+    unknown = [c for c in frame.columns if c not in MOVE_COLUMNS and not c.startswith(META)]
     if unknown:
         raise ModelError(
-            unknown[0], f"unknown column (allowed: {', '.join(MOVE_COLUMNS)})", str(path)
+            unknown[0],
+            f"unknown column (allowed: {', '.join(MOVE_COLUMNS)}, and {META}<name> for your "
+            "own fields)",
+            str(path),
         )
     moves = []
     for row_no, row in enumerate(frame.to_dict("records")):
         raw: dict[str, Any] = {}
+        meta = {k[len(META) :]: v.strip() for k, v in row.items() if k.startswith(META)}
+        if meta:
+            raw["metadata"] = meta
         for key, cell in row.items():
             cell = cell.strip()
-            if not cell:
+            if not cell or key.startswith(META):
                 continue
             if key in ("size_ft", "weight"):
                 try:
@@ -558,6 +574,17 @@ def read_instance(path: str | Path) -> Instance:
         With a one-line message naming the file, the field and the problem.
     """
     path = regular_file(path)
+    data = load_document(path)
+    try:
+        return parse_instance(data, base=path.parent, name=path.stem)
+    except ModelError as err:
+        raise (err if err.source else err.in_file(str(path))) from None
+
+
+def load_document(path: str | Path) -> Any:
+    """A YAML or JSON file's contents (by suffix), with the checks instance files get:
+    no key given twice, no nesting too deep; errors are one line naming the file."""
+    path = regular_file(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -580,10 +607,7 @@ def read_instance(path: str | Path) -> Instance:
         where = f"line {mark.line + 1}: " if mark is not None else ""
         what = getattr(err, "problem", None) or "syntax error"
         raise ModelError("", f"not valid YAML: {where}{what}", str(path)) from None
-    try:
-        return parse_instance(data, base=path.parent, name=path.stem)
-    except ModelError as err:
-        raise (err if err.source else err.in_file(str(path))) from None
+    return data
 
 
 # ------------------------------------------------------------------ writing
@@ -744,6 +768,8 @@ def _move_out(m: Move) -> dict[str, Any]:
         row["truck"] = m.truck
     if m.cranes:
         row["cranes"] = " ".join(m.cranes)
+    if m.metadata:
+        row["metadata"] = dict(m.metadata)
     return row
 
 
@@ -777,7 +803,13 @@ def write_instance(instance: Instance, path: str | Path, *, moves_csv: bool = Fa
     csv_name = f"{path.stem}.moves.csv" if moves_csv else None
     data = instance_to_dict(instance, moves_csv=csv_name)
     if csv_name is not None:
-        frame = pd.DataFrame([_move_out(m) for m in instance.moves], columns=list(MOVE_COLUMNS))
+        rows = []
+        for move in instance.moves:
+            row = _move_out(move)
+            row.update({f"{META}{k}": v for k, v in row.pop("metadata", {}).items()})
+            rows.append(row)
+        extra = list(dict.fromkeys(k for row in rows for k in row if k.startswith(META)))
+        frame = pd.DataFrame(rows, columns=[*MOVE_COLUMNS, *extra])
         buffer = io.StringIO()
         frame.to_csv(buffer, index=False)
         atomic_write(path.parent / csv_name, buffer.getvalue())
