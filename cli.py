@@ -8,6 +8,7 @@ traceback); 130 interrupted before any result.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import io
 import json
 import logging
@@ -15,7 +16,7 @@ import math
 import os
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import Any, ClassVar, NoReturn
 
@@ -42,33 +43,19 @@ class BadInput(YardoptError):
 # ---------------------------------------------------------------- printing
 
 
-def _progress_printer(quiet: bool, unit: float | None = None, every: float = 1.0) -> list[Any]:
-    """A callback printing best-so-far lines on stderr, at most one per ``every`` s.
+@contextlib.contextmanager
+def _progress(args: argparse.Namespace) -> Iterator[list[Any]]:
+    """The solver callbacks showing progress on stderr (none with ``-q`` or ``--json``):
+    a live display on a terminal, a best-so-far line every 5 s elsewhere."""
+    if getattr(args, "quiet", False) or getattr(args, "json", False):
+        yield []
+        return
+    from yardopt.progress import ProgressDisplay
 
-    Costs are shown in the problem's own unit (seconds for yard problems), level by
-    level; ``unit`` overrides it.
-    """
-    if quiet:
-        return []
-    last = [-math.inf]
-
-    def report(progress: Any) -> None:
-        now = time.perf_counter()
-        if now - last[0] >= every:
-            last[0] = now
-            scale = unit if unit is not None else progress.unit
-            suffix = " s" if scale != 1.0 else ""
-            best = " | ".join(
-                f"{name} {value * scale:,.1f}{suffix}"
-                for name, value in zip(progress.best.names, progress.best, strict=True)
-            )
-            print(
-                f"[{progress.solver}] {progress.time:7.2f} s  iteration "
-                f"{progress.iteration:>7}  best {best}",
-                file=sys.stderr,
-            )
-
-    return [report]
+    # the display prints numbers and solver names only: the raw stream is safe
+    stream = sys.stderr.raw if isinstance(sys.stderr, _Printable) else sys.stderr
+    with ProgressDisplay(stream) as display:
+        yield [display]
 
 
 def _kpi_table(results: dict[str, yardopt.Result], *, seconds: bool = True) -> str:
@@ -94,8 +81,7 @@ def _level_lines(result: yardopt.Result, unit: str) -> list[str]:
     """The objective, level by level, with each level's bound and gap."""
     from yardopt.objectives import lexicographic_gap
 
-    cost = result.cost.scaled(result.unit)
-    bound = result.bound.scaled(result.unit) if result.bound is not None else None
+    cost, bound = result.cost, result.bound
     lines = [f"objective {result.objective_name}:"]
     for i, (name, value) in enumerate(zip(cost.names, cost, strict=True)):
         text = f"  {name:<24} {value:>14,.1f}{unit}"
@@ -200,7 +186,6 @@ def _solve_args(args: argparse.Namespace) -> dict[str, Any]:
         "seed": args.seed,
         "objective": args.objective,
         "max_iterations": args.iterations,
-        "callbacks": _progress_printer(args.quiet or args.json, None),
     }
 
 
@@ -226,7 +211,7 @@ def _compare(args: argparse.Namespace, source: Any, solve_args: dict[str, Any]) 
         return None
     if args.compare == args.solver:
         raise BadInput(f"--compare: {args.compare} is the solver itself")
-    return yardopt.solve(source, args.compare, **(solve_args | {"callbacks": [], "started": None}))
+    return yardopt.solve(source, args.compare, **(solve_args | {"started": None}))
 
 
 def _save_png(fig: Any, path: Path) -> Path:
@@ -256,7 +241,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
     _check_out(args.out, (*SCHEDULE_SUFFIXES, ".sched"))
     source = _source(args)
     solve_args = _solve_args(args)
-    result = yardopt.solve(source, args.solver, **solve_args)
+    with _progress(args) as callbacks:
+        result = yardopt.solve(source, args.solver, **solve_args, callbacks=callbacks)
     results = {args.solver: result}
     compare = _compare(args, source, solve_args)
     if compare is not None:
@@ -338,7 +324,8 @@ def cmd_report(args: argparse.Namespace) -> int:
     _plotting()
     source = _source(args, yard_only=True)
     solve_args = _solve_args(args)
-    result = yardopt.solve(source, args.solver, **solve_args)
+    with _progress(args) as callbacks:
+        result = yardopt.solve(source, args.solver, **solve_args, callbacks=callbacks)
     compare = _compare(args, source, solve_args)
     write_report(args.out, source.instance, result, compare)
     _note(args, f"report written to {args.out}")
@@ -501,14 +488,15 @@ def cmd_tsp(args: argparse.Namespace) -> int:
 
         source = TsplibSource(replace(source.instance, optimum=args.optimum))
     instance = source.instance
-    result = yardopt.solve(
-        source,
-        args.solver,
-        time_limit=args.time_limit,
-        max_iterations=args.iterations,
-        seed=args.seed,
-        callbacks=_progress_printer(args.quiet),
-    )
+    with _progress(args) as callbacks:
+        result = yardopt.solve(
+            source,
+            args.solver,
+            time_limit=args.time_limit,
+            max_iterations=args.iterations,
+            seed=args.seed,
+            callbacks=callbacks,
+        )
     tour = [0, *result.routes[0]]
     cost = result.components["tour"]  # re-costed from the file's matrix by the source
     line = (
@@ -642,22 +630,23 @@ def cmd_replan(args: argparse.Namespace) -> int:
     plan = yardopt.read_plan(args.plan)
     events = yardopt.read_events(args.events, instance.start) if args.events else []
     try:
-        result = yardopt.replan(
-            instance,
-            plan,
-            events,
-            now,
-            solver=args.solver,
-            time_limit=args.time_limit,
-            max_iterations=args.iterations,
-            seed=args.seed,
-            objective=args.objective,
-            stability=args.stability,
-            horizon=args.horizon,
-            slack=args.slack,
-            callbacks=_progress_printer(args.quiet, None),
-            started=args.started,
-        )
+        with _progress(args) as callbacks:
+            result = yardopt.replan(
+                instance,
+                plan,
+                events,
+                now,
+                solver=args.solver,
+                time_limit=args.time_limit,
+                max_iterations=args.iterations,
+                seed=args.seed,
+                objective=args.objective,
+                stability=args.stability,
+                horizon=args.horizon,
+                slack=args.slack,
+                callbacks=callbacks,
+                started=args.started,
+            )
     except ModelError as err:  # the plan or the events do not fit the day: say which file
         if err.source:
             raise
@@ -1017,6 +1006,14 @@ class _Printable(io.TextIOBase):
 
     def flush(self) -> None:
         self._stream.flush()
+
+    def isatty(self) -> bool:
+        return bool(self._stream.isatty())
+
+    @property
+    def raw(self) -> Any:
+        """The stream itself, for yardopt's own display (carriage returns and all)."""
+        return self._stream
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._stream, name)

@@ -145,8 +145,7 @@ def _latency_case(
         "reassigned": int(result.kpis["reassigned_moves"]) if result.kpis else 0,
         "work_orders": len(rest.work_orders),
     }
-    pairs = zip(result.cost.scaled(result.unit), scratch.cost.scaled(scratch.unit),
-                static.cost.scaled(static.unit), strict=True)  # fmt: skip
+    pairs = zip(result.cost, scratch.cost, static.cost, strict=True)  # all in seconds
     for name, (mine, theirs, kept) in zip(result.cost.names, pairs, strict=True):
         row[f"{name}_s"] = mine
         row[f"{name}_scratch_s"] = theirs

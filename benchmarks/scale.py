@@ -47,13 +47,12 @@ instance = yardopt.read_instance(path)
 result = yardopt.solve(instance, solver, time_limit=None if limit == "none" else float(limit),
                        started=started)
 wall = time.perf_counter() - started
-unit = result.unit
 print(json.dumps({
     "wall_s": wall,
     "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
     "levels": list(result.cost.names),
-    "cost": [v * unit for v in result.cost],
-    "bound": [v * unit for v in result.bound] if result.bound is not None else None,
+    "cost": list(result.cost),  # seconds
+    "bound": list(result.bound) if result.bound is not None else None,
     "gap": result.gap,
     "bound_methods": result.bound_methods,
     "late_moves": result.kpis.get("due_violations"),

@@ -16,10 +16,12 @@ def test_solve_returns_a_full_result(ten_moves):
     assert r.solver == "nearest" and r.problem == "ten_moves"
     assert set(r.sequences) == {"RMG1"} and len(r.routes[0]) == 10
     assert r.kpis["makespan"] == pytest.approx(r.schedule["end"].max())
-    # integer cost and evaluated objective agree to the rounding of 0.1 s units, level
-    # by level (the default objective: lateness > truck waiting > empty travel > makespan)
+    # the cost (in seconds, on the solvers' 0.1 s grid) and the evaluated objective agree
+    # to that grid's rounding, level by level (lateness > truck waiting > empty travel >
+    # makespan)
     assert r.levels == ("lateness", "truck_waiting", "empty_travel", "makespan")
-    for value, seconds in zip(r.cost.scaled(r.unit), r.objective, strict=True):
+    assert r.time_unit == "s" and r.unit == 0.1
+    for value, seconds in zip(r.cost, r.objective, strict=True):
         assert value == pytest.approx(seconds, abs=0.1 * 2 * 10)
     assert r.objective[3] == pytest.approx(r.kpis["makespan"])
     text = r.summary()

@@ -113,7 +113,10 @@ class TestConformance:
         assert wall <= 2 * 1.1 + 2
         # yardopt.solve re-checked the plan through its source; its cost is the
         # problem's own re-costing, and the solver's last recorded best is that plan
-        assert result.cost == problem.objective_value(result.routes, result.order)
+        # (in seconds for yard problems: the integer grid times the problem's unit)
+        own = problem.objective_value(result.routes, result.order).scaled(problem.unit)
+        assert result.cost == pytest.approx(own)
+        assert result.time_unit == ("s" if problem.unit != 1.0 else "")
         assert result.history and result.history[-1][2] == result.cost
         assert result.bound is not None and result.bound <= result.cost
         assert result.status in ("feasible", "optimal")
@@ -122,8 +125,8 @@ class TestConformance:
         if result.objective is not None and problem.unit != 1.0:
             # the evaluator's seconds agree with the integer costs up to their rounding
             slack = 0.1 * 3 * (problem.n_moves + 1)
-            for units, seconds in zip(result.cost, result.objective, strict=True):
-                assert units * problem.unit == pytest.approx(seconds, abs=slack * 4)
+            for value, seconds in zip(result.cost, result.objective, strict=True):
+                assert value == pytest.approx(seconds, abs=slack * 4)
 
     def test_same_seed_same_plan(self, solver, kind):
         thing, objective, _ = _supported(solver, kind)

@@ -145,7 +145,7 @@ def test_no_plan_buys_truck_waiting_with_lateness(small_day, weight):
     assert best.bound is not None and best.bound[0] == best.cost[0]  # level one proven
     fleet = yardopt.solve(small_day, "fleet", objective=objective, time_limit=3, seed=0)
     assert fleet.cost[0] == best.cost[0]
-    assert fleet.kpis["lateness"] == pytest.approx(fleet.cost[0] * fleet.unit, abs=1)
+    assert fleet.kpis["lateness"] == pytest.approx(fleet.cost[0], abs=1)
 
 
 def _tiny_days():

@@ -136,7 +136,9 @@ def test_a_kept_warm_start_with_its_dispatch_order_is_where_the_search_begins(te
     index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
     warm = list(plan.sequences.values())
     routes = [[index[m] for m in r] for r in warm]
-    worked = problem.objective_value(routes, [index[m] for m in order])
+    worked = problem.objective_value(routes, [index[m] for m in order]).scaled(
+        problem.unit
+    )  # seconds, as results give it
     options = {"warm_order": order, "keep_warm_start": True}
     first = yardopt.solve(day, "fleet", max_iterations=1, warm_start=warm, options=options)
     assert first.history[0][2] == worked  # the search began at the plan, not another start

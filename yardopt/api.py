@@ -165,6 +165,7 @@ def solve(
         if left is not None and source.kind == "yard":
             context.reserve = min(0.25 * left, CHECK_SECONDS_PER_MOVE * problem.n_moves)
         values, methods = _bounds(problem, left)
+        context.bound = level_bounds(problem.objective, values)  # shown with the progress
         log.info(
             "solving %s (%d moves, %d crane(s)) with %s",
             problem.name,
@@ -175,7 +176,8 @@ def solve(
         result = engine.solve(context)
         result = _with_bounds(problem, result, values, methods)
         result = source.attach(problem, result)
-    return replace(result, runtime=time.perf_counter() - started)
+    # the user's units from here on (the 0.1 s grid stays the solvers')
+    return replace(result.in_seconds(), runtime=time.perf_counter() - started)
 
 
 def _check_arguments(seed: Any, callbacks: Any) -> None:

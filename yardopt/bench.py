@@ -181,9 +181,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     if result.stop_reason == "interrupted":
         raise KeyboardInterrupt  # a run cut short is no measurement: stop the sweep
     wall = time.perf_counter() - started
-    unit = result.unit
-    cost = result.cost.scaled(unit)
-    bound = result.bound.scaled(unit) if result.bound is not None else None
+    cost, bound = result.cost, result.bound  # in seconds for yard instances
     single = len(cost) == 1
     if optimum and single:
         reference, gap_to = (float(optimum), "optimum")
@@ -193,7 +191,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         gap_to, gap = "bound", result.gap if result.gap is not None else np.nan
         gap_level = _gap_level(cost, bound)
     # histories in the reported cost's units (seconds for yard instances), first level
-    history = [[round(t, 4), int(i), float(c[0]) * unit] for t, i, c in result.history]
+    history = [[round(t, 4), int(i), float(c[0])] for t, i, c in result.history]
     kpis = result.kpis or {}
     row.update(
         objective=result.objective_name,

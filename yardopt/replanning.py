@@ -634,7 +634,7 @@ def replan(
         result = Result(solver=solver, problem=instance.name, routes=(), cost=Cost(()),
                         status="optimal", message="nothing left to plan")  # fmt: skip
     return replace(
-        result,
+        result.in_seconds(),
         schedule=timeline,
         trajectories=paths,
         kpis=figures,

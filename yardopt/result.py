@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Literal
 
 import pandas as pd
@@ -28,13 +28,20 @@ class Result:
         One tuple per crane of 1-based problem nodes (node ``i`` is move ``i - 1``).
     cost
         The plan's value under the objective, one number per level (compared
-        lexicographically), in the problem's integer units (:attr:`unit` seconds).
+        lexicographically), in seconds for yard problems (the file's own units for
+        GCSPET and TSPLIB files: :attr:`time_unit` says which).
     bound
-        A lower bound per level (integer units), if any: no plan is lexicographically
+        A lower bound per level (same units), if any: no plan is lexicographically
         below it.
     history
         ``(seconds, iteration, best cost)`` at each improvement; seconds count from the
-        call to :func:`yardopt.solve`.
+        call to :func:`yardopt.solve`; costs as :attr:`cost`.
+    unit
+        The grid the solver worked on, in seconds (0.1 for yard problems): costs are
+        whole multiples of it. A solver's own result (before :func:`yardopt.solve`
+        returns it) counts in these integer units; :meth:`in_seconds` converts.
+    time_unit
+        ``"s"`` where costs are seconds; ``""`` for a file's own units.
     objective, kpis, schedule
         Filled by :func:`yardopt.solve` from the independent evaluator (seconds);
         ``None`` for bare-matrix problems such as TSPLIB files.
@@ -77,6 +84,23 @@ class Result:
     bound_methods: Mapping[str, str] = field(default_factory=dict)
     time_to_best: float | None = None
     trains: pd.DataFrame | None = field(default=None, compare=False, repr=False)
+    time_unit: str = ""
+    scaled: bool = field(default=False, repr=False)
+
+    def in_seconds(self) -> Result:
+        """The result with costs, bounds and history in the user's units (seconds for
+        yard problems) instead of the solver's integer grid; idempotent."""
+        if self.scaled:
+            return self
+        u = self.unit
+        return replace(
+            self,
+            cost=self.cost.scaled(u),
+            bound=None if self.bound is None else self.bound.scaled(u),
+            history=tuple((t, i, c.scaled(u)) for t, i, c in self.history),
+            time_unit="s" if u != 1.0 else self.time_unit,
+            scaled=True,
+        )
 
     @property
     def sequences(self) -> dict[str, list[str]]:
@@ -132,12 +156,12 @@ class Result:
         ]
         if self.message:
             lines.append(f"  {self.message}")
-        seconds = self.unit != 1.0  # yard problems count 0.1 s; GCSPET its own time units
+        shown = self.in_seconds()
+        seconds = shown.time_unit == "s"  # GCSPET and TSPLIB count in their own units
         unit = " s" if seconds else ""
-        shown = self.cost.scaled(self.unit)
         lines.append(f"  objective: {self.objective_name}")
-        bound = self.bound.scaled(self.unit) if self.bound is not None else None
-        for i, (name, value) in enumerate(zip(shown.names, shown, strict=True)):
+        bound = shown.bound
+        for i, (name, value) in enumerate(zip(shown.cost.names, shown.cost, strict=True)):
             text = f"    {name:<24} {value:>14,.1f}{unit}"
             if bound is not None:
                 low = bound[i]
@@ -181,7 +205,8 @@ class Result:
             "levels": list(self.cost.names),
             "objective": None if self.objective is None else list(self.objective),
             "cost": list(self.cost),
-            "unit": self.unit,
+            "unit": self.time_unit,
+            "grid": self.unit,
             "bound": None if self.bound is None else list(self.bound),
             "gap": _json_number(self.gap),
             "components": dict(self.components),

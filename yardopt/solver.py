@@ -28,14 +28,18 @@ from yardopt.stop import StoppingCriterion
 
 @dataclass(frozen=True)
 class Progress:
-    """What a callback hears on each improvement: ``best`` in the problem's integer
-    units, ``unit`` seconds each (1 for TSPLIB and GCSPET's own time units)."""
+    """What a callback hears on each improvement: the best plan's cost and the lower
+    bound (when known), level by level, in seconds for yard problems (``time_unit``
+    ``"s"``; a file's own units for TSPLIB and GCSPET: ``""``); ``time_limit`` is the
+    call's, for showing what is left."""
 
     solver: str
     time: float
     iteration: int
     best: Cost
-    unit: float = 1.0
+    time_unit: str = "s"
+    bound: Cost | None = None
+    time_limit: float | None = None
 
 
 Callback = Callable[[Progress], None]
@@ -195,6 +199,8 @@ class SolveContext:
     best: Cost | None = None
     history: list[tuple[float, int, Cost]] = field(default_factory=list)
     iterations: int = 0
+    #: the lower bound per level (integer units), once :func:`yardopt.solve` has it
+    bound: Cost | None = None
     _reason: str = "completed"
 
     # ------------------------------------------------------------- the clock
@@ -250,9 +256,27 @@ class SolveContext:
         now = self.elapsed()
         step = self.iterations if iteration is None else iteration
         self.history.append((now, step, value))
-        for callback in self.callbacks:
-            callback(Progress(self.solver, now, step, value, self.problem.unit))
+        if self.callbacks:
+            self.tell(now, step)
         return True
+
+    def tell(self, now: float | None = None, step: int | None = None) -> None:
+        """Tell the callbacks where the search stands (in the user's units)."""
+        if self.best is None:
+            return
+        unit = self.problem.unit
+        elapsed, left = self.elapsed(), self.stop.time_left()
+        progress = Progress(
+            self.solver,
+            elapsed if now is None else now,
+            self.iterations if step is None else step,
+            self.best.scaled(unit),
+            "s" if unit != 1.0 else "",
+            None if self.bound is None else self.bound.scaled(unit),
+            None if left is None else elapsed + left,
+        )
+        for callback in self.callbacks:
+            callback(progress)
 
     # ------------------------------------------------------------- the result
     def result(

@@ -1,0 +1,140 @@
+"""Progress on stderr while a solver searches: a steady display on a terminal (elapsed,
+remaining, best, bound and gap, refreshed twice a second by tqdm), or a best-so-far
+line every few seconds where stderr is a file or a pipe (logs stay readable).
+
+A :class:`ProgressDisplay` is a solver callback (:class:`yardopt.solver.Progress`)
+and a context manager::
+
+    with ProgressDisplay() as show:
+        yardopt.solve(instance, "fleet", time_limit=30, callbacks=[show])
+"""
+
+from __future__ import annotations
+
+import shutil
+import sys
+import threading
+import time
+from typing import IO, Any
+
+from yardopt.objectives import lexicographic_gap
+from yardopt.solver import Progress
+
+
+def _costs(cost: Any, unit: str) -> str:
+    """Level by level, the unit once: ``0 | 15,773 | 18,441 s``."""
+    return " | ".join(f"{v:,.0f}" for v in cost) + (f" {unit}" if unit else "")
+
+
+class ProgressDisplay:
+    """Show a solve's progress on ``stream`` (stderr).
+
+    Parameters
+    ----------
+    stream
+        Where to write; a terminal gets the live display, anything else a line per
+        ``every`` seconds (and one at the end).
+    every
+        Seconds between lines when ``stream`` is not a terminal.
+    live
+        Force the live display on or off (default: whether ``stream`` is a terminal).
+    """
+
+    def __init__(
+        self, stream: IO[str] | None = None, *, every: float = 5.0, live: bool | None = None
+    ) -> None:
+        self.stream = stream if stream is not None else sys.stderr
+        self.every = every
+        isatty = getattr(self.stream, "isatty", None)
+        self.live = live if live is not None else bool(isatty and isatty())
+        self.last: Progress | None = None
+        self._shown: Progress | None = None
+        self._printed = -float("inf")
+        self._bar: Any = None
+        self._lock = threading.Lock()
+        self._stop = threading.Event()
+        self._ticker: threading.Thread | None = None
+        self._opened = time.perf_counter()
+
+    # the callback -------------------------------------------------------------
+    def __call__(self, progress: Progress) -> None:
+        with self._lock:
+            self.last = progress
+            if self.live:
+                self._refresh()
+            elif time.perf_counter() - self._printed >= self.every:
+                self._line(progress)
+
+    def _line(self, p: Progress) -> None:
+        self._printed, self._shown = time.perf_counter(), p
+        text = f"[{p.solver}] {p.time:7.1f} s  iteration {p.iteration:>8}  best "
+        text += _costs(p.best, p.time_unit)
+        if p.bound is not None:
+            gap = lexicographic_gap(p.best, p.bound)
+            text += f"  bound {_costs(p.bound, p.time_unit)}"
+            text += "" if gap is None else f"  gap {_percent(gap)}"
+        self.stream.write(text + "\n")
+        self.stream.flush()
+
+    def _refresh(self) -> None:
+        from tqdm import tqdm
+
+        p = self.last
+        if self._bar is None:
+            total = None if p is None or p.time_limit is None else round(p.time_limit, 1)
+            self._bar = tqdm(
+                total=total,
+                file=self.stream,
+                unit="s",
+                leave=True,
+                # the terminal's width (a terminal that reports none: 100 columns)
+                ncols=shutil.get_terminal_size((100, 20)).columns,
+                # block characters only where the terminal can show them (a C locale
+                # cannot, and tqdm then goes silent)
+                ascii=not str(getattr(self.stream, "encoding", "") or "").lower().startswith("utf"),
+                bar_format="{desc} {percentage:3.0f}%|{bar:20}| {elapsed}<{remaining} {postfix}"
+                if total
+                else "{desc} {elapsed} {postfix}",
+            )
+        if p is None:
+            return
+        bar = self._bar
+        bar.set_description_str(f"[{p.solver}]", refresh=False)
+        now = time.perf_counter() - self._opened
+        elapsed = max(p.time, now)
+        if bar.total:
+            bar.n = min(round(elapsed, 1), bar.total)
+        postfix = f"best {_costs(p.best, p.time_unit)}"
+        if p.bound is not None:
+            gap = lexicographic_gap(p.best, p.bound)
+            postfix += "" if gap is None else f" gap {_percent(gap)}"
+        bar.set_postfix_str(postfix, refresh=False)
+        bar.refresh()
+
+    # the steady part ------------------------------------------------------------
+    def _tick(self) -> None:
+        while not self._stop.wait(0.5):
+            with self._lock:
+                if self.last is not None:
+                    self._refresh()
+
+    def __enter__(self) -> ProgressDisplay:
+        self._opened = time.perf_counter()
+        if self.live:
+            self._ticker = threading.Thread(target=self._tick, daemon=True)
+            self._ticker.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        if self._ticker is not None:
+            self._ticker.join()
+        with self._lock:
+            if self._bar is not None:
+                self._bar.close()
+            elif not self.live and self.last is not None and self._shown is not self.last:
+                self._line(self.last)  # where the search ended
+
+
+def _percent(gap: float) -> str:
+    return "unbounded" if gap == float("inf") else f"{100 * gap:.2f} %"
