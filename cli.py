@@ -450,7 +450,12 @@ def cmd_bench(args: argparse.Namespace) -> int:
     )
     where = f"Dask cluster {cluster}" if cluster else f"{args.workers} worker process(es)"
     if not args.quiet:
-        print(f"bench: {len(specs)} runs on {where}, {cores} core(s) per run", file=sys.stderr)
+        most = sum(spec.time_limit or 0.0 for spec in specs) / max(1, args.workers)
+        print(
+            f"bench: {len(specs)} runs on {where}, {cores} core(s) per run; at most about "
+            f"{most:,.0f} s of search (the time limits)",
+            file=sys.stderr,
+        )
     started = time.perf_counter()
 
     def progress(row: dict[str, Any], done: int, total: int) -> None:
@@ -459,10 +464,13 @@ def cmd_bench(args: argparse.Namespace) -> int:
         gap = row.get("gap")
         shown = f"{100 * gap:.3f} %" if isinstance(gap, float) and gap == gap else row["status"]
         filled = int(30 * done / max(total, 1))
+        elapsed = time.perf_counter() - started
+        # what is left at the pace so far (runs resumed from --out cost nothing)
+        eta = elapsed / max(done, 1) * (total - done)
         print(
-            f"[{'#' * filled}{'.' * (30 - filled)}] {done}/{total} "
-            f"{time.perf_counter() - started:6.0f} s  {row['instance']} {row['solver']} "
-            f"seed {row['seed']}: {shown}",
+            f"[{'#' * filled}{'.' * (30 - filled)}] {done}/{total} {elapsed:6.0f} s, "
+            f"about {eta:,.0f} s left  {row['instance']} {row['solver']} seed {row['seed']}: "
+            f"{shown}",
             file=sys.stderr,
         )
 
@@ -599,6 +607,23 @@ def cmd_generate(args: argparse.Namespace) -> int:
         instance = with_cranes(instance, args.cranes)
     yardopt.write_instance(instance, args.out, moves_csv=args.csv)
     print(f"wrote {args.out}: {instance.n_moves} moves ({instance.description})")
+    return 0
+
+
+def cmd_warmup(args: argparse.Namespace) -> int:
+    from yardopt.api import prepare
+
+    installed = yardopt.available_solvers()
+    names = [s.strip() for s in args.solvers.split(",") if s.strip()] or sorted(installed)
+    unknown = [n for n in names if n not in installed]
+    if unknown:
+        raise BadInput(f"--solvers: unknown solver {unknown[0]!r} (installed: "
+                       f"{', '.join(sorted(installed))})")  # fmt: skip
+    for name in names:
+        began = time.perf_counter()
+        prepare(name)  # the timing kernels, and the solver's own where it has some
+        what = "compiled" if installed[name].kernels else "no kernels of its own"
+        print(f"{name}: ready, {what} ({time.perf_counter() - began:.1f} s)")
     return 0
 
 
@@ -917,6 +942,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", required=True)
     p.set_defaults(run=cmd_generate)
 
+    p = command("warmup", "compile the solvers' kernels now (once per version), not in a solve")
+    p.add_argument("--solvers", default="", help="comma-separated (default: every installed)")
+    p.set_defaults(run=cmd_warmup)
+
     p = command("import", "turn a terminal operating system's CSV export into an instance")
     p.add_argument("export", help="the TOS's CSV export, one work order a row")
     p.add_argument(
@@ -1008,7 +1037,10 @@ class _Printable(io.TextIOBase):
         self._stream.flush()
 
     def isatty(self) -> bool:
-        return bool(self._stream.isatty())
+        try:
+            return bool(self._stream.isatty())
+        except ValueError:  # closed (pytest's capture, at exit)
+            return False
 
     @property
     def raw(self) -> Any:

@@ -29,6 +29,7 @@ Change parameters with ``yardopt.solve(..., solver="aco", options={...})``.
 
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass, fields
 from typing import ClassVar
 
@@ -342,3 +343,15 @@ class AntColony(SolverBase):
         root = p_best ** (1.0 / n)
         tau_min = tau_max * (1.0 - root) / ((n / 2.0 - 1.0) * root) if n > 2 else tau_max / 10
         np.clip(tau, min(tau_min, tau_max), tau_max, out=tau)
+
+
+# the options are ACOParameters' fields: say so to whoever inspects the constructor
+# (yardopt.solve checks an option's type against its annotation before building it)
+AntColony.__signature__ = inspect.Signature(  # type: ignore[attr-defined]
+    [
+        inspect.Parameter(
+            f.name, inspect.Parameter.KEYWORD_ONLY, default=f.default, annotation=f.type
+        )
+        for f in fields(ACOParameters)
+    ]
+)

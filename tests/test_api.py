@@ -64,3 +64,32 @@ def test_callbacks_hear_progress(ten_moves):
     heard = []
     yardopt.solve(ten_moves, "nearest", callbacks=[heard.append])
     assert heard and heard[-1].solver == "nearest"
+
+
+@pytest.mark.parametrize(
+    ("arguments", "error", "says"),
+    [
+        ({"time_limit": "2"}, "InvalidArgument", "time limit must be a number"),
+        ({"max_iterations": "2"}, "InvalidArgument", "iterations must be a whole number"),
+        ({"seed": -5}, "InvalidArgument", "seed must be a whole number >= 0"),
+        ({"options": {"antz": 3}}, "UnsupportedProblem", "unknown option 'antz'"),
+        ({"options": {"ants": "many"}}, "InvalidArgument", "option ants must be int"),
+        ({"options": {"ants": True}}, "InvalidArgument", "option ants must be int"),
+        ({"options": {"rho": "x"}}, "InvalidArgument", "option rho must be float or None"),
+        ({"objective": "latenes"}, "ModelError", "unknown component 'latenes'"),
+        ({"warm_start": [["M01"]]}, "UnsupportedProblem", "move M02 appears 0 times"),
+        ({"warm_start": [["M01", "M01"]]}, "UnsupportedProblem", "move M01 appears 2 times"),
+        ({"warm_start": [["M99"]]}, "UnsupportedProblem", "unknown move 'M99'"),
+    ],
+)
+def test_bad_arguments_are_named(ten_moves, arguments, error, says):
+    with pytest.raises(yardopt.YardoptError) as err:
+        yardopt.solve(ten_moves, "aco", **{"max_iterations": 2, **arguments})
+    assert type(err.value).__name__ == error and says in str(err.value)
+
+
+def test_solve_takes_a_path(ten_moves):
+    from pathlib import Path
+
+    path = Path(__file__).parents[1] / "instances" / "ten_moves.yaml"
+    assert yardopt.solve(str(path), "nearest").cost == yardopt.solve(ten_moves, "nearest").cost

@@ -322,3 +322,15 @@ def test_validate_with_trajectories_cut_short(tmp_path, keep, capsys):
     assert main(["validate", two, "--schedule", str(out)]) == 1
     captured = capsys.readouterr()
     assert "empty trajectory" in captured.out and "internal error" not in captured.err
+
+
+def test_warmup_readies_the_solvers(capsys):
+    assert main(["warmup", "--solvers", "aco,nearest"]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith("aco: ready, compiled") and "no kernels" in out[1]
+    assert main(["warmup", "--solvers", "acx"]) == 2
+
+
+def test_solve_states_its_default_time_limit(capsys):
+    assert main(["solve", "--help"]) == 0
+    assert "(default: 30.0)" in capsys.readouterr().out

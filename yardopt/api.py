@@ -198,10 +198,36 @@ def _construct(solver_cls: type[Solver], options: Mapping[str, Any] | None) -> S
         raise UnsupportedProblem(
             f"{solver_cls.name}: unknown option {unknown[0]!r} (its options: {names})"
         )
+    for key, value in options.items():
+        if key in accepted:
+            _check_option(solver_cls.name, key, value, accepted[key].annotation)
     try:
         return solver_cls(**options)
-    except TypeError as err:
+    except (TypeError, ValueError) as err:
         raise UnsupportedProblem(f"{solver_cls.name}: {err}") from None
+
+
+#: Option annotations checked before a solver is built, and what they accept.
+_OPTION_TYPES: dict[str, tuple[type, ...]] = {
+    "int": (int,),
+    "float": (int, float),
+    "bool": (bool,),
+    "str": (str,),
+    "None": (type(None),),
+}
+
+
+def _check_option(solver: str, key: str, value: Any, annotation: Any) -> None:
+    """An option of a simple annotated type (``int``, ``float | None``, ...) must have
+    it: ``ants="many"`` is named here, not as a comparison deep in the solver."""
+    text = annotation if isinstance(annotation, str) else getattr(annotation, "__name__", "")
+    parts = [part.strip() for part in str(text).split("|")]
+    if not parts or not all(part in _OPTION_TYPES for part in parts):
+        return  # a richer annotation: the solver checks it
+    allowed = tuple(t for part in parts for t in _OPTION_TYPES[part])
+    integral = isinstance(value, bool) and bool not in allowed
+    if integral or not isinstance(value, allowed):
+        raise InvalidArgument(f"{solver}: option {key} must be {' or '.join(parts)}, got {value!r}")
 
 
 def _bounds(problem: Problem, left: float | None) -> tuple[dict[str, float], dict[str, str]]:

@@ -177,7 +177,7 @@ def reassignments(instance: Instance, timeline: pd.DataFrame) -> dict[str, float
     many, and their price in seconds (``reassign_cost`` each)."""
     crane_of = dict(zip(timeline["move"].astype(str), timeline["crane"].astype(str), strict=True))
     moved = sum(1 for m, c in instance.work_orders if crane_of.get(m, c) != c)
-    return {"reassigned_moves": float(moved), "reassigned": moved * instance.reassign_cost}
+    return {"reassigned_moves": int(moved), "reassigned": moved * instance.reassign_cost}
 
 
 @dataclass(frozen=True)
@@ -411,7 +411,7 @@ def kpis(timeline: pd.DataFrame) -> dict[str, float]:
     late_trains = timeline.loc[(lateness > 1e-9) & (timeline["train"] != ""), "train"]
     figures = {
         "makespan": float(timeline["end"].max()),
-        "moves": float(len(timeline)),
+        "moves": len(timeline),
         "empty_travel": float(timeline["empty_travel"].sum()),
         "empty_travel_mean": float(timeline["empty_travel"].mean()),
         "empty_gantry_m": float(gantry.sum()),
@@ -429,8 +429,8 @@ def kpis(timeline: pd.DataFrame) -> dict[str, float]:
         "truck_wait_mean": float(truck.mean()) if len(truck) else 0.0,
         "truck_wait_p95": float(truck.quantile(0.95)) if len(truck) else 0.0,
         "truck_wait_max": float(truck.max()) if len(truck) else 0.0,
-        "due_violations": float((lateness > 1e-9).sum()),
-        "late_trains": float(late_trains.nunique()),
+        "due_violations": int((lateness > 1e-9).sum()),
+        "late_trains": int(late_trains.nunique()),
         "lateness": float(lateness.sum()),
     }
     return figures

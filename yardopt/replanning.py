@@ -615,7 +615,7 @@ def replan(
     changed = 0
     if result is not None and result.kpis:
         changed = int(result.kpis.get("reassigned_moves", 0))
-    figures["reassigned_moves"] = float(changed)
+    figures["reassigned_moves"] = changed
     kept = len(rest.frozen)
     message = (
         f"re-planned at {now:g} s: {kept} moves kept, "

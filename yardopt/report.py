@@ -15,7 +15,7 @@ from typing import Any
 
 import pandas as pd
 
-from yardopt.evaluate import KPI_UNITS
+from yardopt.evaluate import KPI_UNITS, is_count
 from yardopt.io.atomic import atomic_write
 from yardopt.model import Instance
 from yardopt.result import Result
@@ -113,12 +113,17 @@ def kpi_table(result: Result, compare: Result | None = None) -> pd.DataFrame:
         k for k in kpis if k not in MAIN_KPIS and k != "objective"
     ]
     rows = []
+
+    def shown(key: str, value: float) -> str:
+        return f"{round(value):,}" if is_count(key) else f"{value:,.1f}"
+
     for key in order:
-        row = {"kpi": key, "unit": KPI_UNITS.get(key, ""), result.solver: f"{kpis[key]:,.1f}"}
+        row = {"kpi": key, "unit": KPI_UNITS.get(key, ""), result.solver: shown(key, kpis[key])}
         if compare is not None and compare.kpis and key in compare.kpis:
             base = compare.kpis[key]
-            row[compare.solver] = f"{base:,.1f}"
-            row["change"] = f"{100 * (kpis[key] - base) / base:+.1f} %" if base else ""
+            row[compare.solver] = shown(key, base)
+            # a change is a share of a positive baseline only
+            row["change"] = f"{100 * (kpis[key] - base) / base:+.1f} %" if base > 0 else ""
         rows.append(row)
     return pd.DataFrame(rows)
 

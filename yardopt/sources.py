@@ -170,7 +170,7 @@ def attach_schedule(
     if checked and {-1, 1} <= sides and not instance.precedences:
         # unloading and loading mix: how much pairing them saves (single cycling is
         # only comparable where no move waits for another)
-        figures["double_cycles"] = float(double_cycles(instance, routes))
+        figures["double_cycles"] = double_cycles(instance, routes)
         single = evaluate(instance, single_cycle_routes(instance, routes), trajectories=False)
         figures["double_cycle_saving"] = single.kpis["makespan"] - figures["makespan"]
     if checked and any(not plain_motion(c.motion) for c in instance.cranes):
