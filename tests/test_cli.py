@@ -333,4 +333,4 @@ def test_warmup_readies_the_solvers(capsys):
 
 def test_solve_states_its_default_time_limit(capsys):
     assert main(["solve", "--help"]) == 0
-    assert "(default: 30.0)" in capsys.readouterr().out
+    assert "(default: 30.0)" in " ".join(capsys.readouterr().out.split())
