@@ -94,3 +94,20 @@ def prncs_2rmg():
     import yardopt
 
     return yardopt.read_instance(INSTANCES / "prncs_55_2rmg.yaml")
+
+
+@pytest.fixture(scope="session")
+def late_day():
+    """A generated day, one crane, whose train leaves 30 s after its last box can be
+    worked: some of its moves must end late."""
+    import dataclasses
+
+    from yardopt.generate import day
+
+    instance = day(1, 4, 6, 1, 4.0, tracks=1, seed=0)
+    first = instance.terminal.trains[0]
+    ready = max(instance.window(i)[0] for i in range(instance.n_moves)
+                if instance.train_of(i) == first.id)  # fmt: skip
+    train = dataclasses.replace(first, departure=ready + 30)
+    terminal = dataclasses.replace(instance.terminal, trains=(train,))
+    return dataclasses.replace(instance, terminal=terminal)

@@ -23,6 +23,7 @@ from yardopt.generate import with_cranes  # noqa: E402
 from yardopt.motion.compare import compare_profiles  # noqa: E402
 from yardopt.plot import (  # noqa: E402
     plot_convergence,
+    plot_crane_maps,
     plot_gantt,
     plot_gaps,
     plot_motion,
@@ -87,6 +88,41 @@ def test_time_space(plans, cranes, tmp_path):
 def test_yard_map(plans, cranes, tmp_path):
     inst, plan, _ = plans[cranes]
     _check(plot_yard_map(inst, plan), f"yard_map_{cranes}", tmp_path)
+
+
+@pytest.mark.parametrize("cranes", ["one", "two"])
+def test_crane_maps(plans, cranes, tmp_path):
+    inst, plan, _ = plans[cranes]
+    _check(plot_crane_maps(inst, plan, moves=6), f"crane_maps_{cranes}", tmp_path)
+
+
+def test_crane_maps_number_the_chosen_moves(plans):
+    inst, plan, _ = plans["two"]
+    crane = plan.schedule["crane"].iloc[-1]
+    fig = plot_crane_maps(inst, plan, moves=3, start=1, cranes=[crane])
+    numbers = sorted(t.get_text() for t in fig.axes[0].texts if t.get_text().isdigit())
+    assert numbers == ["2", "3", "4"] and len(fig.axes) == 1
+    with pytest.raises(ValueError, match="no crane"):
+        plot_crane_maps(inst, plan, cranes=["RMG9"])
+
+
+def test_gantt_marks_late_moves_and_reads_the_clock(late_day):
+    import dataclasses
+    import datetime as dt
+
+    start = dt.datetime(2026, 5, 4, 6, 0, tzinfo=dt.UTC)
+    late = dataclasses.replace(late_day, start=start)
+    plan = yardopt.solve(late, "nearest")
+    assert plan.kpis["due_violations"] > 0
+    fig = plot_gantt(plan)
+    ax = fig.axes[0]
+    outlined = [p for p in ax.patches if not p.get_fill()]
+    assert len(outlined) == plan.kpis["due_violations"]
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert {"truck arrives / box released", "due (train departs)", "late move"} <= set(legend)
+    fig.canvas.draw()
+    assert ax.get_xlabel().startswith("clock time (2026-05-04")
+    assert all(":" in t.get_text() for t in ax.get_xticklabels() if t.get_text())
 
 
 def test_yard_compare(plans, tmp_path):

@@ -78,7 +78,9 @@ def test_report_has_every_section(two_crane_report):
     parsed = _Tables()
     parsed.feed(text)
     assert set(SECTIONS) <= parsed.ids
-    assert parsed.images == 3  # Gantt, time-space, yard maps
+    # Gantt, time-space, the whole plan's yard maps (10 moves), a map per crane
+    assert parsed.images == 3 + len(two_crane_report[0].cranes)
+    assert "print-orders" in parsed.ids
     assert "http://" not in text and "https://" not in text  # nothing to fetch
     kpis = {row[0]: row for row in parsed.tables["kpi-table"]}
     assert float(kpis["makespan"][2].replace(",", "")) == pytest.approx(
@@ -176,9 +178,41 @@ def test_report_renders_in_headless_chromium(two_crane_report, tmp_path):
                          timeout=120)  # fmt: skip
     parsed = _Tables()
     parsed.feed(dom.stdout)
-    assert set(SECTIONS) <= parsed.ids and parsed.images == 3
+    assert set(SECTIONS) <= parsed.ids and parsed.images == 3 + len(two.cranes)
+    assert "print-orders" in parsed.ids
+    orders = [t for name, t in parsed.tables.items() if name.startswith("work-order-")]
+    assert len(orders) == len(two.cranes) and all(row[-1] == "\u2610" for t in orders for row in t)
     from matplotlib.image import imread
 
     pixels = imread(shot)[..., :3]
     ink = (pixels.mean(axis=2) < 0.9).mean()
     assert pixels.shape[0] >= 1400 and ink > 0.02 and float(np.std(pixels)) > 0.05
+
+
+def test_report_of_a_day_on_the_clock(tmp_path):
+    """An imported day (clock times, 208 moves): work orders in clock time with the
+    track, no whole-plan map (unreadable at this size) but one per crane."""
+    from yardopt.io.tos import import_instance
+
+    tos = "instances/tos/"
+    day = import_instance(tos + "export.csv", tos + "mapping.yaml", tos + "terminal.yaml")
+    plan = yardopt.solve(day, "nearest")
+    text = report_html(day, plan)
+    parsed = _Tables()
+    parsed.feed(text)
+    assert parsed.images == 2 + len(day.cranes)  # Gantt, time-space, a map per crane
+    assert "the day starts 2026-05-04 06:00" in text
+    rows = [r for name, t in parsed.tables.items() if name.startswith("work-order-") for r in t]
+    assert len(rows) == day.n_moves
+    starts = {r[1]: r[5] for r in rows}
+    schedule = plan.schedule.set_index("move")
+    for move in list(starts)[:20]:
+        assert starts[move] == schedule.at[move, "pick_clock"].strftime("%H:%M:%S")
+    assert any(r[8] == "T2" for r in rows)  # the track of a train's move
+
+
+def test_report_marks_late_moves(late_day):
+    plan = yardopt.solve(late_day, "nearest")
+    text = report_html(late_day, plan)
+    assert text.count('<tr class="late">') == plan.kpis["due_violations"] > 0
+    assert f", {plan.kpis['due_violations']} late</h3>" in text

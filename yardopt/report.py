@@ -31,9 +31,16 @@ th { background: #eef2f7; }
 tr.better td.change { color: #1a7f37; } tr.worse td.change { color: #b42318; }
 img { max-width: 100%; height: auto; display: block; margin: 6px 0 16px; }
 section.crane { margin-top: 20px; }
+tr.late td { color: #b42318; font-weight: bold; }
+img.crane-map { max-width: 100%; }
 @page { size: A4; margin: 12mm; }
 @media print {
   body { margin: 0; font-size: 10px; }
+  .noprint { display: none; }
+  body.orders-only > h1, body.orders-only > p, body.orders-only > section:not(#work-orders)
+    { display: none; }
+  body.orders-only #work-orders > h2 { display: none; }
+  body.orders-only table { font-size: 12px; }
   section.figures { break-before: page; }
   section.crane { break-before: page; }
   thead { display: table-header-group; }
@@ -41,6 +48,11 @@ section.crane { margin-top: 20px; }
   img { max-height: 240mm; }
 }
 """
+
+#: Plans of at most this many moves get a yard map of the whole plan.
+YARD_MAP_MOVES = 40
+#: Moves on each crane's own map in its work order.
+CRANE_MAP_MOVES = 20
 
 #: KPIs shown first, in this order (the rest follow as the evaluator gives them).
 MAIN_KPIS = ("makespan", "empty_travel", "interference_wait", "truck_wait_mean",
@@ -72,6 +84,8 @@ def _table(frame: pd.DataFrame, *, table_id: str, numeric: Collection[str] = ())
                 cls = ' class="num change"'
             cells.append(f"<td{cls}>{html.escape(str(value))}</td>")
         tone = ""
+        if "late (s)" in frame.columns:  # a work order's late move stands out
+            tone = ' class="late"' if row[list(frame.columns).index("late (s)")] else ""
         if "change" in frame.columns:
             change = getattr(row, "change", "")
             tone = ' class="better"' if change.startswith("-") else (
@@ -187,7 +201,13 @@ def _track(instance: Instance, move: Any) -> str:
 def report_html(instance: Instance, result: Result, compare: Result | None = None) -> str:
     """The whole report as one HTML string (see the module docstring)."""
     from yardopt import __version__
-    from yardopt.plot import plot_gantt, plot_time_space, plot_yard_compare, plot_yard_map
+    from yardopt.plot import (
+        plot_crane_maps,
+        plot_gantt,
+        plot_time_space,
+        plot_yard_compare,
+        plot_yard_map,
+    )
 
     title = f"Crane plan for {instance.name}"
     gap = f", gap to lower bound {100 * result.gap:.2f} %" if result.gap is not None else ""
@@ -201,16 +221,30 @@ def report_html(instance: Instance, result: Result, compare: Result | None = Non
     figures.append(
         ("Cranes along the rails", _png(plot_time_space(result, safety_distance=safety)))
     )
-    if compare is not None:
-        plans: Mapping[str, Result] = {compare.solver: compare, result.solver: result}
-        figures.append(("Yard map: the crane's path", _png(plot_yard_compare(instance, plans))))
-    else:
-        figures.append(("Yard map: the crane's path", _png(plot_yard_map(instance, result))))
+    # a whole plan's paths read well up to about 40 moves; beyond, each crane's work
+    # order carries a map of its first moves instead
+    if instance.n_moves <= YARD_MAP_MOVES:
+        if compare is not None:
+            plans: Mapping[str, Result] = {compare.solver: compare, result.solver: result}
+            figures.append(("Yard map: the crane's path", _png(plot_yard_compare(instance, plans))))
+        else:
+            figures.append(("Yard map: the crane's path", _png(plot_yard_map(instance, result))))
+    start = (
+        f"; the day starts {instance.start.strftime('%Y-%m-%d %H:%M %Z').strip()}, times "
+        "are clock times"
+        if instance.start is not None
+        else "; times are from the plan's start (HH:MM:SS)"
+    )
+    meta += start
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
         f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>",
         f'<h1>{html.escape(title)}</h1><p class="meta">{html.escape(meta)}</p>',
+        '<p class="noprint"><button type="button" id="print-orders" onclick="'
+        "document.body.classList.add('orders-only');window.print();"
+        "document.body.classList.remove('orders-only')\">Print the work orders only"
+        "</button></p>",
         '<section id="summary"><h2>Instance</h2>',
         f"<p>{html.escape(instance.description)}</p>" if instance.description else "",
         _table(instance_summary(instance), table_id="instance-table"),
@@ -228,7 +262,15 @@ def report_html(instance: Instance, result: Result, compare: Result | None = Non
         # the position keeps ids apart that differ only in punctuation (RMG-1, RMG_1)
         slug = f"{k + 1}-" + "".join(ch if ch.isalnum() else "-" for ch in crane)
         parts.append(f'<section class="crane" id="crane-{slug}">')
-        parts.append(f"<h3>Crane {html.escape(crane)}: {len(table)} moves</h3>")
+        late = sum(1 for v in table["late (s)"] if v)
+        head = f"Crane {crane}: {len(table)} moves" + (f", {late} late" if late else "")
+        parts.append(f"<h3>{html.escape(head)}</h3>")
+        shown = min(len(table), CRANE_MAP_MOVES)
+        caption = f"{crane}: its first {shown} moves, numbered in order"
+        data = _png(plot_crane_maps(instance, result, moves=CRANE_MAP_MOVES, cranes=[crane]))
+        parts.append(f'<img class="crane-map" alt="{html.escape(caption)}" '
+                     f'src="data:image/png;base64,{data}">')  # fmt: skip
+        table = table.assign(done="\u2610")  # a box the driver ticks
         numeric = {"#", "start", "end", "truck wait (s)", "late (s)"}
         parts.append(_table(table, table_id=f"work-order-{slug}", numeric=numeric))
         parts.append("</section>")

@@ -4,11 +4,12 @@ from yardopt.plot.bench import plot_bench, plot_convergence, plot_gaps
 from yardopt.plot.motion import plot_motion
 from yardopt.plot.replan import plot_runs
 from yardopt.plot.schedule import plot_gantt, plot_time_space
-from yardopt.plot.yard import plot_yard_compare, plot_yard_map
+from yardopt.plot.yard import plot_crane_maps, plot_yard_compare, plot_yard_map
 
 __all__ = [
     "plot_bench",
     "plot_convergence",
+    "plot_crane_maps",
     "plot_gantt",
     "plot_gaps",
     "plot_motion",

@@ -77,11 +77,12 @@ def plot_gantt(plan: Any, ax: Any = None, *, labels: bool | None = None) -> Any:
     -------
     matplotlib.figure.Figure
     """
-    from matplotlib.patches import Patch
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch, Rectangle
 
     timeline, _ = _frames(plan)
     cranes = list(dict.fromkeys(timeline["crane"].astype(str)))
-    ax = new_axes(ax, (11, 1.2 + 0.9 * len(cranes)))
+    ax = new_axes(ax, (11, 1.5 + 0.9 * len(cranes)))
     labels = len(timeline) <= 40 if labels is None else labels
     for k, crane in enumerate(cranes):
         rows = timeline[timeline["crane"].astype(str) == crane]
@@ -96,16 +97,48 @@ def plot_gantt(plan: Any, ax: Any = None, *, labels: bool | None = None) -> Any:
                 ax.plot(row.release, k + 0.42, marker="v", color="#636363", markersize=3)
             if row.due == row.due:
                 ax.plot([row.due, row.due], [k - 0.45, k + 0.45], color="#cb181d", linewidth=0.8)
+            if getattr(row, "lateness", 0.0) > 0.5:  # ends after its due time
+                ax.add_patch(Rectangle((row.start, k - 0.36), row.end - row.start, 0.72,
+                                       fill=False, edgecolor="#cb181d", linewidth=1.2))  # fmt: skip
+                ax.plot(row.end, k - 0.42, marker="x", color="#cb181d", markersize=4)
     ax.set_yticks(range(len(cranes)), cranes)
     ax.invert_yaxis()
-    ax.set_xlabel("time (s)")
+    _clock_axis(ax, timeline)
     ax.set_xlim(0, float(timeline["end"].max()) * 1.01)
     ax.grid(True, axis="x", linewidth=0.3)
-    handles = [Patch(color=c, label=p) for p, c in PARTS.items()]
+    handles: list[Any] = [Patch(color=c, label=p) for p, c in PARTS.items()]
+    handles += [
+        Line2D([], [], marker="v", color="#636363", linestyle="none", markersize=4,
+               label="truck arrives / box released"),
+        Line2D([], [], color="#cb181d", linewidth=0.8, label="due (train departs)"),
+        Patch(fill=False, edgecolor="#cb181d", linewidth=1.2, label="late move"),
+    ]  # fmt: skip
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.18 - 0.1 / len(cranes)),
-              ncol=6, fontsize="small", frameon=False)  # fmt: skip
+              ncol=5, fontsize="small", frameon=False)  # fmt: skip
     ax.set_title(f"Crane work plan: makespan {timeline['end'].max():,.0f} s", fontsize="medium")
     return ax.figure
+
+
+def _clock_axis(ax: Any, timeline: pd.DataFrame) -> None:
+    """Time in seconds, labelled with the clock where the schedule has one."""
+    if "pick_clock" not in timeline or timeline["pick_clock"].isna().all():
+        ax.set_xlabel("time (s)")
+        return
+    from matplotlib.ticker import FuncFormatter, MultipleLocator
+
+    first = timeline["pick_clock"].first_valid_index()
+    origin = timeline.at[first, "pick_clock"] - pd.to_timedelta(timeline.at[first, "pick"], "s")
+    span = float(timeline["end"].max())
+    fmt = "%H:%M" if span < 86400 else "%a %H:%M"
+    # ticks on round clock times: every 5 min to 12 h, at most about 12 of them
+    step = next((s for s in (300, 600, 900, 1800, 3600, 7200, 10800, 21600, 43200)
+                 if span / s <= 12), 86400)  # fmt: skip
+    of_day = origin.hour * 3600 + origin.minute * 60 + origin.second
+    ax.xaxis.set_major_locator(MultipleLocator(step, offset=(-of_day) % step))
+    ax.xaxis.set_major_formatter(
+        FuncFormatter(lambda x, _: (origin + pd.to_timedelta(x, "s")).strftime(fmt))
+    )
+    ax.set_xlabel(f"clock time ({origin.strftime('%Y-%m-%d')}, {origin.strftime('%Z') or 'local'})")
 
 
 def _paths(timeline: pd.DataFrame, trajectories: pd.DataFrame | None) -> dict[str, pd.DataFrame]:
@@ -184,6 +217,10 @@ def plot_time_space(
         gap_ax.legend(loc="upper right", fontsize="small")
         gap_ax.grid(True, linewidth=0.3)
         gap_ax.set_xlabel(f"time ({clock})")
+        if clock == "s":
+            _clock_axis(gap_ax, timeline)
     else:
         ax.set_xlabel(f"time ({clock})")
+        if clock == "s":
+            _clock_axis(ax, timeline)
     return ax.figure

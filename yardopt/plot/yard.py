@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
@@ -107,3 +107,61 @@ def plot_yard_compare(instance: Instance, plans: Mapping[str, Any], axes: Any = 
         makespan = float(timeline["end"].max())
         plot_yard_map(instance, plan, ax, title=f"{name}: makespan {makespan:,.0f} s")
     return axes[0].figure
+
+
+@plain_text
+def plot_crane_maps(
+    instance: Instance,
+    plan: Any,
+    *,
+    moves: int = 20,
+    start: int = 0,
+    cranes: Sequence[str] | None = None,
+) -> Any:
+    """One yard map per crane (of ``cranes``; default all) with ``moves`` of its moves
+    from its ``start``-th (0 is the first), each stop numbered in the order the crane
+    does them: readable where a whole day's paths would be a tangle.
+
+    Loaded legs are solid arrows from pick to drop, empty legs dashed; the number
+    stands at the move's pick.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    timeline, _ = _frames(plan)
+    every = list(dict.fromkeys(timeline["crane"].astype(str)))
+    chosen = [c for c in every if cranes is None or c in cranes]
+    if not chosen:
+        raise ValueError(f"plot: no crane {list(cranes or [])} in the plan (it has {every})")
+    _, axes = subplots(len(chosen), 1, figsize=(11, 3.4 * len(chosen)), squeeze=False)
+    for ax, crane in zip(axes[:, 0], chosen, strict=True):
+        k = every.index(crane)  # a crane keeps its colour whichever are drawn
+        rows = timeline[timeline["crane"].astype(str) == crane].sort_values("seq")
+        shown = rows.iloc[start : start + moves]
+        colour = CRANE_COLOURS[k % len(CRANE_COLOURS)]
+        for r in shown.itertuples(index=False):
+            ax.annotate("", (r.pick_x, r.pick_y), (r.from_x, r.from_y),
+                        arrowprops={"arrowstyle": "-", "color": colour, "linestyle": "--",
+                                    "linewidth": 0.7, "alpha": 0.7})  # fmt: skip
+            loaded = {"arrowstyle": "->", "color": colour, "linewidth": 1.1}
+            ax.annotate("", (r.drop_x, r.drop_y), (r.pick_x, r.pick_y), arrowprops=loaded)
+            ax.text(r.pick_x, r.pick_y, str(int(r.seq) + 1), fontsize=6, ha="center",
+                    va="center", color=colour, zorder=5,
+                    bbox={"boxstyle": "circle,pad=0.15", "facecolor": "white",
+                          "edgecolor": colour, "linewidth": 0.6})  # fmt: skip
+        _layout(instance, ax)
+        ys = [tr.y for tr in instance.terminal.tracks] + [ln.y for ln in instance.terminal.lanes]
+        ys += [b.y + b.rows * b.row_pitch for b in instance.terminal.blocks]
+        ax.set_ylim(min(ys) - 3, max(ys) + 3)
+        if len(shown):  # the stretch of rails these moves use, with a margin
+            xs = shown[["from_x", "pick_x", "drop_x"]].to_numpy(float)
+            margin = max(10.0, 0.05 * (xs.max() - xs.min()))
+            ax.set_xlim(max(0.0, xs.min() - margin),
+                        min(instance.terminal.rails_length, xs.max() + margin))  # fmt: skip
+        for text in ax.texts:  # the layout's labels sit at the rails' start: off-view here
+            text.set_clip_on(True)
+        last = min(start + moves, len(rows))
+        ax.set_title(f"{crane}: moves {start + 1}-{last} of {len(rows)} (numbers: the order)",
+                     fontsize="medium")  # fmt: skip
+    return axes[0, 0].figure
