@@ -127,7 +127,7 @@ def test_invalid_mappings(change, field, says):
 @pytest.mark.parametrize(
     ("edit", "where", "says"),
     [
-        (lambda r: r[3].update(FROM_POS="Q9-1"), "row 5.FROM_POS", "place"),
+        (lambda r: r[3].update(FROM_POS="Q9-1"), "row 5.FROM_POS", "no rule of the mapping"),
         (lambda r: r[6].update(TRUCK_ETA="tomorrow"), "row 8.TRUCK_ETA", "time_format"),
         (lambda r: r[2].update(GROSS_KG="heavy"), "row 4.GROSS_KG", "must be a number"),
         (lambda r: r[2].update(CNTR_NO=""), "row 4.CNTR_NO", "is required"),

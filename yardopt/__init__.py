@@ -25,6 +25,7 @@ from yardopt.errors import (
 from yardopt.evaluate import Schedule, evaluate, kpis
 from yardopt.events import Event, apply_events, read_events
 from yardopt.io import read_instance, write_instance
+from yardopt.io.tos import import_instance, read_mapping
 from yardopt.model import (
     AxisLimits,
     Block,
@@ -92,11 +93,13 @@ __all__ = [
     "build_problem",
     "check_schedule",
     "evaluate",
+    "import_instance",
     "kpis",
     "parse_deviations",
     "parse_objective",
     "read_events",
     "read_instance",
+    "read_mapping",
     "read_plan",
     "read_source",
     "replan",

@@ -1066,12 +1066,22 @@ def default_reach(terminal: Terminal, start_y: float) -> Reach:
 class InstanceBuilder:
     """Assemble an :class:`Instance` piece by piece (for generators and scripts).
 
+    Parameters
+    ----------
+    name, rails_length
+        The instance's name and the rails' length (m).
+    description, container_height, safety_distance
+        As :class:`Terminal` and :class:`Instance` take them.
+    start, timezone
+        When time 0 is on the clock (a date-time or ISO text) and its IANA zone: times
+        given to :meth:`add_train` and :meth:`add_move` may then be clock times.
+
     Examples
     --------
     >>> b = InstanceBuilder("demo", rails_length=200)
     >>> b.add_track("T1", y=4.0, deck_height=1.2)
-    >>> b.add_flatcar("T1", "W01", x=10, length=14.6, slots={"A": 7.3})
-    >>> b.add_lane("L1", y=20.0)
+    >>> _ = b.add_flatcar("T1", "W01", x=10, length=14.6, slots={"A": 7.3})
+    >>> _ = b.add_lane("L1", y=20.0)
     >>> _ = b.add_crane("RMG1", start=(0, 10, 12))
     >>> _ = b.add_move("M1", "CONT0001", "lane L1 x 40", "flatcar W01 slot A")
     >>> b.build().n_moves
@@ -1086,7 +1096,13 @@ class InstanceBuilder:
         description: str = "",
         container_height: float = CONTAINER_HEIGHT,
         safety_distance: float | None = None,
+        start: dt.datetime | str | None = None,
+        timezone: str | None = None,
     ) -> None:
+        from yardopt import clock
+
+        tz = clock.zone(timezone, "timezone") if timezone is not None else None
+        self.start = clock.parse_start(start, "start", tz) if start is not None else None
         self.name = name
         self.rails_length = rails_length
         self.safety_distance = safety_distance
@@ -1120,9 +1136,13 @@ class InstanceBuilder:
         self._tracks[track_id][2].append(car)
         return car
 
-    def add_train(self, train_id: str, track_id: str, arrival: float, departure: float) -> Train:
-        """A train on a track; its wagons are added with ``add_flatcar(..., train=id)``."""
-        train = Train(train_id, track_id, arrival, departure)
+    def add_train(
+        self, train_id: str, track_id: str, arrival: float | str, departure: float | str
+    ) -> Train:
+        """A train on a track; its wagons are added with ``add_flatcar(..., train=id)``.
+        Times are seconds, or clock times when the builder has a ``start``."""
+        train = Train(train_id, track_id, self._seconds(arrival, "arrival"),
+                      self._seconds(departure, "departure"))  # fmt: skip
         self._trains.append(train)
         return train
 
@@ -1169,11 +1189,21 @@ class InstanceBuilder:
         destination: Place | str,
         **options: object,
     ) -> Move:
+        """A move; ``release``, ``due`` and ``not_before`` may be clock times (text or
+        :class:`~datetime.datetime`) when the builder has a ``start``."""
         origin = Place.parse(origin) if isinstance(origin, str) else origin
         destination = Place.parse(destination) if isinstance(destination, str) else destination
+        for key in ("release", "due", "not_before"):
+            if options.get(key) is not None:
+                options[key] = self._seconds(options[key], key)
         move = Move(move_id, container, origin, destination, **options)  # type: ignore[arg-type]
         self._moves.append(move)
         return move
+
+    def _seconds(self, value: object, field_name: str) -> float:
+        from yardopt import clock
+
+        return clock.seconds(value, field_name, self.start)
 
     def locate(self, place: Place) -> tuple[float, float, float]:
         """Coordinates of a place in the layout built so far."""
@@ -1201,4 +1231,5 @@ class InstanceBuilder:
             tuple(self._moves),
             description=self.description,
             assumptions=tuple(self.assumptions),
+            start=self.start,
         )

@@ -255,7 +255,7 @@ def import_moves(
     moves = []
     for number, row in enumerate(rows, start=2):
         raw: dict[str, Any] = {}
-        column = ""
+        unmatched: set[str] = set()  # place codes no rule matched: read as place text
         try:
             for key, column in mapping.columns.items():
                 cell = row[index[column]]
@@ -264,6 +264,8 @@ def import_moves(
                 where = f"row {number}.{column}"
                 if key in ("from", "to"):
                     raw[key] = _place(cell, mapping)
+                    if raw[key] is cell and mapping.places:
+                        unmatched.add(key)
                 elif key in ("release", "due", "not_before"):
                     raw[key] = _time(cell, mapping, start, where)
                 elif key in ("size_ft", "weight"):
@@ -288,7 +290,10 @@ def import_moves(
                         field = f"row {number}.{col}"
             if not field.startswith("row "):
                 field = f"row {number}.{field}" if field else f"row {number}"
-            raise ModelError(field, err.problem, str(path)) from None
+            problem = err.problem
+            if any(field == f"row {number}.{mapping.columns[k]}" for k in unmatched):
+                problem += " (and no rule of the mapping's places matches it)"
+            raise ModelError(field, problem, str(path)) from None
     if not moves:
         raise ModelError("", "has a header but no work orders", str(path))
     return tuple(moves)
