@@ -321,6 +321,7 @@ def _write_figures(source: Any, results: dict[str, Any], folder: Path) -> list[P
 def cmd_report(args: argparse.Namespace) -> int:
     from yardopt.report import write_report
 
+    _check_out(args.out, (".html", ".htm"))
     _plotting()
     source = _source(args, yard_only=True)
     solve_args = _solve_args(args)

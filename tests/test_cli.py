@@ -334,3 +334,20 @@ def test_warmup_readies_the_solvers(capsys):
 def test_solve_states_its_default_time_limit(capsys):
     assert main(["solve", "--help"]) == 0
     assert "(default: 30.0)" in " ".join(capsys.readouterr().out.split())
+
+
+@pytest.mark.parametrize(
+    ("command", "out", "says"),
+    [
+        ("solve", "plan.pdf", "unknown file type '.pdf'"),
+        ("solve", "missing/plan.csv", "does not exist"),
+        ("report", "plan.pdf", "unknown file type '.pdf'"),
+        ("report", "missing/plan.html", "does not exist"),
+    ],
+)
+def test_outputs_that_cannot_be_written_are_refused_before_any_work(
+    tmp_path, capsys, command, out, says
+):
+    assert main([command, TEN, "--out", str(tmp_path / out)]) == 2
+    captured = capsys.readouterr()
+    assert says in captured.err and captured.err.count("\n") == 1 and captured.out == ""
