@@ -194,6 +194,15 @@ def _source(args: argparse.Namespace, *, yard_only: bool = False) -> Any:
     from yardopt.sources import YardSource, read_source
 
     source = read_source(args.instance)
+    rails = getattr(args, "rails", None)
+    if rails:
+        if source.kind != "gcspet":
+            raise BadInput(f"{args.instance}: --rails applies to GCSPET files")
+        from dataclasses import replace
+
+        from yardopt.sources import GcspetSource
+
+        source = GcspetSource(replace(source.instance, rails=rails))
     cranes = getattr(args, "cranes", None)
     if (cranes or yard_only) and source.kind != "yard":
         what = "--cranes applies" if cranes else f"{args.command} applies"
@@ -378,12 +387,13 @@ def _validate_gcspet(args: argparse.Namespace, instance: Any) -> int:
 
     print(
         f"{args.instance}: valid GCSPET instance: {instance.n_jobs} jobs, "
-        f"{instance.n_cranes} cranes, {int(instance.truck.sum())} truck jobs"
+        f"{instance.n_cranes} cranes, {int(instance.truck.sum())} truck jobs; rails "
+        f"{instance.rails}, jobs numbered 0 to {instance.n_jobs - 1} in column order"
     )
     if not args.schedule:
         return 0
     path = Path(args.schedule)
-    claimed, paths = read_sched(path)
+    claimed, paths = read_sched(path, rails=instance.rails)
     fields = ("positions", "truck", "processing", "loading", "arrival")
     same = claimed.n_jobs == instance.n_jobs and claimed.n_cranes == instance.n_cranes
     if same:  # the schedule's copy of the instance: the same columns, or the .dat's by id
@@ -832,6 +842,14 @@ def _add_solve_options(
     p.add_argument("--objective", help=_objective_help())
 
 
+def _add_rails_option(p: argparse.ArgumentParser) -> None:
+    from yardopt.io.gcspet import RAILS
+
+    p.add_argument("--rails", choices=RAILS, default=None,
+                   help="GCSPET files: 'bounded', GCSPET.jl's crane zones inside bays 1 to n "
+                   "(the default), or 'open', the rails running on past the end bays")  # fmt: skip
+
+
 def build_parser() -> argparse.ArgumentParser:
     common = _common()
     parser: argparse.ArgumentParser = _Parser(
@@ -858,6 +876,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--plot", help="write gantt.png, time_space.png and yard_map.png here")
+    _add_rails_option(p)
     p.set_defaults(run=cmd_solve)
 
     p = command("report", "write a self-contained HTML plan with work orders")
@@ -874,6 +893,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--schedule", help="schedule CSV (or GCSPET .sched) as written by 'yardopt solve --out'"
     )
+    _add_rails_option(p)
     p.set_defaults(run=cmd_validate)
 
     p = command("solvers", "list installed solvers and what each supports")

@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 import cli
+import yardopt
 from tests.conftest import DATA
 from yardopt.errors import ModelError
 from yardopt.generate import GCSPET_LARGE, GCSPET_SMALL, gcspet
@@ -34,13 +37,17 @@ def test_dat_and_sched_describe_the_same_jobs():
 
 
 def test_problem_from_the_example():
-    inst = read_gcspet(GCSPET / "example.dat")
+    inst = read_gcspet(GCSPET / "example.dat", rails="open")
     p = inst.problem()
     assert p.n_cranes == 4 and p.n_moves == 10 and p.objective.name == "makespan_waiting"
     assert p.rails.safety == 2 and p.rails.speed == 1
-    # the rails run on past the bays: every crane can reach every bay
+    # open: the rails run on past the bays, every crane can reach every bay
     assert p.eligible.all()
     assert p.rails.low[0] == 1 - 6 and p.rails.high[-1] == 10 + 6
+    # bounded (the default): crane 1 keeps to bays 1-4, crane 4 to bays 7-10
+    q = read_gcspet(GCSPET / "example.dat").problem()
+    assert (q.rails.low[0], q.rails.high[0], q.rails.low[-1], q.rails.high[-1]) == (1, 4, 7, 10)
+    assert q.eligible[0, 1:].tolist() == (inst.positions <= 4).tolist()
     # job at bay 9: truck unload (5) before train unload (8) before train load (9)
     pairs = {tuple(v) for v in p.precedence.tolist()}
     assert {(8, 9), (8, 10), (9, 10)} <= pairs and (10, 9) not in pairs
@@ -83,14 +90,18 @@ def test_generator_follows_the_published_distributions(jobs, cranes):
     assert (inst.arrival[~inst.truck] == 0).all()
     latest = inst.processing.sum() // cranes
     assert inst.arrival[inst.truck].min() >= 1 and inst.arrival[inst.truck].max() <= latest
-    assert np.bincount(inst.positions).max() <= 2 and inst.positions.min() >= 1
-    assert inst.positions.max() <= jobs
+    # at most two train jobs and two truck jobs a position (GCSPET.jl's generator)
+    for kind in (False, True):
+        assert np.bincount(inst.positions[inst.truck == kind]).max() <= 2
+    assert inst.positions.min() >= 1 and inst.positions.max() <= jobs
     step = round(jobs / cranes)
     assert (np.diff(inst.crane_starts) == step).all()
-    # a second job at a position loads, after the first unloads
-    for bay in np.flatnonzero(np.bincount(inst.positions) == 2):
-        at = np.flatnonzero(inst.positions == bay)
-        assert inst.loading[at].tolist() == [False, True]
+    # of each kind, a second job at a position loads, after the first unloads
+    for kind in (False, True):
+        mine = inst.truck == kind
+        for bay in np.flatnonzero(np.bincount(inst.positions[mine]) == 2):
+            at = np.flatnonzero(mine & (inst.positions == bay))
+            assert inst.loading[at].tolist() == [False, True]
     assert gcspet(jobs, cranes, 0.4, seed=4).positions.tolist() != inst.positions.tolist()
 
 
@@ -131,3 +142,70 @@ def test_cli_plots_a_gcspet_plan(tmp_path):
     args = ["solve", str(GCSPET / "hand.dat"), "--solver", "exact", "--plot", str(tmp_path), "-q"]
     assert cli.main(args) == 0
     assert (tmp_path / "time_space.png").stat().st_size > 1000
+
+
+def test_generator_puts_up_to_four_jobs_at_a_position():
+    # as GCSPET.jl's own 10_4_0.5_3.dat has 3 jobs at location 9: across seeds, some
+    # positions hold 3 or 4 jobs (a train and a truck pair)
+    most = max(np.bincount(gcspet(40, 2, 0.5, seed=s).positions).max() for s in range(20))
+    assert most in (3, 4)
+
+
+@pytest.mark.parametrize("rails", ["bounded", "open"])
+def test_rails_readings_give_valid_plans_and_say_which(rails, tmp_path, capsys):
+    inst = read_gcspet(GCSPET / "example.dat", rails=rails)
+    zones = inst.zones()
+    if rails == "bounded":  # GCSPET.jl: crane c of K in [(c-1)(s+1)+1, n-(K-c)(s+1)]
+        k, s, n = inst.n_cranes, inst.safety, inst.n_jobs
+        assert zones.tolist() == [[(c - 1) * (s + 1) + 1, n - (k - c) * (s + 1)]
+                                  for c in range(1, k + 1)]  # fmt: skip
+    result = yardopt.solve(inst, "fleet", max_iterations=2000, seed=0)
+    assert f"rails {rails}" in result.message
+    sched = tmp_path / "plan.sched"
+    args = ["solve", str(GCSPET / "example.dat"), "--solver", "fleet", "--iterations", "2000",
+            "--rails", rails, "--out", str(sched), "-q"]  # fmt: skip
+    assert cli.main(args) == 0
+    assert cli.main(["validate", str(GCSPET / "example.dat"), "--schedule", str(sched),
+                     "--rails", rails]) == 0  # fmt: skip
+
+
+def test_bounded_validation_refuses_a_crane_outside_its_zone(tmp_path):
+    from yardopt.io.gcspet import trajectories_of
+
+    inst = read_gcspet(GCSPET / "example.dat", rails="open")
+    wide = None
+    for seed in range(30):  # a plan that uses the room past the end bays
+        result = yardopt.solve(inst, "fleet", max_iterations=3000, seed=seed)
+        problem = inst.problem()
+        timing = problem.interference_timing(result.routes, result.order)
+        paths = trajectories_of(inst, timing.trajectories)
+        xs = np.concatenate([x for x, _, _ in paths.values()])
+        if xs.min() < 1 or xs.max() > inst.n_jobs:
+            wide = paths
+            break
+    if wide is None:
+        pytest.skip("no plan here went past the end bays")
+    bounded = read_gcspet(GCSPET / "example.dat", rails="bounded")
+    assert gcspet_problems(inst, wide) == []
+    assert gcspet_problems(bounded, wide)  # a crane outside GCSPET.jl's zone
+
+
+def test_speed_is_time_per_bay():
+    inst = read_gcspet(GCSPET / "example.dat")
+    slow = dataclasses.replace(inst, speed=3)
+    p, q = inst.problem(), slow.problem()
+    assert (q.travel_matrix(0) == 3 * p.travel_matrix(0)).all()
+    with pytest.raises(yardopt.ModelError, match="speed"):
+        dataclasses.replace(inst, speed=0)
+
+
+def test_a_sched_numbering_jobs_from_one_is_refused(tmp_path, capsys):
+    text = (GCSPET / "example.sched").read_text().splitlines()
+    ids = [int(v) for v in text[3].split(",")]
+    assert sorted(ids) == list(range(len(ids)))  # GCSPET.jl's own schedules: from 0
+    text[3] = ",".join(str(v + 1) for v in ids)
+    bad = tmp_path / "one.sched"
+    bad.write_text("\n".join(text) + "\n")
+    assert cli.main(["validate", str(GCSPET / "example.dat"), "--schedule", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert "numbers the jobs 1 to" in err and err.count("\n") == 1

@@ -574,10 +574,11 @@ def gcspet(
 
     Processing times ~ U{3..10}; truck jobs (``round(truck_share * n)`` of them)
     arrive ~ U{1, sum(p) / cranes}, train jobs at 0; positions ~ U{1..n}, at most
-    two jobs a position (the first unloads, the second loads); cranes start
-    evenly spaced (``step = round(n / cranes)``, the first at U{1..step-1});
-    one bay of safety, one bay per time unit (domain brief, section 5;
-    Guo, Cheng, Wang & Boysen 2018).
+    two train jobs and two truck jobs a position (of each kind, the first unloads,
+    the second loads: up to four jobs at one position, as GCSPET.jl's generator
+    places them); cranes start evenly spaced (``step = round(n / cranes)``, the
+    first at U{1..step-1}); one bay of safety, one time unit a bay (domain brief,
+    section 5; Guo, Cheng, Wang & Boysen 2018).
     """
     if n_jobs < 1 or n_cranes < 1:
         raise InvalidArgument("n_jobs and n_cranes must be >= 1")
@@ -596,14 +597,16 @@ def gcspet(
     arrival = np.where(truck, rng.integers(1, latest + 1, size=n_jobs), 0)
     positions = np.zeros(n_jobs, np.int64)
     loading = np.zeros(n_jobs, bool)
-    count: dict[int, int] = {}
+    # train and truck jobs are placed apart, each kind at most twice a position
+    count: dict[tuple[bool, int], int] = {}
     for j in range(n_jobs):
+        kind = bool(truck[j])
         while True:
             bay = int(rng.integers(1, n_jobs + 1))
-            if count.get(bay, 0) < 2:
+            if count.get((kind, bay), 0) < 2:
                 break
-        loading[j] = count.get(bay, 0) == 1
-        count[bay] = count.get(bay, 0) + 1
+        loading[j] = count.get((kind, bay), 0) == 1
+        count[(kind, bay)] = count.get((kind, bay), 0) + 1
         positions[j] = bay
     first = int(rng.integers(1, max(step - 1, 1) + 1))
     starts = np.array([first + c * step for c in range(n_cranes)], np.int64)

@@ -262,6 +262,9 @@ def attach_gcspet(instance: Any, problem: Problem, result: Result) -> Result:
     problems = gcspet_problems(instance, paths)
     if problems:
         raise SolverError(f"{result.solver} produced an invalid schedule: {problems[0]}")
+    rails = {"bounded": "GCSPET.jl's crane zones", "open": "running on past the end bays"}
+    said = f"rails {instance.rails} ({rails.get(instance.rails, '')})"
+    result = replace(result, message=f"{result.message}; {said}" if result.message else said)
     sojourn = table["sojourn"].dropna()
     components = problem.timed_components(timing.start, timing.end)
     if "empty_travel" in problem.objective.uses:

@@ -579,8 +579,8 @@ def gcspet_problems(
     maps crane id (in rail order) to its ``(x, t, j)`` lines. Jobs take exactly
     their processing time at their position, no earlier than their arrival; at
     one position truck jobs go before train jobs and unloading before loading;
-    cranes move at most ``speed`` bays per time unit and keep ``safety`` free
-    bays between them.
+    cranes take at least ``speed`` time units a bay, keep ``safety`` free bays
+    between them and, with ``rails`` ``bounded``, stay in GCSPET.jl's zones.
     """
     ids = [str(int(v)) for v in instance.ids]
     jobs = pd.DataFrame(
@@ -608,13 +608,21 @@ def gcspet_problems(
     k = len(paths)
     if k != instance.n_cranes:
         return [f"the schedule has {k} cranes, the instance {instance.n_cranes}"]
+    if instance.rails == "bounded":
+        # GCSPET.jl's zone of crane c (1-based) of K: [(c-1)(s+1)+1, n-(K-c)(s+1)]
+        n = max(instance.n_jobs, int(np.max(instance.positions)),
+                int(np.max(instance.crane_starts)))  # fmt: skip
+        s = instance.safety
+        ranges = [((c - 1) * (s + 1) + 1.0, n - (k - c) * (s + 1.0)) for c in range(1, k + 1)]
+    else:  # the rails run on past the end bays: only the other cranes bound a crane
+        ranges = [(-np.inf, np.inf)] * k
     return trajectory_problems(
         jobs,
         paths,
         starts=[float(v) for v in instance.crane_starts],
         safety=float(instance.safety + 1),
-        speeds=[float(instance.speed)] * k,
-        ranges=[(-np.inf, np.inf)] * k,
+        speeds=[1.0 / float(instance.speed)] * k,
+        ranges=ranges,
         precedence=precedence,
         durations=durations,
         exact_durations=True,

@@ -13,12 +13,27 @@ A schedule repeats them with a line of job ids after the crane starts (so the
 columns may come in any order), then per crane its id and three trajectory
 lines ``x,...``, ``t,...`` and ``j,...`` (the job in progress, -1 none); the
 crane moves linearly between consecutive points, and a job occupies two
-consecutive points, its start and end. Cranes move one bay per time unit and
-keep one free bay between them (``safety``).
+consecutive points, its start and end. Cranes take ``speed`` time units a bay
+(GCSPET.jl multiplies a distance by it; 1 in every published file) and keep one
+free bay between them (``safety``).
 
 At one position, jobs keep GCSPET.jl's order: truck jobs before train jobs,
-and unloading before loading. The rails are taken to run on past the end
-bays, so any crane can serve any bay while the others park beyond it.
+and unloading before loading.
+
+Two readings of the rails (``rails``):
+
+``bounded`` (GCSPET.jl's, the default)
+    The bays are 1 to n (n the number of jobs, as GCSPET.jl's generator draws
+    positions; more if a file places a job or a crane beyond): crane c (1-based) of
+    K keeps to bays ``[(c - 1)(s + 1) + 1, n - (K - c)(s + 1)]``, leaving room for
+    the others inside the rails.
+``open``
+    The rails run on past both end bays, so any crane can serve any bay while the
+    others park beyond it (the optimum can only be lower).
+
+Job ids: a ``.dat`` file gives none; yardopt numbers its jobs from 0 in column
+order, as GCSPET.jl's ``.sched`` files number them (GCSPET.jl's own ``.dat``
+reader counts from 1). A ``.sched`` whose ids line runs from 1 is refused.
 """
 
 from __future__ import annotations
@@ -39,6 +54,8 @@ from yardopt.problem import NO_DUE, Problem
 #: Number of instance lines after the two counts (without / with the ids line).
 _LINES = ("crane start positions", "job positions", "job types", "processing times",
           "move types", "arrival times")  # fmt: skip
+#: The readings of the rails (module docstring).
+RAILS = ("bounded", "open")
 #: Suffixes recognised as GCSPET files.
 SUFFIXES = (".dat", ".sched")
 
@@ -57,6 +74,10 @@ class GcspetInstance:
         Per job: a truck job (else train), a loading move (else unloading).
     safety
         Free bays kept between adjacent cranes (gantry distance ``safety + 1``).
+    speed
+        Time units a crane takes per bay.
+    rails
+        ``bounded`` (GCSPET.jl's crane zones) or ``open``; see the module docstring.
     """
 
     name: str
@@ -71,9 +92,17 @@ class GcspetInstance:
     speed: int = 1
     has_ids: bool = False
     crane_ids: tuple[int, ...] = field(default=())
+    rails: str = "bounded"
 
     def __post_init__(self) -> None:
         n = self.ids.size
+        if self.rails not in RAILS:
+            raise ModelError("rails", f"must be one of {', '.join(RAILS)}, got {self.rails!r}")
+        if isinstance(self.speed, bool) or not isinstance(self.speed, int | np.integer) or (
+            self.speed < 1
+        ):
+            raise ModelError("speed", f"must be a whole number of time units >= 1, got "
+                             f"{self.speed!r}")  # fmt: skip
         for name in ("positions", "truck", "processing", "loading", "arrival"):
             if getattr(self, name).size != n:
                 raise ModelError(name, f"has {getattr(self, name).size} values, expected {n}")
@@ -90,6 +119,24 @@ class GcspetInstance:
             )
         if not self.crane_ids:
             object.__setattr__(self, "crane_ids", tuple(range(self.crane_starts.size)))
+
+    @property
+    def bays(self) -> int:
+        """The last bay: the number of jobs (GCSPET.jl's positions are 1 to n), or the
+        farthest job or crane start if a file puts one beyond."""
+        far = max(int(self.positions.max(initial=0)), int(self.crane_starts.max(initial=0)))
+        return max(self.n_jobs, far)
+
+    def zones(self) -> np.ndarray:
+        """``(K, 2)``: the bays each crane may be at, under :attr:`rails`."""
+        k, gap = self.n_cranes, self.safety + 1
+        c = np.arange(k)
+        if self.rails == "bounded":
+            return np.stack([1 + c * gap, self.bays - (k - 1 - c) * gap], axis=1).astype(float)
+        # the others park beyond the end bays
+        low = float(min(1, self.positions.min(initial=1), self.crane_starts.min(initial=1)))
+        room = gap * (k - 1)
+        return np.stack([low - room + c * gap, self.bays + room - (k - 1 - c) * gap], axis=1)
 
     @property
     def n_jobs(self) -> int:
@@ -130,18 +177,21 @@ class GcspetInstance:
         for c in range(k):
             origin = pos.copy()
             origin[0] = self.crane_starts[c]
-            travel[c] = np.abs(origin[:, None] - pos[None, :]) / self.speed
+            # GCSPET.jl: a distance times the speed (time units per bay)
+            travel[c] = np.abs(origin[:, None] - pos[None, :]).astype(np.int64) * self.speed
             travel[c, :, 0] = 0
         service = np.zeros((k, n + 1), np.int64)
         service[:, 1:] = self.processing
         gap = float(self.safety + 1)
-        # the rails run on past the end bays, so every crane can reach every bay while
-        # the others park beyond it
-        room = gap * (k - 1)
-        low = float(min(1, self.positions.min(), self.crane_starts.min())) - room
-        high = float(max(n, self.positions.max(), self.crane_starts.max())) + room
-        rails = Rails(self.crane_starts.astype(float), gap, float(self.speed),
-                      np.full(k, low), np.full(k, high))  # fmt: skip
+        zones = self.zones()
+        try:
+            rails = Rails(self.crane_starts.astype(float), gap, 1.0 / self.speed,
+                          zones[:, 0], zones[:, 1])  # fmt: skip
+        except ModelError as err:
+            raise ModelError(
+                "crane start positions", f"{err.problem} (rails {self.rails}: --rails open "
+                "lets the cranes run on past the end bays)"
+            ) from None
         eligible = np.ones((k, n + 1), bool)
         for c in range(k):
             eligible[c, 1:] = (pos[1:] >= rails.low[c] - 1e-9) & (pos[1:] <= rails.high[c] + 1e-9)
@@ -219,7 +269,9 @@ def _split(path: Path) -> list[str]:
     return [line for line in lines if line]
 
 
-def _instance(lines: list[str], name: str, with_ids: bool) -> tuple[GcspetInstance, int]:
+def _instance(
+    lines: list[str], name: str, with_ids: bool, rails: str = "bounded"
+) -> tuple[GcspetInstance, int]:
     if len(lines) < 2 + len(_LINES) + with_ids:
         raise ModelError("file", "too few lines for a GCSPET instance")
     n = int(_ints(lines[0], "line 1 (jobs)")[0])
@@ -235,6 +287,13 @@ def _instance(lines: list[str], name: str, with_ids: bool) -> tuple[GcspetInstan
     ids = None
     if with_ids:
         ids = _ints(lines[at], "line 4 (job ids)")
+        if ids.size == n and n > 1 and sorted(ids.tolist()) == list(range(1, n + 1)):
+            raise ModelError(
+                "line 4 (job ids)",
+                f"numbers the jobs 1 to {n}, as .dat files count them; a .sched numbers "
+                f"them 0 to {n - 1} (GCSPET.jl's schedules, and yardopt's): subtract 1 "
+                "from the ids and the trajectories' j lines",
+            )
         at += 1
     cols = []
     for offset, label in enumerate(_LINES[1:]):
@@ -257,26 +316,30 @@ def _instance(lines: list[str], name: str, with_ids: bool) -> tuple[GcspetInstan
         loading=_coded(mtype, f"line {where + 2} (move types)"),
         arrival=arrival,
         has_ids=with_ids,
+        rails=rails,
     )
     return inst, at + len(_LINES) - 1
 
 
-def read_gcspet(path: str | Path) -> GcspetInstance:
-    """Read a ``.dat`` instance (or the instance part of a ``.sched``)."""
+def read_gcspet(path: str | Path, *, rails: str = "bounded") -> GcspetInstance:
+    """Read a ``.dat`` instance (or the instance part of a ``.sched``), under a reading
+    of the rails (``bounded``: GCSPET.jl's crane zones; ``open``)."""
     path = Path(path)
     lines = _split(path)
     try:
-        return _instance(lines, path.stem, path.suffix.lower() == ".sched")[0]
+        return _instance(lines, path.stem, path.suffix.lower() == ".sched", rails)[0]
     except ModelError as err:
         raise err.in_file(str(path)) from None
 
 
-def read_sched(path: str | Path) -> tuple[GcspetInstance, dict[int, Trajectory]]:
+def read_sched(
+    path: str | Path, *, rails: str = "bounded"
+) -> tuple[GcspetInstance, dict[int, Trajectory]]:
     """Read a ``.sched`` schedule: the instance and ``crane id -> (x, t, j)``."""
     path = Path(path)
     lines = _split(path)
     try:
-        inst, at = _instance(lines, path.stem, True)
+        inst, at = _instance(lines, path.stem, True, rails)
         trajectories: dict[int, Trajectory] = {}
         crane_ids = []
         for c in range(inst.n_cranes):
