@@ -139,3 +139,26 @@ def test_events(tmp_path_factory, capsys, plan, text):
     _run(["replan", str(DATA / "small.yaml"), "--plan", str(plan), "--events", str(path),
           "--now", "1000", "--out", str(folder / "new.csv"), "--solver", "nearest", "-q"],
          capsys)  # fmt: skip
+
+
+TOS = Path(__file__).parents[1] / "instances" / "tos"
+# the shipped export's first 25 work orders: enough for every kind of row
+EXPORT = "\n".join((TOS / "export.csv").read_text().splitlines()[:26]) + "\n"
+
+
+@FUZZ
+@given(text=_mutations(EXPORT))
+def test_tos_export(tmp_path_factory, capsys, text):
+    folder = tmp_path_factory.mktemp("fuzz")
+    path = _write(folder / "export.csv", text)
+    _run(["import", str(path), "--mapping", str(TOS / "mapping.yaml"), "--terminal",
+          str(TOS / "terminal.yaml"), "--out", str(folder / "day.yaml")], capsys)  # fmt: skip
+
+
+@FUZZ
+@given(text=_mutations((TOS / "mapping.yaml").read_text()))
+def test_tos_mapping(tmp_path_factory, capsys, text):
+    folder = tmp_path_factory.mktemp("fuzz")
+    path = _write(folder / "mapping.yaml", text)
+    _run(["import", str(TOS / "export.csv"), "--mapping", str(path), "--terminal",
+          str(TOS / "terminal.yaml"), "--out", str(folder / "day.yaml")], capsys)  # fmt: skip

@@ -152,6 +152,8 @@ class Train:
         _identifier(self.track, "track")
         _non_negative(self.arrival, "arrival")
         _positive(self.departure, "departure")
+        _time(self.arrival, "arrival")
+        _time(self.departure, "departure")
         if self.departure <= self.arrival:
             raise ModelError(
                 "departure",
@@ -530,7 +532,7 @@ class AxisLimits:
     def __post_init__(self) -> None:
         _positive(self.speed, "speed")
         _positive(self.acceleration, "acceleration")
-        _within(self.speed, "speed", 0.0, MAX_SPEED, "m/s")
+        _within(self.speed, "speed", MIN_SPEED, MAX_SPEED, "m/s")
         _within(self.acceleration, "acceleration", MIN_ACCELERATION, MAX_ACCELERATION, "m/s^2")
 
 
@@ -541,8 +543,14 @@ MAX_EXTENT = 10_000.0
 #: and accelerate at 0.1 to 1 m/s^2 (domain brief, section 2); beyond these bounds an
 #: input is a typing error, and a tiny acceleration makes motion tables without end.
 MAX_SPEED = 20.0
+MIN_SPEED = 0.01
 MIN_ACCELERATION = 0.01
 MAX_ACCELERATION = 20.0
+#: Longest lock or unlock (s): a spreader takes seconds; an hour is a typing error.
+MAX_HANDLING = 3600.0
+#: Latest time a plan may hold (s from its start, about a year): beyond it times do not
+#: fit the solvers' 0.1 s integer grid (and no terminal plans that far ahead).
+MAX_TIME = 3.0e7
 
 
 def _within(
@@ -550,6 +558,13 @@ def _within(
 ) -> None:
     if not low <= value <= high:
         raise ModelError(name, f"{value:g} {unit} is outside what {what} [{low:g}, {high:g}]")
+
+
+def _time(value: float, name: str) -> None:
+    if abs(value) > MAX_TIME:
+        raise ModelError(
+            name, f"{value:g} s is more than {MAX_TIME:,.0f} s (about a year) from the start"
+        )
 
 
 @dataclass(frozen=True)
@@ -565,7 +580,7 @@ class HoistLimits:
         _positive(self.speed_empty, "speed_empty")
         _positive(self.acceleration, "acceleration")
         for name in ("speed_loaded", "speed_empty"):
-            _within(getattr(self, name), name, 0.0, MAX_SPEED, "m/s")
+            _within(getattr(self, name), name, MIN_SPEED, MAX_SPEED, "m/s")
         _within(self.acceleration, "acceleration", MIN_ACCELERATION, MAX_ACCELERATION, "m/s^2")
 
 
@@ -615,6 +630,7 @@ class Hold:
         for name in ("since", "until", "x", "park", "arrives", "low", "high"):
             _finite(getattr(self, name), f"hold.{name}")
         _non_negative(self.since, "hold.since")
+        _time(self.until, "hold.until")
         if not self.since <= self.arrives <= self.until:
             raise ModelError(
                 "hold",
@@ -701,6 +717,8 @@ class Crane:
         _positive(self.travel_height, "travel_height")
         _non_negative(self.lock_time, "lock_time")
         _non_negative(self.unlock_time, "unlock_time")
+        for name in ("lock_time", "unlock_time"):
+            _within(getattr(self, name), name, 0.0, MAX_HANDLING, "s", "a spreader takes")
         limits = ["swing_limit_deg", "residual_swing_deg"]
         if self.empty_swing_limit_deg is not None:
             limits.append("empty_swing_limit_deg")
@@ -794,6 +812,9 @@ class Move:
             _non_negative(self.release, "release")
         if self.due is not None:
             _positive(self.due, "due")
+        for name in ("release", "due", "not_before"):
+            if getattr(self, name) is not None:
+                _time(getattr(self, name), name)
         if self.release is not None and self.due is not None and self.release > self.due:
             raise ModelError("due", f"due {self.due:g} s is before release {self.release:g} s")
         if self.origin == self.destination:

@@ -90,8 +90,9 @@ class Cost(tuple[float, ...]):
         return f"Cost({parts})"
 
     def scaled(self, factor: float) -> Cost:
-        """The same cost with every level multiplied by ``factor`` (e.g. to seconds)."""
-        return Cost((v * factor for v in self), self.names)
+        """The same cost with every level multiplied by ``factor`` (e.g. to seconds),
+        to 9 decimals: whole grid steps read as written (683.8, not 683.8000000000001)."""
+        return Cost((round(v * factor, 9) for v in self), self.names)
 
     def __reduce__(self) -> tuple[Any, ...]:  # pickle (worker processes, Dask) keeps names
         return (Cost, (tuple(self), self.names))

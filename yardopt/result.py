@@ -93,15 +93,11 @@ class Result:
         if self.scaled:
             return self
         u = self.unit
-
-        def seconds(cost: Cost) -> Cost:  # whole grid steps: no 683.8000000000001
-            return Cost((round(v * u, 9) for v in cost), cost.names)
-
         return replace(
             self,
-            cost=seconds(self.cost),
-            bound=None if self.bound is None else seconds(self.bound),
-            history=tuple((t, i, seconds(c)) for t, i, c in self.history),
+            cost=self.cost.scaled(u),
+            bound=None if self.bound is None else self.bound.scaled(u),
+            history=tuple((t, i, c.scaled(u)) for t, i, c in self.history),
             time_unit="s" if u != 1.0 else self.time_unit,
             scaled=True,
         )
