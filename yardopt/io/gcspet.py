@@ -98,8 +98,10 @@ class GcspetInstance:
         n = self.ids.size
         if self.rails not in RAILS:
             raise ModelError("rails", f"must be one of {', '.join(RAILS)}, got {self.rails!r}")
-        if isinstance(self.speed, bool) or not isinstance(self.speed, int | np.integer) or (
-            self.speed < 1
+        if (
+            isinstance(self.speed, bool)
+            or not isinstance(self.speed, int | np.integer)
+            or (self.speed < 1)
         ):
             raise ModelError("speed", f"must be a whole number of time units >= 1, got "
                              f"{self.speed!r}")  # fmt: skip
@@ -189,8 +191,9 @@ class GcspetInstance:
                           zones[:, 0], zones[:, 1])  # fmt: skip
         except ModelError as err:
             raise ModelError(
-                "crane start positions", f"{err.problem} (rails {self.rails}: --rails open "
-                "lets the cranes run on past the end bays)"
+                "crane start positions",
+                f"{err.problem} (rails {self.rails}: --rails open "
+                "lets the cranes run on past the end bays)",
             ) from None
         eligible = np.ones((k, n + 1), bool)
         for c in range(k):
