@@ -71,9 +71,9 @@ def write_export(instance: yardopt.Instance, folder: Path) -> tuple[Path, Path]:
     data.pop("moves")
     data["start"] = START.isoformat()
     data["timezone"] = "Europe/Berlin"
-    for train in data["terminal"].get("trains", []):
-        train["arrival"] = _clock(train["arrival"])
-        train["departure"] = _clock(train["departure"])
+    for train in data["terminal"].get("trains", []):  # instance files: ISO 8601
+        for key in ("arrival", "departure"):
+            train[key] = (START + dt.timedelta(seconds=train[key])).isoformat()
     terminal = folder / "terminal.yaml"
     terminal.write_text(yaml.safe_dump(data, sort_keys=False))
     return export, terminal

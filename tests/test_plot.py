@@ -145,7 +145,7 @@ def test_figures_draw_on_a_given_axis(plans):
     fig, axes = plt.subplots(2, 1)
     assert plot_gantt(plan, axes[0]) is fig
     assert plot_yard_map(inst, plan, axes[1]) is fig
-    assert len(axes[0].patches) > 0 and len(axes[1].patches) > 0
+    assert len(axes[0].collections) > 0 and len(axes[1].patches) > 0
     plt.close(fig)
 
 

@@ -26,22 +26,11 @@ from typing import Any
 from yardopt import clock
 from yardopt.errors import ModelError
 from yardopt.io.atomic import regular_file
+from yardopt.io.instance_file import MOVE_COLUMNS
 from yardopt.model import Instance, Move
 
-#: Fields a mapping's ``columns`` may name, and those it must.
-FIELDS = (
-    "id",
-    "container",
-    "from",
-    "to",
-    "size_ft",
-    "weight",
-    "release",
-    "due",
-    "truck",
-    "cranes",
-    "not_before",
-)
+#: Fields a mapping's ``columns`` may name (a moves CSV's columns), and those it must.
+FIELDS = MOVE_COLUMNS
 REQUIRED = ("id", "container", "from", "to")
 #: Weight units the export may use, in tonnes.
 WEIGHT_UNITS = {"t": 1.0, "kg": 0.001, "lb": 0.00045359237}

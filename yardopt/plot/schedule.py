@@ -86,18 +86,24 @@ def plot_gantt(plan: Any, ax: Any = None, *, labels: bool | None = None) -> Any:
     labels = len(timeline) <= 40 if labels is None else labels
     for k, crane in enumerate(cranes):
         rows = timeline[timeline["crane"].astype(str) == crane]
+        # one collection per part and crane: a day's thousands of moves draw in a second
+        bars: dict[str, list[tuple[float, float]]] = {part: [] for part in PARTS}
         for row in rows.itertuples(index=False):
             for part, start, length in _segments(row):
-                ax.barh(k, length, left=start, height=0.6, color=PARTS[part], linewidth=0)
-            ax.plot([row.start, row.start], [k - 0.32, k + 0.32], color="white", linewidth=0.6)
+                bars[part].append((start, length))
             if labels:
                 ax.text((row.pick + row.drop) / 2, k, str(row.move), ha="center",
                         va="center", fontsize=6, color="white")  # fmt: skip
-            if row.release == row.release:  # NaN when none
-                ax.plot(row.release, k + 0.42, marker="v", color="#636363", markersize=3)
-            if row.due == row.due:
-                ax.plot([row.due, row.due], [k - 0.45, k + 0.45], color="#cb181d", linewidth=0.8)
-            if getattr(row, "lateness", 0.0) > 0.5:  # ends after its due time
+        for part, spans in bars.items():
+            if spans:
+                ax.broken_barh(spans, (k - 0.3, 0.6), facecolors=PARTS[part], linewidth=0)
+        ax.vlines(rows["start"], k - 0.32, k + 0.32, color="white", linewidth=0.6)
+        released = rows["release"].dropna()  # NaN when none
+        ax.plot(released, [k + 0.42] * len(released), marker="v", color="#636363",
+                markersize=3, linestyle="none")  # fmt: skip
+        ax.vlines(rows["due"].dropna(), k - 0.45, k + 0.45, color="#cb181d", linewidth=0.8)
+        if "lateness" in rows:
+            for row in rows[rows["lateness"] > 0.5].itertuples(index=False):  # ends late
                 ax.add_patch(Rectangle((row.start, k - 0.36), row.end - row.start, 0.72,
                                        fill=False, edgecolor="#cb181d", linewidth=1.2))  # fmt: skip
                 ax.plot(row.end, k - 0.42, marker="x", color="#cb181d", markersize=4)
@@ -178,6 +184,8 @@ def plot_time_space(
     -------
     matplotlib.figure.Figure
     """
+    from matplotlib.collections import LineCollection
+
     timeline, trajectories = _frames(plan)
     paths = _paths(timeline, trajectories)
     several = len(paths) > 1
@@ -190,10 +198,13 @@ def plot_time_space(
         colour = colours[k % len(colours)]
         ax.plot(path["t"], path["x"], color=colour, linewidth=0.9, label=crane)
         busy = path["move"].astype(str).to_numpy()
-        for i in range(len(path) - 1):
-            if busy[i] and busy[i] not in ("nan", "-1") and busy[i] == busy[i + 1]:
-                ax.plot(path["t"].iloc[i : i + 2], path["x"].iloc[i : i + 2], color=colour,
-                        linewidth=3.2, solid_capstyle="butt")  # fmt: skip
+        t, x = path["t"].to_numpy(float), path["x"].to_numpy(float)
+        # the stretches in a move, as one collection (a day has thousands)
+        inside = (busy[:-1] == busy[1:]) & ~np.isin(busy[:-1], ("", "nan", "-1"))
+        stretches = [[(t[i], x[i]), (t[i + 1], x[i + 1])] for i in np.flatnonzero(inside)]
+        if stretches:
+            ax.add_collection(LineCollection(stretches, colors=colour, linewidths=3.2,
+                                             capstyle="butt"))  # fmt: skip
     length, clock = units
     ax.set_ylabel(f"gantry position x ({length})")
     ax.legend(loc="upper right", fontsize="small")
