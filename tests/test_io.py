@@ -52,7 +52,7 @@ INVALID = {
     "unknown_move_crane": ("moves[1].cranes", "no crane 'C9'"),
     "missing_safety_distance": ("terminal.safety_distance", "required when several cranes"),
     "cranes_out_of_order": ("cranes[1].start", "list cranes in rail order"),
-    "endless_release": ("moves[0].release", "more than 30,000,000 s (about a year)"),
+    "endless_release": ("moves[0].release", "more than 1,000,000,000 s (about 30 years)"),
     "endless_lock": ("cranes[0].lock_time", "outside what a spreader takes"),
     "crawling_gantry": ("cranes[0].gantry.speed", "outside what a crane can do [0.01, 20]"),
     "clock_time_without_start": ("moves[0].release", "needs the instance's start"),

@@ -548,9 +548,10 @@ MIN_ACCELERATION = 0.01
 MAX_ACCELERATION = 20.0
 #: Longest lock or unlock (s): a spreader takes seconds; an hour is a typing error.
 MAX_HANDLING = 3600.0
-#: Latest time a plan may hold (s from its start, about a year): beyond it times do not
-#: fit the solvers' 0.1 s integer grid (and no terminal plans that far ahead).
-MAX_TIME = 3.0e7
+#: Latest time a plan may hold (s from its start, about 30 years): far beyond what any
+#: terminal plans, and sums of such times on the solvers' 0.1 s integer grid stay far
+#: inside 64 bits (a release of 1e300 s overflowed them).
+MAX_TIME = 1.0e9
 
 
 def _within(
@@ -563,7 +564,7 @@ def _within(
 def _time(value: float, name: str) -> None:
     if abs(value) > MAX_TIME:
         raise ModelError(
-            name, f"{value:g} s is more than {MAX_TIME:,.0f} s (about a year) from the start"
+            name, f"{value:g} s is more than {MAX_TIME:,.0f} s (about 30 years) from the start"
         )
 
 
