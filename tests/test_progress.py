@@ -32,6 +32,19 @@ def test_lines_where_stderr_is_not_a_terminal():
     assert "best 0 | 300 s" in lines[1] and "gap 200.00 %" in lines[1]
 
 
+def test_lines_keep_coming_while_nothing_improves():
+    import time
+
+    stream = io.StringIO()
+    with ProgressDisplay(stream, every=0.2) as show:
+        show(_progress(0.1, 500.0))
+        time.sleep(0.9)
+    lines = stream.getvalue().splitlines()
+    assert len(lines) >= 3 and all("best 0 | 500 s" in line for line in lines)
+    clocks = [float(line.split("]")[1].split("s")[0]) for line in lines]
+    assert clocks == sorted(clocks) and clocks[-1] >= 0.6  # the clock moves on
+
+
 def test_live_display_shows_elapsed_remaining_best_and_gap():
     stream = io.StringIO()
     with ProgressDisplay(stream, live=True) as show:

@@ -65,9 +65,10 @@ class ProgressDisplay:
             elif time.perf_counter() - self._printed >= self.every:
                 self._line(progress)
 
-    def _line(self, p: Progress) -> None:
+    def _line(self, p: Progress, now: float | None = None) -> None:
         self._printed, self._shown = time.perf_counter(), p
-        text = f"[{p.solver}] {p.time:7.1f} s  iteration {p.iteration:>8}  best "
+        shown = p.time if now is None else max(p.time, now)
+        text = f"[{p.solver}] {shown:7.1f} s  iteration {p.iteration:>8}  best "
         text += _costs(p.best, p.time_unit)
         if p.bound is not None:
             gap = lexicographic_gap(p.best, p.bound)
@@ -113,16 +114,22 @@ class ProgressDisplay:
 
     # the steady part ------------------------------------------------------------
     def _tick(self) -> None:
-        while not self._stop.wait(0.5):
+        # steady: the live line's clock moves, and a log gets a line every `every` s
+        # even while the search finds nothing better
+        beat = 0.5 if self.live else min(0.5, self.every)
+        while not self._stop.wait(beat):
             with self._lock:
-                if self.last is not None:
+                if self.last is None:
+                    continue
+                if self.live:
                     self._refresh()
+                elif time.perf_counter() - self._printed >= self.every:
+                    self._line(self.last, time.perf_counter() - self._opened)
 
     def __enter__(self) -> ProgressDisplay:
         self._opened = time.perf_counter()
-        if self.live:
-            self._ticker = threading.Thread(target=self._tick, daemon=True)
-            self._ticker.start()
+        self._ticker = threading.Thread(target=self._tick, daemon=True)
+        self._ticker.start()
         return self
 
     def __exit__(self, *exc: object) -> None:
@@ -133,7 +140,7 @@ class ProgressDisplay:
             if self._bar is not None:
                 self._bar.close()
             elif not self.live and self.last is not None and self._shown is not self.last:
-                self._line(self.last)  # where the search ended
+                self._line(self.last, time.perf_counter() - self._opened)  # where it ended
 
 
 def _percent(gap: float) -> str:
