@@ -54,20 +54,24 @@ class ProgressDisplay:
         self._lock = threading.Lock()
         self._stop = threading.Event()
         self._ticker: threading.Thread | None = None
-        self._opened = time.perf_counter()
+        self._heard = time.perf_counter()
 
     # the callback -------------------------------------------------------------
     def __call__(self, progress: Progress) -> None:
         with self._lock:
-            self.last = progress
+            self.last, self._heard = progress, time.perf_counter()
             if self.live:
                 self._refresh()
             elif time.perf_counter() - self._printed >= self.every:
                 self._line(progress)
 
-    def _line(self, p: Progress, now: float | None = None) -> None:
+    def _clock(self, p: Progress) -> float:
+        """The solve's own clock now (its time at ``p``, and what has passed since)."""
+        return p.time + (time.perf_counter() - self._heard)
+
+    def _line(self, p: Progress, *, now: bool = False) -> None:
         self._printed, self._shown = time.perf_counter(), p
-        shown = p.time if now is None else max(p.time, now)
+        shown = self._clock(p) if now else p.time
         text = f"[{p.solver}] {shown:7.1f} s  iteration {p.iteration:>8}  best "
         text += _costs(p.best, p.time_unit)
         if p.bound is not None:
@@ -101,8 +105,7 @@ class ProgressDisplay:
             return
         bar = self._bar
         bar.set_description_str(f"[{p.solver}]", refresh=False)
-        now = time.perf_counter() - self._opened
-        elapsed = max(p.time, now)
+        elapsed = self._clock(p)
         if bar.total:
             bar.n = min(round(elapsed, 1), bar.total)
         postfix = f"best {_costs(p.best, p.time_unit)}"
@@ -124,10 +127,10 @@ class ProgressDisplay:
                 if self.live:
                     self._refresh()
                 elif time.perf_counter() - self._printed >= self.every:
-                    self._line(self.last, time.perf_counter() - self._opened)
+                    self._line(self.last, now=True)
 
     def __enter__(self) -> ProgressDisplay:
-        self._opened = time.perf_counter()
+        self._heard = time.perf_counter()
         self._ticker = threading.Thread(target=self._tick, daemon=True)
         self._ticker.start()
         return self
@@ -140,7 +143,7 @@ class ProgressDisplay:
             if self._bar is not None:
                 self._bar.close()
             elif not self.live and self.last is not None and self._shown is not self.last:
-                self._line(self.last, time.perf_counter() - self._opened)  # where it ended
+                self._line(self.last, now=True)  # where it ended
 
 
 def _percent(gap: float) -> str:
