@@ -79,7 +79,7 @@ def _kpi_table(results: dict[str, yardopt.Result], *, seconds: bool = True) -> s
 
 def _level_lines(result: yardopt.Result, unit: str) -> list[str]:
     """The objective, level by level, with each level's bound and gap."""
-    from yardopt.objectives import lexicographic_gap
+    from yardopt.objectives import gap_text, lexicographic_gap
 
     cost, bound = result.cost, result.bound
     lines = [f"objective {result.objective_name}:"]
@@ -87,8 +87,7 @@ def _level_lines(result: yardopt.Result, unit: str) -> list[str]:
         text = f"  {name:<24} {value:>14,.1f}{unit}"
         if bound is not None:
             gap = lexicographic_gap((value,), (bound[i],)) or 0.0
-            shown = "unbounded" if math.isinf(gap) else f"{100 * gap:.2f} %"
-            text += f"   lower bound {bound[i]:,.1f}{unit}, gap {shown}"
+            text += f"   lower bound {bound[i]:,.1f}{unit}, gap {gap_text(gap)}"
         lines.append(text)
     return lines
 
@@ -476,7 +475,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
         shown = f"{100 * gap:.3f} %" if isinstance(gap, float) and gap == gap else row["status"]
         filled = int(30 * done / max(total, 1))
         elapsed = time.perf_counter() - started
-        # what is left at the pace so far (runs resumed from --out cost nothing)
+        # what is left at the pace so far (done and total count only runs not resumed)
         eta = elapsed / max(done, 1) * (total - done)
         print(
             f"[{'#' * filled}{'.' * (30 - filled)}] {done}/{total} {elapsed:6.0f} s, "

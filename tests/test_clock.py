@@ -131,3 +131,12 @@ def test_replan_with_clock_times(tmp_path):
     assert "M3" not in set(schedule["move"]) and len(schedule) == 2
     assert schedule["pick_clock"].str.startswith("2026-05-04 06:").all()
     assert main([*args, "--now", "noon", "-q"]) == 2
+
+
+@pytest.mark.parametrize(
+    ("offset", "shown"),
+    [(0, "00:00:00"), (3725.4, "01:02:05"), (90000, "25:00:00"), (-61, "-00:01:01"),
+     (float("nan"), "")],
+)  # fmt: skip
+def test_times_without_a_start_read_from_zero(offset, shown):
+    assert clock.text(offset) == shown

@@ -131,7 +131,7 @@ def test_invalid_mappings(change, field, says):
         (lambda r: r[6].update(TRUCK_ETA="tomorrow"), "row 8.TRUCK_ETA", "time_format"),
         (lambda r: r[2].update(GROSS_KG="heavy"), "row 4.GROSS_KG", "must be a number"),
         (lambda r: r[2].update(CNTR_NO=""), "row 4.CNTR_NO", "is required"),
-        (lambda r: r[9].update(CNTR_NO=r[1]["CNTR_NO"]), "row 11.container", "already moved"),
+        (lambda r: r[9].update(CNTR_NO=r[1]["CNTR_NO"]), "row 11.CNTR_NO", "already moved"),
         (lambda r: r[0].update(LENGTH_FT="30"), "row 2.LENGTH_FT", "must be one of"),
     ],
 )
@@ -168,3 +168,19 @@ def test_read_mapping_rejects_duplicate_keys(tmp_path):
     path.write_text("columns: {id: A, container: B, from: C, to: D}\ncolumns: {}\n")
     with pytest.raises(ModelError, match=r"m\.yaml"):
         read_mapping(path)
+
+
+def test_rows_keep_their_numbers_in_the_file_past_blank_lines(tmp_path):
+    lines = EXPORT.read_text().splitlines()
+    lines.insert(2, "")  # a blank line after the first work order: row 3 of the file
+    bad = lines[5].split(";")
+    bad[1] = lines[1].split(";")[1]  # row 6 takes row 2's container
+    lines[5] = ";".join(bad)
+    export = tmp_path / "export.csv"
+    export.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ModelError, match=r"row 6\.CNTR_NO: container"):
+        import_instance(export, MAPPING, TERMINAL)
+    lines[5] = ";".join([*bad[:5], "Q9-1", *bad[6:]])
+    export.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ModelError, match=r"row 6\.FROM_POS: .*no rule of the mapping"):
+        import_instance(export, MAPPING, TERMINAL)

@@ -24,7 +24,7 @@ _TIME_OF_DAY = re.compile(r"^(\d{1,2}):(\d{2})(?::(\d{2}(?:\.\d+)?))?$")
 
 
 def zone(name: Any, path: str) -> dt.tzinfo:
-    """The IANA time zone ``name`` (``Europe/Berlin``) or ``UTC``."""
+    """The IANA time zone ``name`` (``Europe/Berlin``, ``UTC``)."""
     if not isinstance(name, str) or not name.strip():
         raise ModelError(path, f"must be a time zone name such as Europe/Berlin, got {name!r}")
     try:
@@ -52,6 +52,16 @@ def parse_start(value: Any, path: str, tz: dt.tzinfo | None = None) -> dt.dateti
     if tz is not None:
         moment = moment.replace(tzinfo=tz) if moment.tzinfo is None else moment.astimezone(tz)
     return moment
+
+
+def start_of(document: Any) -> dt.datetime | None:
+    """The ``start`` (and ``timezone``) of an instance file's parsed mapping, if any."""
+    tz = zone(document["timezone"], "timezone") if document.get("timezone") is not None else None
+    if document.get("start") is None:
+        if tz is not None:
+            raise ModelError("timezone", "needs start: (the date-time of the instance's time 0)")
+        return None
+    return parse_start(document["start"], "start", tz)
 
 
 def seconds(value: Any, path: str, start: dt.datetime | None) -> float:
@@ -126,13 +136,11 @@ def at(start: dt.datetime, offset: float) -> dt.datetime:
     return (start.astimezone(dt.UTC) + dt.timedelta(seconds=float(offset))).astimezone(start.tzinfo)
 
 
-def text(offset: float, start: dt.datetime | None) -> str:
-    """A time as a planner reads it: ``2026-05-04 07:30:05`` with a start, else
-    ``HH:MM:SS`` from 0 (hours running on past 24)."""
-    if offset != offset:  # NaN: no time
+def text(offset: float) -> str:
+    """A time without a start as a planner reads it: ``HH:MM:SS`` from 0 (hours run on
+    past 24; blank for NaN)."""
+    if offset != offset:
         return ""
-    if start is not None:
-        return at(start, offset).strftime("%Y-%m-%d %H:%M:%S")
     whole = round(offset)
     sign = "-" if whole < 0 else ""
     whole = abs(whole)

@@ -295,6 +295,12 @@ def objective(
     return chosen
 
 
+def gap_text(gap: float) -> str:
+    """A relative gap as shown to users: ``12.34 %``, or ``unbounded`` over a zero
+    bound."""
+    return "unbounded" if math.isinf(gap) else f"{100 * gap:.2f} %"
+
+
 def level_bounds(objective: Objective, component_bounds: Mapping[str, float]) -> Cost:
     """A lower bound per level from lower bounds per component.
 
@@ -320,6 +326,7 @@ __all__ = [
     "OBJECTIVES",
     "Cost",
     "Objective",
+    "gap_text",
     "level_bounds",
     "lexicographic_gap",
     "objective",

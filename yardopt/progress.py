@@ -17,13 +17,23 @@ import threading
 import time
 from typing import IO, Any
 
-from yardopt.objectives import lexicographic_gap
+from yardopt.objectives import gap_text, lexicographic_gap
 from yardopt.solver import Progress
 
 
 def _costs(cost: Any, unit: str) -> str:
     """Level by level, the unit once: ``0 | 15,773 | 18,441 s``."""
     return " | ".join(f"{v:,.0f}" for v in cost) + (f" {unit}" if unit else "")
+
+
+def _standing(p: Progress, with_bound: bool) -> str:
+    """``best 0 | 15,773 s  [bound 0 | 2,420 s]  gap 530.19 %``."""
+    text = f"best {_costs(p.best, p.time_unit)}"
+    if p.bound is not None:
+        gap = lexicographic_gap(p.best, p.bound)
+        text += f"  bound {_costs(p.bound, p.time_unit)}" if with_bound else ""
+        text += "" if gap is None else f"  gap {gap_text(gap)}"
+    return text
 
 
 class ProgressDisplay:
@@ -72,12 +82,7 @@ class ProgressDisplay:
     def _line(self, p: Progress, *, now: bool = False) -> None:
         self._printed, self._shown = time.perf_counter(), p
         shown = self._clock(p) if now else p.time
-        text = f"[{p.solver}] {shown:7.1f} s  iteration {p.iteration:>8}  best "
-        text += _costs(p.best, p.time_unit)
-        if p.bound is not None:
-            gap = lexicographic_gap(p.best, p.bound)
-            text += f"  bound {_costs(p.bound, p.time_unit)}"
-            text += "" if gap is None else f"  gap {_percent(gap)}"
+        text = f"[{p.solver}] {shown:7.1f} s  iteration {p.iteration:>8}  {_standing(p, True)}"
         self.stream.write(text + "\n")
         self.stream.flush()
 
@@ -108,11 +113,7 @@ class ProgressDisplay:
         elapsed = self._clock(p)
         if bar.total:
             bar.n = min(round(elapsed, 1), bar.total)
-        postfix = f"best {_costs(p.best, p.time_unit)}"
-        if p.bound is not None:
-            gap = lexicographic_gap(p.best, p.bound)
-            postfix += "" if gap is None else f" gap {_percent(gap)}"
-        bar.set_postfix_str(postfix, refresh=False)
+        bar.set_postfix_str(_standing(p, False), refresh=False)
         bar.refresh()
 
     # the steady part ------------------------------------------------------------
@@ -144,7 +145,3 @@ class ProgressDisplay:
                 self._bar.close()
             elif not self.live and self.last is not None and self._shown is not self.last:
                 self._line(self.last, now=True)  # where it ended
-
-
-def _percent(gap: float) -> str:
-    return "unbounded" if gap == float("inf") else f"{100 * gap:.2f} %"

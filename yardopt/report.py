@@ -15,6 +15,7 @@ from typing import Any
 
 import pandas as pd
 
+from yardopt import clock
 from yardopt.evaluate import KPI_UNITS, is_count
 from yardopt.io.atomic import atomic_write
 from yardopt.model import Instance
@@ -57,11 +58,6 @@ CRANE_MAP_MOVES = 20
 #: KPIs shown first, in this order (the rest follow as the evaluator gives them).
 MAIN_KPIS = ("makespan", "empty_travel", "interference_wait", "truck_wait_mean",
              "truck_wait_max", "due_violations", "lateness")  # fmt: skip
-
-
-def _clock(seconds: float) -> str:
-    seconds = round(seconds)
-    return f"{seconds // 3600:02d}:{seconds % 3600 // 60:02d}:{seconds % 60:02d}"
 
 
 def _png(fig: Any) -> str:
@@ -142,11 +138,14 @@ def kpi_table(result: Result, compare: Result | None = None) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _clock_texts(times: pd.Series) -> list[str]:
-    """Clock times as a driver reads them: ``HH:MM:SS``, with the date when the plan
-    runs over more than one day."""
-    days = times.dropna().dt.date.nunique()
-    fmt = "%H:%M:%S" if days <= 1 else "%Y-%m-%d %H:%M:%S"
+def _clock_format(timeline: pd.DataFrame) -> str:
+    """How a driver reads the plan's clock times: ``HH:MM:SS``, with the date when the
+    plan runs over more than one day (decided once, for every crane and column)."""
+    times = pd.concat([timeline["pick_clock"], timeline["end_clock"]]).dropna()
+    return "%H:%M:%S" if times.dt.date.nunique() <= 1 else "%Y-%m-%d %H:%M:%S"
+
+
+def _clock_texts(times: pd.Series, fmt: str) -> list[str]:
     return ["" if pd.isna(v) else v.strftime(fmt) for v in times]
 
 
@@ -161,12 +160,14 @@ def work_orders(result: Result, instance: Instance | None = None) -> dict[str, p
     if timeline is None:
         raise ValueError("report: the result has no schedule")
     out = {}
+    fmt = _clock_format(timeline) if "pick_clock" in timeline else None
     for crane, rows in timeline.groupby(timeline["crane"].astype(str), sort=False):
         rows = rows.sort_values("seq")
-        if "pick_clock" in rows:
-            start, end = _clock_texts(rows["pick_clock"]), _clock_texts(rows["end_clock"])
+        if fmt is not None:
+            start = _clock_texts(rows["pick_clock"], fmt)
+            end = _clock_texts(rows["end_clock"], fmt)
         else:
-            start, end = [_clock(v) for v in rows["pick"]], [_clock(v) for v in rows["end"]]
+            start, end = [clock.text(v) for v in rows["pick"]], [clock.text(v) for v in rows["end"]]
         table = {
             "#": rows["seq"].to_numpy() + 1,
             "move": rows["move"].astype(str).to_numpy(),

@@ -9,7 +9,7 @@ from typing import Any, Literal
 
 import pandas as pd
 
-from yardopt.objectives import Cost, lexicographic_gap
+from yardopt.objectives import Cost, gap_text, lexicographic_gap
 
 #: Solution status: ``optimal`` (proven), ``feasible`` (found, not proven),
 #: ``infeasible`` (proven none exists), ``no_solution`` (none found in the time given).
@@ -167,7 +167,7 @@ class Result:
                 low = bound[i]
                 gap = lexicographic_gap((value,), (low,))
                 text += f"   bound {low:,.1f}{unit}" + (
-                    "" if gap is None else f", gap {_percent(gap)}"
+                    "" if gap is None else f", gap {gap_text(gap)}"
                 )
             lines.append(text)
         for line in self.late_trains():
@@ -225,10 +225,6 @@ class Result:
             if frame is not None:
                 out[name] = frame.astype(object).where(frame.notna(), None).to_dict("records")
         return out
-
-
-def _percent(gap: float) -> str:
-    return "unbounded" if math.isinf(gap) else f"{100 * gap:.2f} %"
 
 
 def _json_number(value: float | None) -> float | str | None:

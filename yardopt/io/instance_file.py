@@ -493,10 +493,7 @@ def _parse_instance(data: Any, base: Path | None, name: str) -> Instance:
     for key, unit in _mapping(top.get("units", {}), "units", (), tuple(UNITS)).items():
         if unit != UNITS[key]:
             raise ModelError(f"units.{key}", f"yardopt works in {UNITS[key]}, got {unit!r}")
-    tz = clock.zone(top["timezone"], "timezone") if top.get("timezone") is not None else None
-    start = clock.parse_start(top["start"], "start", tz) if top.get("start") is not None else None
-    if tz is not None and start is None:
-        raise ModelError("timezone", "needs start: (the date-time of the instance's time 0)")
+    start = clock.start_of(top)
     terminal = _terminal(top["terminal"], start)
     cranes = tuple(
         _crane(c, f"cranes[{i}]", terminal) for i, c in enumerate(_list(top["cranes"], "cranes"))

@@ -26,7 +26,14 @@ from typing import Any
 from yardopt import clock
 from yardopt.errors import ModelError
 from yardopt.io.atomic import regular_file
-from yardopt.io.instance_file import MOVE_COLUMNS
+from yardopt.io.instance_file import (
+    MOVE_COLUMNS,
+    TIME_FIELDS,
+    load_document,
+    move_to_dict,
+    parse_instance,
+    parse_move,
+)
 from yardopt.model import Instance, Move
 
 #: Fields a mapping's ``columns`` may name (a moves CSV's columns), and those it must.
@@ -80,8 +87,6 @@ class Mapping:
 
 def read_mapping(path: str | Path) -> Mapping:
     """A mapping file (YAML); errors name the file and the field."""
-    from yardopt.io.instance_file import load_document
-
     path = regular_file(path)
     data = load_document(path)
     return parse_mapping(data, str(path))
@@ -149,7 +154,9 @@ def parse_mapping(data: Any, source: str = "mapping") -> Mapping:
     return Mapping(dict(columns), tuple(rules), time_format, unit, keep, delimiter, source)
 
 
-def _place(code: str, mapping: Mapping) -> str:
+def _place(code: str, mapping: Mapping) -> tuple[str, bool]:
+    """The place text of a code, and whether a rule matched it (else the code itself,
+    read as place text)."""
     for rule in mapping.places:
         found = rule.match.match(code)
         if found:
@@ -157,8 +164,8 @@ def _place(code: str, mapping: Mapping) -> str:
                 k: (str(int(v)) if v is not None and v.isdigit() else (v or ""))
                 for k, v in found.groupdict().items()
             }
-            return rule.place.format(**groups)
-    return code
+            return rule.place.format(**groups), True
+    return code, False
 
 
 def _time(text: str, mapping: Mapping, start: dt.datetime | None, field: str) -> float:
@@ -177,7 +184,8 @@ def _time(text: str, mapping: Mapping, start: dt.datetime | None, field: str) ->
     return clock.seconds(moment, field, start)
 
 
-def _rows(path: Path, mapping: Mapping) -> tuple[list[str], list[list[str]]]:
+def _rows(path: Path, mapping: Mapping) -> tuple[list[str], list[tuple[int, list[str]]]]:
+    """The header, and each non-blank row with its number in the file (header: 1)."""
     try:
         text = path.read_text(encoding="utf-8-sig")  # Excel writes a byte-order mark
     except UnicodeDecodeError as err:
@@ -191,7 +199,7 @@ def _rows(path: Path, mapping: Mapping) -> tuple[list[str], list[list[str]]]:
     reader = csv.reader(lines, delimiter=delimiter)
     try:
         header = [h.strip() for h in next(reader)]
-        rows: list[list[str]] = []
+        rows: list[tuple[int, list[str]]] = []
         for number, row in enumerate(reader, start=2):
             if not any(cell.strip() for cell in row):
                 continue
@@ -201,7 +209,7 @@ def _rows(path: Path, mapping: Mapping) -> tuple[list[str], list[list[str]]]:
                 )
             if len(rows) >= MAX_ROWS:
                 raise ModelError("", f"more than {MAX_ROWS:,} rows", str(path))
-            rows.append([cell.strip() for cell in row])
+            rows.append((number, [cell.strip() for cell in row]))
     except csv.Error as err:
         raise ModelError("", f"not a readable CSV file: {err}", str(path)) from None
     if len(set(header)) != len(header):
@@ -221,9 +229,32 @@ def import_moves(
         Naming the export, the row and the column (a mapped column missing from the
         header names the mapping's field).
     """
-    from yardopt.io.instance_file import parse_move
+    return tuple(move for _, move in _numbered_moves(regular_file(path), mapping, start))
 
-    path = regular_file(path)
+
+def _columns_of(mapping: Mapping) -> dict[str, str]:
+    """yardopt's field names (the file's and the model's) -> the export's column."""
+    names = dict(mapping.columns)
+    names.update(origin=mapping.columns["from"], destination=mapping.columns["to"])
+    return names
+
+
+def _in_export(field: str, number: int, names: dict[str, str]) -> str:
+    """A move's error field (``row 5.origin.slot``, ``container``) as the export's
+    row and column (``row 5.FROM_POS``)."""
+    row = f"row {number}"
+    rest = field[len(row) + 1 :] if field.startswith(row + ".") else field
+    if rest == row:
+        rest = ""
+    column = names.get(rest.split(".")[0])
+    if column is not None:
+        return f"{row}.{column}"
+    return f"{row}.{rest}" if rest else row
+
+
+def _numbered_moves(
+    path: Path, mapping: Mapping, start: dt.datetime | None
+) -> list[tuple[int, Move]]:
     header, rows = _rows(path, mapping)
     for key, column in mapping.columns.items():
         if column not in header:
@@ -240,11 +271,12 @@ def import_moves(
                 "keep", f"column {column!r} is not in {path.name}'s header", mapping.source
             )
     index = {h: i for i, h in enumerate(header)}
+    names = _columns_of(mapping)
     scale = WEIGHT_UNITS[mapping.weight_unit]
     moves = []
-    for number, row in enumerate(rows, start=2):
+    for number, row in rows:
         raw: dict[str, Any] = {}
-        unmatched: set[str] = set()  # place codes no rule matched: read as place text
+        unmatched: set[str] = set()  # columns whose place code no rule matched
         try:
             for key, column in mapping.columns.items():
                 cell = row[index[column]]
@@ -252,10 +284,10 @@ def import_moves(
                     continue
                 where = f"row {number}.{column}"
                 if key in ("from", "to"):
-                    raw[key] = _place(cell, mapping)
-                    if raw[key] is cell and mapping.places:
-                        unmatched.add(key)
-                elif key in ("release", "due", "not_before"):
+                    raw[key], matched = _place(cell, mapping)
+                    if not matched and mapping.places:
+                        unmatched.add(column)
+                elif key in TIME_FIELDS:
                     raw[key] = _time(cell, mapping, start, where)
                 elif key in ("size_ft", "weight"):
                     try:
@@ -266,26 +298,16 @@ def import_moves(
                 else:
                     raw[key] = cell
             raw["metadata"] = {c: row[index[c]] for c in keep}
-            moves.append(parse_move(raw, f"row {number}"))
+            moves.append((number, parse_move(raw, f"row {number}")))
         except ModelError as err:
-            field = err.field
-            # the move's field names become the export's column names
-            for key, col in mapping.columns.items():
-                model_key = {"from": "origin", "to": "destination"}.get(key, key)
-                for name in {key, model_key}:
-                    if field in (f"row {number}.{name}", name) or field.startswith(
-                        f"row {number}.{name}."
-                    ):
-                        field = f"row {number}.{col}"
-            if not field.startswith("row "):
-                field = f"row {number}.{field}" if field else f"row {number}"
+            field = _in_export(err.field, number, names)
             problem = err.problem
-            if any(field == f"row {number}.{mapping.columns[k]}" for k in unmatched):
+            if field.split(".", 1)[-1] in unmatched:
                 problem += " (and no rule of the mapping's places matches it)"
             raise ModelError(field, problem, str(path)) from None
     if not moves:
         raise ModelError("", "has a header but no work orders", str(path))
-    return tuple(moves)
+    return moves
 
 
 def import_instance(
@@ -309,8 +331,6 @@ def import_instance(
     name
         The instance's name (default: the export's file name).
     """
-    from yardopt.io.instance_file import load_document, move_to_dict, parse_instance
-
     if not isinstance(mapping, Mapping):
         mapping = read_mapping(mapping)
     terminal = regular_file(terminal)
@@ -318,23 +338,20 @@ def import_instance(
     if not isinstance(data, MappingABC):
         raise ModelError("", "must be an instance file (terminal, cranes, ...)", str(terminal))
     data = {k: v for k, v in data.items() if k not in ("moves", "moves_csv")}
-    start = _start_of(data, terminal)
-    moves = import_moves(export, mapping, start)
+    try:
+        start = clock.start_of(data)
+    except ModelError as err:
+        raise err.in_file(str(terminal)) from None
+    numbered = _numbered_moves(regular_file(export), mapping, start)
     data["name"] = name or Path(export).stem
-    data["moves"] = [move_to_dict(m) for m in moves]
+    data["moves"] = [move_to_dict(m) for _, m in numbered]
     try:
         return parse_instance(data, base=terminal.parent)
     except ModelError as err:
-        # the export's row i + 2 is moves[i]; anything else is the terminal file's
-        found = re.match(r"moves\[(\d+)\](.*)", err.field)
+        # moves[i] is the export's i-th work order; anything else is the terminal file's
+        found = re.match(r"moves\[(\d+)\]\.?(.*)", err.field)
         if found is None:
             raise (err if err.source else err.in_file(str(terminal))) from None
-        raise ModelError(f"row {int(found[1]) + 2}{found[2]}", err.problem, str(export)) from None
-
-
-def _start_of(data: MappingABC[str, Any], terminal: Path) -> dt.datetime | None:
-    try:
-        tz = clock.zone(data["timezone"], "timezone") if data.get("timezone") else None
-        return clock.parse_start(data["start"], "start", tz) if data.get("start") else None
-    except ModelError as err:
-        raise err.in_file(str(terminal)) from None
+        number = numbered[int(found[1])][0]
+        field = _in_export(found[2], number, _columns_of(mapping))
+        raise ModelError(field, err.problem, str(export)) from None

@@ -44,6 +44,14 @@ def _layout(instance: Instance, ax: Any) -> None:
     ax.set_ylabel("y across (m)")
 
 
+def _fit_y(instance: Instance, ax: Any) -> None:
+    """Across the span: every track, lane, block and crane start in view."""
+    t = instance.terminal
+    ys = [tr.y for tr in t.tracks] + [ln.y for ln in t.lanes]
+    ys += [b.y + b.rows * b.row_pitch for b in t.blocks] + [c.start[1] for c in instance.cranes]
+    ax.set_ylim(min(ys) - 3, max(ys) + 3)
+
+
 @plain_text
 def plot_yard_map(instance: Instance, plan: Any = None, ax: Any = None, *, title: str = "") -> Any:
     """The terminal seen from above, with each crane's path through its moves in order.
@@ -82,10 +90,7 @@ def plot_yard_map(instance: Instance, plan: Any = None, ax: Any = None, *, title
                     label=f"{crane} start", linestyle="none")  # fmt: skip
         ax.legend(loc="upper right", fontsize="small")
     _layout(instance, ax)
-    ys = [tr.y for tr in instance.terminal.tracks] + [ln.y for ln in instance.terminal.lanes]
-    ys += [b.y + b.rows * b.row_pitch for b in instance.terminal.blocks]
-    ys += [c.start[1] for c in instance.cranes]
-    ax.set_ylim(min(ys) - 3, max(ys) + 3)
+    _fit_y(instance, ax)
     ax.set_title(title or f"{instance.name}: the crane's path", fontsize="medium")
     return ax.figure
 
@@ -151,9 +156,7 @@ def plot_crane_maps(
                     bbox={"boxstyle": "circle,pad=0.15", "facecolor": "white",
                           "edgecolor": colour, "linewidth": 0.6})  # fmt: skip
         _layout(instance, ax)
-        ys = [tr.y for tr in instance.terminal.tracks] + [ln.y for ln in instance.terminal.lanes]
-        ys += [b.y + b.rows * b.row_pitch for b in instance.terminal.blocks]
-        ax.set_ylim(min(ys) - 3, max(ys) + 3)
+        _fit_y(instance, ax)
         if len(shown):  # the stretch of rails these moves use, with a margin
             xs = shown[["from_x", "pick_x", "drop_x"]].to_numpy(float)
             margin = max(10.0, 0.05 * (xs.max() - xs.min()))
