@@ -24,11 +24,11 @@ import pandas as pd
 
 import yardopt
 from yardopt.errors import ModelError, SolverError, YardoptError
-from yardopt.evaluate import KPI_UNITS, is_count
 from yardopt.io import atomic_write
 from yardopt.io.atomic import regular_file
 from yardopt.motion.profiles import FAMILIES
 from yardopt.objectives import COMPONENTS, OBJECTIVE_HELP
+from yardopt.timing.evaluate import KPI_UNITS, is_count
 
 #: What ``yardopt generate`` draws.
 GENERATOR_KINDS = ("prncs", "mixed", "gcspet", "day")
@@ -382,7 +382,7 @@ def cmd_validate(args: argparse.Namespace) -> int:
 
 def _validate_gcspet(args: argparse.Namespace, instance: Any) -> int:
     from yardopt.io.gcspet import read_sched
-    from yardopt.validate import gcspet_problems
+    from yardopt.timing.validate import gcspet_problems
 
     print(
         f"{args.instance}: valid GCSPET instance: {instance.n_jobs} jobs, "
@@ -655,7 +655,7 @@ def cmd_import(args: argparse.Namespace) -> int:
 
 
 def cmd_replan(args: argparse.Namespace) -> int:
-    from yardopt import clock
+    from yardopt.model import clock
 
     _check_out(args.out, SCHEDULE_SUFFIXES)
     instance = yardopt.read_instance(args.instance)
@@ -716,7 +716,7 @@ def _throttled(every: float) -> Callable[[str], None]:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from yardopt.simulation import POLICIES, summary
+    from yardopt.day.simulation import POLICIES, summary
 
     instance = yardopt.read_instance(args.instance)
     policies = [p.strip() for p in args.policy.split(",") if p.strip()]
@@ -745,7 +745,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     runs.to_csv(buffer, index=False)
     atomic_write(Path(args.out), buffer.getvalue())
     if args.trains_out:
-        from yardopt.simulation import trains_table
+        from yardopt.day.simulation import trains_table
 
         buffer = io.StringIO()
         trains_table(kept).to_csv(buffer, index=False)

@@ -19,10 +19,10 @@ import numpy as np
 import pandas as pd
 
 import yardopt
-from yardopt.bounds import assignment_bound
 from yardopt.generate import mixed
 from yardopt.io.markdown import markdown_table
 from yardopt.io.tsplib import read_tsplib
+from yardopt.timing.bounds import assignment_bound
 
 SHARED = Path(__file__).resolve().parent.parent.parent / "shared" / "data" / "tsplib" / "atsp"
 MODELS = {

@@ -97,7 +97,7 @@ def kpi_table() -> pd.DataFrame:
             for motion in ("kinematic", *FAMILIES[1:]):
                 cranes = tuple(dataclasses.replace(c, motion=motion) for c in base.cranes)
                 inst = dataclasses.replace(base, cranes=cranes)
-                k = yardopt.evaluate(inst, [[n - 1 for n in r] for r in order]).kpis
+                k = yardopt.timing.evaluate(inst, [[n - 1 for n in r] for r in order]).kpis
                 rows.append(
                     {
                         "instance": base.name,

@@ -14,7 +14,7 @@ Two parts:
     scratch (``fleet``, no warm start) in ``--scratch-time`` seconds.
 ``simulate``
     Days of 800 and 2,000 moves drawn ``--runs`` times under ``--deviation`` and run
-    under each policy (``yardopt.simulation``): the realised late trains and lateness,
+    under each policy (``yardopt.day.simulation``): the realised late trains and lateness,
     truck waiting (mean, p95), empty travel and crane utilisation, mean and spread over
     the runs, and the re-plan latency (median, p95, max). Every realised day passes the
     validator.
@@ -37,12 +37,12 @@ import numpy as np
 import pandas as pd
 
 import yardopt
-from yardopt.events import Event, apply_events
+from yardopt.day.events import Event, apply_events
+from yardopt.day.replanning import Plan, replan, residual
+from yardopt.day.simulation import POLICIES, simulate_runs, summary
 from yardopt.generate import day
 from yardopt.io.atomic import atomic_write
 from yardopt.io.markdown import markdown_table
-from yardopt.replanning import Plan, replan, residual
-from yardopt.simulation import POLICIES, simulate_runs, summary
 
 #: moves -> (trains, wagons, gate trucks, cranes, hours), as benchmarks/day.py
 DAYS = {800: (8, 20, 250, 3, 24.0), 2000: (16, 25, 640, 4, 24.0)}

@@ -1,6 +1,6 @@
 """The built-in solvers, one module per family, behind :mod:`yardopt.solver`'s protocol.
 
-A solver sees only a :class:`yardopt.problem.Problem` (integer matrices, release and
+A solver sees only a :class:`yardopt.timing.problem.Problem` (integer matrices, release and
 due times, the objective) through a :class:`yardopt.solver.SolveContext`, and returns
 ``context.result(...)``; it never sees the terminal or the physics. Each states what it
 supports (``supports(problem)``), so callers skip it with a reason rather than fail.

@@ -40,9 +40,9 @@ from solvers.baselines import greedy_route
 from solvers.levels import read_only
 from yardopt.errors import UnsupportedProblem
 from yardopt.objectives import Cost
-from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
+from yardopt.timing.problem import Problem
 
 
 @dataclass(frozen=True)

@@ -13,9 +13,9 @@ from typing import ClassVar
 import numpy as np
 
 from yardopt.objectives import COMPONENTS
-from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
+from yardopt.timing.problem import Problem
 
 #: What both baselines handle (they do not optimise: any objective only scores them).
 _ANY = Capabilities(

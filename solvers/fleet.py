@@ -3,7 +3,7 @@ dispatch list.
 
 The ``fleet`` solver decides which crane takes which move, in what order, and which of
 two conflicting moves goes first, and times the plan interference-free
-(:mod:`yardopt.interference`).
+(:mod:`yardopt.timing.interference`).
 
 1. Zones. The rails are cut into one contiguous zone per crane with equal
    work (service plus cheapest travel), in rail order, so neighbours rarely
@@ -46,12 +46,12 @@ from solvers.fleet_kernels import (
 )
 from solvers.levels import N_COMPONENTS, read_only
 from yardopt.errors import UnsupportedProblem
-from yardopt.interference_kernels import crossing_ticks
 from yardopt.objectives import Cost
-from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
 from yardopt.stop import MaxIterations
+from yardopt.timing.interference_kernels import crossing_ticks
+from yardopt.timing.problem import Problem
 
 Routes = tuple[tuple[int, ...], ...]
 
@@ -71,7 +71,7 @@ def zones(problem: Problem) -> list[list[int]]:
         centre = (problem.pick_x[1:] + problem.drop_x[1:]) / 2
     else:
         centre = nodes.astype(float)
-    from yardopt.bounds import cheapest_in
+    from yardopt.timing.bounds import cheapest_in
 
     work = problem.service.min(axis=0)[1:] + cheapest_in(problem)[1:]
     order = nodes[np.argsort(centre, kind="stable")]

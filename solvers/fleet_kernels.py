@@ -3,7 +3,7 @@
 A plan is a list of every move (the order in which moves are dispatched) and the crane
 of each. Dispatching the list in order, each move starts as soon as its crane, its
 release, its predecessors and every move already dispatched on another crane allow:
-exactly :func:`yardopt.interference_kernels.dispatch_kernel` with a forced order, the
+exactly :func:`yardopt.timing.interference_kernels.dispatch_kernel` with a forced order, the
 timing the evaluator realises. Because the list also says which of two conflicting
 moves goes first, searching it decides the priorities at conflicts (which crane yields),
 not only each crane's sequence: a serial schedule-generation scheme, which can
@@ -39,7 +39,7 @@ from solvers.levels import (
     lex_leq,
     lex_less,
 )
-from yardopt.interference_kernels import clearance, ticks
+from yardopt.timing.interference_kernels import clearance, ticks
 
 # ------------------------------------------------------------------ the state of a plan
 # Problem data ("P"), in this order, as a tuple:

@@ -12,9 +12,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
+from yardopt.timing.problem import Problem
 
 #: Largest problem Held-Karp takes (2^n states).
 HELD_KARP_LIMIT = 16

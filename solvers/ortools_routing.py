@@ -24,9 +24,9 @@ import numpy as np
 from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
 from yardopt.errors import UnsupportedProblem
-from yardopt.problem import NO_DUE, Problem
 from yardopt.result import Result, Status
 from yardopt.solver import Capabilities, SolveContext, SolverBase
+from yardopt.timing.problem import NO_DUE, Problem
 
 #: OR-Tools' search status -> yardopt status. The status enum moved to
 #: ``routing_enums_pb2.RoutingSearchStatus`` in OR-Tools 9.12.

@@ -22,9 +22,9 @@ from typing import ClassVar
 
 import numpy as np
 
-from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
+from yardopt.timing.problem import Problem
 
 #: Additive objectives only: a peer sees one matrix.
 _PEER = Capabilities(components=frozenset({"tour", "empty_travel", "makespan"}))

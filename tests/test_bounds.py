@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 
 import yardopt
 from yardopt import Problem
-from yardopt.bounds import assignment_bound, assignment_duals
 from yardopt.io.tsplib import read_tsplib
+from yardopt.timing.bounds import assignment_bound, assignment_duals
 
 from .conftest import SHARED
 
@@ -59,7 +59,7 @@ def test_solve_reports_bound_and_gap(prncs_55):
 @pytest.mark.skipif(not ATSP.exists(), reason="../shared is not beside the repo")
 @pytest.mark.parametrize(("name", "at_least"), [("p43", 5611), ("ft53", 6905)])
 def test_subtour_lp_is_far_stronger_than_the_assignment(name, at_least):
-    from yardopt.bounds import subtour_lp
+    from yardopt.timing.bounds import subtour_lp
 
     inst = read_tsplib(ATSP / f"{name}.atsp")
     value, reduced, cuts = subtour_lp(inst.matrix, time_limit=20)
@@ -71,7 +71,7 @@ def test_subtour_lp_is_far_stronger_than_the_assignment(name, at_least):
 @settings(max_examples=15, deadline=None)
 @given(st.integers(3, 9), st.integers(0, 2**32 - 1))
 def test_subtour_lp_below_held_karp(n, seed):
-    from yardopt.bounds import subtour_lp
+    from yardopt.timing.bounds import subtour_lp
 
     matrix = np.random.default_rng(seed).integers(0, 100, (n, n))
     value, reduced, _ = subtour_lp(matrix)
@@ -110,7 +110,7 @@ def truck_problems(draw):
 @settings(max_examples=60, deadline=None)
 @given(truck_problems(), st.integers(0, 2**32 - 1))
 def test_the_queue_bound_is_below_every_plan(problem, seed):
-    from yardopt.bounds import queue_bound
+    from yardopt.timing.bounds import queue_bound
 
     rng = np.random.default_rng(seed)
     nodes = rng.permutation(np.arange(1, problem.n_nodes))

@@ -160,8 +160,8 @@ def day_plan(tmp_path_factory):
 
 def test_replan_writes_the_whole_day_valid_after_the_events(day_plan, capsys):
     import yardopt
-    from yardopt.events import apply_events
-    from yardopt.validate import schedule_problems
+    from yardopt.day.events import apply_events
+    from yardopt.timing.validate import schedule_problems
 
     folder, plan = day_plan
     schedule = pd.read_csv(plan)

@@ -10,9 +10,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import yardopt
-from yardopt import clock
 from yardopt.errors import ModelError
 from yardopt.io.instance_file import instance_to_dict, parse_instance
+from yardopt.model import clock
 
 DATA = Path(__file__).parent / "data"
 BERLIN = clock.zone("Europe/Berlin", "timezone")

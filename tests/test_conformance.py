@@ -50,8 +50,8 @@ def _kind(name: str):
 
 def _replanned(day: yardopt.Instance) -> yardopt.Instance:
     """The rest of a day at a re-plan: cranes busy or out of service, work orders."""
-    from yardopt.events import Event, apply_events
-    from yardopt.replanning import Plan, residual
+    from yardopt.day.events import Event, apply_events
+    from yardopt.day.replanning import Plan, residual
 
     plan = yardopt.solve(day, "nearest")
     now = float(plan.schedule.sort_values("pick")["pick"].iloc[2]) + 1.0

@@ -198,7 +198,7 @@ def test_two_crane_instances_need_a_safety_distance_and_rail_order():
 
 
 def test_double_cycles_are_counted_and_priced(ten_moves):
-    from yardopt.evaluate import double_cycles, single_cycle_routes, train_side
+    from yardopt.timing.evaluate import double_cycles, single_cycle_routes, train_side
 
     sides = [train_side(ten_moves, i) for i in range(ten_moves.n_moves)]
     unloads = [i for i, s in enumerate(sides) if s == -1]

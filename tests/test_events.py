@@ -8,8 +8,8 @@ import pytest
 
 import yardopt
 from tests.conftest import DATA
+from yardopt.day.events import Event, apply_events, events_frame, read_events
 from yardopt.errors import ModelError
-from yardopt.events import Event, apply_events, events_frame, read_events
 
 
 @pytest.fixture(scope="module")

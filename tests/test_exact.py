@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 import yardopt
 from yardopt import Problem, UnsupportedProblem, schedule_problems
 from yardopt.io.tsplib import read_tsplib
-from yardopt.problem import NO_DUE
+from yardopt.timing.problem import NO_DUE
 
 from .conftest import SHARED
 

@@ -13,7 +13,7 @@ from solvers.fleet import Fleet, respect_precedence, zones
 from yardopt.generate import gcspet, with_cranes
 from yardopt.io.gcspet import trajectories_of
 from yardopt.stop import MaxRuntime
-from yardopt.validate import gcspet_problems
+from yardopt.timing.validate import gcspet_problems
 
 from .conftest import SigintAt
 

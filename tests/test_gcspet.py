@@ -13,7 +13,7 @@ from tests.conftest import DATA
 from yardopt.errors import ModelError
 from yardopt.generate import GCSPET_LARGE, GCSPET_SMALL, gcspet
 from yardopt.io.gcspet import read_gcspet, read_sched, sched_text, write_dat, write_sched
-from yardopt.validate import gcspet_problems
+from yardopt.timing.validate import gcspet_problems
 
 GCSPET = DATA / "gcspet"
 

@@ -10,9 +10,9 @@ from hypothesis import strategies as st
 import yardopt
 from tests.conftest import DATA
 from yardopt.errors import ModelError
-from yardopt.interference import Rails, schedule
 from yardopt.io.gcspet import GcspetInstance, read_gcspet, read_sched, trajectories_of
-from yardopt.validate import gcspet_problems, trajectory_problems
+from yardopt.timing.interference import Rails, schedule
+from yardopt.timing.validate import gcspet_problems, trajectory_problems
 
 
 def _routes_of(inst, paths):

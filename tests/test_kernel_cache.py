@@ -11,7 +11,7 @@ from .conftest import ROOT
 SCRIPT = """
 import yardopt
 from yardopt import kernel_cache
-from yardopt.interference_kernels import dispatch_kernel, realise_kernel
+from yardopt.timing.interference_kernels import dispatch_kernel, realise_kernel
 before = kernel_cache.needs_compiling("timing")
 yardopt.api.prepare("nearest")
 misses = sum(dispatch_kernel.stats.cache_misses.values()) + sum(

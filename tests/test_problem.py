@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from yardopt import ModelError, Problem, build_problem, evaluate
-from yardopt.problem import NO_DUE, TIME_UNIT
+from yardopt.timing.problem import NO_DUE, TIME_UNIT
 
 
 def test_shapes_and_node_zero(ten_moves):

@@ -11,10 +11,10 @@ import pytest
 
 import yardopt
 from tests.conftest import DATA
+from yardopt.day.events import Event, apply_events
+from yardopt.day.replanning import Plan, read_plan, replan, residual
 from yardopt.errors import ModelError
-from yardopt.events import Event, apply_events
-from yardopt.replanning import Plan, read_plan, replan, residual
-from yardopt.validate import schedule_problems
+from yardopt.timing.validate import schedule_problems
 
 NOW = 3000.0
 

@@ -9,10 +9,10 @@ import pytest
 
 import yardopt
 from tests.conftest import DATA
+from yardopt.day.events import apply_events
+from yardopt.day.simulation import Deviations, draw, parse_deviations, simulate, summary
 from yardopt.errors import ModelError
-from yardopt.events import apply_events
-from yardopt.simulation import Deviations, draw, parse_deviations, simulate, summary
-from yardopt.validate import schedule_problems
+from yardopt.timing.validate import schedule_problems
 
 DEVIATIONS = "truck=N(0,600),train=N(0,900),noshow=0.05,breakdown=2@900,delay=0.1@120"
 
@@ -80,7 +80,7 @@ def test_a_realised_day_is_valid_and_repeatable(day, policy):
 
 
 def test_static_keeps_the_morning_order(day):
-    from yardopt.simulation import _morning
+    from yardopt.day.simulation import _morning
 
     dev = parse_deviations(DEVIATIONS)
     known = [e for e in draw(day, dev, 1).events if e.time <= 0]

@@ -9,7 +9,7 @@ import pytest
 from tests.conftest import DATA
 from yardopt import ScheduleError, check_schedule, evaluate, schedule_problems
 from yardopt.io.gcspet import read_sched
-from yardopt.validate import gcspet_problems, trajectory_problems
+from yardopt.timing.validate import gcspet_problems, trajectory_problems
 
 
 @pytest.fixture

@@ -14,6 +14,9 @@ from yardopt import kernel_cache
 kernel_cache.install()
 
 from yardopt.api import available_solvers, solve
+from yardopt.day.events import Event, apply_events, read_events
+from yardopt.day.replanning import Plan, read_plan, replan
+from yardopt.day.simulation import Deviations, parse_deviations, simulate, simulate_runs
 from yardopt.errors import (
     InvalidArgument,
     ModelError,
@@ -22,8 +25,6 @@ from yardopt.errors import (
     UnsupportedProblem,
     YardoptError,
 )
-from yardopt.evaluate import Schedule, evaluate, kpis
-from yardopt.events import Event, apply_events, read_events
 from yardopt.io import read_instance, write_instance
 from yardopt.io.tos import import_instance, read_mapping
 from yardopt.model import (
@@ -44,12 +45,11 @@ from yardopt.model import (
     Train,
 )
 from yardopt.objectives import OBJECTIVES, Cost, Objective, parse_objective
-from yardopt.problem import TIME_UNIT, Problem, build_problem
-from yardopt.replanning import Plan, read_plan, replan
 from yardopt.result import Result
-from yardopt.simulation import Deviations, parse_deviations, simulate, simulate_runs
 from yardopt.sources import attach_schedule, read_source
-from yardopt.validate import check_schedule, schedule_problems
+from yardopt.timing.evaluate import Schedule, evaluate, kpis
+from yardopt.timing.problem import TIME_UNIT, Problem, build_problem
+from yardopt.timing.validate import check_schedule, schedule_problems
 
 logging.getLogger("yardopt").addHandler(logging.NullHandler())
 

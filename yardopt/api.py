@@ -16,11 +16,11 @@ from yardopt import registry
 from yardopt.errors import InvalidArgument, UnsupportedProblem
 from yardopt.objectives import Cost, Objective, level_bounds
 from yardopt.objectives import objective as resolve_objective
-from yardopt.problem import Problem, Routes
 from yardopt.result import Result
 from yardopt.solver import Callback, SolveContext, Solver, check_supported
 from yardopt.sources import as_source
 from yardopt.stop import StoppingCriterion, make_stop
+from yardopt.timing.problem import Problem, Routes
 
 log = logging.getLogger("yardopt")
 
@@ -52,7 +52,7 @@ def prepare(solver: str) -> None:
     once, outside any time limit; the first time after installing a version this
     compiles and says so (logger ``yardopt``, level WARNING)."""
     from yardopt import kernel_cache
-    from yardopt.interference import prepare as prepare_timing
+    from yardopt.timing.interference import prepare as prepare_timing
 
     solver_cls = registry.get(solver)
     for family, run in (("timing", prepare_timing), (solver_cls.kernels, solver_cls.prepare)):
@@ -231,7 +231,7 @@ def _check_option(solver: str, key: str, value: Any, annotation: Any) -> None:
 
 
 def _bounds(problem: Problem, left: float | None) -> tuple[dict[str, float], dict[str, str]]:
-    from yardopt.bounds import DEFAULT_BOUND_SECONDS, component_bounds
+    from yardopt.timing.bounds import DEFAULT_BOUND_SECONDS, component_bounds
 
     # inside the clock: a bound never takes more than its share of the time limit
     budget = DEFAULT_BOUND_SECONDS if left is None else max(0.0, BOUND_SHARE * left)

@@ -2,7 +2,7 @@
 
 Every run is re-checked independently before it counts: a TSPLIB tour must be a
 permutation and is re-costed from the file's matrix; a yard schedule goes
-through :func:`yardopt.validate.schedule_problems`. A solver that does not
+through :func:`yardopt.timing.validate.schedule_problems`. A solver that does not
 support an instance gives a ``skipped`` row with the reason. Runs go to worker
 processes (``workers``, each with a stated share of the cores) or to a Dask
 cluster; the CSV is rewritten atomically after every run, so an interrupted
@@ -233,7 +233,7 @@ def _gap_level(cost: Any, bound: Any) -> str:
 def warm_up() -> None:
     """Load every solver and its compiled kernels once, so no timed run pays for it."""
     import yardopt
-    from yardopt.problem import Problem
+    from yardopt.timing.problem import Problem
 
     tiny = Problem.from_matrix(
         np.array([[0, 2, 9, 4], [1, 0, 6, 3], [5, 8, 0, 7], [6, 3, 2, 0]]), "warm-up"

@@ -62,4 +62,4 @@ class SolverError(Exception):
 
 
 class ScheduleError(YardoptError, ValueError):
-    """A schedule that breaks a constraint (raised by :func:`yardopt.validate`)."""
+    """A schedule that breaks a constraint (raised by :func:`yardopt.timing.validate`)."""

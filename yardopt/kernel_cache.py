@@ -74,7 +74,7 @@ def install() -> None:
 def _kernel_sources(family: str) -> list[Path]:
     here = Path(__file__).resolve().parent
     root = here.parent
-    files = [here / "interference_kernels.py"]
+    files = [here / "timing" / "interference_kernels.py"]
     if family in ("aco", "exact"):
         files.append(root / "solvers" / "aco_kernels.py")
     if family in ("fleet", "exact"):

@@ -60,7 +60,7 @@ COMPONENT_HELP: dict[str, str] = {
     "tour": "closed tour length (TSPLIB)",
     "reassigned": "work orders moved to another crane, priced in seconds (re-planning)",
 }
-#: The KPI (:func:`yardopt.evaluate.kpis`) that measures each component, in seconds.
+#: The KPI (:func:`yardopt.timing.evaluate.kpis`) that measures each component, in seconds.
 KPI_OF: dict[str, str] = {
     "lateness": "lateness",
     "truck_waiting": "truck_wait_total",

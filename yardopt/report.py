@@ -15,11 +15,10 @@ from typing import Any
 
 import pandas as pd
 
-from yardopt import clock
-from yardopt.evaluate import KPI_UNITS, is_count
 from yardopt.io.atomic import atomic_write
-from yardopt.model import Instance
+from yardopt.model import Instance, clock
 from yardopt.result import Result
+from yardopt.timing.evaluate import KPI_UNITS, is_count
 
 STYLE = """
 body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 24px; color: #222; }

@@ -173,7 +173,7 @@ class Result:
         for line in self.late_trains():
             lines.append(f"  {line}")
         if self.kpis:
-            from yardopt.evaluate import KPI_UNITS, is_count
+            from yardopt.timing.evaluate import KPI_UNITS, is_count
 
             for key, value in self.kpis.items():
                 unit_k = KPI_UNITS.get(key, "") if seconds else ""

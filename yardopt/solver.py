@@ -21,9 +21,9 @@ import numpy as np
 
 from yardopt.errors import ScheduleError, SolverError, UnsupportedProblem
 from yardopt.objectives import COMPONENTS, Cost
-from yardopt.problem import Problem, Routes
 from yardopt.result import Result, Status
 from yardopt.stop import StoppingCriterion
+from yardopt.timing.problem import Problem, Routes
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,7 @@
 """Instance sources: where a problem comes from, and how a result is checked against it.
 
 Every kind of input (a yard instance, a GCSPET file, a TSPLIB file, a bare
-:class:`~yardopt.problem.Problem`) is a :class:`Source`: it gives the problem solvers
+:class:`~yardopt.timing.problem.Problem`) is a :class:`Source`: it gives the problem solvers
 see and re-checks a result independently of the solver that made it (the evaluator
 and the validator for yard plans, GCSPET's own rules, the file's matrix for TSPLIB).
 :data:`READERS` maps file suffixes to readers, so the command line, the benchmark
@@ -20,8 +20,8 @@ import pandas as pd
 from yardopt.errors import ModelError, SolverError
 from yardopt.objectives import KPI_OF, Cost, Objective
 from yardopt.objectives import objective as resolve_objective
-from yardopt.problem import Problem
 from yardopt.result import Result
+from yardopt.timing.problem import Problem
 
 
 class Source(Protocol):
@@ -80,7 +80,7 @@ class YardSource:
         return len(self.instance.cranes)
 
     def problem(self, objective: Objective | None) -> Problem:
-        from yardopt.problem import build_problem
+        from yardopt.timing.problem import build_problem
 
         return build_problem(self.instance, objective=objective or self.default_objective)
 
@@ -100,7 +100,7 @@ def train_table(instance: Any, problem: Problem, schedule: pd.DataFrame) -> pd.D
     train late although it could finish in time is late for the plan's choices (crane
     capacity, conflicts), and one whose earliest finish is past its departure cannot
     leave on time in any plan."""
-    from yardopt.bounds import earliest_completion
+    from yardopt.timing.bounds import earliest_completion
 
     earliest = earliest_completion(problem) * problem.unit
     index = {m.id: i for i, m in enumerate(instance.moves)}
@@ -150,10 +150,10 @@ def attach_schedule(
     SolverError
         If the validator finds the plan breaks a rule (a bug, not a user error).
     """
-    from yardopt.evaluate import double_cycles, evaluate, single_cycle_routes, train_side
     from yardopt.motion import KinematicModel
     from yardopt.motion.families import plain_motion
-    from yardopt.validate import schedule_problems
+    from yardopt.timing.evaluate import double_cycles, evaluate, single_cycle_routes, train_side
+    from yardopt.timing.validate import schedule_problems
 
     chosen = resolve_objective(objective, default="terminal")
     routes = [[n - 1 for n in route] for route in result.routes]
@@ -255,7 +255,7 @@ def gcspet_timing(instance: Any, problem: Problem, result: Result) -> tuple[pd.D
 def attach_gcspet(instance: Any, problem: Problem, result: Result) -> Result:
     """Time a GCSPET result, check it with the independent validator, attach KPIs."""
     from yardopt.io.gcspet import trajectories_of
-    from yardopt.validate import gcspet_problems
+    from yardopt.timing.validate import gcspet_problems
 
     table, timing = gcspet_timing(instance, problem, result)
     paths = trajectories_of(instance, timing.trajectories)

@@ -14,9 +14,9 @@ from __future__ import annotations
 from typing import ClassVar
 
 from solvers.exact.common import DEFAULT_TIME_LIMIT, cores
-from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
+from yardopt.timing.problem import Problem
 
 #: The largest problems each model is built for (beyond, building it alone takes longer
 #: than a time limit a user would set, and more memory than a machine has).

@@ -19,11 +19,11 @@ import numpy as np
 from ortools.sat.python import cp_model
 
 from solvers.exact.common import solve_levels, waiting_and_lateness
-from yardopt.bounds import subtour_lp
 from yardopt.errors import UnsupportedProblem
-from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import SolveContext
+from yardopt.timing.bounds import subtour_lp
+from yardopt.timing.problem import Problem
 
 
 def hint_tour(context: SolveContext, seconds: float, budget: float) -> tuple[int, ...] | None:

@@ -27,7 +27,7 @@ def waiting_and_lateness(
 ) -> dict[str, Expr]:  # fmt: skip
     """Truck waiting and lateness over per-node start (pick) and end expressions, as far
     as the objective uses them."""
-    from yardopt.problem import NO_DUE
+    from yardopt.timing.problem import NO_DUE
 
     out: dict[str, Expr] = {}
     uses = problem.objective.uses

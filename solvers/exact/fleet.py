@@ -4,7 +4,7 @@ Per crane an optional circuit from its start over the moves it takes; start time
 chained along the chosen arcs; precedences; and for every pair of moves whose bodies
 would come too close on two cranes, a disjunction "one ends, and both cranes clear,
 before the other starts" with the travel-dependent clearance time of
-:mod:`yardopt.interference` (the formulation of Guo, Cheng, Wang & Boysen 2018, IJPR
+:mod:`yardopt.timing.interference` (the formulation of Guo, Cheng, Wang & Boysen 2018, IJPR
 56(16)). These are necessary conditions for non-crossing trajectories, so the model's
 optimum is a lower bound; its plan, dispatched in its start-time order and realised by
 the same dispatch the evaluator uses, is proven optimal when its realised cost meets
@@ -22,10 +22,10 @@ from ortools.sat.python import cp_model
 
 from solvers.exact.common import solve_levels, waiting_and_lateness
 from yardopt.errors import UnsupportedProblem
-from yardopt.interference_kernels import clearance, ticks
-from yardopt.problem import Problem
 from yardopt.result import Result
 from yardopt.solver import SolveContext
+from yardopt.timing.interference_kernels import clearance, ticks
+from yardopt.timing.problem import Problem
 
 
 def _hint(context: SolveContext, seconds: float, budget: float) -> Any:

@@ -60,7 +60,7 @@ def _numbers(table: pd.DataFrame) -> pd.DataFrame:
 
 def kpi_frame(result: Result) -> pd.DataFrame:
     """The KPIs as rows of kpi, value, unit (whole numbers for counts)."""
-    from yardopt.evaluate import KPI_UNITS, is_count
+    from yardopt.timing.evaluate import KPI_UNITS, is_count
 
     rows = [
         {

@@ -45,11 +45,11 @@ from pathlib import Path
 import numpy as np
 
 from yardopt.errors import ModelError
-from yardopt.interference import Rails
 from yardopt.io.atomic import atomic_write, regular_file
 from yardopt.objectives import Objective
 from yardopt.objectives import objective as resolve_objective
-from yardopt.problem import NO_DUE, Problem
+from yardopt.timing.interference import Rails
+from yardopt.timing.problem import NO_DUE, Problem
 
 #: Number of instance lines after the two counts (without / with the ids line).
 _LINES = ("crane start positions", "job positions", "job types", "processing times",

@@ -19,7 +19,6 @@ from typing import Any
 import pandas as pd
 import yaml
 
-from yardopt import clock
 from yardopt.errors import ModelError
 from yardopt.io.atomic import atomic_write, regular_file
 from yardopt.model import (
@@ -37,6 +36,7 @@ from yardopt.model import (
     Terminal,
     Track,
     Train,
+    clock,
     default_reach,
 )
 

@@ -23,7 +23,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from yardopt import clock
 from yardopt.errors import ModelError
 from yardopt.io.atomic import regular_file
 from yardopt.io.instance_file import (
@@ -34,7 +33,7 @@ from yardopt.io.instance_file import (
     parse_instance,
     parse_move,
 )
-from yardopt.model import Instance, Move
+from yardopt.model import Instance, Move, clock
 
 #: Fields a mapping's ``columns`` may name (a moves CSV's columns), and those it must.
 FIELDS = MOVE_COLUMNS

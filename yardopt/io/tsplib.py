@@ -17,7 +17,7 @@ import numpy as np
 
 from yardopt.errors import ModelError
 from yardopt.io.atomic import atomic_write, regular_file
-from yardopt.problem import Problem
+from yardopt.timing.problem import Problem
 
 EXPLICIT_FORMATS = ("FULL_MATRIX", "UPPER_ROW", "LOWER_ROW", "UPPER_DIAG_ROW", "LOWER_DIAG_ROW")
 COORD_TYPES = ("EUC_2D", "CEIL_2D", "GEO", "ATT")

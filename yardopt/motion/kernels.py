@@ -64,7 +64,7 @@ def _lowers(to, travel_height, hoist_speed, hoist_acc):
 def travel_matrix(frm, to, axes, tables, travel_height, hoist_speed, hoist_acc, same_spot, unit):
     """``(m, n)`` travel from each of ``frm`` to each of ``to``: lift, gantry and trolley
     together, lower (a straight hoist where both ends share a spot). In seconds when
-    ``unit`` is 0, else in whole ``unit``s, rounded up as :func:`yardopt.problem.to_units`
+    ``unit`` is 0, else in whole ``unit``s, rounded up as :func:`yardopt.timing.problem.to_units`
     rounds durations (an ``int32`` array: no float copy).
 
     ``axes`` is ``(4,)``: gantry speed and acceleration, trolley speed and acceleration,

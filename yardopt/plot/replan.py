@@ -15,7 +15,7 @@ _PANELS = (("truck_wait_mean", "mean truck wait (s)"), ("lateness", "train laten
 @plain_text
 def plot_runs(runs: pd.DataFrame) -> Any:
     """Per policy, the spread across drawn days of the trucks' mean wait and of the
-    trains' lateness (the table of :func:`yardopt.simulation.simulate_runs`)."""
+    trains' lateness (the table of :func:`yardopt.day.simulation.simulate_runs`)."""
     fig, axes = subplots(1, len(_PANELS), figsize=(10, 4))
     policies = list(dict.fromkeys(runs["policy"]))
     for ax, (key, label) in zip(axes, _PANELS, strict=True):

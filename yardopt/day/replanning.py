@@ -2,7 +2,7 @@
 
 :func:`replan` takes the day's instance, the plan being worked (a schedule, with the
 cranes' trajectories when several share the rails), the events known so far
-(:mod:`yardopt.events`) and the time ``now``, and returns the whole day: the moves
+(:mod:`yardopt.day.events`) and the time ``now``, and returns the whole day: the moves
 picked before ``now`` as they were done (crane and times kept; a move still under way
 finishes, later if it was reported delayed), the rest planned again by a solver from
 where every crane stands at ``now``, warm-started from the old plan.
@@ -30,12 +30,12 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from yardopt.day.events import DayState, Event, apply_events
 from yardopt.errors import ModelError, ScheduleError, SolverError
-from yardopt.evaluate import SCHEDULE_COLUMNS, kpis, planner_columns
-from yardopt.events import DayState, Event, apply_events
 from yardopt.io.atomic import regular_file
 from yardopt.model import Hold, Instance, Move
 from yardopt.result import Result
+from yardopt.timing.evaluate import SCHEDULE_COLUMNS, kpis, planner_columns
 
 #: Seconds per move of the day kept back from the solver for merging and validating the
 #: whole day (measured, 2-core x86_64: 0.06 s for a day of 804 moves on 3 cranes, 0.13 to
@@ -368,7 +368,7 @@ def _stands(now: float, x: float, out_until: float) -> Hold:
 def _on_grid(hold: Hold) -> Hold:
     """The hold with its ends rounded up to the solvers' time unit, as they see it (a
     crane is never free earlier than it is)."""
-    from yardopt.problem import TIME_UNIT, to_units
+    from yardopt.timing.problem import TIME_UNIT, to_units
 
     arrives, until = (float(to_units(t)) * TIME_UNIT for t in (hold.arrives, hold.until))
     return replace(hold, arrives=max(arrives, hold.since), until=max(until, arrives, hold.since))
@@ -413,7 +413,7 @@ def _gantry_at(
 
 def _crane_for(instance: Instance, i: int, positions: Mapping[str, float]) -> str:
     """The crane a new move goes to in the warm start: the nearest that may do it."""
-    from yardopt.problem import instance_rails
+    from yardopt.timing.problem import instance_rails
 
     pick, drop = instance.picks[i, 0], instance.drops[i, 0]
     rails = instance_rails(instance) if len(instance.cranes) > 1 else None
@@ -565,7 +565,7 @@ def replan(
         The plan being worked: a :class:`~yardopt.result.Result`, a schedule
         DataFrame (one crane), a ``(schedule, trajectories)`` pair or a :class:`Plan`.
     events
-        What has changed (:mod:`yardopt.events`); those dated after ``now`` are not
+        What has changed (:mod:`yardopt.day.events`); those dated after ``now`` are not
         known yet and are left out.
     now
         The time of the re-plan (s, the day's clock).
@@ -585,7 +585,7 @@ def replan(
         to come; lateness in the result is against the real times.
     checked
         Validate the whole day (and the new plan); off only for a caller that validates
-        what it builds from the result (:func:`yardopt.simulation.simulate` checks the
+        what it builds from the result (:func:`yardopt.day.simulation.simulate` checks the
         realised day).
 
     Returns
@@ -651,7 +651,7 @@ def check_day(day: DayState, timeline: pd.DataFrame, paths: pd.DataFrame | None)
     SolverError
         Naming the first broken rule (a bug, not a user error).
     """
-    from yardopt.validate import schedule_problems
+    from yardopt.timing.validate import schedule_problems
 
     problems = schedule_problems(day.instance, timeline, trajectories=paths, outages=day.outages)
     if problems:

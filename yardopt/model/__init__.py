@@ -854,7 +854,7 @@ class Instance:
     work_orders: tuple[tuple[str, str], ...] = ()
     reassign_cost: float = 0.0
     #: When the instance's time 0 is on the clock (``None``: times are seconds from 0
-    #: only); see :mod:`yardopt.clock`.
+    #: only); see :mod:`yardopt.model.clock`.
     start: dt.datetime | None = None
     #: ``(first, second)`` move indices: ``second`` drops where ``first`` picks, so
     #: ``first`` ends before ``second`` starts (derived when built).
@@ -1121,7 +1121,7 @@ class InstanceBuilder:
         start: dt.datetime | str | None = None,
         timezone: str | None = None,
     ) -> None:
-        from yardopt import clock
+        from yardopt.model import clock
 
         tz = clock.zone(timezone, "timezone") if timezone is not None else None
         self.start = clock.parse_start(start, "start", tz) if start is not None else None
@@ -1223,7 +1223,7 @@ class InstanceBuilder:
         return move
 
     def _seconds(self, value: object, field_name: str) -> float:
-        from yardopt import clock
+        from yardopt.model import clock
 
         return clock.seconds(value, field_name, self.start)
 

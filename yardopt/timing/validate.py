@@ -1,7 +1,7 @@
 """Independent schedule checker.
 
-It shares no code with any solver nor with :mod:`yardopt.evaluate`'s timing
-loop or :mod:`yardopt.interference`: it reads a schedule table (a DataFrame,
+It shares no code with any solver nor with :mod:`yardopt.timing.evaluate`'s timing
+loop or :mod:`yardopt.timing.interference`: it reads a schedule table (a DataFrame,
 or the CSV ``yardopt solve --out`` wrote) and re-derives from the instance
 alone that every move is done once by a crane that can reach it, at the places
 the instance names, in a feasible order, never before its release, and no

@@ -29,12 +29,12 @@ from typing import Any
 import numpy as np
 
 from yardopt.errors import ModelError, ScheduleError
-from yardopt.interference import Rails, Timing, schedule
 from yardopt.model import Crane, Hold, Instance, Move, Reach
 from yardopt.motion import empty_matrix, loaded_times, model_for
 from yardopt.motion.travel import TravelTimeModel
 from yardopt.objectives import TIMED, Cost, Objective
 from yardopt.objectives import objective as resolve_objective
+from yardopt.timing.interference import Rails, Timing, schedule
 
 #: Seconds per integer cost unit for yard instances (deciseconds).
 TIME_UNIT = 0.1
@@ -83,7 +83,7 @@ class Problem:
         release; later when the crane must also wait for a train).
     rails
         For cranes sharing the rails: start positions, safety distance, ranges.
-        With rails, plans are timed interference-free (:mod:`yardopt.interference`).
+        With rails, plans are timed interference-free (:mod:`yardopt.timing.interference`).
     pick_x, drop_x
         ``(N,)`` gantry position where each move starts and ends (with ``rails``).
     precedence
@@ -319,7 +319,7 @@ class Problem:
         self, route: Sequence[int] | np.ndarray, crane: int = 0
     ) -> tuple[np.ndarray, np.ndarray]:
         """Pick and end time (integer units) of each node on one crane's route, alone."""
-        from yardopt.interference_kernels import route_times
+        from yardopt.timing.interference_kernels import route_times
 
         nodes = np.asarray(route, np.int64)
         return route_times(
@@ -339,7 +339,7 @@ class Problem:
     ) -> Timing:
         """Interference-free timing of routes on the rails.
 
-        See :func:`yardopt.interference.schedule`.
+        See :func:`yardopt.timing.interference.schedule`.
         """
         if self.rails is None:
             raise ModelError("rails", "this problem has no rails to time cranes on")
@@ -427,7 +427,7 @@ class Problem:
     @cached_property
     def predecessors(self) -> tuple[np.ndarray, np.ndarray]:
         """Predecessors of every node in CSR form (``ptr``, ``idx``)."""
-        from yardopt.interference import precedence_csr
+        from yardopt.timing.interference import precedence_csr
 
         return precedence_csr(self.n_nodes, self.precedence)
 

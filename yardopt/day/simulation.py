@@ -9,7 +9,7 @@ not at all, trains early or late, cranes breaking down, moves taking longer) fro
     and waits where the plan waits; new facts only re-time it.
 ``replan``
     the same morning plan, planned again (``fleet``, warm-started) whenever the day
-    changes (:func:`yardopt.replanning.replan`).
+    changes (:func:`yardopt.day.replanning.replan`).
 ``fcfs`` / ``nearest``
     the dispatch rules terminals use today, applied again to what is left whenever the
     day changes.
@@ -37,8 +37,8 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from yardopt.day.events import Event, apply_events
 from yardopt.errors import ModelError
-from yardopt.events import Event, apply_events
 from yardopt.model import Instance
 
 #: The policies :func:`simulate` runs.
@@ -300,13 +300,13 @@ def simulate(
         once). Must be shorter than both notices.
     slack
         The re-plans' time in hand before each due time (``replan``; see
-        :func:`yardopt.replanning.replan`): 900 s kept every train on time on the
+        :func:`yardopt.day.replanning.replan`): 900 s kept every train on time on the
         simulated days of 800 moves where none kept them all (benchmarks/README.md).
     morning
         A morning plan to start from (a :class:`~yardopt.result.Result`), so several
         policies share one; by default made here.
     """
-    from yardopt.replanning import Plan, check_day, replan
+    from yardopt.day.replanning import Plan, check_day, replan
 
     if policy not in POLICIES:
         raise ModelError("policy", f"unknown policy {policy!r} (one of {', '.join(POLICIES)})")
@@ -401,7 +401,7 @@ def _next_delay(
 
 
 def _realised(instance: Instance, schedule: pd.DataFrame, dropped: int) -> dict[str, float]:
-    from yardopt.evaluate import kpis
+    from yardopt.timing.evaluate import kpis
 
     figures = kpis(schedule)
     cranes = len(instance.cranes)
@@ -420,8 +420,8 @@ def _realised(instance: Instance, schedule: pd.DataFrame, dropped: int) -> dict[
 def _train_lateness(instance: Instance, schedule: pd.DataFrame) -> pd.DataFrame:
     """Each train of the realised day: due, finished, how late and why (the evaluator's
     train table, judged against the day as it turned out)."""
-    from yardopt.problem import build_problem
     from yardopt.sources import train_table
+    from yardopt.timing.problem import build_problem
 
     return train_table(instance, build_problem(instance), schedule)
 

@@ -17,7 +17,7 @@ truck until the drop is finished. A move to or from a train's wagon is released 
 train's arrival and due at its departure (:meth:`yardopt.model.Instance.window`).
 
 Several cranes on one pair of rails are timed by
-:func:`yardopt.interference.schedule` on a 0.1 s grid (each duration from the
+:func:`yardopt.timing.interference.schedule` on a 0.1 s grid (each duration from the
 travel-time model rounded up), so they never cross nor come closer than the
 terminal's safety distance; ``interference_wait`` is the part of a crane's
 wait caused by the others, and the schedule carries every crane's gantry
@@ -32,11 +32,10 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from yardopt import clock
-from yardopt.interference import schedule as time_on_rails
-from yardopt.model import Crane, Instance
+from yardopt.model import Crane, Instance, clock
 from yardopt.motion import model_for
 from yardopt.motion.travel import TravelTimeModel
+from yardopt.timing.interference import schedule as time_on_rails
 
 #: Columns of a schedule DataFrame, in order (times in s, positions in m).
 SCHEDULE_COLUMNS = (
@@ -239,7 +238,7 @@ def _time_route(instance: Instance, legs: _Legs) -> pd.DataFrame:
 
 
 def _ready_seconds(crane: Crane) -> float:
-    from yardopt.problem import TIME_UNIT, to_units
+    from yardopt.timing.problem import TIME_UNIT, to_units
 
     return float(to_units(crane.ready)) * TIME_UNIT if crane.ready > 0 else 0.0
 
@@ -251,7 +250,7 @@ def _time_on_rails(
     order: Sequence[int | str] | None,
     realise: bool = True,
 ) -> tuple[list[pd.DataFrame], pd.DataFrame | None]:
-    from yardopt.problem import TIME_UNIT, instance_rails
+    from yardopt.timing.problem import TIME_UNIT, instance_rails
 
     unit = TIME_UNIT
 

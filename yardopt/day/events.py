@@ -2,7 +2,7 @@
 
 An event says, at ``time`` (when the planner learns it), that a fact of the day has
 changed. :func:`apply_events` turns a day's instance and the events known by ``now``
-into the day as it stands then (:class:`DayState`), which :func:`yardopt.replanning.replan`
+into the day as it stands then (:class:`DayState`), which :func:`yardopt.day.replanning.replan`
 plans the rest of. The kinds (``docs/replanning.md``):
 
 ``truck_arrival``
@@ -42,11 +42,10 @@ from typing import Any
 
 import pandas as pd
 
-from yardopt import clock
 from yardopt.errors import ModelError
 from yardopt.io.atomic import regular_file
 from yardopt.io.instance_file import MOVE_COLUMNS
-from yardopt.model import Instance, Move
+from yardopt.model import Instance, Move, clock
 
 #: Event kinds and the fields each needs (besides ``time`` and ``kind``).
 KINDS: dict[str, tuple[str, ...]] = {
@@ -127,7 +126,7 @@ def event_from_mapping(
     raw: Mapping[str, Any], source: str = "", start: dt.datetime | None = None
 ) -> Event:
     """An event from one row or object (keys :data:`FIELDS`); errors name ``source``.
-    Times may be clock times against the instance's ``start`` (:mod:`yardopt.clock`)."""
+    Times may be clock times against the instance's ``start`` (:mod:`yardopt.model.clock`)."""
     from yardopt.io.instance_file import parse_move
 
     unknown = [k for k in raw if k not in FIELDS]

@@ -45,7 +45,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from yardopt.errors import ModelError, ScheduleError
-from yardopt.interference_kernels import (
+from yardopt.timing.interference_kernels import (
     crossing_ticks,
     dispatch_kernel,
     realise_kernel,

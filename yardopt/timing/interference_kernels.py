@@ -1,6 +1,6 @@
 """Compiled kernels of the multi-crane timing (numba): dispatch and realisation.
 
-:mod:`yardopt.interference` drives them and documents the model; solvers that time
+:mod:`yardopt.timing.interference` drives them and documents the model; solvers that time
 plans inside their own compiled loops (``solvers.fleet_kernels``) call
 :func:`dispatch_kernel` directly, and the exact model prices conflicts with
 :func:`clearance` and :func:`ticks`.

@@ -1,0 +1,2 @@
+"""A terminal's day as it unfolds: events, re-planning from where it stands, and
+simulated days."""
