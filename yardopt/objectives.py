@@ -73,6 +73,22 @@ TIMED: frozenset[str] = frozenset({"lateness", "truck_waiting", "makespan"})
 
 Level = tuple[tuple[str, float], ...]
 
+#: A move's truck: none, one delivering the box (it waits until the pick), one
+#: collecting it (it waits until the drop).
+NO_TRUCK, DELIVERING, COLLECTING = 0, 1, 2
+
+
+def truck_waits(
+    role: np.ndarray, pick: np.ndarray, end: np.ndarray, arrival: np.ndarray
+) -> np.ndarray:
+    """Each move's truck waiting (``truck_waiting``): a delivering truck from its
+    arrival until the pick, a collecting truck until the drop is done (the move's end),
+    0 without a truck. Works on seconds and on a problem's integer units alike (the
+    compiled kernels hold the same rule)."""
+    return np.where(
+        role == DELIVERING, pick - arrival, np.where(role == COLLECTING, end - arrival, 0)
+    )
+
 
 class Cost(tuple[float, ...]):
     """The value of a plan under an objective: one number per level, compared
@@ -331,4 +347,5 @@ __all__ = [
     "lexicographic_gap",
     "objective",
     "parse_objective",
+    "truck_waits",
 ]

@@ -34,6 +34,7 @@ from yardopt.day.events import DayState, Event, apply_events
 from yardopt.errors import ModelError, ScheduleError, SolverError
 from yardopt.io.atomic import regular_file
 from yardopt.model import Hold, Instance, Move
+from yardopt.objectives import truck_waits
 from yardopt.result import Result
 from yardopt.timing.evaluate import SCHEDULE_COLUMNS, kpis, planner_columns
 
@@ -440,16 +441,13 @@ def _with_day_columns(instance: Instance, rows: pd.DataFrame) -> pd.DataFrame:
     moves = [instance.moves[i] for i in where]
     release = np.array([w[0] for w in windows])
     due = np.array([np.nan if w[1] is None else w[1] for w in windows])
-    arrival = np.array([m.release if m.release is not None else w[0]
-                        for m, w in zip(moves, windows, strict=True)])  # fmt: skip
-    role = np.array([1 if m.origin.kind == "lane" else 2 if m.destination.kind == "lane" else 0
-                     for m in moves])  # fmt: skip
+    arrival = np.array([instance.truck_arrival(i) for i in where])
+    role = np.array([m.truck_role for m in moves], np.int8)
     pick, end = out["pick"].to_numpy(float), out["end"].to_numpy(float)
     out["release"] = release
     out["due"] = due
     out["lateness"] = np.where(np.isnan(due), 0.0, np.maximum(end - np.nan_to_num(due), 0.0))
-    out["truck_wait"] = np.where(role == 1, pick - arrival,
-                                 np.where(role == 2, end - arrival, np.nan))  # fmt: skip
+    out["truck_wait"] = np.where(role > 0, truck_waits(role, pick, end, arrival), np.nan)
     return out
 
 

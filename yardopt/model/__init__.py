@@ -828,6 +828,15 @@ class Move:
         """E.g. ``truck->flatcar`` (direct transshipment) or ``yard->flatcar``."""
         return f"{self.origin.role}->{self.destination.role}"
 
+    @property
+    def truck_role(self) -> int:
+        """1 if a truck delivers the box (it waits until the pick), 2 if one collects it
+        (it waits until the drop), 0 if no truck is involved (the codes of
+        :data:`yardopt.objectives.DELIVERING` and ``COLLECTING``)."""
+        if self.origin.kind == "lane":
+            return 1
+        return 2 if self.destination.kind == "lane" else 0
+
 
 # --------------------------------------------------------------------------- instance
 
@@ -965,6 +974,13 @@ class Instance:
                 release = max(release, train.arrival)
                 due = train.departure if due is None else min(due, train.departure)
         return release, due
+
+    def truck_arrival(self, move_index: int) -> float:
+        """When the move's truck waiting begins: its truck's arrival (the move's own
+        release), else when the move may start at all (a train's box: the train's
+        arrival)."""
+        move = self.moves[move_index]
+        return move.release if move.release is not None else self.window(move_index)[0]
 
     def window_of_trains(self, move_index: int) -> float:
         """When the trains a move unloads or loads have arrived (0 without one)."""

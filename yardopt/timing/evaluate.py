@@ -35,6 +35,7 @@ import pandas as pd
 from yardopt.model import Crane, Instance, clock
 from yardopt.motion import model_for
 from yardopt.motion.travel import TravelTimeModel
+from yardopt.objectives import truck_waits
 from yardopt.timing.interference import schedule as time_on_rails
 
 #: Columns of a schedule DataFrame, in order (times in s, positions in m).
@@ -309,18 +310,13 @@ def _frame(
     windows = [instance.window(i) for i in legs.order]
     release = np.array([w[0] for w in windows])
     due = np.array([w[1] if w[1] is not None else np.inf for w in windows])
-    # a truck waits from its own arrival (the move's release), a train's box from 0
-    arrival = np.array([m.release if m.release is not None else w[0] for m, w in
-                        zip(moves, windows, strict=True)])  # fmt: skip
+    arrival = np.array([instance.truck_arrival(i) for i in legs.order])
     start = np.concatenate([[_ready_seconds(crane)], end[:-1]]) if n else np.zeros(0)
     empty, loaded = legs.empty, legs.loaded
     arrive = start + empty
     drop = pick + crane.lock_time + loaded
     origins, picks, drops = legs.origins, legs.picks, legs.drops
-    role = np.array(
-        [1 if m.origin.kind == "lane" else 2 if m.destination.kind == "lane" else 0 for m in moves]
-    )
-    truck_wait = np.where(role == 1, pick - arrival, np.where(role == 2, end - arrival, 0.0))
+    role = np.array([m.truck_role for m in moves], np.int8)
     return pd.DataFrame(
         {
             "crane": crane.id,
@@ -342,7 +338,7 @@ def _frame(
             "loaded_travel": loaded,
             "drop": drop,
             "end": end,
-            "truck_wait": np.where(role > 0, truck_wait, np.nan),
+            "truck_wait": np.where(role > 0, truck_waits(role, pick, end, arrival), np.nan),
             "lateness": np.maximum(end - due, 0.0),
             "interference_wait": interference,
             **legs.hoisting(crane),

@@ -29,10 +29,10 @@ from typing import Any
 import numpy as np
 
 from yardopt.errors import ModelError, ScheduleError
-from yardopt.model import Crane, Hold, Instance, Move, Reach
+from yardopt.model import Crane, Hold, Instance, Reach
 from yardopt.motion import empty_matrix, loaded_times, model_for
 from yardopt.motion.travel import TravelTimeModel
-from yardopt.objectives import TIMED, Cost, Objective
+from yardopt.objectives import TIMED, Cost, Objective, truck_waits
 from yardopt.objectives import objective as resolve_objective
 from yardopt.timing.interference import Rails, Timing, schedule
 
@@ -374,11 +374,9 @@ class Problem:
     def timed_components(self, start: np.ndarray, end: np.ndarray) -> dict[str, float]:
         """Lateness, truck waiting and makespan of per-node start/end times."""
         nodes = np.arange(1, self.n_nodes)
-        kind = self.truck_moves[nodes]
-        arrival = self.truck_arrival[nodes]
-        waiting = (start[nodes] - arrival)[kind == 1].sum() + (end[nodes] - arrival)[
-            kind == 2
-        ].sum()
+        waiting = truck_waits(
+            self.truck_moves[nodes], start[nodes], end[nodes], self.truck_arrival[nodes]
+        ).sum()
         late = np.maximum(end[nodes] - self.due[nodes], 0).sum()
         return {
             "lateness": float(late),
@@ -497,14 +495,6 @@ class Problem:
         )
 
 
-def truck_role(move: Move) -> int:
-    """1 if a truck delivers the box (waits until the pick), 2 if one collects it
-    (waits until the drop), 0 if no truck is involved."""
-    if move.origin.kind == "lane":
-        return 1
-    return 2 if move.destination.kind == "lane" else 0
-
-
 #: Slack against float noise when rounding up (``10.000000001 s`` is 100 units, not 101).
 ROUNDING_SLACK = 1e-9
 
@@ -576,16 +566,16 @@ def build_problem(
     release = np.zeros(n + 1, np.int64)
     due = np.full(n + 1, NO_DUE, np.int64)
     arrival = np.zeros(n + 1, np.int64)
-    for i, move in enumerate(instance.moves, start=1):
+    for i in range(1, n + 1):
         window = instance.window(i - 1)
         release[i] = to_units(window[0])
-        arrival[i] = to_units(move.release if move.release is not None else window[0])
+        arrival[i] = to_units(instance.truck_arrival(i - 1))
         if window[1] is not None:
             due[i] = to_units(window[1], up=False)
     eligible = np.ones((len(cranes), n + 1), bool)
     for k, crane in enumerate(cranes):
         eligible[k, 1:] = [instance.crane_can_serve(crane, i) for i in range(n)]
-    trucks = np.array([0] + [truck_role(m) for m in instance.moves], np.int8)
+    trucks = np.array([0] + [m.truck_role for m in instance.moves], np.int8)
     precedence = np.asarray(instance.precedences, np.int64).reshape(-1, 2) + 1
     rails, pick_x, drop_x = None, np.zeros(0), np.zeros(0)
     if len(cranes) > 1 or precedence.size:
