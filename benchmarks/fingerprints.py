@@ -147,7 +147,8 @@ def main() -> int:
     if args.against:
         before = pd.read_csv(args.against, keep_default_na=False, dtype=str)
         now = table.astype(str)
-        joined = before.merge(now, on=["instance", "solver"], how="outer", suffixes=("_before", ""))
+        # rows of one side only (a --quick run against a full one) are not compared
+        joined = before.merge(now, on=["instance", "solver"], suffixes=("_before", ""))
         differ = joined[
             (joined["plan_before"] != joined["plan"]) | (joined["cost_before"] != joined["cost"])
         ]
