@@ -35,3 +35,20 @@ def test_a_fresh_cache_compiles_once_and_the_next_run_does_not(tmp_path):
     assert any((tmp_path / "numba").iterdir())
     second = _run(str(tmp_path))
     assert second == ["False", "0", "False"]
+
+
+def test_a_kernel_is_recompiled_when_a_module_it_takes_from_changes(tmp_path, monkeypatch):
+    # numba freezes constants of other modules (the component order in solvers/levels.py)
+    # and links the kernels it calls: their changes must change every kernel's stamp
+    from yardopt import kernel_cache
+
+    shared = {p.relative_to(ROOT).as_posix() for p in kernel_cache._shared_kernel_sources()}
+    assert {"solvers/levels.py", "yardopt/objectives.py"} <= shared
+    assert {"yardopt/timing/interference_kernels.py", "solvers/fleet_kernels.py"} <= shared
+    kernel, callee = tmp_path / "a_kernels.py", tmp_path / "b_kernels.py"
+    kernel.write_text("x = 1\n")
+    callee.write_text("y = 1\n")
+    monkeypatch.setattr(kernel_cache, "_shared_kernel_sources", lambda: (callee,))
+    before = kernel_cache._source_hash(str(kernel))
+    callee.write_text("y = 2\n")
+    assert kernel_cache._source_hash(str(kernel)) != before

@@ -15,6 +15,7 @@ marker written once they are), so the first run can say what it is doing.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 from pathlib import Path
@@ -34,8 +35,24 @@ def cache_dir() -> Path:
 
 
 def _source_hash(path: str) -> str:
-    with open(path, "rb") as handle:
-        return hashlib.sha256(handle.read()).hexdigest()
+    """The kernel file's contents and those of every compiled module it may call into
+    or take constants from: numba freezes another module's globals and links other
+    kernels' code into a cached function, so a change in any of them must recompile it
+    (a stamp of the file alone kept stale constants and callees)."""
+    digest = hashlib.sha256()
+    for source in (Path(path), *_shared_kernel_sources()):
+        digest.update(source.read_bytes())
+    return digest.hexdigest()
+
+
+@functools.cache
+def _shared_kernel_sources() -> tuple[Path, ...]:
+    """Every compiled module of yardopt and its solvers, and the component order they
+    hold (read once per process)."""
+    root = Path(__file__).resolve().parent.parent
+    found = [*root.glob("yardopt/**/*kernels.py"), *root.glob("solvers/**/*kernels.py")]
+    found += [root / "solvers" / "levels.py", root / "yardopt" / "objectives.py"]
+    return tuple(sorted(p for p in found if p.is_file()))
 
 
 def install() -> None:
@@ -71,22 +88,9 @@ def install() -> None:
     caching._yardopt_locator = ContentLocator
 
 
-def _kernel_sources(family: str) -> list[Path]:
-    here = Path(__file__).resolve().parent
-    root = here.parent
-    files = [here / "timing" / "interference_kernels.py"]
-    if family in ("aco", "exact"):
-        files.append(root / "solvers" / "aco_kernels.py")
-    if family in ("fleet", "exact"):
-        files += [root / "solvers" / "fleet_kernels.py", root / "solvers" / "levels.py"]
-    if family == "aco":
-        files.append(root / "solvers" / "levels.py")
-    return [f for f in files if f.exists()]
-
-
 def _marker(family: str) -> Path:
     digest = hashlib.sha256()
-    for path in _kernel_sources(family):
+    for path in _shared_kernel_sources():  # what every family's kernels are stamped with
         digest.update(path.read_bytes())
     return cache_dir() / "compiled" / f"{family}-{digest.hexdigest()[:16]}"
 
