@@ -1,8 +1,8 @@
 """Compiled helpers shared by the solvers' kernels: plan components and objective levels.
 
-Components are held in the order of :data:`yardopt.objectives.COMPONENTS` (lateness,
-truck waiting, empty travel, makespan, tour, reassigned); an objective's levels are the rows of
-:meth:`yardopt.objectives.Objective.matrix` times that vector, compared
+Components are held in the order of :data:`yardopt.objectives.COMPONENTS` (the one
+table of components, :data:`yardopt.objectives.COMPONENT_TABLE`); an objective's levels
+are the rows of :meth:`yardopt.objectives.Objective.matrix` times that vector, compared
 lexicographically. Integer components and integer weights make the comparisons exact.
 """
 
@@ -13,8 +13,17 @@ from typing import Any
 import numpy as np
 from numba import njit
 
-LATENESS, WAITING, TRAVEL, MAKESPAN, TOUR, REASSIGNED = range(6)
-N_COMPONENTS = 6
+from yardopt.objectives import COMPONENTS
+
+# the kernels' indices of the components, from the one table (numba reads these module
+# constants when it compiles; the kernel cache's stamp covers yardopt/objectives.py)
+LATENESS = COMPONENTS.index("lateness")
+WAITING = COMPONENTS.index("truck_waiting")
+TRAVEL = COMPONENTS.index("empty_travel")
+MAKESPAN = COMPONENTS.index("makespan")
+TOUR = COMPONENTS.index("tour")
+REASSIGNED = COMPONENTS.index("reassigned")
+N_COMPONENTS = len(COMPONENTS)
 #: The value of a plan that breaks a precedence (no level reaches it).
 INFEASIBLE = 1e300
 

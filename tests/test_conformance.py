@@ -81,9 +81,7 @@ OPTIONS = {"exact": {"workers": 1, "hint_seconds": 0.2}}
 
 def _problem(kind: str) -> tuple[object, object, Problem]:
     thing, objective = _kind(kind)
-    source = as_source(thing)
-    chosen = None if objective is None else yardopt.parse_objective(objective)
-    return thing, objective, source.problem(chosen)
+    return thing, objective, as_source(thing).problem(objective)
 
 
 def _supported(solver: str, kind: str):

@@ -15,7 +15,6 @@ import numpy as np
 from yardopt import registry
 from yardopt.errors import InvalidArgument, UnsupportedProblem
 from yardopt.objectives import Cost, Objective, level_bounds
-from yardopt.objectives import objective as resolve_objective
 from yardopt.result import Result
 from yardopt.solver import Callback, SolveContext, Solver, check_supported
 from yardopt.sources import as_source
@@ -135,10 +134,7 @@ def solve(
         time.perf_counter() - compiling
     )  # fmt: skip
     criterion.start(started)
-    chosen = None if objective is None and source.kind == "problem" else resolve_objective(
-        objective, default=source.default_objective, waiting_weight=waiting_weight
-    )  # fmt: skip
-    problem = source.problem(chosen)
+    problem = source.problem(objective, waiting_weight)  # the objective resolved there
     if not name:
         name = choose_solver(problem)
         solver_cls = registry.get(name)

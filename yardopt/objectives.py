@@ -42,34 +42,59 @@ import numpy as np
 
 from yardopt.errors import ModelError
 
-#: Plan components in the order kernels hold them (index = position in this tuple).
-COMPONENTS: tuple[str, ...] = (
-    "lateness",
-    "truck_waiting",
-    "empty_travel",
-    "makespan",
-    "tour",
-    "reassigned",
+
+@dataclass(frozen=True)
+class Component:
+    """One thing a plan is judged by, declared once: everything that scores, bounds,
+    lists or shows components reads this table (:data:`COMPONENT_TABLE`).
+
+    Parameters
+    ----------
+    name
+        How objectives name it (``--objective lateness>truck_waiting``).
+    help
+        What it measures, for help texts and docs.
+    kpi
+        The KPI of the evaluator (:func:`yardopt.timing.evaluate.kpis`) that measures it
+        in seconds, ``None`` where no yard plan has it (a TSPLIB tour).
+    timed
+        Whether its value depends on when moves happen, not only on their order.
+    """
+
+    name: str
+    help: str
+    kpi: str | None
+    timed: bool
+
+
+#: The components, in the order compiled kernels hold them (index = position here;
+#: ``solvers/levels.py`` takes its indices from this order).
+COMPONENT_TABLE: tuple[Component, ...] = (
+    Component("lateness", "total time past due times (trains' departures)", "lateness", True),
+    Component(
+        "truck_waiting",
+        "total truck waiting at the lane (GCSPET: truck sojourn)",
+        "truck_wait_total",
+        True,
+    ),
+    Component("empty_travel", "total empty crane travel time", "empty_travel", False),
+    Component("makespan", "when the last move ends", "makespan", True),
+    Component("tour", "closed tour length (TSPLIB)", None, False),
+    Component(
+        "reassigned",
+        "work orders moved to another crane, priced in seconds (re-planning)",
+        "reassigned",
+        False,
+    ),
 )
+#: Component names in kernel order.
+COMPONENTS: tuple[str, ...] = tuple(c.name for c in COMPONENT_TABLE)
 #: What each component measures, for help texts and docs.
-COMPONENT_HELP: dict[str, str] = {
-    "lateness": "total time past due times (trains' departures)",
-    "truck_waiting": "total truck waiting at the lane (GCSPET: truck sojourn)",
-    "empty_travel": "total empty crane travel time",
-    "makespan": "when the last move ends",
-    "tour": "closed tour length (TSPLIB)",
-    "reassigned": "work orders moved to another crane, priced in seconds (re-planning)",
-}
+COMPONENT_HELP: dict[str, str] = {c.name: c.help for c in COMPONENT_TABLE}
 #: The KPI (:func:`yardopt.timing.evaluate.kpis`) that measures each component, in seconds.
-KPI_OF: dict[str, str] = {
-    "lateness": "lateness",
-    "truck_waiting": "truck_wait_total",
-    "empty_travel": "empty_travel",
-    "makespan": "makespan",
-    "reassigned": "reassigned",
-}
+KPI_OF: dict[str, str] = {c.name: c.kpi for c in COMPONENT_TABLE if c.kpi is not None}
 #: Components whose value depends on when moves happen (not only on their order).
-TIMED: frozenset[str] = frozenset({"lateness", "truck_waiting", "makespan"})
+TIMED: frozenset[str] = frozenset(c.name for c in COMPONENT_TABLE if c.timed)
 
 Level = tuple[tuple[str, float], ...]
 
@@ -339,7 +364,9 @@ def lexicographic_gap(cost: Sequence[float], bound: Sequence[float]) -> float | 
 
 __all__ = [
     "COMPONENTS",
+    "COMPONENT_TABLE",
     "OBJECTIVES",
+    "Component",
     "Cost",
     "Objective",
     "gap_text",

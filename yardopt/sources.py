@@ -19,9 +19,8 @@ import pandas as pd
 
 from yardopt.errors import ModelError, SolverError
 from yardopt.objectives import KPI_OF, Cost, Objective
-from yardopt.objectives import objective as resolve_objective
 from yardopt.result import Result
-from yardopt.timing.problem import Problem
+from yardopt.timing.problem import Problem, build_problem
 
 
 class Source(Protocol):
@@ -34,9 +33,6 @@ class Source(Protocol):
     def kind(self) -> str: ...
 
     @property
-    def default_objective(self) -> str: ...
-
-    @property
     def n_moves(self) -> int: ...
 
     @property
@@ -46,7 +42,10 @@ class Source(Protocol):
     def instance(self) -> Any:
         """What the source was made from (the instance, or the problem)."""
 
-    def problem(self, objective: Objective | None) -> Problem: ...
+    def problem(self, objective: str | Objective | None, waiting_weight: float = 1.0) -> Problem:
+        """The problem solvers see, judged by ``objective`` as the caller gave it (a
+        name, a text, an :class:`Objective`, or ``None`` for the source's default): the
+        objective is resolved once, here, where the problem is built."""
 
     def attach(self, problem: Problem, result: Result) -> Result: ...
 
@@ -61,7 +60,6 @@ class YardSource:
 
     instance: Any  # yardopt.model.Instance
     kind: str = "yard"
-    default_objective: str = "terminal"
     #: Validate each plan and add the comparisons (single cycling, no swing control);
     #: off only where a caller validates the whole of what it builds from the plans
     #: (the day simulation validates the realised day).
@@ -79,10 +77,8 @@ class YardSource:
     def n_cranes(self) -> int:
         return len(self.instance.cranes)
 
-    def problem(self, objective: Objective | None) -> Problem:
-        from yardopt.timing.problem import build_problem
-
-        return build_problem(self.instance, objective=objective or self.default_objective)
+    def problem(self, objective: str | Objective | None, waiting_weight: float = 1.0) -> Problem:
+        return build_problem(self.instance, objective=objective, waiting_weight=waiting_weight)
 
     def attach(self, problem: Problem, result: Result) -> Result:
         attached = attach_schedule(
@@ -139,11 +135,12 @@ def attach_schedule(
     instance: Any,
     result: Result,
     *,
-    objective: Objective | str | None = None,
+    objective: Objective,
     checked: bool = True,
 ) -> Result:
     """Re-cost a result with the evaluator, check it with the validator, attach both
     (``checked=False``: the evaluator only, for callers that validate what they build).
+    ``objective`` is the problem's (``problem.objective``): the one the plan was made for.
 
     Raises
     ------
@@ -155,7 +152,6 @@ def attach_schedule(
     from yardopt.timing.evaluate import double_cycles, evaluate, single_cycle_routes, train_side
     from yardopt.timing.validate import schedule_problems
 
-    chosen = resolve_objective(objective, default="terminal")
     routes = [[n - 1 for n in route] for route in result.routes]
     order = None if result.order is None else [n - 1 for n in result.order]
     schedule = evaluate(instance, routes, order=order)
@@ -183,14 +179,14 @@ def attach_schedule(
             trajectories=False,
         )
         figures["swing_overhead"] = figures["makespan"] - plain.kpis["makespan"]
-    components = {c: float(figures[KPI_OF[c]]) for c in chosen.uses}
+    components = {c: float(figures[KPI_OF[c]]) for c in objective.uses}
     return replace(
         result,
         schedule=schedule.timeline,
         trajectories=schedule.trajectories,
         kpis=figures,
-        objective=chosen.evaluate(components),
-        objective_name=chosen.name,
+        objective=objective.evaluate(components),
+        objective_name=objective.name,
         components=components,
     )
 
@@ -205,7 +201,6 @@ class GcspetSource:
 
     instance: Any  # yardopt.io.gcspet.GcspetInstance
     kind: str = "gcspet"
-    default_objective: str = "makespan_waiting"
 
     @property
     def name(self) -> str:
@@ -219,8 +214,8 @@ class GcspetSource:
     def n_cranes(self) -> int:
         return int(self.instance.n_cranes)
 
-    def problem(self, objective: Objective | None) -> Problem:
-        return self.instance.problem(objective or self.default_objective)
+    def problem(self, objective: str | Objective | None, waiting_weight: float = 1.0) -> Problem:
+        return self.instance.problem(objective, waiting_weight)
 
     def attach(self, problem: Problem, result: Result) -> Result:
         return attach_gcspet(self.instance, problem, result)
@@ -306,7 +301,6 @@ class TsplibSource:
 
     instance: Any  # yardopt.io.tsplib.TsplibInstance
     kind: str = "tsplib"
-    default_objective: str = "tour"
     n_cranes: int = 1
 
     @property
@@ -317,10 +311,8 @@ class TsplibSource:
     def n_moves(self) -> int:
         return int(self.instance.dimension)
 
-    def problem(self, objective: Objective | None) -> Problem:
-        if objective is not None and objective.uses != {"tour"}:
-            raise ModelError("objective", f"a TSPLIB file has one objective, tour, not {objective}")
-        return self.instance.problem()
+    def problem(self, objective: str | Objective | None, waiting_weight: float = 1.0) -> Problem:
+        return self.instance.problem(objective)
 
     def attach(self, problem: Problem, result: Result) -> Result:
         from yardopt.io.tsplib import tour_cost
@@ -355,10 +347,6 @@ class ProblemSource:
         return self.given
 
     @property
-    def default_objective(self) -> str:
-        return self.given.objective.name
-
-    @property
     def n_moves(self) -> int:
         return self.given.n_moves
 
@@ -366,8 +354,10 @@ class ProblemSource:
     def n_cranes(self) -> int:
         return self.given.n_cranes
 
-    def problem(self, objective: Objective | None) -> Problem:
-        return self.given if objective is None else self.given.with_objective(objective)
+    def problem(self, objective: str | Objective | None, waiting_weight: float = 1.0) -> Problem:
+        if objective is None:
+            return self.given
+        return self.given.with_objective(objective, waiting_weight)
 
     def attach(self, problem: Problem, result: Result) -> Result:
         components = problem.components(result.routes, result.order)
@@ -438,7 +428,7 @@ def as_source(thing: Any) -> Source:
         if isinstance(thing, kind):
             source: Source = adapter(thing)
             return source
-    if all(hasattr(thing, a) for a in ("problem", "attach", "default_objective")):
+    if all(hasattr(thing, a) for a in ("problem", "attach", "kind")):
         found: Source = thing
         return found
     raise ModelError(

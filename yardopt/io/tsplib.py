@@ -17,6 +17,8 @@ import numpy as np
 
 from yardopt.errors import ModelError
 from yardopt.io.atomic import atomic_write, regular_file
+from yardopt.objectives import Objective
+from yardopt.objectives import objective as resolve_objective
 from yardopt.timing.problem import Problem
 
 EXPLICIT_FORMATS = ("FULL_MATRIX", "UPPER_ROW", "LOWER_ROW", "UPPER_DIAG_ROW", "LOWER_DIAG_ROW")
@@ -41,9 +43,13 @@ class TsplibInstance:
     comment: str = ""
     optimum: float | None = None
 
-    def problem(self) -> Problem:
-        """The closed-tour :class:`Problem` solvers take."""
-        return Problem.from_matrix(self.matrix, self.name, closed=True, optimum=self.optimum)
+    def problem(self, objective: str | Objective | None = None) -> Problem:
+        """The closed-tour :class:`Problem` solvers take; a TSPLIB file has one
+        objective, ``tour`` (the default)."""
+        problem = Problem.from_matrix(self.matrix, self.name, closed=True, optimum=self.optimum)
+        if objective is not None and resolve_objective(objective).uses != {"tour"}:
+            raise ModelError("objective", f"a TSPLIB file has one objective, tour, not {objective}")
+        return problem
 
 
 #: The most cities read: the matrix is dense (10,000 cities: 0.8 GB as int64).

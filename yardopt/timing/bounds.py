@@ -11,13 +11,16 @@ better than a known one can use.
 
 from __future__ import annotations
 
+import heapq
 import time
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment, linprog
 
-from yardopt.objectives import Cost, level_bounds
+from yardopt.objectives import Cost, level_bounds, truck_waits
 from yardopt.timing.problem import Problem
 
 #: Cost that forbids an arc (the diagonal) in the assignment.
@@ -130,75 +133,112 @@ def reduction_bound(problem: Problem, crane: int = 0, *, travel_only: bool = Fal
     )
 
 
+@dataclass
+class _Bounding:
+    """What the component bounds of one problem share: whether the assignment
+    relaxations fit the time budget, and the earliest completion of every node
+    (computed once, for whichever timed components ask for it)."""
+
+    problem: Problem
+    affordable: bool
+    _done: np.ndarray | None = None
+
+    @property
+    def single(self) -> bool:
+        """One crane and no move waiting for another: one crane's tour bounds it all."""
+        return self.problem.n_cranes == 1 and not self.problem.precedence.size
+
+    @property
+    def done(self) -> np.ndarray:
+        if self._done is None:
+            self._done = earliest_completion(self.problem)
+        return self._done
+
+    @property
+    def nodes(self) -> np.ndarray:
+        return np.arange(1, self.problem.n_nodes)
+
+
+def _tour_bound(b: _Bounding) -> tuple[float, str]:
+    if b.affordable:
+        return assignment_bound(b.problem), "assignment"
+    return reduction_bound(b.problem), "assignment dual by reduction"
+
+
+def _empty_travel_bound(b: _Bounding) -> tuple[float, str]:
+    problem = b.problem
+    if problem.n_cranes == 1:
+        if b.affordable:
+            return assignment_bound(problem, travel_only=True), "assignment"
+        return reduction_bound(problem, travel_only=True), "assignment dual by reduction"
+    if b.affordable:
+        return several_cranes_travel_bound(problem), "assignment (several starts)"
+    return cheapest_arcs_bound(problem), "cheapest arcs"
+
+
+def _makespan_bound(b: _Bounding) -> tuple[float, str]:
+    problem = b.problem
+    if b.single and b.affordable:
+        return assignment_bound(problem), "assignment, releases"
+    if b.single:
+        release = float((problem.release[1:] + problem.service[0, 1:]).max())
+        return max(release, reduction_bound(problem)), "assignment dual by reduction, releases"
+    return _shared_work_bound(problem, b.done), "earliest completion, shared work"
+
+
+def _truck_waiting_bound(b: _Bounding) -> tuple[float, str]:
+    problem, nodes = b.problem, b.nodes
+    starts = b.done[nodes] - _fastest_service(problem)[nodes]
+    waits = truck_waits(
+        problem.truck_moves[nodes], starts, b.done[nodes], problem.truck_arrival[nodes]
+    )
+    free_flow = float(np.maximum(waits, 0).sum())
+    queue = queue_bound(problem)
+    if queue > free_flow:
+        return queue, "trucks queueing for the cranes (SRPT)"
+    return free_flow, "earliest completion"
+
+
+def _lateness_bound(b: _Bounding) -> tuple[float, str]:
+    late = np.maximum(b.done[b.nodes] - b.problem.due[b.nodes], 0)
+    return float(late.sum()), "earliest completion"
+
+
+#: The lower bound of each component (:data:`yardopt.objectives.COMPONENT_TABLE`): a
+#: new component adds its bound here (``tests/test_bounds.py`` asks every component for
+#: one, or a reason in :data:`UNBOUNDED`).
+COMPONENT_BOUNDS: dict[str, Callable[[_Bounding], tuple[float, str]]] = {
+    "tour": _tour_bound,
+    "empty_travel": _empty_travel_bound,
+    "makespan": _makespan_bound,
+    "truck_waiting": _truck_waiting_bound,
+    "lateness": _lateness_bound,
+}
+#: Components bounded by 0 only, and why.
+UNBOUNDED: dict[str, str] = {
+    "reassigned": "a re-plan may keep every work order on its crane",
+}
+
+
 def component_bounds(
     problem: Problem, *, time_budget: float | None = None
 ) -> tuple[dict[str, float], dict[str, str]]:
     """A lower bound on every component the objective uses (integer units), and the
-    name of the method that gave each.
+    name of the method that gave each (:data:`COMPONENT_BOUNDS`).
 
     The assignment relaxations are solved only where their forecast
     (:func:`assignment_seconds`) fits ``time_budget`` (:data:`DEFAULT_BOUND_SECONDS`
     when ``None``); otherwise a reduction of the same matrix stands in (its dual in one
     pass), and the methods say which.
     """
-    uses = problem.objective.uses
     n = problem.n_moves
     budget = DEFAULT_BOUND_SECONDS if time_budget is None else time_budget
-    affordable = n <= 300 or assignment_seconds(n) <= budget
+    shared = _Bounding(problem, affordable=n <= 300 or assignment_seconds(n) <= budget)
     values: dict[str, float] = {}
     methods: dict[str, str] = {}
-    single = problem.n_cranes == 1 and not problem.precedence.size
-    if "tour" in uses:
-        if affordable:
-            values["tour"], methods["tour"] = assignment_bound(problem), "assignment"
-        else:
-            values["tour"] = reduction_bound(problem)
-            methods["tour"] = "assignment dual by reduction"
-    if "empty_travel" in uses:
-        if affordable and problem.n_cranes == 1:
-            values["empty_travel"] = assignment_bound(problem, travel_only=True)
-            methods["empty_travel"] = "assignment"
-        elif problem.n_cranes == 1:
-            values["empty_travel"] = reduction_bound(problem, travel_only=True)
-            methods["empty_travel"] = "assignment dual by reduction"
-        elif affordable:
-            values["empty_travel"] = several_cranes_travel_bound(problem)
-            methods["empty_travel"] = "assignment (several starts)"
-        else:
-            values["empty_travel"] = cheapest_arcs_bound(problem)
-            methods["empty_travel"] = "cheapest arcs"
-    if uses & {"makespan", "truck_waiting", "lateness"}:
-        done = earliest_completion(problem)
-        nodes = np.arange(1, problem.n_nodes)
-        if "makespan" in uses:
-            if single and affordable:
-                values["makespan"] = assignment_bound(problem)
-                methods["makespan"] = "assignment, releases"
-            elif single:
-                release = float((problem.release[1:] + problem.service[0, 1:]).max())
-                values["makespan"] = max(release, reduction_bound(problem))
-                methods["makespan"] = "assignment dual by reduction, releases"
-            else:
-                values["makespan"] = _shared_work_bound(problem, done)
-                methods["makespan"] = "earliest completion, shared work"
-        if "truck_waiting" in uses:
-            service = _fastest_service(problem)
-            kind = problem.truck_moves[nodes]
-            arrival = problem.truck_arrival[nodes]
-            starts = done[nodes] - service[nodes]
-            free_flow = float(
-                np.maximum(starts - arrival, 0)[kind == 1].sum()
-                + np.maximum(done[nodes] - arrival, 0)[kind == 2].sum()
-            )
-            queue = queue_bound(problem)
-            values["truck_waiting"] = max(free_flow, queue)
-            methods["truck_waiting"] = (
-                "trucks queueing for the cranes (SRPT)" if queue > free_flow
-                else "earliest completion"
-            )  # fmt: skip
-        if "lateness" in uses:
-            values["lateness"] = float(np.maximum(done[nodes] - problem.due[nodes], 0).sum())
-            methods["lateness"] = "earliest completion"
+    for component, bound in COMPONENT_BOUNDS.items():
+        if component in problem.objective.uses:
+            values[component], methods[component] = bound(shared)
     return values, methods
 
 
@@ -210,8 +250,6 @@ def queue_bound(problem: Problem) -> float:
     before the truck (the crane waits at the lane), so the move is released its way in
     before the truck. Dropping the other moves and the cranes' places along the rails
     only relaxes the plan, so the waiting this implies bounds every plan's."""
-    import heapq
-
     nodes = np.flatnonzero(problem.truck_moves[1:] > 0) + 1
     if nodes.size == 0:
         return 0.0

@@ -418,9 +418,10 @@ class Problem:
         """The cost of complete routes, one value per objective level (integer units)."""
         return self.objective.evaluate(self.components(routes, order))
 
-    def with_objective(self, objective: Objective | str) -> Problem:
+    def with_objective(self, objective: Objective | str, waiting_weight: float = 1.0) -> Problem:
         """The same problem judged by another objective."""
-        return dataclasses.replace(self, objective=resolve_objective(objective))
+        chosen = resolve_objective(objective, waiting_weight=waiting_weight)
+        return dataclasses.replace(self, objective=chosen)
 
     @cached_property
     def predecessors(self) -> tuple[np.ndarray, np.ndarray]:
