@@ -70,9 +70,9 @@ def test_unsupported_and_failing_runs_are_rows():
 
 
 def test_invalid_result_is_flagged(monkeypatch):
-    import yardopt.io.tsplib as tsplib
+    import yardopt.sources as sources
 
-    monkeypatch.setattr(tsplib, "tour_cost", lambda matrix, tour: -1)  # a lying re-cost
+    monkeypatch.setattr(sources, "tour_cost", lambda matrix, tour: -1)  # a lying re-cost
     runs = run_sweep([RunSpec(TINY, "nearest", 0, 1.0)])
     assert not runs.iloc[0].valid and pd.isna(runs.iloc[0].gap)
 

@@ -25,6 +25,14 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from yardopt import api
+from yardopt.errors import ModelError, UnsupportedProblem, YardoptError
+from yardopt.io.atomic import atomic_write
+from yardopt.io.markdown import markdown_table
+from yardopt.registry import get
+from yardopt.sources import READERS, read_source
+from yardopt.timing.problem import Problem
+
 ROW_COLUMNS = (
     "instance",
     "path",
@@ -65,8 +73,6 @@ ROW_COLUMNS = (
 
 
 def _suffixes() -> tuple[str, ...]:
-    from yardopt.sources import READERS
-
     return tuple(READERS)
 
 
@@ -124,10 +130,6 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     a GCSPET plan against GCSPET's rules. A run cut short by Ctrl-C raises
     ``KeyboardInterrupt`` instead of giving a row.
     """
-    import yardopt
-    from yardopt.registry import get
-    from yardopt.sources import read_source
-
     os.environ.setdefault("NUMBA_NUM_THREADS", str(spec.cores))
     row: dict[str, Any] = {
         "instance": Path(spec.path).stem,
@@ -141,7 +143,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     try:
         source = read_source(spec.path)
         solver = get(spec.solver)
-    except yardopt.YardoptError as err:
+    except YardoptError as err:
         row.update(valid=False, status="error", message=str(err))
         return row
     row["n"] = source.n_moves
@@ -151,7 +153,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     row["optimum"] = optimum
     try:
         reason = solver.supports(source.problem(None))
-    except yardopt.YardoptError as err:
+    except YardoptError as err:
         row.update(valid=False, status="error", message=str(err))
         return row
     if reason:
@@ -162,7 +164,7 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
         options.setdefault(THREADED[spec.solver], spec.cores)
     started = time.perf_counter()
     try:
-        result = yardopt.solve(
+        result = api.solve(
             source,
             spec.solver,
             time_limit=spec.time_limit,
@@ -232,25 +234,20 @@ def _gap_level(cost: Any, bound: Any) -> str:
 
 def warm_up() -> None:
     """Load every solver and its compiled kernels once, so no timed run pays for it."""
-    import yardopt
-    from yardopt.timing.problem import Problem
-
     tiny = Problem.from_matrix(
         np.array([[0, 2, 9, 4], [1, 0, 6, 3], [5, 8, 0, 7], [6, 3, 2, 0]]), "warm-up"
     )
-    for name, solver in yardopt.available_solvers().items():
+    for name, solver in api.available_solvers().items():
         prepare = getattr(solver, "prepare", None)
         if prepare is not None:
             prepare()
         try:
-            yardopt.solve(tiny, name, time_limit=0.05, max_iterations=2)
+            api.solve(tiny, name, time_limit=0.05, max_iterations=2)
         except Exception:  # a solver that cannot take the toy problem warms up on its run
             pass
 
 
 def _write(frame: pd.DataFrame, out: Path) -> None:
-    from yardopt.io.atomic import atomic_write
-
     buffer = io.StringIO()
     frame.to_csv(buffer, index=False)
     atomic_write(out, buffer.getvalue())
@@ -261,7 +258,6 @@ def _done(out: Path | None) -> pd.DataFrame:
     cut in half by a crash lacks its last column and is run again)."""
     if out is None or not out.exists():
         return pd.DataFrame(columns=list(ROW_COLUMNS))
-    from yardopt.errors import ModelError
 
     try:
         frame = pd.read_csv(out)
@@ -336,8 +332,6 @@ def _on_dask(
         from distributed import Client
         from distributed import as_completed as dask_completed
     except ImportError:
-        from yardopt.errors import UnsupportedProblem
-
         raise UnsupportedProblem("--cluster needs Dask: pip install 'yardopt[cluster]'") from None
     client: Any = cluster if hasattr(cluster, "submit") else Client(cluster)
     try:
@@ -399,8 +393,6 @@ SUMMARY_COLUMNS = (
 
 def summary_markdown(runs: pd.DataFrame) -> str:
     """The per-instance, per-solver summary as a Markdown table, with skip reasons."""
-    from yardopt.io.markdown import markdown_table
-
     text = markdown_table(summarise(runs)[list(SUMMARY_COLUMNS)])
     skipped = runs[runs["status"] == "skipped"].drop_duplicates(["instance", "solver"])
     notes = [f"- {r.solver} skipped {r.instance}: {r.message}" for r in skipped.itertuples()]
@@ -420,9 +412,7 @@ def specs_for(
     cores: int = 1,
 ) -> list[RunSpec]:
     """Every (instance, solver, seed); solvers that ignore the seed run ``deterministic_runs``."""
-    import yardopt
-
-    installed = yardopt.available_solvers()
+    installed = api.available_solvers()
     specs = []
     for path in paths:
         for solver in solvers:

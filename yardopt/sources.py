@@ -18,9 +18,17 @@ from typing import Any, Protocol
 import pandas as pd
 
 from yardopt.errors import ModelError, SolverError
+from yardopt.io.gcspet import GcspetInstance, read_gcspet, trajectories_of
+from yardopt.io.instance_file import read_instance
+from yardopt.io.tsplib import TsplibInstance, read_tsplib, tour_cost
+from yardopt.model import Instance
+from yardopt.motion import KinematicModel
+from yardopt.motion.families import plain_motion
 from yardopt.objectives import KPI_OF, Cost, Objective
 from yardopt.result import Result
+from yardopt.timing.evaluate import double_cycles, evaluate, single_cycle_routes, train_side
 from yardopt.timing.problem import Problem, build_problem
+from yardopt.timing.validate import gcspet_problems, schedule_problems
 
 
 class Source(Protocol):
@@ -58,7 +66,7 @@ class YardSource:
     """A yard instance: built into matrices by the travel-time model, results timed by
     the evaluator and checked by the validator."""
 
-    instance: Any  # yardopt.model.Instance
+    instance: Instance
     kind: str = "yard"
     #: Validate each plan and add the comparisons (single cycling, no swing control);
     #: off only where a caller validates the whole of what it builds from the plans
@@ -147,11 +155,6 @@ def attach_schedule(
     SolverError
         If the validator finds the plan breaks a rule (a bug, not a user error).
     """
-    from yardopt.motion import KinematicModel
-    from yardopt.motion.families import plain_motion
-    from yardopt.timing.evaluate import double_cycles, evaluate, single_cycle_routes, train_side
-    from yardopt.timing.validate import schedule_problems
-
     routes = [[n - 1 for n in route] for route in result.routes]
     order = None if result.order is None else [n - 1 for n in result.order]
     schedule = evaluate(instance, routes, order=order)
@@ -199,7 +202,7 @@ class GcspetSource:
     """A GCSPET instance (Guo et al. 2018): results timed by the problem's own
     interference timing and checked against GCSPET's rules."""
 
-    instance: Any  # yardopt.io.gcspet.GcspetInstance
+    instance: GcspetInstance
     kind: str = "gcspet"
 
     @property
@@ -249,9 +252,6 @@ def gcspet_timing(instance: Any, problem: Problem, result: Result) -> tuple[pd.D
 
 def attach_gcspet(instance: Any, problem: Problem, result: Result) -> Result:
     """Time a GCSPET result, check it with the independent validator, attach KPIs."""
-    from yardopt.io.gcspet import trajectories_of
-    from yardopt.timing.validate import gcspet_problems
-
     table, timing = gcspet_timing(instance, problem, result)
     paths = trajectories_of(instance, timing.trajectories)
     problems = gcspet_problems(instance, paths)
@@ -299,7 +299,7 @@ def attach_gcspet(instance: Any, problem: Problem, result: Result) -> Result:
 class TsplibSource:
     """A TSPLIB file: the closed tour is re-costed from the file's own matrix."""
 
-    instance: Any  # yardopt.io.tsplib.TsplibInstance
+    instance: TsplibInstance
     kind: str = "tsplib"
     n_cranes: int = 1
 
@@ -315,8 +315,6 @@ class TsplibSource:
         return self.instance.problem(objective)
 
     def attach(self, problem: Problem, result: Result) -> Result:
-        from yardopt.io.tsplib import tour_cost
-
         tour = [0, *result.routes[0]]
         if sorted(tour) != list(range(self.instance.dimension)):
             raise SolverError(f"{result.solver} returned a tour that is not a permutation")
@@ -368,20 +366,14 @@ class ProblemSource:
 
 
 def _read_yard(path: str | Path) -> Source:
-    from yardopt.io.instance_file import read_instance
-
     return YardSource(read_instance(path))
 
 
 def _read_gcspet(path: str | Path) -> Source:
-    from yardopt.io.gcspet import read_gcspet
-
     return GcspetSource(read_gcspet(path))
 
 
 def _read_tsplib(path: str | Path) -> Source:
-    from yardopt.io.tsplib import read_tsplib
-
     return TsplibSource(read_tsplib(path))
 
 
@@ -414,10 +406,6 @@ def as_source(thing: Any) -> Source:
     of an instance file (read by its suffix)."""
     if isinstance(thing, str | Path):
         return read_source(thing)
-    from yardopt.io.gcspet import GcspetInstance
-    from yardopt.io.tsplib import TsplibInstance
-    from yardopt.model import Instance
-
     adapters: Mapping[type, Callable[[Any], Any]] = {
         Instance: YardSource,
         GcspetInstance: GcspetSource,

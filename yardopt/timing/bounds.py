@@ -21,6 +21,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment, linprog
 
 from yardopt.objectives import Cost, level_bounds, truck_waits
+from yardopt.timing.bounds_kernels import cheapest_in_kernel, reduction_dual
 from yardopt.timing.problem import Problem
 
 #: Cost that forbids an arc (the diagonal) in the assignment.
@@ -95,8 +96,6 @@ def cheapest_in(problem: Problem) -> np.ndarray:
     serve both ends): one compiled pass, kept on the problem."""
     cached = getattr(problem, "_cheapest_in", None)
     if cached is None:
-        from yardopt.timing.bounds_kernels import cheapest_in_kernel
-
         cached = cheapest_in_kernel(
             problem.matrices, problem.matrix_of, problem.start_travel, problem.eligible
         )
@@ -120,8 +119,6 @@ def reduction_bound(problem: Problem, crane: int = 0, *, travel_only: bool = Fal
     """A feasible dual of one crane's assignment problem in one pass: reduce rows then
     columns (or columns then rows, whichever is higher). Within a few percent of the
     assignment bound on yard instances, ``O(n^2)`` and without a copy of the matrix."""
-    from yardopt.timing.bounds_kernels import reduction_dual
-
     return float(
         reduction_dual(
             problem.matrices[problem.matrix_of[crane]],

@@ -34,9 +34,11 @@ import pandas as pd
 
 from yardopt.model import Crane, Instance, clock
 from yardopt.motion import model_for
-from yardopt.motion.travel import TravelTimeModel
-from yardopt.objectives import truck_waits
+from yardopt.motion.kinematic import hoist_legs
+from yardopt.motion.travel import SAME_SPOT, TravelTimeModel
+from yardopt.objectives import KPI_OF, truck_waits
 from yardopt.timing.interference import schedule as time_on_rails
+from yardopt.timing.problem import TIME_UNIT, instance_rails, to_units
 
 #: Columns of a schedule DataFrame, in order (times in s, positions in m).
 SCHEDULE_COLUMNS = (
@@ -195,9 +197,6 @@ class _Legs:
     def hoisting(self, crane: Crane) -> dict[str, np.ndarray]:
         """Seconds of each leg spent lifting at its start and lowering at its end
         (the whole leg when pick and drop share a spot: a straight hoist)."""
-        from yardopt.motion.kinematic import hoist_legs
-        from yardopt.motion.travel import SAME_SPOT
-
         out = {}
         for name, frm, to, speed in (
             ("empty", self.origins, self.picks, crane.hoist.speed_empty),
@@ -239,8 +238,6 @@ def _time_route(instance: Instance, legs: _Legs) -> pd.DataFrame:
 
 
 def _ready_seconds(crane: Crane) -> float:
-    from yardopt.timing.problem import TIME_UNIT, to_units
-
     return float(to_units(crane.ready)) * TIME_UNIT if crane.ready > 0 else 0.0
 
 
@@ -251,8 +248,6 @@ def _time_on_rails(
     order: Sequence[int | str] | None,
     realise: bool = True,
 ) -> tuple[list[pd.DataFrame], pd.DataFrame | None]:
-    from yardopt.timing.problem import TIME_UNIT, instance_rails
-
     unit = TIME_UNIT
 
     # round up: never faster than the model
@@ -433,8 +428,6 @@ def kpis(timeline: pd.DataFrame) -> dict[str, float]:
 
 def components(figures: Mapping[str, float]) -> dict[str, float]:
     """The objective components (seconds) of a plan's KPIs."""
-    from yardopt.objectives import KPI_OF
-
     return {c: float(figures[k]) for c, k in KPI_OF.items() if k in figures}
 
 

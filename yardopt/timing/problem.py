@@ -34,7 +34,8 @@ from yardopt.motion import empty_matrix, loaded_times, model_for
 from yardopt.motion.travel import TravelTimeModel
 from yardopt.objectives import TIMED, Cost, Objective, truck_waits
 from yardopt.objectives import objective as resolve_objective
-from yardopt.timing.interference import Rails, Timing, schedule
+from yardopt.timing.interference import Rails, Timing, precedence_csr, schedule
+from yardopt.timing.interference_kernels import route_times
 
 #: Seconds per integer cost unit for yard instances (deciseconds).
 TIME_UNIT = 0.1
@@ -319,8 +320,6 @@ class Problem:
         self, route: Sequence[int] | np.ndarray, crane: int = 0
     ) -> tuple[np.ndarray, np.ndarray]:
         """Pick and end time (integer units) of each node on one crane's route, alone."""
-        from yardopt.timing.interference_kernels import route_times
-
         nodes = np.asarray(route, np.int64)
         return route_times(
             self.arc_travel(crane, nodes),
@@ -426,8 +425,6 @@ class Problem:
     @cached_property
     def predecessors(self) -> tuple[np.ndarray, np.ndarray]:
         """Predecessors of every node in CSR form (``ptr``, ``idx``)."""
-        from yardopt.timing.interference import precedence_csr
-
         return precedence_csr(self.n_nodes, self.precedence)
 
     # ------------------------------------------------------------ construction
