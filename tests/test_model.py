@@ -1,12 +1,17 @@
-"""The frozen model: validated on construction, immutable, built by the builder."""
+"""The frozen model: validated on construction, immutable, built by the builder; every
+name importable from ``yardopt.model`` as before it was split into modules."""
 
 from __future__ import annotations
 
 import dataclasses
+import datetime as dt
 
 import pytest
 
+import yardopt
+import yardopt.model
 from yardopt import AxisLimits, InstanceBuilder, ModelError, Place
+from yardopt.model import builder, checks, crane, instance, move, place, terminal
 
 
 def _builder() -> InstanceBuilder:
@@ -40,41 +45,6 @@ def test_model_is_immutable():
         inst.picks[0, 0] = 1.0
 
 
-@pytest.mark.parametrize(
-    ("text", "kind", "coords"),
-    [
-        ("flatcar W07 slot A", "flatcar", {"ref": "W07", "slot": "A"}),
-        ("lane L1 x 132.5", "lane", {"ref": "L1", "x": 132.5}),
-        ("block B1 bay 3 row 2 tier 1", "block", {"ref": "B1", "bay": 3, "row": 2, "tier": 1}),
-        ("point x 10 y 5 z 4.1", "point", {"x": 10.0, "y": 5.0, "z": 4.1}),
-    ],
-)
-def test_place_text_round_trips(text, kind, coords):
-    place = Place.parse(text)
-    assert place.kind == kind
-    for key, value in coords.items():
-        assert getattr(place, key) == value
-    assert Place.parse(place.label) == place
-
-
-@pytest.mark.parametrize(
-    ("text", "fragment"),
-    [
-        ("", "must not be empty"),
-        ("crane RMG1", "unknown place kind"),
-        ("flatcar", "needs a flatcar id"),
-        ("flatcar W01", "needs 'slot'"),
-        ("lane L1 x", "key value"),
-        ("lane L1 x far", "must be a number"),
-        ("block B1 bay 0 row 1 tier 1", "whole number >= 1"),
-        ("lane L1 slot A", "takes x, not 'slot'"),
-    ],
-)
-def test_bad_place_texts(text, fragment):
-    with pytest.raises(ModelError, match=fragment):
-        Place.parse(text)
-
-
 def test_explicit_coordinates_are_allowed():
     b = _builder()
     b.add_move("M1", "C1", "point x 50 y 12 z 3", "flatcar W02 slot A")
@@ -82,15 +52,51 @@ def test_explicit_coordinates_are_allowed():
     assert tuple(inst.picks[0]) == (50.0, 12.0, 3.0)
 
 
-def test_axis_limits_reject_non_numbers_and_bools():
-    with pytest.raises(ModelError, match="speed: must be a number"):
-        AxisLimits(True, 1.0)  # type: ignore[arg-type]
-    with pytest.raises(ModelError, match="acceleration: must be finite"):
-        AxisLimits(1.0, float("inf"))
-
-
 def test_crane_can_serve_respects_reach():
     b = _builder()
     b.add_move("M1", "C1", "lane L1 x 40", "flatcar W01 slot A")
     inst = b.build()
     assert inst.crane_can_serve(inst.cranes[0], 0)
+
+
+def test_every_model_name_is_importable_from_the_package():
+    modules = (builder, checks, crane, instance, move, place, terminal)
+    for name in yardopt.model.__all__:
+        value = getattr(yardopt.model, name)
+        homes = [m for m in modules if getattr(m, name, None) is value]
+        assert homes or name == "clock", name
+    for name in ("Instance", "Crane", "Move", "Place", "Terminal", "Train", "InstanceBuilder"):
+        assert getattr(yardopt, name) is getattr(yardopt.model, name)
+
+
+def test_the_builder_reads_clock_times_against_its_start():
+    b = InstanceBuilder("day", rails_length=200, start="2026-05-04T06:00", timezone="UTC")
+    b.add_track("T1", y=4.0)
+    b.add_train("TR1", "T1", "07:00", "2026-05-04T09:30")
+    b.add_flatcar("T1", "W01", x=10, length=14.6, slots={"A": 7.3}, train="TR1")
+    b.add_lane("L1", y=20.0)
+    b.add_crane("RMG1", start=(0, 10, 12))
+    b.add_move("M1", "C1", "lane L1 x 40", "flatcar W01 slot A", release="06:30")
+    inst = b.build()
+    assert inst.start == dt.datetime(2026, 5, 4, 6, tzinfo=dt.UTC)
+    train = inst.terminal.trains[0]
+    assert (train.arrival, train.departure) == (3600.0, 3.5 * 3600.0)
+    assert inst.moves[0].release == 1800.0
+
+
+def test_the_builder_names_what_is_missing():
+    b = _builder()
+    with pytest.raises(ModelError, match=r"track: no track 'T9' \(add_track first; known: T1\)"):
+        b.add_flatcar("T9", "W09", x=10, length=14.6, slots={"A": 7.3})
+    assert b.locate(Place.parse("lane L1 x 40")) == pytest.approx((40.0, 20.0, 1.5 + 2.591))
+    with pytest.raises(ModelError, match="release: a date-time needs the instance's start"):
+        b.add_move("M1", "C1", "lane L1 x 40", "flatcar W01 slot A", release="2026-05-04T07:00")
+    # without a start a time of day is seconds from 0
+    move = b.add_move("M1", "C1", "lane L1 x 40", "flatcar W01 slot A", release="00:10")
+    assert move.release == 600.0
+
+
+def test_unstated_crane_limits_are_the_liebherr_rmgs():
+    crane = InstanceBuilder("x", rails_length=100).add_crane("R", start=(1, 2, 3))
+    assert crane.gantry == AxisLimits(1.92, 0.1) and crane.trolley == AxisLimits(1.67, 0.3)
+    assert crane.reach.x_max == 100.0 and crane.travel_height == 12.0

@@ -3,8 +3,10 @@ each: ``kinematic`` (trapezoids, swing ignored, as terminal simulators time move
 every swing-control profile family of :data:`yardopt.motion.profiles.PROFILE_FAMILIES`,
 timed from duration tables (:class:`~yardopt.motion.swing.SwingLimitedModel`).
 
-A new profile family registered in :mod:`yardopt.motion.profiles` appears here, in the
-instance format and on the command line without further changes.
+A new profile family registered in :mod:`yardopt.motion.profiles` appears here; its
+name goes into :data:`yardopt.model.crane.MOTION_PROFILES` too (the names a crane may
+ask for, which the model checks without importing this package), and from there into
+the instance format and the command line. A test keeps the two tuples the same.
 """
 
 from __future__ import annotations
@@ -33,7 +35,8 @@ class MotionFamily:
     description: str
 
 
-#: Every motion family by name: ``kinematic`` first, then the profile families.
+#: Every motion family by name: ``kinematic`` first, then the profile families (the
+#: names and order of :data:`yardopt.model.crane.MOTION_PROFILES`).
 MOTION_FAMILIES: dict[str, MotionFamily] = {
     "kinematic": MotionFamily(
         "kinematic", KinematicModel, False, False, "trapezoid per axis, swing ignored"
