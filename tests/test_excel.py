@@ -11,6 +11,7 @@ import pytest
 import yardopt
 from cli import main
 from yardopt.io.excel import _sheet_names, workbook_bytes
+from yardopt.tables import work_orders
 
 DATA = Path(__file__).parent / "data"
 
@@ -32,6 +33,23 @@ def test_workbook_sheets_match_the_result(tmp_path):
     assert kpis["moves"] == 3 and kpis["makespan"] == pytest.approx(result.kpis["makespan"])
     order = pd.read_excel(out, sheet_name="RMG1")
     assert list(order["move"]) == result.sequences["RMG1"]
+
+
+def test_work_order_sheets_hold_whole_seconds(late_day, tmp_path):
+    plan = yardopt.solve(late_day, "nearest")
+    out = tmp_path / "late.xlsx"
+    out.write_bytes(workbook_bytes(plan, late_day))
+    numbers = work_orders(plan, late_day)
+    for crane, table in numbers.items():
+        sheet = pd.read_excel(out, sheet_name=crane, keep_default_na=False, na_values=[""])
+        assert list(sheet["move"]) == list(table["move"])
+        waits = table["truck wait (s)"].round()
+        assert sheet["truck wait (s)"].isna().tolist() == waits.isna().tolist()
+        assert sheet["truck wait (s)"].dropna().tolist() == waits.dropna().tolist()
+        late = table["late (s)"].where(table["late (s)"] > 0.5)  # on time: blank
+        assert sheet["late (s)"].isna().tolist() == late.isna().tolist()
+        assert sheet["late (s)"].dropna().tolist() == late.dropna().round().tolist()
+    assert sum(sheet_late > 0 for t in numbers.values() for sheet_late in t["late (s)"]) > 0
 
 
 def test_sheet_names_follow_excel_rules():

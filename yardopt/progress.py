@@ -17,6 +17,8 @@ import threading
 import time
 from typing import IO, Any
 
+from tqdm import tqdm
+
 from yardopt.objectives import gap_text, lexicographic_gap
 from yardopt.solver import Progress
 
@@ -87,8 +89,6 @@ class ProgressDisplay:
         self.stream.flush()
 
     def _refresh(self) -> None:
-        from tqdm import tqdm
-
         p = self.last
         if self._bar is None:
             total = None if p is None or p.time_limit is None else round(p.time_limit, 1)

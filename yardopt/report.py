@@ -3,7 +3,8 @@ a work order per crane that prints on A4.
 
 Figures are embedded as PNG data URIs and the style sheet is inline, so the file
 opens anywhere with no network access. Each crane's work order starts on a new
-printed page and repeats its header row on every page.
+printed page and repeats its header row on every page. The figures in the tables
+come from :mod:`yardopt.tables` and are written by :mod:`yardopt.formatting`.
 """
 
 from __future__ import annotations
@@ -11,14 +12,24 @@ from __future__ import annotations
 import base64
 import html
 from collections.abc import Collection, Mapping
+from importlib.metadata import version
 from typing import Any
 
 import pandas as pd
 
+import yardopt.formatting as formatting
+import yardopt.tables as tables
 from yardopt.io.atomic import atomic_write
-from yardopt.model import Instance, clock
+from yardopt.model import Instance
+from yardopt.plot import (
+    plot_crane_maps,
+    plot_gantt,
+    plot_time_space,
+    plot_yard_compare,
+    plot_yard_map,
+)
+from yardopt.plot.common import png_bytes
 from yardopt.result import Result
-from yardopt.timing.evaluate import KPI_UNITS, is_count
 
 STYLE = """
 body { font-family: "DejaVu Sans", Arial, sans-serif; margin: 24px; color: #222; }
@@ -59,9 +70,11 @@ MAIN_KPIS = ("makespan", "empty_travel", "interference_wait", "truck_wait_mean",
              "truck_wait_max", "due_violations", "lateness")  # fmt: skip
 
 
-def _png(fig: Any) -> str:
-    from yardopt.plot.common import png_bytes
+#: Work-order columns set right-aligned (figures).
+ORDER_NUMBERS = frozenset({"#", "start", "end", "truck wait (s)", "late (s)"})
 
+
+def _png(fig: Any) -> str:
     return base64.b64encode(png_bytes(fig, dpi=100)).decode("ascii")
 
 
@@ -78,19 +91,25 @@ def _table(frame: pd.DataFrame, *, table_id: str, numeric: Collection[str] = ())
             if col == "change":
                 cls = ' class="num change"'
             cells.append(f"<td{cls}>{html.escape(str(value))}</td>")
-        tone = ""
-        if "late (s)" in frame.columns:  # a work order's late move stands out
-            tone = ' class="late"' if row[list(frame.columns).index("late (s)")] else ""
-        if "change" in frame.columns:
-            change = getattr(row, "change", "")
-            tone = ' class="better"' if change.startswith("-") else (
-                ' class="worse"' if change.startswith("+") and change != "+0.0 %" else ""
-            )  # fmt: skip
-        rows.append(f"<tr{tone}>{''.join(cells)}</tr>")
+        rows.append(f"<tr{_tone(frame, row)}>{''.join(cells)}</tr>")
     return (
         f'<table id="{table_id}"><thead><tr>{head}</tr></thead>'
         f"<tbody>{''.join(rows)}</tbody></table>"
     )
+
+
+def _tone(frame: pd.DataFrame, row: Any) -> str:
+    """A row's class: a work order's late move stands out; a KPI's change reads as
+    better (down) or worse (up)."""
+    tone = ""
+    if "late (s)" in frame.columns:
+        tone = ' class="late"' if row[list(frame.columns).index("late (s)")] else ""
+    if "change" in frame.columns:
+        change = getattr(row, "change", "")
+        tone = ' class="better"' if change.startswith("-") else (
+            ' class="worse"' if change.startswith("+") and change != "+0.0 %" else ""
+        )  # fmt: skip
+    return tone
 
 
 def instance_summary(instance: Instance) -> pd.DataFrame:
@@ -116,106 +135,55 @@ def instance_summary(instance: Instance) -> pd.DataFrame:
 
 
 def kpi_table(result: Result, compare: Result | None = None) -> pd.DataFrame:
-    """KPIs of the plan (and of the comparison, with the change)."""
-    kpis = dict(result.kpis or {})
-    order = [k for k in MAIN_KPIS if k in kpis] + [
-        k for k in kpis if k not in MAIN_KPIS and k != "objective"
+    """KPIs of the plan (and of the comparison, with the change) as the report shows
+    them: :data:`MAIN_KPIS` first, the rest as the evaluator gives them."""
+    plans = {result.solver: result}
+    if compare is not None and compare.kpis:
+        plans[compare.solver] = compare
+    table = tables.kpi_table(plans)
+    keys = list(table["kpi"])
+    order = [k for k in MAIN_KPIS if k in keys] + [
+        k for k in keys if k not in MAIN_KPIS and k != "objective"
     ]
-    rows = []
-
-    def shown(key: str, value: float) -> str:
-        return f"{round(value):,}" if is_count(key) else f"{value:,.1f}"
-
-    for key in order:
-        row = {"kpi": key, "unit": KPI_UNITS.get(key, ""), result.solver: shown(key, kpis[key])}
-        if compare is not None and compare.kpis and key in compare.kpis:
-            base = compare.kpis[key]
-            row[compare.solver] = shown(key, base)
-            # a change is a share of a positive baseline only
-            row["change"] = f"{100 * (kpis[key] - base) / base:+.1f} %" if base > 0 else ""
-        rows.append(row)
-    return pd.DataFrame(rows)
-
-
-def _clock_format(timeline: pd.DataFrame) -> str:
-    """How a driver reads the plan's clock times: ``HH:MM:SS``, with the date when the
-    plan runs over more than one day (decided once, for every crane and column)."""
-    times = pd.concat([timeline["pick_clock"], timeline["end_clock"]]).dropna()
-    return "%H:%M:%S" if times.dt.date.nunique() <= 1 else "%Y-%m-%d %H:%M:%S"
-
-
-def _clock_texts(times: pd.Series, fmt: str) -> list[str]:
-    return ["" if pd.isna(v) else v.strftime(fmt) for v in times]
+    return formatting.kpi_texts(table.set_index("kpi").loc[order].reset_index())
 
 
 def work_orders(result: Result, instance: Instance | None = None) -> dict[str, pd.DataFrame]:
-    """Per crane, the moves in order: what the driver needs on paper.
+    """Per crane, the moves in order as the report prints them: what the driver needs
+    on paper (:func:`yardopt.tables.work_orders` has the numbers).
 
     Times are clock times when the instance has a ``start`` (else ``HH:MM:SS`` from
     the plan's time 0); with ``instance``, each move's track (where it serves a train);
     a move that ends after its due time says by how much.
     """
-    timeline = result.schedule
-    if timeline is None:
-        raise ValueError("report: the result has no schedule")
     out = {}
-    fmt = _clock_format(timeline) if "pick_clock" in timeline else None
-    for crane, rows in timeline.groupby(timeline["crane"].astype(str), sort=False):
-        rows = rows.sort_values("seq")
-        if fmt is not None:
-            start = _clock_texts(rows["pick_clock"], fmt)
-            end = _clock_texts(rows["end_clock"], fmt)
-        else:
-            start, end = [clock.text(v) for v in rows["pick"]], [clock.text(v) for v in rows["end"]]
-        table = {
-            "#": rows["seq"].to_numpy() + 1,
-            "move": rows["move"].astype(str).to_numpy(),
-            "container": rows["container"].astype(str).to_numpy(),
-            "from": rows["origin"].astype(str).to_numpy(),
-            "to": rows["destination"].astype(str).to_numpy(),
-            "start": start,
-            "end": end,
-            "truck": rows["truck"].fillna("").astype(str).to_numpy(),
-        }
-        if instance is not None:
-            index = {m.id: m for m in instance.moves}
-            table["track"] = [_track(instance, index.get(str(m))) for m in rows["move"]]
-        table["truck wait (s)"] = [
-            f"{v:,.0f}" if v == v else "" for v in rows["truck_wait"].to_numpy(float)
-        ]
-        table["late (s)"] = [f"{v:,.0f}" if v > 0.5 else "" for v in rows["lateness"]]
-        out[crane] = pd.DataFrame(table)
+    for crane, order in formatting.printed_orders(tables.work_orders(result, instance)).items():
+        waits, late = order["truck wait (s)"], order["late (s)"]
+        out[crane] = order.assign(
+            **{
+                "truck wait (s)": [formatting.seconds_text(v) for v in waits],
+                "late (s)": [formatting.seconds_text(formatting.shown_late(v)) for v in late],
+            }
+        )
     return out
 
 
-def _track(instance: Instance, move: Any) -> str:
-    if move is None:
-        return ""
-    for place in (move.origin, move.destination):
-        track = instance.terminal.track_at(place)
-        if track is not None:
-            return track
-    return ""
-
-
-def report_html(instance: Instance, result: Result, compare: Result | None = None) -> str:
-    """The whole report as one HTML string (see the module docstring)."""
-    from yardopt import __version__
-    from yardopt.plot import (
-        plot_crane_maps,
-        plot_gantt,
-        plot_time_space,
-        plot_yard_compare,
-        plot_yard_map,
-    )
-
-    title = f"Crane plan for {instance.name}"
+def _meta(instance: Instance, result: Result, compare: Result | None) -> str:
+    """The line under the title: who made the plan, how well, and how to read times."""
     gap = f", gap to lower bound {100 * result.gap:.2f} %" if result.gap is not None else ""
     meta = (
         f"solver {result.solver} ({result.status}, {result.runtime:.1f} s{gap})"
         + (f"; compared with {compare.solver}" if compare is not None else "")
-        + f"; yardopt {__version__}"
+        + f"; yardopt {version('yardopt')}"
     )
+    if instance.start is not None:
+        when = instance.start.strftime("%Y-%m-%d %H:%M %Z").strip()
+        return meta + f"; the day starts {when}, times are clock times"
+    return meta + "; times are from the plan's start (HH:MM:SS)"
+
+
+def _figures(instance: Instance, result: Result, compare: Result | None) -> list[tuple[str, str]]:
+    """The plan's figures, each a caption and its PNG (base64)."""
     figures: list[tuple[str, str]] = [("Gantt chart", _png(plot_gantt(result)))]
     safety = instance.terminal.safety_distance if len(instance.cranes) > 1 else None
     figures.append(
@@ -229,35 +197,12 @@ def report_html(instance: Instance, result: Result, compare: Result | None = Non
             figures.append(("Yard map: the crane's path", _png(plot_yard_compare(instance, plans))))
         else:
             figures.append(("Yard map: the crane's path", _png(plot_yard_map(instance, result))))
-    start = (
-        f"; the day starts {instance.start.strftime('%Y-%m-%d %H:%M %Z').strip()}, times "
-        "are clock times"
-        if instance.start is not None
-        else "; times are from the plan's start (HH:MM:SS)"
-    )
-    meta += start
-    parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>",
-        f'<h1>{html.escape(title)}</h1><p class="meta">{html.escape(meta)}</p>',
-        '<p class="noprint"><button type="button" id="print-orders" onclick="'
-        "document.body.classList.add('orders-only');window.print();"
-        "document.body.classList.remove('orders-only')\">Print the work orders only"
-        "</button></p>",
-        '<section id="summary"><h2>Instance</h2>',
-        f"<p>{html.escape(instance.description)}</p>" if instance.description else "",
-        _table(instance_summary(instance), table_id="instance-table"),
-        "</section>",
-        '<section id="kpis"><h2>Key figures</h2>',
-    ]
-    kpis = kpi_table(result, compare)
-    parts.append(_table(kpis, table_id="kpi-table", numeric=set(kpis.columns) - {"kpi", "unit"}))
-    parts.append('</section><section id="figures" class="figures"><h2>Figures</h2>')
-    for caption, data in figures:
-        parts.append(f"<h3>{html.escape(caption)}</h3>")
-        parts.append(f'<img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">')
-    parts.append('</section><section id="work-orders"><h2>Work orders</h2>')
+    return figures
+
+
+def _work_order_sections(instance: Instance, result: Result) -> list[str]:
+    """Each crane's work order: a heading, a map of its first moves, the table."""
+    parts = []
     for k, (crane, table) in enumerate(work_orders(result, instance).items()):
         # the position keeps ids apart that differ only in punctuation (RMG-1, RMG_1)
         slug = f"{k + 1}-" + "".join(ch if ch.isalnum() else "-" for ch in crane)
@@ -271,9 +216,39 @@ def report_html(instance: Instance, result: Result, compare: Result | None = Non
         parts.append(f'<img class="crane-map" alt="{html.escape(caption)}" '
                      f'src="data:image/png;base64,{data}">')  # fmt: skip
         table = table.assign(done="\u2610")  # a box the driver ticks
-        numeric = {"#", "start", "end", "truck wait (s)", "late (s)"}
-        parts.append(_table(table, table_id=f"work-order-{slug}", numeric=numeric))
+        parts.append(_table(table, table_id=f"work-order-{slug}", numeric=ORDER_NUMBERS))
         parts.append("</section>")
+    return parts
+
+
+def report_html(instance: Instance, result: Result, compare: Result | None = None) -> str:
+    """The whole report as one HTML string (see the module docstring)."""
+    title = f"Crane plan for {instance.name}"
+    figures = _figures(instance, result, compare)
+    kpis = kpi_table(result, compare)
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>",
+        f'<h1>{html.escape(title)}</h1><p class="meta">'
+        f"{html.escape(_meta(instance, result, compare))}</p>",
+        '<p class="noprint"><button type="button" id="print-orders" onclick="'
+        "document.body.classList.add('orders-only');window.print();"
+        "document.body.classList.remove('orders-only')\">Print the work orders only"
+        "</button></p>",
+        '<section id="summary"><h2>Instance</h2>',
+        f"<p>{html.escape(instance.description)}</p>" if instance.description else "",
+        _table(instance_summary(instance), table_id="instance-table"),
+        "</section>",
+        '<section id="kpis"><h2>Key figures</h2>',
+        _table(kpis, table_id="kpi-table", numeric=set(kpis.columns) - {"kpi", "unit"}),
+        '</section><section id="figures" class="figures"><h2>Figures</h2>',
+    ]
+    for caption, data in figures:
+        parts.append(f"<h3>{html.escape(caption)}</h3>")
+        parts.append(f'<img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">')
+    parts.append('</section><section id="work-orders"><h2>Work orders</h2>')
+    parts += _work_order_sections(instance, result)
     parts.append("</section></body></html>")
     return "\n".join(p for p in parts if p)
 

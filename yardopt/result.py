@@ -1,4 +1,5 @@
-"""The one result type every solver returns."""
+"""The one result type every solver returns: numbers only (:mod:`yardopt.tables` puts
+them in tables, :mod:`yardopt.formatting` writes them)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,8 @@ from typing import Any, Literal
 
 import pandas as pd
 
-from yardopt.objectives import Cost, gap_text, lexicographic_gap
+import yardopt.formatting as formatting
+from yardopt.objectives import Cost, lexicographic_gap
 
 #: Solution status: ``optimal`` (proven), ``feasible`` (found, not proven),
 #: ``infeasible`` (proven none exists), ``no_solution`` (none found in the time given).
@@ -55,7 +57,7 @@ class Result:
         With several cranes: each crane's gantry path (crane, t, x, move).
     trains
         Yard instances with trains: per train its departure, its planned finish, how
-        late it leaves, and why (see :func:`yardopt.sources.train_table`).
+        late it leaves, and why (see :func:`yardopt.tables.train_table`).
     """
 
     solver: str
@@ -148,50 +150,14 @@ class Result:
         return pd.DataFrame(rows, columns=list(dict.fromkeys(columns)))
 
     def summary(self) -> str:
-        """A readable block: solver, status, objective per level with bounds, KPIs."""
-        lines = [
-            f"{self.problem}: solver {self.solver}, status {self.status} "
-            f"({self.stop_reason}), {self.runtime:.2f} s, {self.iterations} iterations"
-            + (f", seed {self.seed}" if self.seed is not None else "")
-        ]
-        if self.message:
-            lines.append(f"  {self.message}")
-        shown = self.in_seconds()
-        seconds = shown.time_unit == "s"  # GCSPET and TSPLIB count in their own units
-        unit = " s" if seconds else ""
-        lines.append(f"  objective: {self.objective_name}")
-        bound = shown.bound
-        for i, (name, value) in enumerate(zip(shown.cost.names, shown.cost, strict=True)):
-            text = f"    {name:<24} {value:>14,.1f}{unit}"
-            if bound is not None:
-                low = bound[i]
-                gap = lexicographic_gap((value,), (low,))
-                text += f"   bound {low:,.1f}{unit}" + (
-                    "" if gap is None else f", gap {gap_text(gap)}"
-                )
-            lines.append(text)
-        for line in self.late_trains():
-            lines.append(f"  {line}")
-        if self.kpis:
-            from yardopt.timing.evaluate import KPI_UNITS, is_count
-
-            for key, value in self.kpis.items():
-                unit_k = KPI_UNITS.get(key, "") if seconds else ""
-                shown_v = f"{round(value):>12,}" if is_count(key) else f"{value:>12,.1f}"
-                lines.append(f"  {key:<24} {shown_v} {unit_k}".rstrip())
-        return "\n".join(lines)
+        """A readable block: solver, status, objective per level with bounds, late
+        trains, KPIs (written by :func:`yardopt.formatting.summary`)."""
+        return formatting.summary(self)
 
     def late_trains(self) -> list[str]:
-        """One line per train that leaves late: by how much, and why."""
-        if self.trains is None or self.trains.empty:
-            return []
-        late = self.trains[self.trains["late"] > 1e-9]
-        return [
-            f"train {row.train} leaves {row.late:,.0f} s late ({row.late_moves} late moves; "
-            f"due {row.departure:,.0f} s, finished {row.finish:,.0f} s, earliest possible "
-            f"{row.earliest_finish:,.0f} s): {row.why}"
-            for row in late.itertuples()
-        ]
+        """One line per train that leaves late: by how much, and why (see
+        :attr:`trains`)."""
+        return formatting.late_train_lines(self.trains)
 
     def to_dict(self) -> dict[str, Any]:
         """A JSON-ready mapping (the schedule as a list of row mappings)."""

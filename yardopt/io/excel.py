@@ -14,7 +14,9 @@ from typing import TYPE_CHECKING
 
 import pandas as pd
 
+from yardopt.formatting import printed_orders, shown_late
 from yardopt.io.atomic import atomic_write
+from yardopt.tables import kpi_table, work_orders
 
 if TYPE_CHECKING:
     from yardopt.model import Instance
@@ -49,43 +51,45 @@ def _local(frame: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def _numbers(table: pd.DataFrame) -> pd.DataFrame:
-    """A printed work order's seconds (``1,234``) as numbers a spreadsheet can add."""
-    out = table.copy()
-    for column in out.columns:
-        if column.endswith("(s)"):
-            out[column] = pd.to_numeric(out[column].str.replace(",", ""), errors="coerce")
-    return out
+def _whole_seconds(values: pd.Series) -> pd.Series:
+    """Seconds rounded to whole ones, as the printed work order shows them: whole
+    numbers where every row has one, else floats with blanks (NaN)."""
+    rounded = values.round()
+    return rounded.astype("int64") if rounded.notna().all() else rounded
+
+
+def _order_sheet(order: pd.DataFrame) -> pd.DataFrame:
+    """A crane's printed work order (:func:`yardopt.formatting.printed_orders`) as its
+    sheet: the columns the report shows, seconds as whole numbers a spreadsheet can
+    add, blank where there is no truck or the move is on time."""
+    late = order["late (s)"].map(shown_late)
+    return order.assign(
+        **{
+            "truck wait (s)": _whole_seconds(order["truck wait (s)"]),
+            "late (s)": _whole_seconds(late),
+        }
+    )
 
 
 def kpi_frame(result: Result) -> pd.DataFrame:
     """The KPIs as rows of kpi, value, unit (whole numbers for counts)."""
-    from yardopt.timing.evaluate import KPI_UNITS, is_count
-
-    rows = [
-        {
-            "kpi": key,
-            "value": round(value) if is_count(key) else float(value),
-            "unit": KPI_UNITS.get(key, ""),
-        }
-        for key, value in (result.kpis or {}).items()
-    ]
-    return pd.DataFrame(rows, columns=["kpi", "value", "unit"])
+    table = kpi_table({"value": result})
+    counts = table["count"].to_numpy(bool)
+    values = table["value"].where(~counts, table["value"].round())
+    return pd.DataFrame({"kpi": table["kpi"], "value": values, "unit": table["unit"]})
 
 
 def workbook_bytes(result: Result, instance: Instance | None = None) -> bytes:
     """The workbook's bytes: sheets ``schedule``, one per crane's work order, ``KPIs``."""
-    from yardopt.report import work_orders
-
     if result.schedule is None:
         raise ValueError("a workbook needs a plan with a schedule")
-    orders = work_orders(result, instance)
+    orders = printed_orders(work_orders(result, instance))
     names = _sheet_names(list(orders), {"schedule", "KPIs"})
     buffer = io.BytesIO()
     with pd.ExcelWriter(buffer, engine="openpyxl") as writer:
         _local(result.schedule).to_excel(writer, sheet_name="schedule", index=False)
-        for name, table in zip(names, orders.values(), strict=True):
-            _numbers(table).to_excel(writer, sheet_name=name, index=False)
+        for name, order in zip(names, orders.values(), strict=True):
+            _order_sheet(order).to_excel(writer, sheet_name=name, index=False)
         kpi_frame(result).to_excel(writer, sheet_name="KPIs", index=False)
         for sheet in writer.sheets.values():
             sheet.freeze_panes = "A2"  # the header row stays in view
