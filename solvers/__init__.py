@@ -13,16 +13,22 @@ from __future__ import annotations
 
 from typing import Any
 
+from yardopt.registry import solvers as _registered
 from yardopt.solver import Callback, Capabilities, Progress, SolveContext, Solver, SolverBase
-from yardopt.stop import AnyOf, MaxIterations, MaxRuntime, NoImprovement, StoppingCriterion
+from yardopt.stop import (
+    AnyOf,
+    Deadline,
+    MaxIterations,
+    MaxRuntime,
+    NoImprovement,
+    StoppingCriterion,
+)
 
 
 def __getattr__(name: str) -> Any:
     # the registry loads solver modules, which import this package: build it on first use
     if name == "SOLVERS":
-        from yardopt.registry import solvers
-
-        return solvers()
+        return _registered()
     raise AttributeError(f"module 'solvers' has no attribute {name!r}")
 
 
@@ -31,6 +37,7 @@ __all__ = [
     "AnyOf",
     "Callback",
     "Capabilities",
+    "Deadline",
     "MaxIterations",
     "MaxRuntime",
     "NoImprovement",

@@ -36,7 +36,7 @@ from typing import ClassVar
 import numpy as np
 
 from solvers.aco_kernels import construct, or3opt, timed_oropt, tour_cost, tour_levels, warm_up
-from solvers.baselines import greedy_route
+from solvers.dispatch import greedy_route
 from solvers.levels import read_only
 from yardopt.errors import UnsupportedProblem
 from yardopt.objectives import Cost
@@ -121,6 +121,130 @@ def _neighbours(cost: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
     return out, into
 
 
+def _arc_costs(problem: Problem) -> tuple[np.ndarray, bool]:
+    """The additive arc costs the colony and 3-opt work on, and whether the objective
+    needs the clock (then every tour is re-timed on its levels)."""
+    objective = problem.objective
+    if objective.only("empty_travel"):
+        cost = problem.travel_matrix(0, np.int32)
+        if not problem.closed:
+            cost[:, 0] = 0
+        return cost, False
+    cost = problem.cost(0)
+    additive = objective.only("tour") or (
+        objective.only("makespan") and not problem.has_release_times
+    )
+    return cost, not additive
+
+
+def _timed_candidates(
+    travel: np.ndarray, service: np.ndarray, release: np.ndarray, k: int
+) -> np.ndarray:
+    """Who is near counting the wait for the truck: ranked on
+    ``max(travel, release) + service``, a block of rows at a time."""
+    n = travel.shape[0]
+    k = min(k, n - 1)
+    out = np.empty((n, k), np.int64)
+    for lo in range(0, n, BLOCK):
+        hi = min(n, lo + BLOCK)
+        block = np.maximum(travel[lo:hi].astype(np.int64), release[None, :]) + service[None, :]
+        out[lo:hi] = _nearest(block, k, lo)
+    return out
+
+
+class _Tours:
+    """One problem as the colony sees it: the arrays its kernels take (read-only), and
+    what it does with a tour: build one, value it on the objective's levels, improve it.
+    """
+
+    def __init__(self, problem: Problem, p: ACOParameters, context: SolveContext) -> None:
+        self.problem, self.p, self.context = problem, p, context
+        cost, self.timed = _arc_costs(problem)
+        self.n = cost.shape[0]
+        self.travel = read_only(problem.travel_matrix(0, np.int32) if self.timed else cost)
+        self.cost = read_only(cost)
+        self.service = read_only(problem.service[0])
+        self.release = read_only(problem.release)
+        self.due = read_only(problem.due)
+        self.arrival = read_only(problem.truck_arrival)
+        self.truck = read_only(problem.truck_moves.astype(np.int64))
+        self.weights = read_only(problem.objective.matrix())
+        cand_out, cand_in = _neighbours(cost, p.candidates)
+        # a timed problem's neighbours: who is near, counting the wait for the truck
+        cand_timed = _timed_candidates(
+            self.travel, self.service, self.release, min(p.candidates, 20)
+        )
+        self.cand = read_only(cand_timed if self.timed else cand_out)
+        self.cand_out, self.cand_in = read_only(cand_out), read_only(cand_in)
+        # the static heuristic on candidate arcs only (an n x n array at 10,000 moves
+        # would be 800 MB)
+        arcs = np.take_along_axis(cost, self.cand, axis=1).astype(np.float64)
+        self.eta = read_only((1.0 / (arcs + 1.0)) ** p.beta)
+        self.levels = np.empty(self.weights.shape[0])
+
+    def value(self, tour: np.ndarray) -> Cost:
+        """The tour's cost, level by level."""
+        names = self.problem.objective.level_names
+        if self.timed:
+            tour_levels(
+                self.travel, self.service, self.release, self.due, self.truck, self.arrival,
+                tour, self.weights, self.levels,
+            )  # fmt: skip
+            return Cost(self.levels, names)
+        return Cost((float(tour_cost(self.cost, tour)),), names)
+
+    def construct(self, tau: np.ndarray, tau0: float, uniforms: np.ndarray) -> np.ndarray:
+        """One ant's tour on the trails ``tau`` (ACS updates them locally as it goes)."""
+        p = self.p
+        return construct(
+            tau, self.cand, self.eta, self.travel, self.service, self.release, p.beta,
+            self.timed, p.exploit, p.xi, tau0, p.variant == "acs", uniforms,
+        )  # fmt: skip
+
+    def improve(self, tour: np.ndarray) -> np.ndarray:
+        """The tour after local search: 3-opt, and where the objective needs the clock,
+        or-opt re-timed on its levels."""
+        p = self.p
+        if not p.local_search or self.n < 4:
+            return tour
+        if not self.timed:
+            or3opt(self.cost, tour, self.cand_out, self.cand_in, p.ls_passes)
+            return tour
+        # the additive 3-opt is exact while the crane never waits for a truck, and
+        # fast: keep what it finds only if the re-timed objective agrees
+        trial = tour.copy()
+        or3opt(self.cost, trial, self.cand_out, self.cand_in, p.ls_passes)
+        if self.value(trial) < self.value(tour):
+            tour = trial
+        self._timed_oropt(tour)
+        return tour
+
+    def _timed_oropt(self, tour: np.ndarray) -> None:
+        """Or-opt passes on the re-timed objective while they improve, a budget of
+        trials per compiled call so that the clock is looked at between calls (on a
+        crane that never waits a trial costs the whole tour: 10,000 moves a pass would
+        take minutes)."""
+        p = self.p
+        passes, first, improved = 0, 1, False
+        while passes < p.timed_passes:
+            first, better = timed_oropt(
+                self.travel, self.service, self.release, self.due, self.truck, self.arrival,
+                self.weights, tour, p.window, 3, first, TRIALS_PER_CALL, self.levels,
+            )  # fmt: skip
+            improved |= better
+            if self.context.time_up():
+                break
+            if first >= self.n:  # a pass ended: go on while it improved
+                if not improved:
+                    break
+                passes, first, improved = passes + 1, 1, False
+
+
+def _length(cost: Cost) -> float:
+    """What a pheromone deposit needs: the first level that is not zero."""
+    return next((v for v in cost if v > 0), 1.0)
+
+
 class AntColony(SolverBase):
     """The ``aco`` solver; see the module docstring for the two variants."""
 
@@ -149,161 +273,39 @@ class AntColony(SolverBase):
         """Compile the kernels (seconds, once per installation; cached after)."""
         warm_up()
 
-    # ------------------------------------------------------------------ setup
-    @staticmethod
-    def _matrices(problem: Problem) -> tuple[np.ndarray, bool]:
-        """The additive arc costs the colony and 3-opt work on, and whether the
-        objective needs the clock (then every tour is re-timed on its levels)."""
-        objective = problem.objective
-        if objective.only("empty_travel"):
-            cost = problem.travel_matrix(0, np.int32)
-            if not problem.closed:
-                cost[:, 0] = 0
-            return cost, False
-        cost = problem.cost(0)
-        additive = objective.only("tour") or (
-            objective.only("makespan") and not problem.has_release_times
-        )
-        return cost, not additive
-
     def solve(self, context: SolveContext) -> Result:
-        problem = context.problem
         p = self.parameters
         rng = context.rng()
-        cost, timed = self._matrices(problem)
-        n = cost.shape[0]
-        travel = read_only(problem.travel_matrix(0, np.int32) if timed else cost)
-        cost = read_only(cost)
-        service = read_only(problem.service[0])
-        release = read_only(problem.release)
-        due = read_only(problem.due)
-        arrival = read_only(problem.truck_arrival)
-        truck = read_only(problem.truck_moves.astype(np.int64))
-        weights = read_only(problem.objective.matrix())
-        cand_out, cand_in = _neighbours(cost, p.candidates)
-        # a timed problem's neighbours: who is near, counting the wait for the truck
-        cand_timed = self._timed_candidates(travel, service, release, min(p.candidates, 20))
-        cand = read_only(cand_timed if timed else cand_out)
-        cand_out, cand_in = read_only(cand_out), read_only(cand_in)
-        # the static heuristic on candidate arcs only (an n x n array at 10,000 moves
-        # would be 800 MB)
-        eta = read_only(
-            (1.0 / (np.take_along_axis(cost, cand, axis=1).astype(np.float64) + 1.0)) ** p.beta
-        )
-        levels = np.empty(weights.shape[0])
-
-        def value(tour: np.ndarray) -> Cost:
-            if timed:
-                tour_levels(travel, service, release, due, truck, arrival, tour, weights, levels)
-                return Cost(levels, problem.objective.level_names)
-            return Cost((float(tour_cost(cost, tour)),), problem.objective.level_names)
-
-        def scalar(c: Cost) -> float:
-            # the pheromone deposit needs a length: the first level that is not zero
-            return next((v for v in c if v > 0), 1.0)
-
-        def improve(tour: np.ndarray) -> np.ndarray:
-            if not p.local_search or n < 4:
-                return tour
-            if not timed:
-                or3opt(cost, tour, cand_out, cand_in, p.ls_passes)
-                return tour
-            # the additive 3-opt is exact while the crane never waits for a truck, and
-            # fast: keep what it finds only if the re-timed objective agrees
-            trial = tour.copy()
-            or3opt(cost, trial, cand_out, cand_in, p.ls_passes)
-            if value(trial) < value(tour):
-                tour = trial
-            # a budget of trials per call, so the clock is looked at between calls (on a
-            # crane that never waits a trial costs the whole tour: 10,000 moves a pass
-            # would take minutes)
-            passes, first, improved = 0, 1, False
-            while passes < p.timed_passes:
-                first, better = timed_oropt(
-                    travel, service, release, due, truck, arrival, weights, tour,
-                    p.window, 3, first, TRIALS_PER_CALL, levels,
-                )  # fmt: skip
-                improved |= better
-                left = context.time_left()
-                if (left is not None and left <= 0) or context.interrupted:
-                    break
-                if first >= n:  # a pass ended: go on while it improved
-                    if not improved:
-                        break
-                    passes, first, improved = passes + 1, 1, False
-            return tour
-
-        greedy = np.array([0, *greedy_route(problem)], dtype=np.int64)
-        l_nn = max(scalar(value(greedy)), 1.0)
+        tours = _Tours(context.problem, p, context)
+        greedy = np.array([0, *greedy_route(context.problem)], dtype=np.int64)
+        l_nn = max(_length(tours.value(greedy)), 1.0)
         rho = p.evaporation
-        if p.variant == "acs":
-            tau0 = 1.0 / (n * l_nn)
-        else:
-            tau0 = 1.0 / (rho * l_nn)
-        tau = np.full((n, n), tau0, dtype=np.float32)
-        # elitist start: the planner's order, else the greedy tour, is the first
-        # best-so-far, so the colony never returns worse than it
-        best_tour = greedy
-        if context.warm_start is not None:
-            best_tour = np.array([0, *context.warm_start[0]], dtype=np.int64)
-        best = value(best_tour)
-        context.offer(best, 0)
-        if context.warm_start is None and not context.stopped(0):
-            # the greedy tour, locally optimised, is a strong first best-so-far: on large
-            # timed instances few ants finish in the time given
-            polished = improve(greedy.copy())
-            if value(polished) < best:
-                best_tour, best = polished, value(polished)
-                context.offer(best, 0)
+        tau0 = 1.0 / (tours.n * l_nn) if p.variant == "acs" else 1.0 / (rho * l_nn)
+        tau = np.full((tours.n, tours.n), tau0, dtype=np.float32)
+        best_tour, best = self._first_best(context, tours, greedy)
         iteration, stale = 0, 0
         while not context.stopped(iteration):
-            iteration_best: Cost | None = None
-            iteration_tour = best_tour
-            uniforms = rng.random((p.ants, 2 * n))
-            for ant in range(p.ants):
-                tour = construct(
-                    tau,
-                    cand,
-                    eta,
-                    travel,
-                    service,
-                    release,
-                    p.beta,
-                    timed,
-                    p.exploit,
-                    p.xi,
-                    tau0,
-                    p.variant == "acs",
-                    uniforms[ant],
-                )
-                tour = improve(tour)
-                cost_now = value(tour)
-                if iteration_best is None or cost_now < iteration_best:
-                    iteration_best, iteration_tour = cost_now, tour
-                left = context.time_left()
-                if (left is not None and left <= 0) or context.interrupted:
-                    break
+            iteration_best, iteration_tour = self._round(context, tours, tau, tau0, rng, best_tour)
             iteration += 1
-            assert iteration_best is not None
             if iteration_best < best:
                 best, best_tour, stale = iteration_best, iteration_tour.copy(), 0
                 context.offer(best, iteration)
             else:
                 stale += 1
             if p.variant == "acs":
-                self._acs_update(tau, best_tour, scalar(best), rho)
+                self._acs_update(tau, best_tour, _length(best), rho)
             else:
                 use_best = iteration % 5 == 0
                 self._mmas_update(
                     tau,
                     best_tour if use_best else iteration_tour,
-                    scalar(best if use_best else iteration_best),
-                    scalar(best),
+                    _length(best if use_best else iteration_best),
+                    _length(best),
                     rho,
                     p.p_best,
                 )
             if p.restart is not None and stale >= p.restart:
-                tau.fill(1.0 / (rho * max(scalar(best), 1.0)) if p.variant == "mmas" else tau0)
+                tau.fill(1.0 / (rho * max(_length(best), 1.0)) if p.variant == "mmas" else tau0)
                 stale = 0
         return context.result(
             (tuple(int(v) for v in best_tour[1:]),),
@@ -312,19 +314,49 @@ class AntColony(SolverBase):
         )
 
     @staticmethod
-    def _timed_candidates(
-        travel: np.ndarray, service: np.ndarray, release: np.ndarray, k: int
-    ) -> np.ndarray:
-        """Who is near counting the wait for the truck: ranked on
-        ``max(travel, release) + service``, a block of rows at a time."""
-        n = travel.shape[0]
-        k = min(k, n - 1)
-        out = np.empty((n, k), np.int64)
-        for lo in range(0, n, BLOCK):
-            hi = min(n, lo + BLOCK)
-            block = np.maximum(travel[lo:hi].astype(np.int64), release[None, :]) + service[None, :]
-            out[lo:hi] = _nearest(block, k, lo)
-        return out
+    def _first_best(
+        context: SolveContext, tours: _Tours, greedy: np.ndarray
+    ) -> tuple[np.ndarray, Cost]:
+        """The elitist start: the planner's order, else the greedy tour (locally
+        optimised), is the first best-so-far, so the colony never returns worse."""
+        best_tour = greedy
+        if context.warm_start is not None:
+            best_tour = np.array([0, *context.warm_start[0]], dtype=np.int64)
+        best = tours.value(best_tour)
+        context.offer(best, 0)
+        if context.warm_start is None and not context.stopped(0):
+            # the greedy tour, locally optimised, is a strong first best-so-far: on large
+            # timed instances few ants finish in the time given
+            polished = tours.improve(greedy.copy())
+            if tours.value(polished) < best:
+                best_tour, best = polished, tours.value(polished)
+                context.offer(best, 0)
+        return best_tour, best
+
+    def _round(
+        self,
+        context: SolveContext,
+        tours: _Tours,
+        tau: np.ndarray,
+        tau0: float,
+        rng: np.random.Generator,
+        best_tour: np.ndarray,
+    ) -> tuple[Cost, np.ndarray]:
+        """One round of the colony: each ant builds a tour and improves it (until the
+        time is up); the round's best tour and its cost."""
+        p = self.parameters
+        iteration_best: Cost | None = None
+        iteration_tour = best_tour
+        uniforms = rng.random((p.ants, 2 * tours.n))
+        for ant in range(p.ants):
+            tour = tours.improve(tours.construct(tau, tau0, uniforms[ant]))
+            cost_now = tours.value(tour)
+            if iteration_best is None or cost_now < iteration_best:
+                iteration_best, iteration_tour = cost_now, tour
+            if context.time_up():
+                break
+        assert iteration_best is not None
+        return iteration_best, iteration_tour
 
     # -------------------------------------------------------------- pheromone
     @staticmethod

@@ -19,6 +19,7 @@ from solvers.levels import (
     WAITING,
     levels_of,
     lex_less,
+    read_only,
 )
 
 # --------------------------------------------------------------------------- construction
@@ -491,17 +492,15 @@ def warm_up() -> None:
     argument types real problems pass."""
     n = 5
     # the types real problems pass: int32 matrices, float32 pheromone
-    from solvers.levels import read_only as ro
-
-    cost = ro((np.arange(n * n, dtype=np.int64).reshape(n, n) % 7).astype(np.int32))
+    cost = read_only((np.arange(n * n, dtype=np.int64).reshape(n, n) % 7).astype(np.int32))
     tau = np.ones((n, n), np.float32)
-    eta = ro(np.ones((n, n)))
-    cand = ro(np.tile(np.arange(n, dtype=np.int64), (n, 1)))
+    eta = read_only(np.ones((n, n)))
+    cand = read_only(np.tile(np.arange(n, dtype=np.int64), (n, 1)))
     uniforms = np.full(2 * n, 0.5)
-    release = ro(np.zeros(n, dtype=np.int64))
-    service = ro(np.ones(n, dtype=np.int64))
-    truck = ro(np.zeros(n, dtype=np.int64))
-    due = ro(np.full(n, 10**9, dtype=np.int64))
+    release = read_only(np.zeros(n, dtype=np.int64))
+    service = read_only(np.ones(n, dtype=np.int64))
+    truck = read_only(np.zeros(n, dtype=np.int64))
+    due = read_only(np.full(n, 10**9, dtype=np.int64))
     tour = construct(
         tau, cand, eta, cost, service, release, 2.0, False, 0.9, 0.1, 1.0, True, uniforms
     )
@@ -509,7 +508,7 @@ def warm_up() -> None:
     or3opt(cost, tour, cand, cand, 1)
     tour_cost(cost, tour)
     for levels in (1, 2):
-        weights = ro(np.ones((levels, N_COMPONENTS)))
+        weights = read_only(np.ones((levels, N_COMPONENTS)))
         out = np.empty(levels)
         tour_levels(cost, service, release, due, truck, release, tour, weights, out)
         timed_oropt(cost, service, release, due, truck, release, weights, tour, 2, 2, 1, 10**6, out)

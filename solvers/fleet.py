@@ -5,9 +5,9 @@ The ``fleet`` solver decides which crane takes which move, in what order, and wh
 two conflicting moves goes first, and times the plan interference-free
 (:mod:`yardopt.timing.interference`).
 
-1. Zones. The rails are cut into one contiguous zone per crane with equal
-   work (service plus cheapest travel), in rail order, so neighbours rarely
-   meet: the zone partition terminals use for yard cranes (Ng 2005, EJOR 164)
+1. Zones (:mod:`solvers.dispatch`). The rails are cut into one contiguous zone per
+   crane with equal work (service plus cheapest travel), in rail order, so neighbours
+   rarely meet: the zone partition terminals use for yard cranes (Ng 2005, EJOR 164)
    and the classic start for quay crane scheduling (Bierwirth & Meisel 2009).
    Moves at one position stay together, so their precedences stay on one crane.
 2. Starts. Each crane orders its zone greedily (the move it can start soonest next,
@@ -31,13 +31,12 @@ when crossing a border pays for the waiting it causes.
 
 from __future__ import annotations
 
-import heapq
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from typing import Any, ClassVar
 
 import numpy as np
 
-from solvers.baselines import greedy_order
+from solvers.dispatch import ORDERS, Routes, zoned, zones
 from solvers.fleet_kernels import (
     current_levels,
     full_timing,
@@ -45,101 +44,14 @@ from solvers.fleet_kernels import (
     late_acceptance,
 )
 from solvers.levels import N_COMPONENTS, read_only
-from yardopt.errors import UnsupportedProblem
-from yardopt.objectives import Cost
+from yardopt.errors import ScheduleError, UnsupportedProblem
+from yardopt.objectives import OBJECTIVES, Cost
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
 from yardopt.stop import MaxIterations
+from yardopt.timing.interference import Rails
 from yardopt.timing.interference_kernels import crossing_ticks
-from yardopt.timing.problem import Problem
-
-Routes = tuple[tuple[int, ...], ...]
-
-
-def zones(problem: Problem) -> list[list[int]]:
-    """Moves per crane: contiguous stretches of the rails with equal work.
-
-    Moves are sorted by the middle of their pick-to-drop range; cuts fall only
-    between different positions, and a move goes to its zone's crane if that
-    crane can serve it, else to the nearest crane that can. Moves that wait for each
-    other (a slot emptied, then filled) go to one crane together where one can take
-    them all: split over two cranes, two such pairs in opposite orders deadlock.
-    """
-    k = problem.n_cranes
-    nodes = np.arange(1, problem.n_nodes)
-    if problem.pick_x.size:
-        centre = (problem.pick_x[1:] + problem.drop_x[1:]) / 2
-    else:
-        centre = nodes.astype(float)
-    from yardopt.timing.bounds import cheapest_in
-
-    work = problem.service.min(axis=0)[1:] + cheapest_in(problem)[1:]
-    order = nodes[np.argsort(centre, kind="stable")]
-    share = work[order - 1].cumsum() / max(work.sum(), 1e-9)
-    zone = np.minimum((share * k - 1e-9).astype(int), k - 1)
-    # a position is never split: every move there joins the first one's zone
-    pos = centre[order - 1]
-    for i in range(1, order.size):
-        if pos[i] == pos[i - 1]:
-            zone[i] = zone[i - 1]
-    chosen = np.zeros(problem.n_nodes, np.int64)
-    for node, z in zip(order, zone, strict=True):
-        able = np.flatnonzero(problem.eligible[:, node])
-        chosen[node] = z if problem.eligible[z, node] else able[np.argmin(np.abs(able - z))]
-    for group in _precedence_groups(problem):
-        able = np.flatnonzero(problem.eligible[:, group].all(axis=1))
-        if able.size:  # the crane of the group's first move, or the nearest that can
-            first = int(chosen[group[0]])
-            chosen[group] = able[np.argmin(np.abs(able - first))]
-    out: list[list[int]] = [[] for _ in range(k)]
-    for node in order:
-        out[int(chosen[node])].append(int(node))
-    return out
-
-
-def _precedence_groups(problem: Problem) -> list[list[int]]:
-    """Moves linked by precedences, each group in file order."""
-    if not problem.precedence.size:
-        return []
-    import networkx as nx
-
-    graph = nx.Graph()
-    graph.add_edges_from(map(tuple, problem.precedence.tolist()))
-    return [sorted(int(v) for v in group) for group in nx.connected_components(graph)]
-
-
-def respect_precedence(route: Sequence[int], pairs: np.ndarray) -> list[int]:
-    """``route`` reordered as little as needed so its own precedences hold (a stable
-    topological sort keyed by position)."""
-    rank = {node: i for i, node in enumerate(route)}
-    preds: dict[int, set[int]] = {node: set() for node in route}
-    succs: dict[int, list[int]] = {node: [] for node in route}
-    for a, b in pairs.tolist():
-        if a in rank and b in rank:
-            preds[b].add(a)
-            succs[a].append(b)
-    ready = [(rank[v], v) for v in route if not preds[v]]
-    heapq.heapify(ready)
-    out = []
-    while ready:
-        _, v = heapq.heappop(ready)
-        out.append(v)
-        for w in succs[v]:
-            preds[w].discard(v)
-            if not preds[w]:
-                heapq.heappush(ready, (rank[w], w))
-    if len(out) != len(route):
-        raise UnsupportedProblem("the precedences between moves contain a cycle")
-    return out
-
-
-def arrival_order(problem: Problem, nodes: Sequence[int]) -> list[int]:
-    """The moves by release time, ties by position along the rails, then file order."""
-    chosen = np.asarray(nodes, np.int64)
-    if chosen.size == 0:
-        return []
-    x = problem.pick_x[chosen] if problem.pick_x.size else chosen.astype(float)
-    return [int(v) for v in chosen[np.lexsort((chosen, x, problem.release[chosen]))]]
+from yardopt.timing.problem import NO_DUE, Problem
 
 
 class Engine:
@@ -247,8 +159,6 @@ class Engine:
         for k, route in enumerate(routes):
             crane_of[np.asarray(route, np.int64)] = k
         if order is None:
-            from yardopt.errors import ScheduleError
-
             try:
                 timing = self.problem.interference_timing(routes, realise=False) if (
                     self.problem.rails is not None
@@ -288,16 +198,35 @@ class Engine:
         return tuple(tuple(r) for r in routes), tuple(order)
 
 
-def due_order(problem: Problem, nodes: Sequence[int]) -> list[int]:
-    """The moves by due time (none: last), then release, then position along the rails."""
-    chosen = np.asarray(nodes, np.int64)
-    if chosen.size == 0:
-        return []
-    x = problem.pick_x[chosen] if problem.pick_x.size else chosen.astype(float)
-    return [
-        int(v)
-        for v in chosen[np.lexsort((chosen, x, problem.release[chosen], problem.due[chosen]))]
-    ]
+def warm_up_problem(objective: str) -> Problem:
+    """Three moves on two cranes on rails (a truck, a release, crane ranges), with the
+    arrays every problem has (the integer types a built problem holds): a solve on it
+    compiles the kernels every problem uses."""
+    travel = np.array(
+        [
+            [[0, 0, 2, 4], [0, 0, 2, 4], [0, 2, 0, 2], [0, 4, 2, 0]],
+            [[0, 3, 1, 1], [0, 0, 2, 4], [0, 2, 0, 2], [0, 4, 2, 0]],
+        ],
+        np.int64,
+    )
+    place = np.array([0.0, 1.0, 3.0, 5.0])
+    return Problem.from_travel(
+        travel,
+        name="warm-up",
+        service=np.array([[0, 3, 4, 5], [0, 3, 4, 5]], np.int64),
+        release=np.array([0, 2, 0, 0], np.int64),
+        due=np.full(4, NO_DUE, np.int64),
+        eligible=np.array([[True, True, True, False], [True, False, True, True]]),
+        objective=OBJECTIVES[objective],
+        unit=1.0,
+        move_ids=("0", "1", "2"),
+        crane_ids=("0", "1"),
+        truck_moves=np.array([0, 2, 0, 0], np.int8),
+        rails=Rails(np.array([1.0, 4.0]), 2.0, 1.0, np.array([1.0, 3.0]), np.array([3.0, 5.0])),
+        pick_x=place,
+        drop_x=place,
+        precedence=np.zeros((0, 2), np.int64),
+    )
 
 
 class Fleet(SolverBase):
@@ -320,13 +249,13 @@ class Fleet(SolverBase):
         a kick (default ``max(20000, 1000 n)``; 0: never).
     kick
         Share of the moves the kick relocates at random (at least two).
-    warm_order
-        The warm start's dispatch order (move ids), as the plan it comes from has it:
-        with several cranes it decides who yields, which the routes alone do not say.
     keep_warm_start
         Search from the warm start even where a constructed start is better
         lexicographically; the constructed starts are still compared with the search's
-        best at the end, so the result is never worse than they are.
+        best at the end, so the result is never worse than they are. By default
+        (``None``) it does so when the warm start comes with its dispatch order
+        (``warm_order``, which this solver declares): that is the plan being worked,
+        as a re-plan gives it. ``False`` always begins from the best start.
     """
 
     name: ClassVar[str] = "fleet"
@@ -343,6 +272,7 @@ class Fleet(SolverBase):
         lexicographic=True,
         closed_tours=False,
         warm_start=True,
+        warm_order=True,
         held_cranes=True,
     )
     kernels: ClassVar[str | None] = "fleet"
@@ -355,8 +285,7 @@ class Fleet(SolverBase):
         chunk: int = 2000,
         restart_after: int | None = None,
         kick: float = 0.1,
-        warm_order: Sequence[str] | None = None,
-        keep_warm_start: bool = False,
+        keep_warm_start: bool | None = None,
     ) -> None:
         for label, value in (("history", history), ("window", window)):
             if value is not None and (not isinstance(value, int) or value < 1):
@@ -372,39 +301,20 @@ class Fleet(SolverBase):
         self.chunk = chunk
         self.restart_after = restart_after
         self.kick = kick
-        self.warm_order = None if warm_order is None else tuple(str(m) for m in warm_order)
         self.keep_warm_start = keep_warm_start
 
     @classmethod
     def prepare(cls) -> None:
         """Compile the kernels on tiny problems (cached on disk by numba)."""
-        from yardopt.io.gcspet import GcspetInstance
-
         for objective in ("makespan_waiting", "terminal"):
-            tiny = GcspetInstance(
-                "warm-up", np.array([1, 4]), np.arange(3), np.array([1, 3, 5]),
-                np.array([True, False, False]), np.array([3, 4, 5]),
-                np.array([False, True, False]), np.array([2, 0, 0]),
-            ).problem(objective)  # fmt: skip
             stop = MaxIterations(10)
             stop.start()
-            cls(chunk=10).solve(SolveContext(tiny, cls.name, stop))
+            cls(chunk=10).solve(SolveContext(warm_up_problem(objective), cls.name, stop))
 
     def starts(self, problem: Problem) -> list[Routes]:
         """Zones with greedy, arrival and due-time orders."""
         split = zones(problem)
-        builds: tuple[Callable[[int, list[int]], list[int]], ...] = (
-            lambda k, nodes: greedy_order(problem, k, nodes),
-            lambda k, nodes: arrival_order(problem, nodes),
-            lambda k, nodes: due_order(problem, nodes),
-        )
-        return [
-            tuple(
-                tuple(respect_precedence(build(k, nodes), problem.precedence))
-                for k, nodes in enumerate(split)
-            )
-            for build in builds
-        ]
+        return [zoned(problem, order, split) for order in ORDERS]
 
     @staticmethod
     def _best_of(
@@ -419,13 +329,33 @@ class Fleet(SolverBase):
                     best = cost, (engine.S[0].copy(), engine.S[2].copy())
         return best
 
-    def _warm_nodes(self, problem: Problem) -> list[int] | None:
-        """The warm order as nodes (``None`` without one, or if it is not every move)."""
-        if self.warm_order is None:
-            return None
-        index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
-        nodes = [index[m] for m in self.warm_order if m in index]
-        return nodes if len(nodes) == problem.n_moves else None
+    def _keeps_warm_start(self, context: SolveContext) -> bool:
+        """Whether the search begins at the warm start (see ``keep_warm_start``)."""
+        if self.keep_warm_start is not None:
+            return self.keep_warm_start
+        # the plan being worked, with its dispatch order (who yields): a start built
+        # afresh may win on lateness and lose truck waiting that a search of a second
+        # cannot win back (measured: a crane down for 30 min on a day of 2,003 moves,
+        # 500 open: truck waiting 388,596 s from the best start, 134,186 s from the old
+        # plan, both with no train late; benchmarks/replan.py)
+        return context.warm_order is not None
+
+    @staticmethod
+    def _routes_alone_win(
+        context: SolveContext, routes: Sequence[Sequence[int]], order: Sequence[int], steps: int
+    ) -> bool:
+        """Whether the warm start, timed as its routes alone time it (the greedy
+        dispatch, not its own order), beats the search's plan. One more start, looked
+        at only where the warm start came with its dispatch order: without one,
+        ``context.result`` compares the same (it guards the warm start as given)."""
+        if context.warm_start is None or context.warm_order is None:
+            return False
+        problem = context.problem
+        alone = problem.objective_value(context.warm_start)
+        if not alone < problem.objective_value(routes, order):
+            return False
+        context.offer(alone, steps)
+        return True
 
     def _kick(self, engine: Engine, rng: np.random.Generator) -> None:
         """Relocate a few moves at random (within a wide window, to any eligible crane);
@@ -457,8 +387,8 @@ class Fleet(SolverBase):
         candidates: list[tuple[Routes, Any]] = [(r, None) for r in self.starts(problem)]
         fresh: tuple[Cost, tuple[np.ndarray, np.ndarray]] | None = None
         if context.warm_start is not None:
-            warm = (context.warm_start, self._warm_nodes(problem))
-            if self.keep_warm_start and engine.load_routes(*warm):
+            warm = (context.warm_start, context.warm_order)
+            if self._keeps_warm_start(context) and engine.load_routes(*warm):
                 fresh = self._best_of(engine, candidates)
                 candidates = [warm]
             else:
@@ -507,10 +437,13 @@ class Fleet(SolverBase):
             context.offer(fresh[0], steps)
         engine.load(best_order, best_crane)
         routes, order = engine.plan()
-        return context.result(
-            routes,
-            order=order,
-            message=f"late acceptance over the dispatch list, window {window}, history "
-            f"{size}, {steps} steps, {restarts} restarts",
-            iterations=steps,
+        message = (
+            f"late acceptance over the dispatch list, window {window}, history {size}, "
+            f"{steps} steps, {restarts} restarts"
         )
+        if self._routes_alone_win(context, routes, order, steps):
+            assert context.warm_start is not None
+            return context.result(
+                context.warm_start, message=f"{message}; kept the warm start", iterations=steps
+            )
+        return context.result(routes, order=order, message=message, iterations=steps)

@@ -23,6 +23,7 @@ from typing import Any, ClassVar
 import numpy as np
 from ortools.constraint_solver import pywrapcp, routing_enums_pb2
 
+from solvers.dispatch import zoned
 from yardopt.errors import UnsupportedProblem
 from yardopt.result import Result, Status
 from yardopt.solver import Capabilities, SolveContext, SolverBase
@@ -125,9 +126,8 @@ class OrToolsRouting(SolverBase):
         params = pywrapcp.DefaultRoutingSearchParameters()
         params.first_solution_strategy = self.first_solution
         params.local_search_metaheuristic = self.metaheuristic
-        left = context.time_left()
         params.time_limit.FromMilliseconds(
-            int(1000 * (DEFAULT_TIME_LIMIT if left is None else max(left, 0.01)))
+            int(1000 * context.seconds_left(DEFAULT_TIME_LIMIT, at_least=0.01))
         )
         found = [0]
         best: list[tuple[tuple[int, ...], ...]] = []
@@ -160,9 +160,7 @@ class OrToolsRouting(SolverBase):
         if start is None and (k > 1 or problem.precedence.size):
             # with precedences and crane ranges the first-solution heuristics can
             # fail; start from the zones-and-arrival plan instead
-            from solvers.baselines import _zoned
-
-            start = _zoned(problem, "arrival")
+            start = zoned(problem, "arrival")
         if start is not None:
             routing.CloseModelWithParameters(params)
             initial = routing.ReadAssignmentFromRoutes(

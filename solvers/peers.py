@@ -26,6 +26,8 @@ from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
 from yardopt.timing.problem import Problem
 
+#: Seconds PyVRP runs when the caller sets no time limit (its search never ends).
+DEFAULT_TIME_LIMIT = 10.0
 #: Additive objectives only: a peer sees one matrix.
 _PEER = Capabilities(components=frozenset({"tour", "empty_travel", "makespan"}))
 
@@ -65,7 +67,7 @@ class Lkh(_Peer):
         self.runs = runs
 
     def solve(self, context: SolveContext) -> Result:
-        import elkai
+        import elkai  # optional (yardopt[peers]): supports() says when it is missing
 
         tour = elkai.DistanceMatrix(_matrix(context.problem).tolist()).solve_tsp(runs=self.runs)
         start = tour.index(0)
@@ -88,6 +90,7 @@ class PyVrp(_Peer):
     stochastic: ClassVar[bool] = True
 
     def solve(self, context: SolveContext) -> Result:
+        # optional (yardopt[peers]): supports() says when it is missing
         from pyvrp import Model
         from pyvrp.stop import MaxRuntime
 
@@ -103,9 +106,9 @@ class PyVrp(_Peer):
             for j in range(n):
                 if i != j:
                     model.add_edge(places[i], places[j], distance=int(matrix[i, j]))
-        left = context.time_left()
+        # PyVRP keeps its own clock: it gets the context's time left
         outcome = model.solve(
-            stop=MaxRuntime(10.0 if left is None else max(left, 0.01)),
+            stop=MaxRuntime(context.seconds_left(DEFAULT_TIME_LIMIT, at_least=0.01)),
             seed=context.seed,
             display=False,
         )

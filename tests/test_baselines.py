@@ -7,7 +7,7 @@ import pytest
 
 import yardopt
 from solvers import SOLVERS
-from solvers.baselines import greedy_route
+from solvers.dispatch import greedy_route
 from yardopt import Problem, schedule_problems
 
 BASELINES = ["fcfs", "nearest"]

@@ -5,7 +5,10 @@ reason, :func:`yardopt.solve` must refuse with that reason (and the case is skip
 showing it). Where it gives none, the solver must run within its limits, return a plan
 that its source re-checks independently (the evaluator and validator, GCSPET's rules,
 the file's matrix), cost what the problem says it costs, keep to the same seed, stop on
-Ctrl-C with its best so far, and never return worse than a warm start it accepts.
+Ctrl-C with its best so far, and never return worse than a warm start it accepts. What
+a call gives beside the problem (a warm start, its dispatch order) is checked against the
+solver's capabilities before it runs; a solver that needs a warm start (``static``) is
+given one (the baseline's plan) and must refuse a call without it with its reason.
 """
 
 from __future__ import annotations
@@ -17,7 +20,7 @@ import numpy as np
 import pytest
 
 import yardopt
-from yardopt import Problem, UnsupportedProblem
+from yardopt import Problem, ScheduleError, UnsupportedProblem
 from yardopt.generate import gcspet, with_cranes
 from yardopt.registry import solvers
 from yardopt.sources import as_source
@@ -97,6 +100,9 @@ def _supported(solver: str, kind: str):
 
 def _solve(solver: str, thing, objective, **kwargs):
     kwargs.setdefault("options", OPTIONS.get(solver))
+    if solvers()[solver].capabilities.needs_warm_start and "warm_start" not in kwargs:
+        # a solver that re-times a given plan is given one: the baseline's
+        kwargs["warm_start"] = yardopt.solve(thing, "fcfs", objective=objective).routes
     return yardopt.solve(thing, solver, objective=objective, **kwargs)
 
 
@@ -153,3 +159,28 @@ class TestConformance:
         start = yardopt.solve(thing, "fcfs", objective=objective)
         result = _solve(solver, thing, objective, warm_start=start.routes, max_iterations=3)
         assert result.cost <= start.cost
+
+    def test_what_the_call_gives_is_checked_against_the_capabilities(self, solver, kind):
+        thing, objective, problem = _supported(solver, kind)
+        takes = solvers()[solver].capabilities
+        if takes.needs_warm_start:  # refused before it runs, with the declared reason
+            with pytest.raises(UnsupportedProblem) as refused:
+                yardopt.solve(thing, solver, objective=objective, time_limit=1)
+            reason = takes.call_reason(solver, warm_start=False, warm_order=False)
+            assert reason and str(refused.value) == reason
+        if not takes.warm_start:
+            return
+        start = yardopt.solve(thing, "fcfs", objective=objective)
+        order = [node for route in start.routes for node in route]  # each route's order kept
+        if not takes.warm_order:
+            with pytest.raises(UnsupportedProblem, match="does not take a dispatch order"):
+                _solve(solver, thing, objective, warm_start=start.routes, warm_order=order)
+            return
+        result = _solve(
+            solver, thing, objective, warm_start=start.routes, warm_order=order, max_iterations=3
+        )
+        try:  # the warm start as the dispatch order times it (else as its routes do)
+            worked = problem.objective_value(start.routes, order)
+        except ScheduleError:
+            worked = problem.objective_value(start.routes)
+        assert result.cost <= worked.scaled(problem.unit)

@@ -2,14 +2,13 @@
 
 from __future__ import annotations
 
-import itertools
 import time
 
-import numpy as np
 import pytest
 
 import yardopt
-from solvers.fleet import Fleet, respect_precedence, zones
+from solvers.dispatch import respect_precedence
+from solvers.fleet import Fleet
 from yardopt.generate import gcspet, with_cranes
 from yardopt.io.gcspet import trajectories_of
 from yardopt.stop import MaxRuntime
@@ -23,22 +22,6 @@ SOLVERS = ("fcfs", "nearest", "fleet", "ortools", "exact")
 @pytest.fixture(scope="module")
 def small():
     return gcspet(12, 3, 0.4, seed=5)
-
-
-def test_zones_follow_the_rails_and_keep_positions_together(small):
-    p = small.problem()
-    split = zones(p)
-    assert sorted(v for z in split for v in z) == list(range(1, p.n_nodes))
-    centres = [[p.pick_x[v] for v in z] for z in split if z]
-    for left, right in itertools.pairwise(centres):
-        assert max(left) < min(right)  # contiguous, in rail order, no position split
-
-
-def test_respect_precedence_moves_as_little_as_needed():
-    pairs = np.array([[3, 1]])
-    assert respect_precedence([1, 2, 3, 4], pairs) == [2, 3, 1, 4]
-    with pytest.raises(yardopt.UnsupportedProblem, match="cycle"):
-        respect_precedence([1, 2], np.array([[1, 2], [2, 1]]))
 
 
 @pytest.mark.parametrize("solver", SOLVERS)
@@ -139,11 +122,11 @@ def test_a_kept_warm_start_with_its_dispatch_order_is_where_the_search_begins(te
     worked = problem.objective_value(routes, [index[m] for m in order]).scaled(
         problem.unit
     )  # seconds, as results give it
-    options = {"warm_order": order, "keep_warm_start": True}
-    first = yardopt.solve(day, "fleet", max_iterations=1, warm_start=warm, options=options)
+    # with its dispatch order the warm start is the plan being worked: kept (by default)
+    first = yardopt.solve(day, "fleet", max_iterations=1, warm_start=warm, warm_order=order)
     assert first.history[0][2] == worked  # the search began at the plan, not another start
     longer = yardopt.solve(day, "fleet", max_iterations=2000, seed=3, warm_start=warm,
-                           options=options)  # fmt: skip
+                           warm_order=order)  # fmt: skip
     assert longer.cost <= worked
 
 
@@ -152,8 +135,8 @@ def test_a_warm_order_that_is_not_every_move_is_ignored(ten_moves):
     plan = yardopt.solve(day, "fcfs")
     partial = list(plan.schedule["move"])[:3]
     warm = list(plan.sequences.values())
-    result = yardopt.solve(day, "fleet", max_iterations=200, warm_start=warm,
-                           options={"warm_order": partial, "keep_warm_start": True})  # fmt: skip
+    result = yardopt.solve(day, "fleet", max_iterations=200, warm_start=warm, warm_order=partial,
+                           options={"keep_warm_start": True})  # fmt: skip
     assert result.status in ("feasible", "optimal")
 
 

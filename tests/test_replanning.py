@@ -6,6 +6,8 @@ outages), besides the check ``replan`` makes itself.
 
 from __future__ import annotations
 
+import time
+
 import pandas as pd
 import pytest
 
@@ -184,6 +186,14 @@ def test_one_crane_on_its_way_reaches_its_pick_first(one_crane):
     # booked on its next move
     assert first["start"] >= float(row["arrive"]) - 1e-6
     assert first["empty_travel"] >= float(row["arrive"] - row["start"]) - 1e-6
+
+
+def test_the_solver_runs_on_the_calls_one_clock(day, morning):
+    began = time.perf_counter() - 0.5  # the caller's limit began half a second ago
+    result = replan(day, morning, [], NOW, time_limit=1.5, started=began)
+    # the search's times count from the call's start, not from a clock of its own
+    assert result.history and result.history[0][0] >= 0.5
+    assert result.history[-1][0] <= 1.5 * 1.1 + 1 and result.runtime >= 0.5
 
 
 def test_the_plan_file_round_trips(tmp_path, day, morning):

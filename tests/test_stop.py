@@ -7,7 +7,7 @@ import time
 import pytest
 
 from yardopt import InvalidArgument
-from yardopt.stop import MaxIterations, MaxRuntime, NoImprovement, make_stop
+from yardopt.stop import Deadline, MaxIterations, MaxRuntime, NoImprovement, make_stop
 
 
 def test_max_iterations():
@@ -60,8 +60,41 @@ def test_make_stop_without_limits_never_stops():
         lambda: MaxIterations(-1),
         lambda: MaxIterations(2.5),
         lambda: NoImprovement(0),
+        lambda: Deadline(float("nan")),
+        lambda: Deadline(float("inf")),
+        lambda: Deadline(True),
+        lambda: Deadline("3"),
     ],
 )
 def test_bad_limits(bad):
     with pytest.raises(InvalidArgument):
         bad()
+
+
+class FakeClock:
+    def __init__(self, now: float = 0.0) -> None:
+        self.now = now
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def test_a_deadline_is_a_fixed_time_on_its_clock():
+    clock = FakeClock(10.0)
+    stop = Deadline(12.5, clock)
+    stop.start()  # starting does not move it
+    assert stop.time_left() == 2.5 and not stop(None, 0) and stop.reason == "time_limit"
+    clock.now = 12.5
+    assert stop.time_left() == 0 and stop(None, 1)
+    stop.start(100.0)
+    assert stop(None, 2)
+
+
+def test_a_deadline_combines_with_the_other_criteria():
+    clock = FakeClock()
+    stop = Deadline(5.0, clock) | MaxRuntime(100) | NoImprovement(3)
+    stop.start()
+    assert stop.time_left() == 5.0  # the nearest limit
+    assert not stop(1.0, 0)
+    clock.now = 6.0
+    assert stop(1.0, 1) and stop.reason == "time_limit"

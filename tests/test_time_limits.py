@@ -1,5 +1,6 @@
 """Time limits hold at sizes users have: wall time from the call, everything counted
-(matrices, bounds, search, evaluation, validation), within limit x 1.1 + 2 s."""
+(matrices, bounds, search, evaluation, validation), within limit x 1.1 + 2 s; and the
+solve context is the one clock every part of a search reads (a hint a share of it)."""
 
 from __future__ import annotations
 
@@ -9,8 +10,16 @@ from functools import cache
 import pytest
 
 import yardopt
+from solvers.aco import AntColony
+from solvers.dispatch import zoned
+from solvers.exact import CpSatExact
+from solvers.fleet import Fleet
 from yardopt.generate import day, mixed
 from yardopt.registry import solvers
+from yardopt.solver import SolveContext
+from yardopt.stop import MaxIterations, MaxRuntime
+
+from .conftest import INSTANCES
 
 LIMIT = 3.0
 
@@ -30,10 +39,105 @@ def test_the_limit_holds_on_a_big_instance(solver):
         if solvers()[solver].supports(problem):
             continue
         yardopt.api.prepare(solver)  # compiling is outside the limit
+        # a solver that re-times a given plan (static) is given one
+        needs = solvers()[solver].capabilities.needs_warm_start
+        warm = yardopt.solve(instance, "fcfs").routes if needs else None
         started = time.perf_counter()
-        result = yardopt.solve(instance, solver, time_limit=LIMIT, seed=0)
+        result = yardopt.solve(instance, solver, time_limit=LIMIT, seed=0, warm_start=warm)
         wall = time.perf_counter() - started
         assert wall <= LIMIT * 1.1 + 2, f"{solver} took {wall:.1f} s on {instance.name}"
         assert result.runtime <= wall + 1e-6
         return
     pytest.skip(f"{solver} takes neither big instance")
+
+
+# ------------------------------------------------------------------ the one clock
+class FakeClock:
+    """A clock that moves only when told."""
+
+    def __init__(self, now: float = 0.0) -> None:
+        self.now = now
+
+    def __call__(self) -> float:
+        return self.now
+
+
+def _started(seconds: float) -> MaxRuntime:
+    stop = MaxRuntime(seconds)
+    stop.start()
+    return stop
+
+
+def test_the_context_reads_only_its_own_clock():
+    clock = FakeClock(50.0)
+    problem = yardopt.build_problem(yardopt.read_instance(INSTANCES / "ten_moves.yaml"))
+    context = SolveContext(problem, "x", _started(100), clock=clock, reserve=10.0)
+    assert context.elapsed() == 0 and context.time_left() == pytest.approx(90)
+    clock.now = 80.0  # 30 s on the context's clock, whatever the wall clock says
+    assert context.elapsed() == 30 and context.time_left() == pytest.approx(60)
+    assert context.deadline(5.0).at == pytest.approx(140)  # the reserve kept back
+    share = context.share(0.25, 100.0)
+    assert share.time_left() == pytest.approx(15) and share.clock is clock
+    assert context.share(0.25, 2.0).time_left() == 2.0  # at most what is asked
+    inner = context.sub("aco", share)
+    assert inner.clock is clock and inner.seed == context.seed
+    assert inner.time_left() == pytest.approx(15)
+    assert context.seconds_left(10.0, at_least=0.01) == pytest.approx(60)
+    clock.now = 200.0
+    assert context.time_up() and context.seconds_left(10.0, at_least=0.01) == 0.01
+    assert context.stopped() and context.stop_reason == "time_limit"
+
+
+def test_without_a_time_limit_a_share_is_of_the_default():
+    clock = FakeClock()
+    problem = yardopt.build_problem(yardopt.read_instance(INSTANCES / "ten_moves.yaml"))
+    context = SolveContext(problem, "x", MaxIterations(5), clock=clock)
+    assert context.time_left() is None and not context.time_up()
+    assert context.seconds_left(10.0) == 10.0
+    assert context.deadline(60.0).at == 60.0
+    assert context.share(0.25, 1.0).at == 1.0
+    context.interrupted = True
+    assert context.time_up() and context.time_left() == 0
+
+
+@pytest.mark.parametrize(
+    ("name", "hint", "now", "expected"),
+    [
+        # one crane: the circuit model, an ant colony's hint
+        ("ten_moves", AntColony, 90.0, 1.0),  # 10 s left: the hint's 1 s
+        ("ten_moves", AntColony, 98.0, 0.5),  # 2 s left: a quarter of them
+        # several cranes: the fleet model, a fleet run's hint
+        ("prncs_55_2rmg", Fleet, 90.0, 1.0),
+        ("prncs_55_2rmg", Fleet, 98.0, 0.5),
+    ],
+)
+def test_the_exact_solvers_hint_gets_a_share_of_the_contexts_clock(
+    name, hint, now, expected, monkeypatch
+):
+    clock = FakeClock()
+    problem = yardopt.build_problem(yardopt.read_instance(INSTANCES / f"{name}.yaml"))
+    context = SolveContext(problem, "exact", _started(100), clock=clock)
+    heard = []
+
+    def quick(self, sub):
+        heard.append(sub.time_left())
+        clock.now = 100.0  # the hint takes what is left: the model gets nothing
+        return sub.result(zoned(sub.problem, "arrival"))
+
+    monkeypatch.setattr(hint, "solve", quick)
+    clock.now = now
+    result = CpSatExact(hint_seconds=1.0).solve(context)
+    assert heard == [pytest.approx(expected, abs=1e-3)]
+    assert "not run" in result.message and result.stop_reason == "time_limit"
+
+
+@pytest.mark.parametrize("name", ["ten_moves", "prncs_55_2rmg"])
+def test_the_exact_solvers_hint_and_model_keep_to_the_limit_together(name):
+    instance = yardopt.read_instance(INSTANCES / f"{name}.yaml")
+    yardopt.api.prepare("exact")
+    started = time.perf_counter()
+    # a hint that asks for all of the limit still gets only its share of it
+    result = yardopt.solve(instance, "exact", time_limit=LIMIT, options={"hint_seconds": LIMIT})
+    wall = time.perf_counter() - started
+    assert wall <= LIMIT * 1.1 + 2, f"exact took {wall:.1f} s on {name}"
+    assert result.runtime <= wall + 1e-6

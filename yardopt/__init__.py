@@ -7,6 +7,7 @@
 """
 
 import logging
+from importlib.metadata import PackageNotFoundError, version
 
 from yardopt import kernel_cache
 
@@ -15,7 +16,7 @@ kernel_cache.install()
 
 from yardopt.api import available_solvers, solve
 from yardopt.day.events import Event, apply_events, read_events
-from yardopt.day.replanning import Plan, read_plan, replan
+from yardopt.day.replanning import replan
 from yardopt.day.simulation import Deviations, parse_deviations, simulate, simulate_runs
 from yardopt.errors import (
     InvalidArgument,
@@ -26,6 +27,7 @@ from yardopt.errors import (
     YardoptError,
 )
 from yardopt.io import read_instance, write_instance
+from yardopt.io.schedule import Plan, read_plan
 from yardopt.io.tos import import_instance, read_mapping
 from yardopt.model import (
     AxisLimits,
@@ -53,7 +55,10 @@ from yardopt.timing.validate import check_schedule, schedule_problems
 
 logging.getLogger("yardopt").addHandler(logging.NullHandler())
 
-__version__ = "0.1.0"
+try:  # the one source of the version is pyproject.toml (the report reads it too)
+    __version__ = version("yardopt")
+except PackageNotFoundError:  # run from a checkout that was never installed
+    __version__ = "0+unknown"
 
 __all__ = [
     "OBJECTIVES",

@@ -12,13 +12,15 @@ from typing import Any
 
 import numpy as np
 
-from yardopt import registry
-from yardopt.errors import InvalidArgument, UnsupportedProblem
+from yardopt import kernel_cache, registry
+from yardopt.errors import InvalidArgument, ScheduleError, UnsupportedProblem
 from yardopt.objectives import Cost, Objective, level_bounds
 from yardopt.result import Result
 from yardopt.solver import Callback, SolveContext, Solver, check_supported
-from yardopt.sources import as_source
+from yardopt.sources import Source, as_source
 from yardopt.stop import StoppingCriterion, make_stop
+from yardopt.timing.bounds import DEFAULT_BOUND_SECONDS, component_bounds
+from yardopt.timing.interference import prepare as prepare_timing
 from yardopt.timing.problem import Problem, Routes
 
 log = logging.getLogger("yardopt")
@@ -50,9 +52,6 @@ def prepare(solver: str) -> None:
     """Load or compile what a solver needs, and the timing of cranes on shared rails,
     once, outside any time limit; the first time after installing a version this
     compiles and says so (logger ``yardopt``, level WARNING)."""
-    from yardopt import kernel_cache
-    from yardopt.timing.interference import prepare as prepare_timing
-
     solver_cls = registry.get(solver)
     for family, run in (("timing", prepare_timing), (solver_cls.kernels, solver_cls.prepare)):
         if family is not None and kernel_cache.needs_compiling(family):
@@ -78,10 +77,12 @@ def solve(
     objective: str | Objective | None = None,
     waiting_weight: float = 1.0,
     warm_start: Sequence[Sequence[int | str]] | None = None,
+    warm_order: Sequence[int | str] | None = None,
     callbacks: Sequence[Callback] = (),
     options: Mapping[str, Any] | None = None,
     stop: StoppingCriterion | None = None,
     started: float | None = None,
+    reserve: float = 0.0,
 ) -> Result:
     """Solve an instance (or a bare :class:`Problem`) with a registered solver.
 
@@ -105,6 +106,11 @@ def solve(
         source's (``terminal`` for yard instances, ``makespan_waiting`` for GCSPET).
     warm_start
         A move order per crane (move ids, or 1-based nodes) to start from.
+    warm_order
+        The warm start's dispatch order (move ids or nodes, every move once): who goes
+        first where cranes meet. Only for a solver that declares it
+        (``capabilities.warm_order``); an order that is not every move once is left
+        out (the routes alone then time the plan).
     options
         Keyword arguments for the solver's constructor (its parameters).
     stop
@@ -113,6 +119,10 @@ def solve(
     started
         The ``time.perf_counter()`` at which the time limit started, when the caller
         did work inside it first (the command line reads the file inside its limit).
+    reserve
+        Seconds of the time limit the caller keeps for its own work after the solve
+        (a re-plan merges and validates the whole day): the search stops that much
+        earlier, on the same clock.
 
     Returns
     -------
@@ -121,31 +131,22 @@ def solve(
         instances; the schedule has passed the validator.
     """
     source = as_source(instance)
-    _check_arguments(seed, callbacks)
-    name = solver if solver != "auto" else ""
-    compiling = time.perf_counter()
-    if name:
-        solver_cls = registry.get(name)
-        prepare(name)  # compiling kernels is outside the time limit
-    # the clock starts here: building the matrices counts against the time limit
+    _check_arguments(seed, callbacks, reserve)
     criterion = stop if stop is not None else make_stop(time_limit, max_iterations, no_improvement)
-    # a clock the caller started before compiling does not count the compiling
-    started = time.perf_counter() if started is None else started + (
-        time.perf_counter() - compiling
-    )  # fmt: skip
-    criterion.start(started)
+    # the clock starts at the call (or the caller's start), less the compiling
+    started = time.perf_counter() if started is None else started
+    name = solver if solver != "auto" else ""
+    if name:
+        started += _prepare_timed(name)
+    criterion.start(started)  # building the matrices counts against the limit
     problem = source.problem(objective, waiting_weight)  # the objective resolved there
     if not name:
         name = choose_solver(problem)
-        solver_cls = registry.get(name)
-        compiling = time.perf_counter()
-        prepare(name)
-        started += time.perf_counter() - compiling  # compiling is not the solve's time
+        started += _prepare_timed(name)
         criterion.start(started)
+    solver_cls = registry.get(name)
     check_supported(solver_cls, problem)
-    if warm_start is not None and not solver_cls.capabilities.warm_start:
-        raise UnsupportedProblem(f"{name} does not start from a given plan (warm_start)")
-    start = warm_start_nodes(problem, warm_start)
+    start, order = _warm_inputs(solver_cls, problem, warm_start, warm_order)
     engine = _construct(solver_cls, options)
     context = SolveContext(
         problem=problem,
@@ -154,33 +155,71 @@ def solve(
         seed=seed,
         warm_start=start,
         callbacks=tuple(callbacks),
+        warm_order=order,
         started=started,
+        reserve=reserve,
     )
     with context.catching_interrupts():
-        left = context.time_left()
-        if left is not None and source.kind == "yard":
-            context.reserve = min(0.25 * left, CHECK_SECONDS_PER_MOVE * problem.n_moves)
-        values, methods = _bounds(problem, left)
-        context.bound = level_bounds(problem.objective, values)  # shown with the progress
-        log.info(
-            "solving %s (%d moves, %d crane(s)) with %s",
-            problem.name,
-            problem.n_moves,
-            problem.n_cranes,
-            name,
-        )
-        result = engine.solve(context)
-        result = _with_bounds(problem, result, values, methods)
-        result = source.attach(problem, result)
+        result = _solve_checked(source, engine, context)
     # the user's units from here on (the 0.1 s grid stays the solvers')
     return replace(result.in_seconds(), runtime=time.perf_counter() - started)
 
 
-def _check_arguments(seed: Any, callbacks: Any) -> None:
+def _prepare_timed(name: str) -> float:
+    """Prepare a solver (:func:`prepare`); the seconds it took, which the time limit
+    does not count."""
+    began = time.perf_counter()
+    prepare(name)
+    return time.perf_counter() - began
+
+
+def _solve_checked(source: Source, engine: Solver, context: SolveContext) -> Result:
+    """The solver's result with the lower bounds, re-checked by its source: the bounds
+    and the independent check are inside the one clock (a share kept for each)."""
+    problem = context.problem
+    left = context.time_left()
+    if left is not None and source.kind == "yard":
+        context.reserve += min(0.25 * left, CHECK_SECONDS_PER_MOVE * problem.n_moves)
+    values, methods = _bounds(problem, left)
+    context.bound = level_bounds(problem.objective, values)  # shown with the progress
+    log.info(
+        "solving %s (%d moves, %d crane(s)) with %s",
+        problem.name,
+        problem.n_moves,
+        problem.n_cranes,
+        context.solver,
+    )
+    result = engine.solve(context)
+    result = _with_bounds(problem, result, values, methods)
+    return source.attach(problem, result)
+
+
+def _check_arguments(seed: Any, callbacks: Any, reserve: Any) -> None:
     if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
         raise InvalidArgument(f"seed must be a whole number >= 0, got {seed!r}")
     if not all(callable(c) for c in callbacks):
         raise InvalidArgument("callbacks must be callables taking a Progress")
+    number = isinstance(reserve, int | float) and not isinstance(reserve, bool)
+    if not (number and math.isfinite(reserve) and reserve >= 0):
+        raise InvalidArgument(f"reserve must be seconds >= 0, got {reserve!r}")
+
+
+def _warm_inputs(
+    solver_cls: type[Solver],
+    problem: Problem,
+    warm_start: Sequence[Sequence[int | str]] | None,
+    warm_order: Sequence[int | str] | None,
+) -> tuple[Routes | None, tuple[int, ...] | None]:
+    """The warm start and its dispatch order as nodes, once the solver's capabilities
+    say it takes them (and, for a solver that needs one, that a warm start is given)."""
+    if warm_order is not None and warm_start is None:
+        raise InvalidArgument("warm_order is a warm start's dispatch order: give warm_start")
+    reason = solver_cls.capabilities.call_reason(
+        solver_cls.name, warm_start=warm_start is not None, warm_order=warm_order is not None
+    )
+    if reason:
+        raise UnsupportedProblem(reason)
+    return warm_start_nodes(problem, warm_start), warm_order_nodes(problem, warm_order)
 
 
 def _construct(solver_cls: type[Solver], options: Mapping[str, Any] | None) -> Solver:
@@ -227,8 +266,6 @@ def _check_option(solver: str, key: str, value: Any, annotation: Any) -> None:
 
 
 def _bounds(problem: Problem, left: float | None) -> tuple[dict[str, float], dict[str, str]]:
-    from yardopt.timing.bounds import DEFAULT_BOUND_SECONDS, component_bounds
-
     # inside the clock: a bound never takes more than its share of the time limit
     budget = DEFAULT_BOUND_SECONDS if left is None else max(0.0, BOUND_SHARE * left)
     return component_bounds(problem, time_budget=budget)
@@ -276,28 +313,43 @@ def _with_bounds(
     )
 
 
+def warm_order_nodes(
+    problem: Problem, warm_order: Sequence[int | str] | None
+) -> tuple[int, ...] | None:
+    """A dispatch order (move ids or 1-based nodes) as nodes; ``None`` without one or
+    if it is not every move once (the routes alone then time the plan)."""
+    if warm_order is None:
+        return None
+    nodes = _nodes(problem, warm_order, "warm order")
+    if sorted(nodes) != list(range(1, problem.n_nodes)):
+        log.warning("the warm order is not every move once: left out")
+        return None
+    return tuple(nodes)
+
+
+def _nodes(problem: Problem, moves: Sequence[int | str], what: str) -> list[int]:
+    """Move ids or 1-based nodes as nodes (an unknown move id is refused)."""
+    index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
+    nodes = []
+    for m in moves:
+        if isinstance(m, str):
+            if m not in index:
+                raise UnsupportedProblem(f"{what} names unknown move {m!r}")
+            nodes.append(index[m])
+        elif isinstance(m, int | np.integer) and not isinstance(m, bool):
+            nodes.append(int(m))
+        else:
+            raise InvalidArgument(f"{what}: {m!r} is neither a move id nor a node number")
+    return nodes
+
+
 def warm_start_nodes(
     problem: Problem, warm_start: Sequence[Sequence[int | str]] | None
 ) -> Routes | None:
     """A warm start (move ids or 1-based nodes per crane) as checked problem routes."""
     if warm_start is None:
         return None
-    index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
-    routes = []
-    for route in warm_start:
-        nodes = []
-        for m in route:
-            if isinstance(m, str):
-                if m not in index:
-                    raise UnsupportedProblem(f"warm start names unknown move {m!r}")
-                nodes.append(index[m])
-            elif isinstance(m, int | np.integer) and not isinstance(m, bool):
-                nodes.append(int(m))
-            else:
-                raise InvalidArgument(f"warm start: {m!r} is neither a move id nor a node number")
-        routes.append(nodes)
-    from yardopt.errors import ScheduleError
-
+    routes = [_nodes(problem, route, "warm start") for route in warm_start]
     try:
         return problem.check_routes(routes)
     except ScheduleError as err:

@@ -10,6 +10,7 @@ is one module and one entry point (``docs/dev.md``).
 from __future__ import annotations
 
 import contextlib
+import math
 import signal
 import threading
 import time
@@ -22,7 +23,7 @@ import numpy as np
 from yardopt.errors import ScheduleError, SolverError, UnsupportedProblem
 from yardopt.objectives import COMPONENTS, Cost
 from yardopt.result import Result, Status
-from yardopt.stop import StoppingCriterion
+from yardopt.stop import Deadline, StoppingCriterion
 from yardopt.timing.problem import Problem, Routes
 
 
@@ -65,6 +66,13 @@ class Capabilities:
         Yard plans (a crane's open path from its start) and TSPLIB tours.
     warm_start
         Starts from a given plan and never returns a worse one.
+    warm_order
+        Takes the warm start's dispatch order beside its routes (who goes first where
+        cranes meet, which the routes alone do not say): ``yardopt.solve(...,
+        warm_order=...)``, ``context.warm_order``.
+    needs_warm_start
+        Plans nothing of its own: runs only from a given plan (``static`` re-times it),
+        so a call without a warm start is refused before it runs.
     optimality_proof
         Can prove a plan optimal.
     held_cranes
@@ -82,6 +90,8 @@ class Capabilities:
     open_paths: bool = True
     closed_tours: bool = True
     warm_start: bool = False
+    warm_order: bool = False
+    needs_warm_start: bool = False
     optimality_proof: bool = False
     held_cranes: bool = False
     max_moves: int | None = None
@@ -111,6 +121,17 @@ class Capabilities:
             )
         return None
 
+    def call_reason(self, name: str, *, warm_start: bool, warm_order: bool) -> str | None:
+        """Why ``name`` cannot take a call with (or without) a warm start and a dispatch
+        order, or ``None`` if it can: what the call gives, not the problem."""
+        if warm_start and not self.warm_start:
+            return f"{name} does not start from a given plan (warm_start)"
+        if not warm_start and self.needs_warm_start:
+            return f"{name} re-times a given plan: it needs one (warm_start)"
+        if warm_order and not self.warm_order:
+            return f"{name} does not take a dispatch order (warm_order)"
+        return None
+
     def words(self) -> list[str]:
         """The capabilities as short words (``yardopt solvers``)."""
         flags = (
@@ -119,6 +140,8 @@ class Capabilities:
             ("precedences", self.precedence),
             ("lexicographic", self.lexicographic),
             ("warm start", self.warm_start),
+            ("dispatch order", self.warm_order),
+            ("needs a warm start", self.needs_warm_start),
             ("optimality proof", self.optimality_proof),
             ("re-planning", self.held_cranes),
         )
@@ -179,9 +202,18 @@ class SolveContext:
     ----------
     stop
         Started when :func:`yardopt.solve` was called, so ``time_left`` counts the
-        matrices, the bounds and the evaluation as well as the search.
+        matrices, the bounds and the evaluation as well as the search. Its time limit,
+        read once when the context is built, is a deadline on :attr:`clock`.
+    clock
+        The one clock of the solve (``time.perf_counter``): elapsed time, time left and
+        every share of it (:meth:`share`) read it, so a part of the search (a hint, a
+        model) never starts a limit of its own.
+    started
+        The clock's reading when the call began (default: when the context is built).
     reserve
-        Seconds kept back from the search for evaluating and validating the result.
+        Seconds kept back from the search for evaluating and validating the result,
+        and the caller's own share of the clock (``yardopt.solve(..., reserve=...)``:
+        a re-plan's merging and validating of the whole day).
     interrupted
         Set on Ctrl-C (SIGINT): every solver stops at its next check and returns its
         best so far; a second Ctrl-C raises ``KeyboardInterrupt``.
@@ -193,7 +225,10 @@ class SolveContext:
     seed: int = 0
     warm_start: Routes | None = None
     callbacks: Sequence[Callback] = ()
-    started: float = field(default_factory=time.perf_counter)
+    #: the warm start's dispatch order (every move once, 1-based nodes), given only to
+    #: a solver that declares ``warm_order``
+    warm_order: tuple[int, ...] | None = None
+    started: float = math.nan
     reserve: float = 0.0
     interrupted: bool = False
     best: Cost | None = None
@@ -202,19 +237,62 @@ class SolveContext:
     #: the lower bound per level (integer units), once :func:`yardopt.solve` has it
     bound: Cost | None = None
     _reason: str = "completed"
+    clock: Callable[[], float] = time.perf_counter
+    #: when the time limit ends on :attr:`clock` (``None``: no time limit)
+    _deadline: float | None = field(init=False, default=None)
+
+    def __post_init__(self) -> None:
+        now = self.clock()
+        if math.isnan(self.started):
+            self.started = now
+        left = self.stop.time_left()
+        self._deadline = None if left is None else now + left
 
     # ------------------------------------------------------------- the clock
     def elapsed(self) -> float:
         """Seconds since the call (the same zero for every solver)."""
-        return time.perf_counter() - self.started
+        return self.clock() - self.started
 
     def time_left(self) -> float | None:
         """Search seconds left (the reserve excluded), ``None`` without a time limit;
         0 once interrupted."""
         if self.interrupted:
             return 0.0
-        left = self.stop.time_left()
-        return None if left is None else left - self.reserve
+        return None if self._deadline is None else self._deadline - self.reserve - self.clock()
+
+    def seconds_left(self, default: float, at_least: float = 0.0) -> float:
+        """Search seconds left, ``default`` without a time limit, and never less than
+        ``at_least``: the limit to hand a library that keeps its own clock."""
+        left = self.time_left()
+        return default if left is None else max(left, at_least)
+
+    def time_up(self) -> bool:
+        """Whether the search time is over (or Ctrl-C was pressed), iterations aside."""
+        left = self.time_left()
+        return (left is not None and left <= 0) or self.interrupted
+
+    def deadline(self, default: float) -> Deadline:
+        """When the search must end (the reserve kept back), as a criterion on this
+        context's clock; without a time limit, ``default`` seconds from now."""
+        left = self.time_left()
+        return Deadline(self.clock() + (default if left is None else left), self.clock)
+
+    def share(self, fraction: float, at_most: float, of: Deadline | None = None) -> Deadline:
+        """A part of the time left from now on, for a part of the search (a hint, a
+        relaxation), as a criterion on this context's clock: ``fraction`` of what is
+        left until ``of`` (by default of the search's time left; all of ``at_most``
+        without a time limit), and at most ``at_most`` seconds."""
+        now = self.clock()
+        left = self.time_left() if of is None else of.at - now
+        seconds = at_most if left is None else min(at_most, fraction * left)
+        return Deadline(now + seconds, self.clock)
+
+    def sub(self, solver: str, stop: StoppingCriterion) -> SolveContext:
+        """A context for ``solver`` run inside this one (a hint): the same problem,
+        seed and clock, stopped by ``stop`` (a :meth:`share`, say)."""
+        inner = SolveContext(self.problem, solver, stop, seed=self.seed, clock=self.clock)
+        inner.interrupted = self.interrupted
+        return inner
 
     def iterations_left(self) -> int | None:
         return self.stop.iterations_left(self.iterations)
@@ -265,15 +343,15 @@ class SolveContext:
         if self.best is None:
             return
         unit = self.problem.unit
-        elapsed, left = self.elapsed(), self.stop.time_left()
+        deadline = self._deadline
         progress = Progress(
             self.solver,
-            elapsed if now is None else now,
+            self.elapsed() if now is None else now,
             self.iterations if step is None else step,
             self.best.scaled(unit),
             "s" if unit != 1.0 else "",
             None if self.bound is None else self.bound.scaled(unit),
-            None if left is None else elapsed + left,
+            None if deadline is None else deadline - self.started,
         )
         for callback in self.callbacks:
             callback(progress)
@@ -300,9 +378,9 @@ class SolveContext:
             raise SolverError(f"{self.solver} returned an invalid plan: {err}") from None
         fixed_order = None if order is None else tuple(int(v) for v in order)
         if self.warm_start is not None:
-            start = problem.objective_value(self.warm_start)
+            start, start_order = self._warm_cost()
             if start < cost:
-                checked, cost, fixed_order, status = self.warm_start, start, None, "feasible"
+                checked, cost, fixed_order, status = self.warm_start, start, start_order, "feasible"
                 message = (message + "; " if message else "") + "kept the warm start"
                 self.offer(cost)
         if not self.history:
@@ -329,6 +407,18 @@ class SolveContext:
             order=fixed_order,
             time_to_best=self._time_to(cost),
         )
+
+    def _warm_cost(self) -> tuple[Cost, tuple[int, ...] | None]:
+        """The warm start's cost, timed in its dispatch order where one was given and
+        the routes keep to it (else as the routes alone time it), and that order."""
+        assert self.warm_start is not None
+        order = self.warm_order
+        if order is not None:
+            try:
+                return self.problem.objective_value(self.warm_start, order), order
+            except ScheduleError:
+                pass  # an order the routes cannot keep (a deadlock): the routes alone
+        return self.problem.objective_value(self.warm_start), None
 
     def _time_to(self, cost: Cost) -> float | None:
         for t, _, value in self.history:

@@ -6,13 +6,17 @@ the best cost so far and the number of iterations the solver has done. What an
 iteration is depends on the solver (a colony's round of ants, a late-acceptance step,
 a solution found by OR-Tools or CP-SAT); each solver's docstring says. Combine
 criteria with ``|``: the search stops when any of them says so.
+
+A :class:`Deadline` is a fixed time on a clock: :meth:`yardopt.solver.SolveContext.share`
+hands them out on the solve's own clock, so the parts of one search (a hint, then a
+model) share the call's time limit instead of starting limits of their own.
 """
 
 from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, Protocol
 
 from yardopt.errors import InvalidArgument
@@ -74,6 +78,31 @@ class MaxRuntime(_Combinable):
 
     def time_left(self) -> float:
         return self.seconds - (time.perf_counter() - self._started)
+
+
+class Deadline(_Combinable):
+    """Stop once ``clock()`` reaches ``at`` (``time.perf_counter`` by default).
+
+    Fixed when made: :meth:`start` does not move it, so a share of a solve's time
+    handed to a part of the search ends when the share does, whoever starts it.
+    """
+
+    reason = "time_limit"
+
+    def __init__(self, at: float, clock: Callable[[], float] = time.perf_counter) -> None:
+        if isinstance(at, bool) or not isinstance(at, int | float) or not math.isfinite(at):
+            raise InvalidArgument(f"a deadline must be a finite time, got {at!r}")
+        self.at = float(at)
+        self.clock = clock
+
+    def start(self, at: float | None = None) -> None:
+        pass
+
+    def __call__(self, best: Any, iterations: int) -> bool:
+        return self.time_left() <= 0
+
+    def time_left(self) -> float:
+        return self.at - self.clock()
 
 
 class MaxIterations(_Combinable):
@@ -167,6 +196,7 @@ def make_stop(
 
 __all__ = [
     "AnyOf",
+    "Deadline",
     "MaxIterations",
     "MaxRuntime",
     "NoImprovement",

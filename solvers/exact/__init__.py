@@ -13,7 +13,11 @@ from __future__ import annotations
 
 from typing import ClassVar
 
+from solvers.aco import AntColony
+from solvers.exact.circuit import solve_circuit
 from solvers.exact.common import DEFAULT_TIME_LIMIT, cores
+from solvers.exact.fleet import solve_fleet_model
+from solvers.fleet import Fleet
 from yardopt.result import Result
 from yardopt.solver import Capabilities, SolveContext, SolverBase
 from yardopt.timing.problem import Problem
@@ -92,26 +96,19 @@ class CpSatExact(SolverBase):
     @classmethod
     def prepare(cls) -> None:
         """The hints come from ``aco`` and ``fleet``: compile their kernels now."""
-        from solvers.aco import AntColony
-        from solvers.fleet import Fleet
-
         AntColony.prepare()
         Fleet.prepare()
 
     def solve(self, context: SolveContext) -> Result:
-        left = context.time_left()
-        budget = DEFAULT_TIME_LIMIT if left is None else max(left, 0.0)
+        # hint and model share the context's time: its deadline, or a default one
+        end = context.deadline(DEFAULT_TIME_LIMIT)
         if context.problem.interference:
-            from solvers.exact.fleet import solve_fleet_model
-
             return solve_fleet_model(
-                context, budget=budget, hint_seconds=self.hint_seconds, workers=self.workers
+                context, end=end, hint_seconds=self.hint_seconds, workers=self.workers
             )
-        from solvers.exact.circuit import solve_circuit
-
         return solve_circuit(
             context,
-            budget=budget,
+            end=end,
             prune=self.prune,
             hint_seconds=self.hint_seconds,
             workers=self.workers,

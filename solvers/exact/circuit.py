@@ -12,37 +12,36 @@ which makes the makespan, truck waiting and lateness exact.
 
 from __future__ import annotations
 
-import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 from ortools.sat.python import cp_model
 
+from solvers.aco import AntColony
 from solvers.exact.common import solve_levels, waiting_and_lateness
-from yardopt.errors import UnsupportedProblem
 from yardopt.result import Result
 from yardopt.solver import SolveContext
+from yardopt.stop import Deadline, NoImprovement
 from yardopt.timing.bounds import subtour_lp
 from yardopt.timing.problem import Problem
 
+#: Share of the time left the hint may take (at most ``hint_seconds``).
+HINT_SHARE = 1 / 4
+#: Share of the budget the subtour LP may take (at most ``lp_seconds``).
+LP_SHARE = 1 / 6
 
-def hint_tour(context: SolveContext, seconds: float, budget: float) -> tuple[int, ...] | None:
-    """The warm start, or a short ant colony run's tour."""
+
+def hint_tour(context: SolveContext, seconds: float, end: Deadline) -> tuple[int, ...] | None:
+    """The warm start, or the tour of a short ant colony run on a share of the time
+    left until ``end``."""
     if context.warm_start is not None:
         return tuple(int(v) for v in context.warm_start[0])
-    if seconds <= 0 or budget <= 0:
-        return None
-    from solvers.aco import AntColony
-    from yardopt.stop import MaxRuntime, NoImprovement
-
-    if AntColony.supports(context.problem) is not None:
+    if seconds <= 0 or end.time_left() <= 0 or AntColony.supports(context.problem) is not None:
         return None
     # the colony usually has its best tour within a few dozen iterations: stop there
-    stop = MaxRuntime(min(seconds, budget)) | NoImprovement(30)
-    stop.start()
-    sub = SolveContext(context.problem, "aco", stop, seed=context.seed)
-    sub.interrupted = context.interrupted
-    return AntColony().solve(sub).routes[0]
+    stop = context.share(HINT_SHARE, seconds, of=end) | NoImprovement(30)
+    return AntColony().solve(context.sub("aco", stop)).routes[0]
 
 
 def additive(problem: Problem) -> bool:
@@ -64,7 +63,7 @@ BUILD_SECONDS_ADDITIVE = 8e-6
 def solve_circuit(
     context: SolveContext,
     *,
-    budget: float,
+    end: Deadline,
     prune: bool,
     hint_seconds: float,
     workers: int,
@@ -72,14 +71,14 @@ def solve_circuit(
     lp_seconds: float,
 ) -> Result:
     problem = context.problem
-    started = time.perf_counter()
+    budget = max(end.time_left(), 0.0)
     n = problem.n_nodes
     cost = (
         problem.travel_matrix(0) if problem.objective.only("empty_travel") else problem.cost(0)
     ).astype(np.int64)
     if not problem.closed:
         cost[:, 0] = 0
-    hint = hint_tour(context, hint_seconds, budget / 4)
+    hint = hint_tour(context, hint_seconds, end)
     if hint is not None:
         context.offer(problem.objective_value((hint,)))
     keep = ~np.eye(n, dtype=bool)
@@ -88,7 +87,7 @@ def solve_circuit(
     if prune and hint is not None and additive(problem):
         tour = np.array([0, *hint])
         upper = int(cost[tour, np.roll(tour, -1)].sum())
-        lp_time = min(lp_seconds, budget / 6)
+        lp_time = min(lp_seconds, LP_SHARE * budget)
         value, reduced, cuts = subtour_lp(cost, time_limit=lp_time, stop_at=upper)
         lp_bound = int(np.ceil(value - 1e-6))  # costs are integers
         if lp_bound >= upper:
@@ -107,7 +106,7 @@ def solve_circuit(
         )
     n_arcs = int(keep.sum())
     building = n_arcs * (BUILD_SECONDS_ADDITIVE if additive(problem) else BUILD_SECONDS_TIMED)
-    left = budget - (time.perf_counter() - started)
+    left = end.time_left()
     if hint is not None and building > left:
         # the model could not even be built in the time left: the hint is the answer
         message.append(
@@ -115,6 +114,32 @@ def solve_circuit(
             f"build, {max(left, 0.0):.1f} s were left (the hint's plan)"
         )
         return context.result((hint,), message="; ".join(message), stop_reason="time_limit")
+    model, components, extract = _circuit_model(problem, cost, keep, hint)
+    outcome = solve_levels(
+        model, problem.objective, components, context, end=end, workers=workers,
+        extract=extract, linearization=linearization, floor=lp_bound,
+    )  # fmt: skip
+    candidates = [r for r in (outcome.solution, hint) if r is not None]
+    outcome.check(candidates)
+    route = min(candidates, key=lambda r: problem.objective_value((r,)))
+    levels = len(problem.objective.levels)
+    proven = outcome.all_proven(levels)
+    message.append(f"CP-SAT {outcome.status_text()}, {workers} workers")
+    return context.result(
+        (route,),
+        status="optimal" if proven and route == outcome.solution else "feasible",
+        bound=outcome.bound(levels),
+        message="; ".join(message),
+        iterations=outcome.solutions,
+        stop_reason=outcome.stop_reason(levels),
+    )
+
+
+def _circuit_model(
+    problem: Problem, cost: np.ndarray, keep: np.ndarray, hint: tuple[int, ...] | None
+) -> tuple[cp_model.CpModel, dict[str, Any], Callable[[cp_model.CpSolver], tuple[int, ...]]]:
+    """The circuit over the ``keep`` arcs, the objective's components over it (the arcs'
+    costs, or pick times chained along them), the hint, and how to read a route."""
     model = cp_model.CpModel()
     arcs: dict[tuple[int, int], Any] = {}
     for i, j in zip(*np.nonzero(keep), strict=True):
@@ -138,42 +163,7 @@ def solve_circuit(
             node = successor[node]
         return tuple(route)
 
-    left = budget - (time.perf_counter() - started)
-    outcome = solve_levels(
-        model, problem.objective, components, context, budget=left, workers=workers,
-        extract=extract, linearization=linearization, floor=lp_bound,
-    )  # fmt: skip
-    if outcome.infeasible:
-        raise UnsupportedProblem("exact: the model is infeasible")
-    candidates = [r for r in (outcome.solution, hint) if r is not None]
-    if not candidates:
-        raise UnsupportedProblem(
-            f"exact: no solution within the time limit ({', '.join(outcome.statuses)})"
-        )
-    route = min(candidates, key=lambda r: problem.objective_value((r,)))
-    proven = len(outcome.proven) == len(problem.objective.levels) and all(outcome.proven)
-    bound = _level_bound(outcome, problem)
-    message.append(f"CP-SAT {'/'.join(outcome.statuses) or 'not run'}, {workers} workers")
-    return context.result(
-        (route,),
-        status="optimal" if proven and route == outcome.solution else "feasible",
-        bound=bound,
-        message="; ".join(message),
-        iterations=outcome.solutions,
-        stop_reason="interrupted"
-        if outcome.interrupted
-        else ("completed" if proven else "time_limit"),
-    )
-
-
-def _level_bound(outcome: Any, problem: Problem) -> tuple[float, ...] | None:
-    """The solver's bound per level: proven levels and the first unproven one; zero
-    (no information) after it."""
-    if not outcome.bounds or outcome.bounds[0] is None:
-        return None
-    levels = len(problem.objective.levels)
-    values = [b if b is not None else 0.0 for b in outcome.bounds]
-    return tuple(values + [0.0] * (levels - len(values)))
+    return model, components, extract
 
 
 def _timing(

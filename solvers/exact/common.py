@@ -5,15 +5,17 @@ from __future__ import annotations
 
 import os
 import threading
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
 from ortools.sat.python import cp_model
 
+from yardopt.errors import UnsupportedProblem
 from yardopt.objectives import Cost, Objective
 from yardopt.solver import SolveContext
+from yardopt.stop import Deadline
+from yardopt.timing.problem import NO_DUE, Problem
 
 #: Seconds ``exact`` runs when no time limit is given.
 DEFAULT_TIME_LIMIT = 60.0
@@ -22,13 +24,11 @@ Expr = Any  # a CP-SAT linear expression
 
 
 def waiting_and_lateness(
-    model: cp_model.CpModel, problem: Any, starts: Sequence[Expr], ends: Sequence[Expr],
+    model: cp_model.CpModel, problem: Problem, starts: Sequence[Expr], ends: Sequence[Expr],
     horizon: int,
 ) -> dict[str, Expr]:  # fmt: skip
     """Truck waiting and lateness over per-node start (pick) and end expressions, as far
     as the objective uses them."""
-    from yardopt.timing.problem import NO_DUE
-
     out: dict[str, Expr] = {}
     uses = problem.objective.uses
     nodes = range(1, problem.n_nodes)
@@ -101,6 +101,37 @@ class LevelOutcome:
     interrupted: bool = False
     infeasible: bool = False
 
+    def check(self, candidates: Sequence[Any]) -> None:
+        """Raise when the model is infeasible or there is no plan to return."""
+        if self.infeasible:
+            raise UnsupportedProblem("exact: the model is infeasible")
+        if not candidates:
+            raise UnsupportedProblem(
+                f"exact: no solution within the time limit ({', '.join(self.statuses)})"
+            )
+
+    def status_text(self) -> str:
+        """CP-SAT's status per level solved (``not run`` if none was)."""
+        return "/".join(self.statuses) or "not run"
+
+    def all_proven(self, levels: int) -> bool:
+        """Whether each of the objective's ``levels`` levels was proven optimal."""
+        return len(self.proven) == levels and all(self.proven)
+
+    def bound(self, levels: int) -> tuple[float, ...] | None:
+        """The model's bound per level: proven levels and the first unproven one; zero
+        (no information) after it."""
+        if not self.bounds or self.bounds[0] is None:
+            return None
+        values = [b if b is not None else 0.0 for b in self.bounds]
+        return tuple(values + [0.0] * (levels - len(values)))
+
+    def stop_reason(self, levels: int) -> str:
+        """Why the solves ended: Ctrl-C, every level proven, or the time limit."""
+        if self.interrupted:
+            return "interrupted"
+        return "completed" if self.all_proven(levels) else "time_limit"
+
 
 def solve_levels(
     model: cp_model.CpModel,
@@ -108,7 +139,7 @@ def solve_levels(
     components: dict[str, Expr],
     context: SolveContext,
     *,
-    budget: float,
+    end: Deadline,
     workers: int,
     extract: Callable[[cp_model.CpSolver], Any],
     linearization: int | None = None,
@@ -119,16 +150,16 @@ def solve_levels(
 
     A level that is not proven optimal in its time stops the sequence: its best value
     is kept as a constraint and later levels are not optimised (their bounds then come
-    from yardopt's own). Every level but the last gets at most half the time left.
+    from yardopt's own). The solves end at ``end`` (on the context's clock); every
+    level but the last gets at most half the time left.
     ``floor`` is a known lower bound on the first level (handed to CP-SAT). A
     ``relaxed`` model's values bound the plans' (they are realised afterwards), so they
     are not reported as plans' costs.
     """
-    started = time.perf_counter()
     outcome = LevelOutcome()
     levels = [integer_level(level, components) for level in objective.levels]
     for i, (expr, scale) in enumerate(levels):
-        left = budget - (time.perf_counter() - started)
+        left = end.time_left()
         if left <= 0.05 or context.interrupted:
             break
         last = i == len(levels) - 1

@@ -44,7 +44,7 @@ import pandas as pd
 
 from yardopt.errors import ModelError
 from yardopt.io.atomic import regular_file
-from yardopt.io.instance_file import MOVE_COLUMNS
+from yardopt.io.instance_file import MOVE_COLUMNS, move_to_dict, parse_move
 from yardopt.model import Instance, Move, clock
 
 #: Event kinds and the fields each needs (besides ``time`` and ``kind``).
@@ -127,8 +127,6 @@ def event_from_mapping(
 ) -> Event:
     """An event from one row or object (keys :data:`FIELDS`); errors name ``source``.
     Times may be clock times against the instance's ``start`` (:mod:`yardopt.model.clock`)."""
-    from yardopt.io.instance_file import parse_move
-
     unknown = [k for k in raw if k not in FIELDS]
     if unknown:
         raise ModelError(unknown[0], f"unknown field (allowed: {', '.join(FIELDS)})", source)
@@ -239,8 +237,6 @@ def events_frame(events: Sequence[Event]) -> pd.DataFrame:
             "extra": e.extra,
         }
         if e.new is not None:
-            from yardopt.io.instance_file import move_to_dict
-
             fields = move_to_dict(e.new)
             row["move"] = e.new.id
             row.update({k: fields.get(k) for k in _MOVE_FIELDS})

@@ -37,9 +37,15 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from yardopt.api import solve
 from yardopt.day.events import Event, apply_events
+from yardopt.day.replanning import Plan, check_day, replan
 from yardopt.errors import ModelError
 from yardopt.model import Instance
+from yardopt.result import Result
+from yardopt.tables import train_table
+from yardopt.timing.evaluate import kpis
+from yardopt.timing.problem import build_problem
 
 #: The policies :func:`simulate` runs.
 POLICIES = ("static", "replan", "fcfs", "nearest")
@@ -306,8 +312,6 @@ def simulate(
         A morning plan to start from (a :class:`~yardopt.result.Result`), so several
         policies share one; by default made here.
     """
-    from yardopt.day.replanning import Plan, check_day, replan
-
     if policy not in POLICIES:
         raise ModelError("policy", f"unknown policy {policy!r} (one of {', '.join(POLICIES)})")
     dev = parse_deviations(deviations) if isinstance(deviations, str) else deviations
@@ -375,15 +379,13 @@ def simulate(
 
 def _morning(
     start: Instance, solver: str, plan_time: float, iterations: tuple[int, int] | None, seed: int
-) -> Any:
+) -> Result:
     """The plan made before the day begins, with what is known then."""
-    import yardopt
-
     if solver != "fleet":  # the dispatch rules take no time to speak of
-        return yardopt.solve(start, solver, seed=seed)
+        return solve(start, solver, seed=seed)
     if iterations:
-        return yardopt.solve(start, solver, max_iterations=iterations[0], seed=seed)
-    return yardopt.solve(start, solver, time_limit=plan_time, seed=seed)
+        return solve(start, solver, max_iterations=iterations[0], seed=seed)
+    return solve(start, solver, time_limit=plan_time, seed=seed)
 
 
 def _next_delay(
@@ -401,8 +403,6 @@ def _next_delay(
 
 
 def _realised(instance: Instance, schedule: pd.DataFrame, dropped: int) -> dict[str, float]:
-    from yardopt.timing.evaluate import kpis
-
     figures = kpis(schedule)
     cranes = len(instance.cranes)
     span = float(schedule["end"].max() - min(0.0, float(schedule["start"].min())))
@@ -420,9 +420,6 @@ def _realised(instance: Instance, schedule: pd.DataFrame, dropped: int) -> dict[
 def _train_lateness(instance: Instance, schedule: pd.DataFrame) -> pd.DataFrame:
     """Each train of the realised day: due, finished, how late and why (the evaluator's
     train table, judged against the day as it turned out)."""
-    from yardopt.sources import train_table
-    from yardopt.timing.problem import build_problem
-
     return train_table(instance, build_problem(instance), schedule)
 
 

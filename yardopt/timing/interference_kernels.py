@@ -50,62 +50,74 @@ def crossing_ticks(pick_x, drop_x, extent, n_cranes, safety, speed):
 
 
 @njit(cache=True)
-def dispatch_kernel(
-    routes,
-    lengths,
-    arc_travel,
-    arc_service,
-    release,
-    true_release,
-    pred_ptr,
-    pred_idx,
-    pick_x,
-    drop_x,
-    start_x,
-    hold_until,
-    hold_park,
-    hold_low,
-    hold_high,
-    safety,
-    speed,
-    order,
-):
+def _crane_of(routes, lengths, n):
+    """The crane of every node (-1: on no route)."""
+    crane_of = np.full(n, -1, np.int64)
+    for k in range(routes.shape[0]):
+        for p in range(lengths[k]):
+            crane_of[routes[k, p]] = k
+    return crane_of
+
+
+@njit(cache=True)
+def _clear_of_holds(routes, lengths, hold_until, hold_park, hold_low, hold_high, pick_x, lo, hi,
+                    safety, speed):  # fmt: skip
+    """Per place of each route, the earliest its move can start with the other cranes'
+    holds (what they are still busy with when the plan begins) cleared."""
+    n_cranes = routes.shape[0]
+    out = np.full(routes.shape, np.iinfo(np.int64).min, np.int64)
+    for k in range(n_cranes):
+        for p in range(lengths[k]):
+            j = routes[k, p]
+            for u in range(n_cranes):
+                if u != k:
+                    d = clearance(
+                        u, k, hold_park[u], hold_low[u], hold_high[u], pick_x[j], lo[j], hi[j],
+                        safety,
+                    )  # fmt: skip
+                    if d >= 0:
+                        out[k, p] = max(out[k, p], hold_until[u] + ticks(d, speed))
+    return out
+
+
+# The dispatch keeps its loop over the moves whole: a compiled helper that takes arrays
+# and runs once per move costs two reference counts per array on every call (numba
+# inlines the code, not the counting), which measured twice the dispatch's time on a
+# day of 800 moves. What runs once per call is cut out.
+@njit(cache=True)
+def dispatch_kernel(routes, lengths, arc_travel, arc_service, release, true_release, pred_ptr,
+                    pred_idx, pick_x, drop_x, start_x, hold_until, hold_park, hold_low, hold_high,
+                    safety, speed, order):  # fmt: skip
     """The dispatch (list scheduling; see the module docstring).
 
     ``release`` may include repair delays over ``true_release``, which alone counts
     toward ``free_start``. ``order`` (length 0 for greedy) fixes the dispatch order;
-    greedily, the crane
-    whose next move can start first goes next (ties to the lower crane index).
-    Each crane ``u`` begins free at ``hold_until[u]`` and holds ``[hold_low[u],
-    hold_high[u]]`` until then, leaving from ``hold_park[u]`` (its start when it is free
-    from time 0): a move of another crane clears that as it clears a move.
-    Returns ``start, end, free_start, crane, dispatched, ok``; ``ok`` is False when
-    the routes contradict the precedences (a deadlock).
+    greedily, the crane whose next move can start first goes next (ties to the lower
+    crane index). Each crane ``u`` begins free at ``hold_until[u]`` and holds
+    ``[hold_low[u], hold_high[u]]`` until then, leaving from ``hold_park[u]`` (its
+    start when it is free from time 0): a move of another crane clears that as it
+    clears a move. Returns ``start, end, free_start, crane, dispatched, ok``; ``ok`` is
+    False when the routes contradict the precedences (a deadlock).
     """
     n_cranes = routes.shape[0]
     n = release.shape[0]
     start = np.zeros(n, np.int64)
     end = np.zeros(n, np.int64)
     free = np.zeros(n, np.int64)
-    crane_of = np.full(n, -1, np.int64)
-    pos_of = np.zeros(n, np.int64)
-    for k in range(n_cranes):
-        for p in range(lengths[k]):
-            crane_of[routes[k, p]] = k
-            pos_of[routes[k, p]] = p
+    crane_of = _crane_of(routes, lengths, n)
     lo = np.minimum(pick_x, drop_x)
     hi = np.maximum(pick_x, drop_x)
     extent = np.concatenate((start_x, hold_low, hold_high))
     horizon = crossing_ticks(pick_x, drop_x, extent, n_cranes, safety, speed) + 1
+    held = _clear_of_holds(
+        routes, lengths, hold_until, hold_park, hold_low, hold_high, pick_x, lo, hi, safety, speed
+    )
     done = np.zeros(n, np.bool_)
     ptr = np.zeros(n_cranes, np.int64)
     ready = hold_until.copy()
     est = np.full(n_cranes, -1, np.int64)  # cached earliest start of the next move
     dispatched = np.empty(n - 1, np.int64)
-    total = 0
-    for k in range(n_cranes):
-        total += lengths[k]
-    for step in range(total):
+    for step in range(lengths.sum()):
         forced = -1
         if order.shape[0] > 0:
             j = order[step]
@@ -114,7 +126,7 @@ def dispatch_kernel(
                 return start, end, free, crane_of, dispatched[:step], False
         chosen = -1
         best = np.iinfo(np.int64).max
-        for k in range(n_cranes):
+        for k in range(n_cranes):  # the crane whose next move can start first
             if ptr[k] >= lengths[k] or (forced >= 0 and k != forced):
                 continue
             j = routes[k, ptr[k]]
@@ -130,22 +142,7 @@ def dispatch_kernel(
             free[j] = b
             b = max(b, release[j])  # a repair delay, not a free start
             if est[k] < 0:  # a new next move: check it against everything so far
-                e = b
-                for u in range(n_cranes):
-                    if u != k:
-                        d = clearance(
-                            u,
-                            k,
-                            hold_park[u],
-                            hold_low[u],
-                            hold_high[u],
-                            pick_x[j],
-                            lo[j],
-                            hi[j],
-                            safety,
-                        )
-                        if d >= 0:
-                            e = max(e, hold_until[u] + ticks(d, speed))
+                e = max(b, held[k, ptr[k]])
                 for u in range(n_cranes):
                     if u == k:
                         continue
@@ -200,6 +197,151 @@ def _extent(leg, x, t, horizon, side):
 
 
 @njit(cache=True)
+def _grid_horizon(routes, lengths, end, hold_until):
+    """The last grid point any crane is busy at (at least 1)."""
+    horizon = 1
+    for k in range(routes.shape[0]):
+        horizon = max(horizon, hold_until[k])
+        if lengths[k] > 0:
+            horizon = max(horizon, end[routes[k, lengths[k] - 1]])
+    return horizon
+
+
+@njit(cache=True)
+def _pins(routes, lengths, start, end, pick_x, drop_x, start_x, hold_since, hold_arrives,
+          hold_until, hold_park, hold_low, hold_high, horizon):  # fmt: skip
+    """Where each crane must be at each grid point (``pin``; NaN: free to move) and the
+    range its body occupies on each unit interval (``leg_lo``, ``leg_hi``; NaN: none):
+    its hold, then its moves."""
+    n_cranes = routes.shape[0]
+    pin = np.full((n_cranes, horizon + 1), np.nan)
+    leg_lo = np.full((n_cranes, horizon), np.nan)  # per unit interval (t, t + 1)
+    leg_hi = np.full((n_cranes, horizon), np.nan)
+    for k in range(n_cranes):
+        pin[k, 0] = start_x[k]
+        s, a, e = hold_since[k], hold_arrives[k], hold_until[k]
+        pin[k, s] = start_x[k]
+        for t in range(s + 1, e + 1):
+            frac = 1.0 if t >= a else (t - s) / (a - s)
+            pin[k, t] = start_x[k] + (hold_park[k] - start_x[k]) * frac
+        for t in range(s, e):
+            leg_lo[k, t] = hold_low[k]
+            leg_hi[k, t] = hold_high[k]
+        for p in range(lengths[k]):
+            j = routes[k, p]
+            s, e = start[j], end[j]
+            for t in range(s, e + 1):
+                frac = 0.0 if e == s else (t - s) / (e - s)
+                pin[k, t] = pick_x[j] + (drop_x[j] - pick_x[j]) * frac
+            for t in range(s, e):
+                leg_lo[k, t] = min(pick_x[j], drop_x[j])
+                leg_hi[k, t] = max(pick_x[j], drop_x[j])
+    return pin, leg_lo, leg_hi
+
+
+@njit(cache=True)
+def _lowest_forward(k, lower, pin, leg_lo, leg_hi, low, safety, speed, horizon, tol):
+    """Forward pass of crane ``k``'s lowest trajectory: clear of its left neighbour's
+    lowest one and through its pins, at most ``speed`` down per tick. Returns the grid
+    point where that fails, or -1."""
+    g = lower[k]
+    for t in range(horizon + 1):
+        bound = low[k]
+        ok = True
+        if k > 0:
+            for side in range(2):
+                other = _extent(leg_hi[k - 1], lower[k - 1], t, horizon, side)
+                if np.isnan(other):
+                    continue
+                iv = t - 1 if side == 0 else t
+                if not np.isnan(leg_lo[k, iv]):  # in a move: its range must clear
+                    if leg_lo[k, iv] < other + safety - tol:
+                        ok = False
+                else:
+                    bound = max(bound, other + safety)
+        if not np.isnan(pin[k, t]):
+            if not ok or bound > pin[k, t] + tol:
+                return t
+            if t > 0 and g[t - 1] - speed > pin[k, t] + tol:
+                return t
+            g[t] = pin[k, t]
+        else:
+            if not ok:
+                return t
+            g[t] = bound if t == 0 else max(bound, g[t - 1] - speed)
+    return -1
+
+
+@njit(cache=True)
+def _lowest(k, lower, pin, leg_lo, leg_hi, low, high, safety, speed, horizon, tol):
+    """Crane ``k``'s lowest trajectory (into ``lower[k]``): the forward pass, then back
+    so that it reaches each pin in time, and within its reach. Returns the grid point
+    where that fails and whether it failed going forward, or ``(-1, True)``."""
+    failed = _lowest_forward(k, lower, pin, leg_lo, leg_hi, low, safety, speed, horizon, tol)
+    if failed >= 0:
+        return failed, True
+    g = lower[k]
+    for t in range(horizon - 1, -1, -1):
+        reach = g[t + 1] - speed
+        if np.isnan(pin[k, t]):
+            g[t] = max(g[t], reach)
+        elif reach > pin[k, t] + tol:
+            return t, False
+    for t in range(horizon + 1):
+        if np.isnan(pin[k, t]) and g[t] > high[k] + tol:
+            return t, True
+    return -1, True
+
+
+@njit(cache=True)
+def _room_left(k, x, pin, leg_lo, high, safety, speed, horizon, upper, neg_lo, neg_x):
+    """Into ``upper``: the highest crane ``k`` may be at each grid point, below its
+    right neighbour's trajectory (already placed in ``x``) and within its speed."""
+    n_cranes = x.shape[0]
+    if k < n_cranes - 1:  # mirrored, so _extent gives the right neighbour's low edge
+        for iv in range(horizon):
+            neg_lo[iv] = -leg_lo[k + 1, iv]
+        for t in range(horizon + 1):
+            neg_x[t] = -x[k + 1, t]
+    for t in range(horizon + 1):
+        upper[t] = high[k]
+        if k < n_cranes - 1:
+            for side in range(2):
+                iv = t - 1 if side == 0 else t
+                if iv < 0 or iv >= horizon or not np.isnan(leg_lo[k, iv]):
+                    continue
+                other = -_extent(neg_lo, neg_x, t, horizon, side)
+                upper[t] = min(upper[t], other - safety)
+        if not np.isnan(pin[k, t]):
+            upper[t] = pin[k, t]
+    for t in range(1, horizon + 1):
+        if np.isnan(pin[k, t]):
+            upper[t] = min(upper[t], upper[t - 1] + speed)
+    for t in range(horizon - 1, -1, -1):
+        if np.isnan(pin[k, t]):
+            upper[t] = min(upper[t], upper[t + 1] + speed)
+
+
+@njit(cache=True)
+def _move_toward_pins(k, x, lower, upper, pin, start_x, speed, horizon, target):
+    """Crane ``k``'s trajectory (into ``x[k]``): as directly as it can toward its next
+    pin, inside ``[lower[k], upper]``."""
+    nxt = np.nan  # after its last move a crane stays where it is
+    for t in range(horizon, -1, -1):
+        if not np.isnan(pin[k, t]):
+            nxt = pin[k, t]
+        target[t] = nxt
+    x[k, 0] = start_x[k]
+    for t in range(1, horizon + 1):
+        if not np.isnan(pin[k, t]):
+            x[k, t] = pin[k, t]
+        else:
+            goal = x[k, t - 1] if np.isnan(target[t]) else target[t]
+            step = min(max(goal - x[k, t - 1], -speed), speed)
+            x[k, t] = min(max(x[k, t - 1] + step, lower[k, t]), upper[t])
+
+
+@njit(cache=True)
 def realise_kernel(
     routes,
     lengths,
@@ -229,113 +371,27 @@ def realise_kernel(
     ``failed_crane`` is -1 when the timing is realisable.
     """
     n_cranes = routes.shape[0]
-    horizon = 1
-    for k in range(n_cranes):
-        horizon = max(horizon, hold_until[k])
-        if lengths[k] > 0:
-            horizon = max(horizon, end[routes[k, lengths[k] - 1]])
-    pin = np.full((n_cranes, horizon + 1), np.nan)
-    leg_lo = np.full((n_cranes, horizon), np.nan)  # per unit interval (t, t + 1)
-    leg_hi = np.full((n_cranes, horizon), np.nan)
+    horizon = _grid_horizon(routes, lengths, end, hold_until)
+    pin, leg_lo, leg_hi = _pins(
+        routes, lengths, start, end, pick_x, drop_x, start_x, hold_since, hold_arrives,
+        hold_until, hold_park, hold_low, hold_high, horizon,
+    )  # fmt: skip
     lower = np.empty((n_cranes, horizon + 1))
     x = np.empty((n_cranes, horizon + 1))
-    for k in range(n_cranes):
-        pin[k, 0] = start_x[k]
-        s, a, e = hold_since[k], hold_arrives[k], hold_until[k]
-        pin[k, s] = start_x[k]
-        for t in range(s + 1, e + 1):
-            frac = 1.0 if t >= a else (t - s) / (a - s)
-            pin[k, t] = start_x[k] + (hold_park[k] - start_x[k]) * frac
-        for t in range(s, e):
-            leg_lo[k, t] = hold_low[k]
-            leg_hi[k, t] = hold_high[k]
-        for p in range(lengths[k]):
-            j = routes[k, p]
-            s, e = start[j], end[j]
-            for t in range(s, e + 1):
-                frac = 0.0 if e == s else (t - s) / (e - s)
-                pin[k, t] = pick_x[j] + (drop_x[j] - pick_x[j]) * frac
-            for t in range(s, e):
-                leg_lo[k, t] = min(pick_x[j], drop_x[j])
-                leg_hi[k, t] = max(pick_x[j], drop_x[j])
     tol = 1e-7
     # left to right: the lowest trajectory clear of the left neighbour
     for k in range(n_cranes):
-        g = lower[k]
-        for t in range(horizon + 1):
-            bound = low[k]
-            ok = True
-            if k > 0:
-                for side in range(2):
-                    other = _extent(leg_hi[k - 1], lower[k - 1], t, horizon, side)
-                    if np.isnan(other):
-                        continue
-                    iv = t - 1 if side == 0 else t
-                    if not np.isnan(leg_lo[k, iv]):  # in a move: its range must clear
-                        if leg_lo[k, iv] < other + safety - tol:
-                            ok = False
-                    else:
-                        bound = max(bound, other + safety)
-            if not np.isnan(pin[k, t]):
-                if not ok or bound > pin[k, t] + tol:
-                    return x, k, t, True
-                if t > 0 and g[t - 1] - speed > pin[k, t] + tol:
-                    return x, k, t, True
-                g[t] = pin[k, t]
-            else:
-                if not ok:
-                    return x, k, t, True
-                g[t] = bound if t == 0 else max(bound, g[t - 1] - speed)
-        for t in range(horizon - 1, -1, -1):
-            reach = g[t + 1] - speed
-            if np.isnan(pin[k, t]):
-                g[t] = max(g[t], reach)
-            elif reach > pin[k, t] + tol:
-                return x, k, t, False
-        for t in range(horizon + 1):
-            if np.isnan(pin[k, t]) and g[t] > high[k] + tol:
-                return x, k, t, True
+        t, forward = _lowest(k, lower, pin, leg_lo, leg_hi, low, high, safety, speed, horizon, tol)
+        if t >= 0:
+            return x, k, t, forward
     # right to left: move toward the next move, inside [lowest, room left by the right]
     upper = np.empty(horizon + 1)
     target = np.empty(horizon + 1)
     neg_lo = np.empty(horizon)
     neg_x = np.empty(horizon + 1)
     for k in range(n_cranes - 1, -1, -1):
-        if k < n_cranes - 1:  # mirrored, so _extent gives the right neighbour's low edge
-            for iv in range(horizon):
-                neg_lo[iv] = -leg_lo[k + 1, iv]
-            for t in range(horizon + 1):
-                neg_x[t] = -x[k + 1, t]
-        for t in range(horizon + 1):
-            upper[t] = high[k]
-            if k < n_cranes - 1:
-                for side in range(2):
-                    iv = t - 1 if side == 0 else t
-                    if iv < 0 or iv >= horizon or not np.isnan(leg_lo[k, iv]):
-                        continue
-                    other = -_extent(neg_lo, neg_x, t, horizon, side)
-                    upper[t] = min(upper[t], other - safety)
-            if not np.isnan(pin[k, t]):
-                upper[t] = pin[k, t]
-        for t in range(1, horizon + 1):
-            if np.isnan(pin[k, t]):
-                upper[t] = min(upper[t], upper[t - 1] + speed)
-        for t in range(horizon - 1, -1, -1):
-            if np.isnan(pin[k, t]):
-                upper[t] = min(upper[t], upper[t + 1] + speed)
-        nxt = np.nan  # after its last move a crane stays where it is
-        for t in range(horizon, -1, -1):
-            if not np.isnan(pin[k, t]):
-                nxt = pin[k, t]
-            target[t] = nxt
-        x[k, 0] = start_x[k]
-        for t in range(1, horizon + 1):
-            if not np.isnan(pin[k, t]):
-                x[k, t] = pin[k, t]
-            else:
-                goal = x[k, t - 1] if np.isnan(target[t]) else target[t]
-                step = min(max(goal - x[k, t - 1], -speed), speed)
-                x[k, t] = min(max(x[k, t - 1] + step, lower[k, t]), upper[t])
+        _room_left(k, x, pin, leg_lo, high, safety, speed, horizon, upper, neg_lo, neg_x)
+        _move_toward_pins(k, x, lower, upper, pin, start_x, speed, horizon, target)
     return x, -1, -1, True
 
 

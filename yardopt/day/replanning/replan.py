@@ -1,0 +1,208 @@
+"""The re-plan itself: the day as it stands, its residual planned by a solver on the
+call's one clock, the whole day merged and validated."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
+from typing import Any
+
+import pandas as pd
+
+from yardopt.api import available_solvers, solve
+from yardopt.day.events import DayState, Event, apply_events
+from yardopt.day.replanning.merge import merge
+from yardopt.day.replanning.residual import Residual, residual
+from yardopt.errors import ModelError, SolverError
+from yardopt.io.schedule import Plan
+from yardopt.model import Instance
+from yardopt.objectives import Cost
+from yardopt.result import Result
+from yardopt.sources import YardSource
+from yardopt.timing.evaluate import kpis
+from yardopt.timing.validate import schedule_problems
+
+#: Seconds per move of the day kept back from the solver for merging and validating the
+#: whole day (measured, 2-core x86_64: 0.06 s for a day of 804 moves on 3 cranes, 0.13 to
+#: 0.17 s for 2,003 moves on 4; with a margin).
+MERGE_SECONDS_PER_MOVE = 1e-4
+#: The objective of a re-plan unless the caller names another.
+DEFAULT_OBJECTIVE = "replan"
+
+
+def replan(
+    instance: Instance,
+    plan: Any,
+    events: Sequence[Event] = (),
+    now: float = 0.0,
+    *,
+    solver: str = "fleet",
+    time_limit: float | None = 1.0,
+    max_iterations: int | None = None,
+    seed: int = 0,
+    objective: str | None = None,
+    stability: float = 300.0,
+    horizon: float = 3600.0,
+    slack: float = 0.0,
+    options: Mapping[str, Any] | None = None,
+    callbacks: Sequence[Any] = (),
+    started: float | None = None,
+    checked: bool = True,
+) -> Result:
+    """Plan the rest of the day at ``now`` (see :mod:`yardopt.day.replanning`).
+
+    Parameters
+    ----------
+    instance
+        The day as it was planned (its moves, trains and trucks' appointments).
+    plan
+        The plan being worked: a :class:`~yardopt.result.Result`, a schedule
+        DataFrame (one crane), a ``(schedule, trajectories)`` pair or a :class:`Plan`.
+    events
+        What has changed (:mod:`yardopt.day.events`); those dated after ``now`` are not
+        known yet and are left out.
+    now
+        The time of the re-plan (s, the day's clock).
+    solver
+        A solver that declares re-planning (``fleet``, ``nearest``, ``fcfs``,
+        ``ortools``), or ``static``: the old plan's order kept, re-timed.
+    time_limit
+        Wall seconds for the whole call, the merge and validation included: the
+        solver runs on this one clock, started with the call (or at ``started``), with
+        a share of it kept back for merging and validating the whole day.
+    max_iterations
+        The solver's iteration limit (with ``time_limit=None``: a reproducible plan).
+    objective
+        The residual's objective by name (default ``replan`` where there are work
+        orders to keep, else ``terminal``).
+    stability
+        Seconds of truck waiting each work order of the next ``horizon`` seconds is
+        worth keeping on its crane (0: no price for moving them).
+    slack
+        Plan every open move with a due time (a train's departure) to end this many
+        seconds early, so the plan keeps time in hand for breakdowns and delays still
+        to come; lateness in the result is against the real times.
+    options
+        The solver's options (:func:`yardopt.api.solve`).
+    started
+        The ``time.perf_counter()`` at which the time limit started, when the caller
+        did work inside it first (the command line reads the files inside its limit).
+    checked
+        Validate the whole day (and the new plan); off only for a caller that validates
+        what it builds from the result (:func:`yardopt.day.simulation.simulate` checks the
+        realised day).
+
+    Returns
+    -------
+    Result
+        The new plan of the open moves (``routes``, ``cost``: the residual's), with
+        ``schedule``, ``trajectories`` and ``kpis`` of the whole day, validated; the
+        message says what was kept and what changed.
+    """
+    started = time.perf_counter() if started is None else started
+    if not (isinstance(now, int | float) and math.isfinite(now) and now >= 0):
+        raise ModelError("now", f"must be a time >= 0 (s), got {now!r}")
+    if stability < 0 or not math.isfinite(stability):
+        raise ModelError("stability", f"must be >= 0 seconds, got {stability!r}")
+    day = apply_events(instance, events, now)
+    old = Plan.of(plan)
+    if slack < 0 or not math.isfinite(slack):
+        raise ModelError("slack", f"must be >= 0 seconds, got {slack!r}")
+    rest = residual(day, old, stability=stability, horizon=horizon, slack=slack)
+    solve_args = {"seed": seed, "max_iterations": max_iterations, "options": options,
+                  "callbacks": callbacks}  # fmt: skip
+    result = _solve_rest(rest, solver, time_limit, started, checked, objective, solve_args)
+    timeline, paths = merge(day, old, rest, result)
+    if checked:
+        check_day(day, timeline, paths)
+    figures = kpis(timeline)
+    changed = 0
+    if result is not None and result.kpis:
+        changed = int(result.kpis.get("reassigned_moves", 0))
+    figures["reassigned_moves"] = changed
+    message = _message(day, rest, changed, horizon)
+    if result is None:
+        result = Result(solver=solver, problem=instance.name, routes=(), cost=Cost(()),
+                        status="optimal", message="nothing left to plan")  # fmt: skip
+    return replace(
+        result.in_seconds(),
+        schedule=timeline,
+        trajectories=paths,
+        kpis=figures,
+        message=f"{message}; {result.message}" if result.message else message,
+        runtime=time.perf_counter() - started,
+    )
+
+
+def check_day(day: DayState, timeline: pd.DataFrame, paths: pd.DataFrame | None) -> None:
+    """Validate a whole day against the day as it stands, outages included.
+
+    Raises
+    ------
+    SolverError
+        Naming the first broken rule (a bug, not a user error).
+    """
+    problems = schedule_problems(day.instance, timeline, trajectories=paths, outages=day.outages)
+    if problems:
+        more = f" (and {len(problems) - 1} more)" if len(problems) > 1 else ""
+        raise SolverError(f"the re-planned day is invalid: {problems[0]}{more}")
+
+
+def _solve_rest(
+    rest: Residual,
+    solver: str,
+    time_limit: float | None,
+    started: float,
+    checked: bool,
+    objective: str | None,
+    solve_args: Mapping[str, Any],
+) -> Result | None:
+    """The residual planned by ``solver`` on the call's clock, warm-started from the old
+    plan (with its dispatch order where the solver takes one); ``None`` with nothing
+    left to plan."""
+    if rest.instance is None:
+        return None
+    # the whole day is validated after the merge (check_day), the residual alone not
+    source = YardSource(rest.instance, checked=False)
+    # the price of moved work orders only where there are work orders to keep
+    chosen = objective or (DEFAULT_OBJECTIVE if rest.instance.work_orders else "terminal")
+    share = 1.0 if checked else 0.2  # merging alone, without the validation
+    reserve = share * MERGE_SECONDS_PER_MOVE * (rest.instance.n_moves + len(rest.frozen))
+    declared = available_solvers().get(solver)
+    takes = None if declared is None else declared.capabilities
+    # an unknown solver is left to yardopt.solve, which names the installed ones
+    warm = rest.warm_start if takes is None or takes.warm_start else None
+    order = rest.order if takes is not None and takes.warm_order else None
+    return solve(
+        source,
+        solver,
+        time_limit=time_limit,
+        started=started,
+        reserve=reserve,
+        objective=chosen,
+        warm_start=warm,
+        warm_order=order,
+        **solve_args,
+    )
+
+
+def _message(day: DayState, rest: Residual, changed: int, horizon: float) -> str:
+    """What the re-plan kept and what it changed, and what the events said."""
+    now = day.now
+    planned = 0 if rest.instance is None else rest.instance.n_moves
+    message = (
+        f"re-planned at {now:g} s: {len(rest.frozen)} moves kept, {planned} planned again "
+        f"({len(rest.new_moves)} new), {changed} of {len(rest.work_orders)} work orders of "
+        f"the next {horizon:g} s moved to another crane"
+    )
+    if day.later:
+        message += f"; {day.later} events after {now:g} s not yet applied"
+    notes = "; ".join(day.notes)
+    if notes:
+        message += f"; {notes}"
+    return message
+
+
+__all__ = ["DEFAULT_OBJECTIVE", "MERGE_SECONDS_PER_MOVE", "check_day", "replan"]
