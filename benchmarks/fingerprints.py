@@ -60,7 +60,10 @@ def _instances(quick: bool) -> dict[str, object]:
 def _budget(solver: str, moves: int) -> dict[str, object]:
     if solver in ("exact", "held_karp"):
         return {"time_limit": None if moves <= 12 else 20.0}
-    return {"time_limit": None, "max_iterations": BUDGET.get(solver)}
+    # OR-Tools keeps a clock of its own (10 s without a limit): a limit far beyond what
+    # the iterations take keeps the run bound by iterations, not by the machine's speed
+    limit = 600.0 if solver == "ortools" else None
+    return {"time_limit": limit, "max_iterations": BUDGET.get(solver)}
 
 
 def rows(quick: bool) -> list[dict[str, object]]:
