@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from yardopt.motion.kernels import travel_matrix
 from yardopt.motion.travel import SAME_SPOT
 
 if TYPE_CHECKING:
@@ -65,8 +66,6 @@ class KinematicModel:
     ) -> np.ndarray:
         """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled (in
         whole ``unit``s, ``int32``, when ``unit`` is given)."""
-        from yardopt.motion.kernels import travel_matrix
-
         axes = np.array(
             [crane.gantry.speed, crane.gantry.acceleration, crane.trolley.speed,
              crane.trolley.acceleration]

@@ -21,6 +21,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from yardopt.motion.kernels import travel_matrix
 from yardopt.motion.kinematic import hoist_legs
 from yardopt.motion.profiles import FAMILIES, design
 from yardopt.motion.travel import SAME_SPOT
@@ -157,8 +158,6 @@ class SwingLimitedModel:
     ) -> np.ndarray:
         """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled (in
         whole ``unit``s, ``int32``, when ``unit`` is given)."""
-        from yardopt.motion.kernels import travel_matrix
-
         frm = np.ascontiguousarray(frm, dtype=float)
         to = np.ascontiguousarray(to, dtype=float)
         if len(frm) == 0 or len(to) == 0:
