@@ -113,7 +113,8 @@ def solve_circuit(
             f"CP-SAT not run: a model of {n_arcs:,} arcs takes about {building:.1f} s to "
             f"build, {max(left, 0.0):.1f} s were left (the hint's plan)"
         )
-        return context.result((hint,), message="; ".join(message), stop_reason="time_limit")
+        why = "interrupted" if context.interrupted else "time_limit"
+        return context.result((hint,), message="; ".join(message), stop_reason=why)
     model, components, extract = _circuit_model(problem, cost, keep, hint)
     outcome = solve_levels(
         model, problem.objective, components, context, end=end, workers=workers,

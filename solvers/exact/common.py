@@ -200,6 +200,8 @@ def solve_levels(
             model.AddHint(var, solver.Value(var))
         if not proven or context.stopped():
             break
+    # Ctrl-C before a level's solve (during the hint, between levels) stops it too
+    outcome.interrupted |= context.interrupted
     return outcome
 
 
