@@ -30,10 +30,21 @@ def _modules() -> dict[str, Path]:
 
 
 def _imports(path: Path, *, everywhere: bool) -> set[str]:
-    """Modules ``path`` imports: at module level (outside ``if TYPE_CHECKING``), or
-    anywhere, functions included."""
+    """Modules ``path`` imports: at module level, or anywhere, functions included;
+    never those under ``if TYPE_CHECKING`` (they do not run)."""
     tree = ast.parse(path.read_text())
-    nodes = ast.walk(tree) if everywhere else _top_level(tree.body)
+    typing_only = {
+        id(node)
+        for block in ast.walk(tree)
+        if isinstance(block, ast.If) and "TYPE_CHECKING" in ast.unparse(block.test)
+        for statement in block.body
+        for node in ast.walk(statement)
+    }
+    nodes = (
+        (n for n in ast.walk(tree) if id(n) not in typing_only)
+        if everywhere
+        else _top_level(tree.body)
+    )
     out: set[str] = set()
     for node in nodes:
         if isinstance(node, ast.Import):
@@ -71,10 +82,35 @@ def _graph(*, everywhere: bool) -> nx.DiGraph:
     return graph
 
 
-def test_the_module_import_graph_has_no_cycle():
-    graph = _graph(everywhere=False)
+@pytest.mark.parametrize("everywhere", [False, True], ids=["module level", "functions too"])
+def test_the_module_import_graph_has_no_cycle(everywhere):
+    # a cycle hidden behind an import inside a function is still a cycle
+    graph = _graph(everywhere=everywhere)
     cycles = list(nx.simple_cycles(graph))
     assert not cycles, f"import cycles: {cycles[:3]}"
+
+
+def test_modules_the_package_imports_never_import_the_package():
+    # "import yardopt" (or a name yardopt/__init__ re-exports) inside a module that
+    # yardopt/__init__ itself imports re-enters the package half-built: a cycle the
+    # module graph does not see, as the graph stops at the package's own submodules
+    modules = _modules()
+    graph = _graph(everywhere=True)
+    imported_by_package = nx.descendants(graph, "yardopt")
+    offending = []
+    for name in sorted(imported_by_package):
+        tree = ast.parse(modules[name].read_text())
+        for node in ast.walk(tree):
+            whole = isinstance(node, ast.Import) and any(a.name == "yardopt" for a in node.names)
+            names = node.names if isinstance(node, ast.ImportFrom) else []
+            re_export = (
+                isinstance(node, ast.ImportFrom)
+                and node.module == "yardopt"
+                and any(f"yardopt.{a.name}" not in modules for a in names)
+            )
+            if whole or re_export:
+                offending.append(f"{name}:{node.lineno}")
+    assert not offending, f"imports the yardopt package: {offending}"
 
 
 def test_yardopt_never_imports_the_solvers():
@@ -103,8 +139,8 @@ def test_external_libraries_stay_behind_their_adapter(library, allowed):
 
 def test_library_code_neither_prints_nor_picks_a_backend():
     for name, path in _modules().items():
-        if name == "cli":
-            continue
+        if name in ("cli", "yardopt.commands") or name.startswith("yardopt.commands."):
+            continue  # the command line prints: that is its work
         tree = ast.parse(path.read_text())
         for node in ast.walk(tree):
             if isinstance(node, ast.Call):

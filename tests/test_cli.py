@@ -351,3 +351,41 @@ def test_outputs_that_cannot_be_written_are_refused_before_any_work(
     assert main([command, TEN, "--out", str(tmp_path / out)]) == 2
     captured = capsys.readouterr()
     assert says in captured.err and captured.err.count("\n") == 1 and captured.out == ""
+
+
+# ---------------------------------------------------------------- what a file's kind writes
+
+GCSPET = str(DATA / "gcspet" / "example.dat")
+
+
+def test_a_gcspet_plan_is_written_as_its_sched_and_validated(tmp_path, capsys):
+    sched = tmp_path / "plan.sched"
+    assert main(["solve", GCSPET, "--out", str(sched), "-q"]) == 0
+    capsys.readouterr()
+    assert main(["validate", GCSPET, "--schedule", str(sched)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[0].startswith(f"{GCSPET}: valid GCSPET instance: 10 jobs, 4 cranes")
+    assert out[1].startswith(f"{sched}: valid schedule, last trajectory point at t = ")
+
+
+@pytest.mark.parametrize(
+    ("instance", "out", "says"),
+    [
+        (TEN, "plan.sched", "--out: .sched files hold GCSPET schedules only"),
+        (GCSPET, "plan.xlsx", "--out: unknown file type '.xlsx' (.csv, .json, .sched)"),
+        (str(DATA / "tsplib" / "tiny.atsp"), "plan.csv", "--out: this problem has no schedule"),
+    ],
+)
+def test_a_plan_file_the_kind_does_not_write_is_refused(tmp_path, capsys, instance, out, says):
+    assert main(["solve", instance, "--out", str(tmp_path / out), "-q"]) == 2
+    err = capsys.readouterr().err
+    assert says in err and err.count("\n") == 1
+    assert not list(tmp_path.iterdir())
+
+
+def test_the_schedule_of_a_gcspet_plan_as_csv(tmp_path, capsys):
+    out = tmp_path / "plan.csv"
+    assert main(["solve", GCSPET, "--out", str(out), "-q"]) == 0
+    frame = pd.read_csv(out)
+    assert len(frame) == 10 and {"job", "position", "start", "end"} <= set(frame.columns)
+    assert (tmp_path / "plan.trajectories.csv").exists()  # four cranes on the rails

@@ -1,7 +1,7 @@
-"""``python -m yardopt``: the command line (:mod:`cli`)."""
+"""``python -m yardopt``: the command line (:mod:`yardopt.commands`)."""
 
 import sys
 
-from cli import main
+from yardopt.commands import main
 
 sys.exit(main())

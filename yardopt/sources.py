@@ -4,8 +4,12 @@ Every kind of input (a yard instance, a GCSPET file, a TSPLIB file, a bare
 :class:`~yardopt.timing.problem.Problem`) is a :class:`Source`: it gives the problem solvers
 see and re-checks a result independently of the solver that made it (the evaluator
 and the validator for yard plans, GCSPET's own rules, the file's matrix for TSPLIB).
-:data:`READERS` maps file suffixes to readers, so the command line, the benchmark
-runner and :func:`yardopt.solve` share one path; a new format is one reader here.
+It also answers what the command line asks of a kind of input: which plan files it
+writes and how (:meth:`Source.write_plan`), how a written plan is checked
+(:meth:`Source.check_plan`), which options apply (:meth:`Source.with_options`), so no
+caller tests a source's kind. :data:`READERS` maps file suffixes to readers, so the
+command line, the benchmark runner and :func:`yardopt.solve` share one path; a new
+format is one reader here.
 """
 
 from __future__ import annotations
@@ -13,26 +17,43 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any, Protocol
+from typing import Any, ClassVar, Protocol, Self
 
 import pandas as pd
 
 from yardopt.errors import ModelError, SolverError
+from yardopt.generate import with_cranes
 from yardopt.io.gcspet import GcspetInstance, read_gcspet, trajectories_of
 from yardopt.io.instance_file import read_instance
 from yardopt.io.tsplib import TsplibInstance, read_tsplib, tour_cost
 from yardopt.model import Instance
 from yardopt.motion import KinematicModel
 from yardopt.motion.families import plain_motion
-from yardopt.objectives import KPI_OF, Cost, Objective
+from yardopt.objectives import KPI_OF, Cost, Objective, parse_objective
+from yardopt.plan_files import (
+    SCHEDULE_SUFFIXES,
+    DoesNotApply,
+    PlanCheck,
+    cannot_write,
+    check_sched_file,
+    check_schedule_file,
+    write_sched_file,
+    write_schedule_file,
+)
 from yardopt.result import Result
+from yardopt.tables import train_table
 from yardopt.timing.evaluate import double_cycles, evaluate, single_cycle_routes, train_side
 from yardopt.timing.problem import Problem, build_problem
 from yardopt.timing.validate import gcspet_problems, schedule_problems
 
 
 class Source(Protocol):
-    """What :func:`yardopt.solve` needs of an input."""
+    """What :func:`yardopt.solve` needs of an input (``problem``, ``attach``: a caller's
+    own source needs no more), and what the command line asks of a file's source (its
+    plan files, its options, a line describing it), so that no caller tests its kind."""
+
+    #: The plan files :meth:`write_plan` writes, by suffix (none: no plan file).
+    plan_suffixes: ClassVar[tuple[str, ...]]
 
     @property
     def name(self) -> str: ...
@@ -57,6 +78,69 @@ class Source(Protocol):
 
     def attach(self, problem: Problem, result: Result) -> Result: ...
 
+    def describe(self) -> str:
+        """What the instance holds, in one line."""
+
+    def with_options(self, *, rails: str | None = None, cranes: int | None = None) -> Source:
+        """The source with GCSPET's ``rails`` or a yard's number of ``cranes`` (``None``:
+        as it is).
+
+        Raises
+        ------
+        DoesNotApply
+            If an option given does not apply to this kind of source.
+        """
+
+    def write_plan(self, result: Result, path: str | Path) -> None:
+        """Write a result of this source as a plan file, by the file's suffix (one of
+        :attr:`plan_suffixes`), atomically.
+
+        Raises
+        ------
+        DoesNotApply
+            If this source writes no such file, or the result has no schedule.
+        """
+
+    def check_plan(self, path: str | Path, *, instance_file: str | None = None) -> PlanCheck:
+        """Check a plan file written by :meth:`write_plan` against the instance,
+        independently of the solver (``instance_file`` names the instance in the
+        verdict; default its name).
+
+        Raises
+        ------
+        ModelError
+            If the file cannot be read as a plan, or this source has no plan files.
+        """
+
+
+def _rails_refused() -> DoesNotApply:
+    return DoesNotApply("rails", "applies to GCSPET files")
+
+
+def _cranes_refused(kind: str) -> DoesNotApply:
+    return DoesNotApply("cranes", f"applies to yard instances, not {kind} files")
+
+
+class _NoPlanFile:
+    """A source whose plans have no file of their own (a TSPLIB tour is written by
+    ``yardopt tsp --tour``), and that takes neither rails nor cranes."""
+
+    kind: str
+    plan_suffixes: ClassVar[tuple[str, ...]] = ()
+
+    def with_options(self, *, rails: str | None = None, cranes: int | None = None) -> Self:
+        if rails:
+            raise _rails_refused()
+        if cranes:
+            raise _cranes_refused(self.kind)
+        return self
+
+    def write_plan(self, result: Result, path: str | Path) -> None:
+        raise cannot_write(path, self.plan_suffixes)
+
+    def check_plan(self, path: str | Path, *, instance_file: str | None = None) -> PlanCheck:
+        raise ModelError("", f"{self.kind} plans have no file to check", str(path))
+
 
 # --------------------------------------------------------------------- yard instances
 
@@ -72,6 +156,7 @@ class YardSource:
     #: off only where a caller validates the whole of what it builds from the plans
     #: (the day simulation validates the realised day).
     checked: bool = True
+    plan_suffixes: ClassVar[tuple[str, ...]] = SCHEDULE_SUFFIXES
 
     @property
     def name(self) -> str:
@@ -96,47 +181,25 @@ class YardSource:
             return attached
         return replace(attached, trains=train_table(self.instance, problem, attached.schedule))
 
-
-def train_table(instance: Any, problem: Problem, schedule: pd.DataFrame) -> pd.DataFrame:
-    """One row per train: when it may leave, when its last box is done in the plan, how
-    late that is, and why: ``earliest_finish`` is when its last box could be done at
-    the earliest in any plan (its releases, the cranes' reach, the slots' order), so a
-    train late although it could finish in time is late for the plan's choices (crane
-    capacity, conflicts), and one whose earliest finish is past its departure cannot
-    leave on time in any plan."""
-    from yardopt.timing.bounds import earliest_completion
-
-    earliest = earliest_completion(problem) * problem.unit
-    index = {m.id: i for i, m in enumerate(instance.moves)}
-    rows = []
-    for train in instance.terminal.trains:
-        mine = schedule[schedule["train"] == train.id]
-        if mine.empty:
-            continue
-        finish = float(mine["end"].max())
-        could = max(float(earliest[index[m] + 1]) for m in mine["move"])
-        late = max(0.0, finish - train.departure)
-        if late <= 1e-9:
-            why = ""
-        elif could > train.departure + 1e-9:
-            why = "cannot leave on time in any plan: its boxes cannot all be done by then"
-        else:
-            why = "could leave on time: this plan gives its boxes to the cranes too late"
-        rows.append(
-            {
-                "train": train.id,
-                "track": train.track,
-                "arrival": train.arrival,
-                "departure": train.departure,
-                "moves": len(mine),
-                "finish": finish,
-                "earliest_finish": could,
-                "late": late,
-                "late_moves": int((mine["lateness"] > 1e-9).sum()),
-                "why": why,
-            }
+    def describe(self) -> str:
+        instance, terminal = self.instance, self.instance.terminal
+        return (
+            f"instance {instance.name!r}: {instance.n_moves} moves, "
+            f"{len(instance.cranes)} crane(s), {len(terminal.tracks)} track(s), "
+            f"{len(terminal.trains)} train(s), {len(terminal.lanes)} lane(s), "
+            f"{len(terminal.blocks)} block(s)"
         )
-    return pd.DataFrame(rows)
+
+    def with_options(self, *, rails: str | None = None, cranes: int | None = None) -> YardSource:
+        if rails:
+            raise _rails_refused()
+        return replace(self, instance=with_cranes(self.instance, cranes)) if cranes else self
+
+    def write_plan(self, result: Result, path: str | Path) -> None:
+        write_schedule_file(result, path, self.instance)
+
+    def check_plan(self, path: str | Path, *, instance_file: str | None = None) -> PlanCheck:
+        return check_schedule_file(self.instance, path)
 
 
 def attach_schedule(
@@ -204,6 +267,8 @@ class GcspetSource:
 
     instance: GcspetInstance
     kind: str = "gcspet"
+    #: No workbook: a workbook's work orders are a yard plan's (moves, places, boxes).
+    plan_suffixes: ClassVar[tuple[str, ...]] = (".csv", ".json", ".sched")
 
     @property
     def name(self) -> str:
@@ -222,6 +287,37 @@ class GcspetSource:
 
     def attach(self, problem: Problem, result: Result) -> Result:
         return attach_gcspet(self.instance, problem, result)
+
+    def describe(self) -> str:
+        instance = self.instance
+        return (
+            f"GCSPET instance: {instance.n_jobs} jobs, {instance.n_cranes} cranes, "
+            f"{int(instance.truck.sum())} truck jobs; rails {instance.rails}, jobs "
+            f"numbered 0 to {instance.n_jobs - 1} in column order"
+        )
+
+    def with_options(self, *, rails: str | None = None, cranes: int | None = None) -> GcspetSource:
+        source = replace(self, instance=replace(self.instance, rails=rails)) if rails else self
+        if cranes:
+            raise _cranes_refused(self.kind)
+        return source
+
+    def write_plan(self, result: Result, path: str | Path) -> None:
+        """A ``.sched`` file (the instance and each crane's trajectory, GCSPET.jl's
+        format), or a schedule file."""
+        suffix = Path(path).suffix.lower()
+        if suffix not in self.plan_suffixes:
+            raise cannot_write(path, self.plan_suffixes)
+        if suffix != ".sched":
+            write_schedule_file(result, path)
+            return
+        problem = self.problem(parse_objective(result.objective_name))
+        write_sched_file(self.instance, problem, result, path)
+
+    def check_plan(self, path: str | Path, *, instance_file: str | None = None) -> PlanCheck:
+        """A ``.sched`` file checked against GCSPET's rules, once its instance lines are
+        found to be this instance's."""
+        return check_sched_file(self.instance, path, instance_file or self.name)
 
 
 def gcspet_timing(instance: Any, problem: Problem, result: Result) -> tuple[pd.DataFrame, Any]:
@@ -296,7 +392,7 @@ def attach_gcspet(instance: Any, problem: Problem, result: Result) -> Result:
 
 
 @dataclass(frozen=True)
-class TsplibSource:
+class TsplibSource(_NoPlanFile):
     """A TSPLIB file: the closed tour is re-costed from the file's own matrix."""
 
     instance: TsplibInstance
@@ -325,12 +421,16 @@ class TsplibSource:
             )
         return replace(result, components={"tour": cost}, objective=Cost((cost,), ("tour",)))
 
+    def describe(self) -> str:
+        instance = self.instance
+        return f"TSPLIB {instance.kind} instance {instance.name!r}: {instance.dimension} nodes"
+
 
 # --------------------------------------------------------------------- bare problems
 
 
 @dataclass(frozen=True)
-class ProblemSource:
+class ProblemSource(_NoPlanFile):
     """A :class:`Problem` built by the caller: its result is the problem's own cost."""
 
     given: Problem
@@ -360,6 +460,9 @@ class ProblemSource:
     def attach(self, problem: Problem, result: Result) -> Result:
         components = problem.components(result.routes, result.order)
         return replace(result, components={c: components[c] for c in problem.objective.uses})
+
+    def describe(self) -> str:
+        return f"problem {self.name!r}: {self.n_moves} moves, {self.n_cranes} crane(s)"
 
 
 # --------------------------------------------------------------------- reading

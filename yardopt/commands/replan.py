@@ -1,0 +1,103 @@
+"""``yardopt replan``: the rest of the day planned again after events (a crane down, a
+cancelled or new move, a late train), keeping what is under way (docs/replanning.md)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import yardopt
+from yardopt.commands.common import (
+    BadInput,
+    Subparsers,
+    add_command,
+    add_solve_options,
+    check_out,
+    kpi_table,
+    note,
+    positive_float,
+    progress,
+    write_plan,
+)
+from yardopt.errors import ModelError
+from yardopt.model import Instance, clock
+from yardopt.sources import YardSource
+
+
+def add_parser(subparsers: Subparsers) -> None:
+    p = add_command(subparsers, "replan",
+                    "plan the rest of the day again after events, keeping what is under way",
+                    run, reads=("instance", "plan", "events"), writes=("out",))  # fmt: skip
+    p.add_argument("instance", help="the day's instance file (.yaml or .json)")
+    p.add_argument("--plan", required=True, help="the plan being worked (yardopt solve --out CSV)")
+    p.add_argument("--events", help="what has changed: events CSV or JSON (docs/replanning.md)")
+    p.add_argument("--now", required=True,
+                   help="time of the re-plan: seconds, HH:MM (a clock time when the instance "
+                   "has a start, else from 0) or a date-time")  # fmt: skip
+    p.add_argument("--out", required=True, help="write the whole day's new schedule (.csv/.json)")
+    add_solve_options(p, solver="fleet", time_limit=1.0)
+    p.add_argument(
+        "--stability",
+        type=float,
+        default=300.0,
+        help="seconds of truck waiting a work order of the next hour is worth keeping on "
+        "its crane (0: free to move)",
+    )
+    p.add_argument("--horizon", type=positive_float, default=3600.0,
+                   help="work orders issued this far ahead (s)")  # fmt: skip
+    p.add_argument("--slack", type=float, default=0.0,
+                   help="plan each due move (a train's) to end this many s early")  # fmt: skip
+    p.add_argument("--json", action="store_true", help="print the result as JSON")
+
+
+def run(args: argparse.Namespace) -> int:
+    check_out(args.out, YardSource.plan_suffixes)
+    source = YardSource(yardopt.read_instance(args.instance))
+    result = _replanned(args, source.instance)
+    write_plan(source, result, Path(args.out))
+    if args.json:
+        payload = result.to_dict()
+        payload.pop("schedule", None)
+        print(json.dumps(payload, indent=1, default=str))
+    else:
+        print(f"{source.name}: {result.message}")
+        print(f"solver {result.solver}: {result.status} in {result.runtime:.2f} s (the whole call)")
+        for line in result.late_trains():
+            print(line)
+        print(kpi_table({"whole day": result}))
+    note(args, f"schedule written to {args.out}")
+    return 0
+
+
+def _replanned(args: argparse.Namespace, instance: Instance) -> yardopt.Result:
+    """The whole day's new plan; an error of the plan or the events names its file."""
+    now = clock.seconds(args.now, "--now", instance.start)
+    if not (math.isfinite(now) and now >= 0):
+        raise BadInput(f"--now: must be at or after the instance's start, got {args.now!r}")
+    plan = yardopt.read_plan(args.plan)
+    events = yardopt.read_events(args.events, instance.start) if args.events else []
+    try:
+        with progress(args) as callbacks:
+            return yardopt.replan(
+                instance,
+                plan,
+                events,
+                now,
+                solver=args.solver,
+                time_limit=args.time_limit,
+                max_iterations=args.iterations,
+                seed=args.seed,
+                objective=args.objective,
+                stability=args.stability,
+                horizon=args.horizon,
+                slack=args.slack,
+                callbacks=callbacks,
+                started=args.started,
+            )
+    except ModelError as err:  # the plan or the events do not fit the day: say which file
+        if err.source:
+            raise
+        named = {"events": args.events, "plan": args.plan, "now": "--now"}.get(err.field)
+        raise ModelError(err.field, err.problem, named or args.plan) from None
