@@ -113,6 +113,46 @@ def test_modules_the_package_imports_never_import_the_package():
     assert not offending, f"imports the yardopt package: {offending}"
 
 
+# The layers, lowest first, as README's layout lists them: a module imports from its own
+# layer and the ones before it, never from a later one (inside a layer the cycle test
+# keeps the order). A new top-level module or folder must be placed here.
+LAYERS: tuple[tuple[str, ...], ...] = (
+    ("yardopt.errors", "yardopt.objectives", "yardopt.model", "yardopt.motion",
+     "yardopt.kernel_cache", "yardopt.stop", "yardopt.registry"),
+    ("yardopt.timing",),
+    ("yardopt.tables", "yardopt.formatting", "yardopt.result", "yardopt.plot"),
+    ("yardopt.solver", "solvers", "yardopt.progress"),
+    ("yardopt.io",),
+    ("yardopt.generate", "yardopt.plan_files", "yardopt.sources"),
+    ("yardopt.api",),
+    ("yardopt.day", "yardopt.bench", "yardopt.report"),
+    ("yardopt.commands", "yardopt.__main__", "yardopt", "cli"),
+)  # fmt: skip
+
+
+def _layer(module: str) -> int:
+    # the longest matching name decides: "yardopt.day.x" is in day's layer, not the package's
+    matches = [
+        (len(name), index)
+        for index, names in enumerate(LAYERS)
+        for name in names
+        if module == name or module.startswith(name + ".")
+    ]
+    assert matches, f"{module} is in no layer: add it to LAYERS (and to README's layout)"
+    return max(matches)[1]
+
+
+def test_imports_go_down_the_layers_only():
+    graph = _graph(everywhere=True)
+    upward = [(a, b) for a, b in graph.edges if _layer(b) > _layer(a)]
+    assert not upward, f"imports up the layers: {upward[:5]}"
+
+
+def test_every_module_has_a_layer():
+    for name in _modules():
+        _layer(name)
+
+
 def test_yardopt_never_imports_the_solvers():
     graph = _graph(everywhere=True)
     offending = [
