@@ -13,7 +13,6 @@ given one (the baseline's plan) and must refuse a call without it with its reaso
 
 from __future__ import annotations
 
-import time
 from functools import cache
 
 import numpy as np
@@ -78,6 +77,13 @@ KINDS = (
     "two cranes, re-planning",
 )
 SOLVERS = sorted(solvers())
+#: The time limit of the conformance runs, and the overrun allowed past 10 % of it: the
+#: bounds, the evaluation and the validation after the search's last check. Measured on
+#: two cores with eight busy processes (six of them solving): at most 2.47 s for 2 s
+#: (fleet, re-planning), so 1 s over 2.2 s leaves room and still catches a search
+#: that ignores the clock (tests/test_time_limits.py checks the big instances).
+LIMIT = 2.0
+OVERRUN = 1.0
 #: Keep CI quick: the exact solver's workers and hint.
 OPTIONS = {"exact": {"workers": 1, "hint_seconds": 0.2}}
 
@@ -111,10 +117,12 @@ def _solve(solver: str, thing, objective, **kwargs):
 class TestConformance:
     def test_runs_validates_and_costs_what_the_problem_says(self, solver, kind):
         thing, objective, problem = _supported(solver, kind)
-        started = time.perf_counter()
-        result = _solve(solver, thing, objective, time_limit=2, seed=1)
-        wall = time.perf_counter() - started
-        assert wall <= 2 * 1.1 + 2
+        result = _solve(solver, thing, objective, time_limit=LIMIT, seed=1)
+        # the limit on the solve's own clock (from the call, everything counted but the
+        # compiling, which is outside the limit and announced; and the plan a solver
+        # that needs a warm start is given): a kernel loaded from the cache on a busy
+        # machine is no overrun, a search that runs on is
+        assert result.runtime <= LIMIT * 1.1 + OVERRUN
         # yardopt.solve re-checked the plan through its source; its cost is the
         # problem's own re-costing, and the solver's last recorded best is that plan
         # (in seconds for yard problems: the integer grid times the problem's unit)
