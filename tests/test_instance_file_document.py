@@ -1,7 +1,10 @@
 """An instance file's text read into Python values: YAML or JSON by suffix, a key given
-twice refused, every error one line naming the file."""
+twice refused, every error one line naming the file, numbers read as a planner writes
+them (no base 60, no octal)."""
 
 from __future__ import annotations
+
+import datetime as dt
 
 import pytest
 
@@ -48,3 +51,51 @@ def test_a_file_that_is_not_utf8_is_named(tmp_path):
 def test_a_missing_file_is_named(tmp_path):
     with pytest.raises(ModelError, match="no such file"):
         load_document(tmp_path / "nothing.yaml")
+
+
+@pytest.mark.parametrize(
+    ("scalar", "value"),
+    [
+        ("12:30", "12:30"),  # YAML 1.1: 750 (base 60)
+        ("13:45:00", "13:45:00"),  # 49,500
+        ("7:05", "7:05"),  # 425
+        ("1:30.5", "1:30.5"),  # 90.5 (a base-60 float)
+        ("07:30:15.5", "07:30:15.5"),  # 27,015.5
+        ("-1:30", "-1:30"),  # -90
+        ("0700", "0700"),  # 448 (octal)
+        ("010", "010"),  # 8
+        ("007", "007"),  # 7: an id keeps its zeros
+        ("07:30", "07:30"),  # a text in YAML 1.1 too
+        ("0", 0),
+        ("-5", -5),
+        ("+7", 7),
+        ("1_000", 1000),
+        ("0x1F", 31),
+        ("1.5", 1.5),
+        ("010.5", 10.5),
+        (".5", 0.5),
+        ("1.0e+3", 1000.0),
+        ("2026-05-04", dt.date(2026, 5, 4)),
+        ("yes", True),
+        ("~", None),
+    ],
+)
+def test_yaml_numbers_are_read_as_a_planner_writes_them(tmp_path, scalar, value):
+    path = tmp_path / "a.yaml"
+    path.write_text(f"a: {scalar}\nb: [{scalar}]\n")
+    assert load_document(path) == {"a": value, "b": [value]}
+
+
+@pytest.mark.parametrize("scalar", ["!!int 12:30", "!!float 1:30.5", "!!int 010"])
+def test_a_tag_does_not_bring_base_60_or_octal_back(tmp_path, scalar):
+    path = tmp_path / "a.yaml"
+    path.write_text(f"x: 1\na: {scalar}\n")
+    with pytest.raises(ModelError, match=r"not valid YAML: line 2: '.*' is not read as a number"):
+        load_document(path)
+
+
+def test_nan_and_inf_stay_numbers_for_the_fields_to_refuse(tmp_path):
+    path = tmp_path / "a.yaml"
+    path.write_text("a: [.nan, .inf, -.inf]\n")
+    a = load_document(path)["a"]
+    assert a[0] != a[0] and a[1:] == [float("inf"), float("-inf")]

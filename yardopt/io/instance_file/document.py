@@ -4,6 +4,7 @@ with the checks instance files get (no key given twice, no nesting too deep)."""
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +17,8 @@ from yardopt.io.atomic import regular_file
 class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[misc]
     """The safe loader, in C where libyaml is there (five times faster on a big day's
     file than the pure-Python one), refusing a key given twice in one mapping (YAML
-    would keep the last silently)."""
+    would keep the last silently), and reading numbers as a planner writes them, not
+    as YAML 1.1 does (:data:`_INT`, :data:`_FLOAT`)."""
 
     def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
         seen: set[Any] = set()
@@ -29,6 +31,54 @@ class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[mi
                     )
                 seen.add(key)
         return super().construct_mapping(node, deep)
+
+
+_INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+#: Plain scalars read as whole numbers: YAML 1.1's, less the base-60 ones (``12:30`` is
+#: 750 there, ``13:45:00`` 49,500: a clock time read as seconds without a word) and
+#: less those with a leading zero (octal there: ``0100`` is 64, ``08`` a text). These
+#: stay texts, so a time field reads ``12:30`` as the clock time it is, a number field
+#: refuses ``0100`` naming it, and an id ``007`` keeps its zeros.
+_INT = re.compile(r"^(?:[-+]?0b[0-1_]+|[-+]?0x[0-9a-fA-F_]+|[-+]?(?:0|[1-9][0-9_]*))$")
+#: Plain scalars read as floats: YAML 1.1's, less the base-60 ones (``1:30.5`` is 90.5
+#: there, ``07:30:15.5`` is 27,015.5).
+_FLOAT = re.compile(
+    r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+][0-9]+)?
+    |\.[0-9][0-9_]*(?:[eE][-+][0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""",
+    re.VERBOSE,
+)
+_Loader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT_TAG, _FLOAT_TAG)]
+    for first, resolvers in _Loader.yaml_implicit_resolvers.items()
+}
+_Loader.add_implicit_resolver(_FLOAT_TAG, _FLOAT, list("-+0123456789."))
+_Loader.add_implicit_resolver(_INT_TAG, _INT, list("-+0123456789"))
+
+
+def _no_base_60(construct: Any) -> Any:
+    """A number's constructor refusing base 60 (``!!int 12:30``, ``!!float 1:30.5``)
+    and leading zeros (YAML 1.1's octal), which only an explicit tag still reaches."""
+
+    def checked(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> Any:
+        digits = str(node.value).replace("_", "").lstrip("+-")
+        octal = len(digits) > 1 and digits[0] == "0" and digits[1].isdigit() and "." not in digits
+        if ":" in digits or (node.tag == _INT_TAG and octal):
+            raise yaml.constructor.ConstructorError(
+                None,
+                None,
+                f"{node.value!r} is not read as a number (YAML 1.1 would read it in base "
+                "60 or 8): write it in decimal, or a clock time in quotes",
+                node.start_mark,
+            )
+        return construct(loader, node)
+
+    return checked
+
+
+_Loader.add_constructor(_INT_TAG, _no_base_60(yaml.SafeLoader.construct_yaml_int))
+_Loader.add_constructor(_FLOAT_TAG, _no_base_60(yaml.SafeLoader.construct_yaml_float))
 
 
 def _load_yaml(text: str) -> Any:

@@ -66,12 +66,7 @@ def _header(instance: Instance) -> dict[str, Any]:
         out["best_known"] = written(instance.best_known)
     if instance.start is not None:
         # times stay seconds from the start (exact); the start says when that is
-        name = getattr(instance.start.tzinfo, "key", None)
-        if name:
-            out["start"] = clock.iso(instance.start.replace(tzinfo=None))
-            out["timezone"] = name
-        else:
-            out["start"] = clock.iso(instance.start)
+        out.update(clock.start_fields(instance.start))
     return out
 
 
