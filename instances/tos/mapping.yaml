@@ -15,10 +15,15 @@ columns:
   due: CUTOFF
 # the export gives weights in kg (yardopt works in t)
 weight_unit: kg
+# its numbers' marks: 13.200 is thirteen thousand two hundred, 13,5 thirteen and a half
+# (without these a number that reads both ways, such as 13,200, is refused)
+decimal: ","
+thousands: "."
 # its date-times are day.month.year (Python strptime codes; without: ISO 8601 or seconds)
 time_format: "%d.%m.%Y %H:%M:%S"
-# place codes, tried in order: a regular expression with named groups, and the
-# yardopt place it becomes (docs/instance-format.md, "Places"); numbers lose leading zeros
+# place codes, tried in order: a regular expression (RE2 syntax, matched in linear
+# time) with named groups, and the yardopt place it becomes (docs/instance-format.md,
+# "Places"): literal text and {name} fields only; numbers lose leading zeros
 places:
   - match: '^(?P<block>B\d+)-(?P<bay>\d+)-(?P<row>\d+)-(?P<tier>\d+)$'
     place: "block {block} bay {bay} row {row} tier {tier}"

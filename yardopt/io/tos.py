@@ -17,198 +17,119 @@ from __future__ import annotations
 
 import csv
 import datetime as dt
+import io
 import re
+import unicodedata
 from collections.abc import Mapping as MappingABC
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from yardopt.errors import ModelError
 from yardopt.io.atomic import regular_file
 from yardopt.io.instance_file import (
-    MOVE_COLUMNS,
     TIME_FIELDS,
     load_document,
     move_to_dict,
     parse_instance,
     parse_move,
 )
+from yardopt.io.tos_mapping import (
+    FIELDS,
+    REQUIRED,
+    WEIGHT_UNITS,
+    Mapping,
+    PlaceRule,
+    parse_mapping,
+    read_mapping,
+    read_number,
+    read_time,
+)
 from yardopt.model import Instance, Move, clock
 
-#: Fields a mapping's ``columns`` may name (a moves CSV's columns), and those it must.
-FIELDS = MOVE_COLUMNS
-REQUIRED = ("id", "container", "from", "to")
-#: Weight units the export may use, in tonnes.
-WEIGHT_UNITS = {"t": 1.0, "kg": 0.001, "lb": 0.00045359237}
+__all__ = [
+    "FIELDS",
+    "REQUIRED",
+    "WEIGHT_UNITS",
+    "Mapping",
+    "PlaceRule",
+    "import_instance",
+    "import_moves",
+    "parse_mapping",
+    "read_mapping",
+]
+
 #: Largest export read (rows): a day of a large terminal is a few thousand.
 MAX_ROWS = 1_000_000
-
-
-@dataclass(frozen=True)
-class PlaceRule:
-    """A place code pattern (named groups) and the yardopt place text it becomes."""
-
-    match: re.Pattern[str]
-    place: str
-
-
-@dataclass(frozen=True)
-class Mapping:
-    """How one TOS's export reads: see the module docstring and
-    ``instances/tos/mapping.yaml``.
-
-    Attributes
-    ----------
-    columns
-        yardopt field -> the export's column.
-    places
-        Place code rules, tried in order; a code no rule matches is taken as yardopt
-        place text (``block B1 bay 3 row 2 tier 1``).
-    time_format
-        A :func:`datetime.datetime.strptime` format for the export's date-times
-        (``None``: ISO 8601, times of day or seconds, as instance files take them).
-    weight_unit
-        ``t``, ``kg`` or ``lb``.
-    keep
-        The columns kept as move metadata (``None``: every column not mapped).
-    delimiter
-        The CSV's separator (``None``: guessed from the header among ``,;`` and tab).
-    """
-
-    columns: MappingABC[str, str]
-    places: tuple[PlaceRule, ...] = ()
-    time_format: str | None = None
-    weight_unit: str = "t"
-    keep: tuple[str, ...] | None = None
-    delimiter: str | None = None
-    source: str = "mapping"
-
-
-def read_mapping(path: str | Path) -> Mapping:
-    """A mapping file (YAML); errors name the file and the field."""
-    path = regular_file(path)
-    data = load_document(path)
-    return parse_mapping(data, str(path))
-
-
-def parse_mapping(data: Any, source: str = "mapping") -> Mapping:
-    """A :class:`Mapping` from its parsed YAML/JSON mapping."""
-    if not isinstance(data, MappingABC):
-        raise ModelError("", "must be a mapping with columns: ...", source)
-    allowed = {"columns", "places", "time_format", "weight_unit", "keep", "delimiter"}
-    for key in data:
-        if key not in allowed:
-            raise ModelError(
-                str(key), f"unknown field (allowed: {', '.join(sorted(allowed))})", source
-            )
-    columns = data.get("columns")
-    if not isinstance(columns, MappingABC):
-        raise ModelError("columns", "is required: yardopt field -> the export's column", source)
-    for key, column in columns.items():
-        if key not in FIELDS:
-            raise ModelError(
-                f"columns.{key}", f"not a move field (one of {', '.join(FIELDS)})", source
-            )
-        if not isinstance(column, str) or not column.strip():
-            raise ModelError(f"columns.{key}", f"must name a column, got {column!r}", source)
-    for key in REQUIRED:
-        if key not in columns:
-            raise ModelError(f"columns.{key}", "is required", source)
-    rules = []
-    raw_places = data.get("places") or []
-    if not isinstance(raw_places, list):
-        raise ModelError("places", "must be a list of {match, place}", source)
-    for i, rule in enumerate(raw_places):
-        where = f"places[{i}]"
-        if not isinstance(rule, MappingABC) or set(rule) != {"match", "place"}:
-            raise ModelError(where, "must be {match: <regular expression>, place: <text>}", source)
-        try:
-            pattern = re.compile(str(rule["match"]))
-        except re.error as err:
-            raise ModelError(f"{where}.match", f"not a regular expression: {err}", source) from None
-        names = set(pattern.groupindex)
-        wanted = set(re.findall(r"{(\w+)}", str(rule["place"])))
-        if wanted - names:
-            missing = sorted(wanted - names)[0]
-            raise ModelError(
-                f"{where}.place", f"uses {{{missing}}}, which match does not name", source
-            )
-        rules.append(PlaceRule(pattern, str(rule["place"])))
-    unit = str(data.get("weight_unit", "t"))
-    if unit not in WEIGHT_UNITS:
-        raise ModelError(
-            "weight_unit", f"must be one of {', '.join(WEIGHT_UNITS)}, got {unit!r}", source
-        )
-    keep = data.get("keep")
-    if keep is not None:
-        if not isinstance(keep, list) or not all(isinstance(k, str) for k in keep):
-            raise ModelError("keep", "must be a list of column names", source)
-        keep = tuple(keep)
-    time_format = data.get("time_format")
-    if time_format is not None and not isinstance(time_format, str):
-        raise ModelError("time_format", "must be a strptime format such as %d.%m.%Y %H:%M", source)
-    delimiter = data.get("delimiter")
-    if delimiter is not None and (not isinstance(delimiter, str) or len(delimiter) != 1):
-        raise ModelError("delimiter", f"must be one character, got {delimiter!r}", source)
-    return Mapping(dict(columns), tuple(rules), time_format, unit, keep, delimiter, source)
+#: Longest place code (characters): codes are a dozen; a longer cell is not one.
+MAX_PLACE_CODE = 200
+#: Characters no cell yardopt reads may hold: control characters (NUL, form feed,
+#: U+0085) and line breaks (U+2028, U+2029); each cell becomes one line of a field.
+_CONTROL = frozenset(("Cc", "Zl", "Zp"))
 
 
 def _place(code: str, mapping: Mapping) -> tuple[str, bool]:
     """The place text of a code, and whether a rule matched it (else the code itself,
     read as place text)."""
+    if len(code) > MAX_PLACE_CODE:
+        raise ModelError("", f"a place code of {len(code):,} characters (at most {MAX_PLACE_CODE})")
     for rule in mapping.places:
-        found = rule.match.match(code)
-        if found:
-            groups = {
-                k: (str(int(v)) if v is not None and v.isdigit() else (v or ""))
-                for k, v in found.groupdict().items()
-            }
-            return rule.place.format(**groups), True
+        place = rule.apply(code)
+        if place is not None:
+            return place, True
     return code, False
 
 
 def _time(text: str, mapping: Mapping, start: dt.datetime | None, field: str) -> float:
-    if mapping.time_format is None:
-        return clock.seconds(text, field, start)
     try:
-        moment = dt.datetime.strptime(text, mapping.time_format)
-    except ValueError:
-        try:  # seconds are still seconds
-            return float(text)
-        except ValueError:
-            pass
-        raise ModelError(
-            field, f"{text!r} does not match time_format {mapping.time_format!r}"
-        ) from None
-    return clock.seconds(moment, field, start)
+        return clock.seconds(read_time(text, mapping), field, start)
+    except ModelError as err:
+        raise (err.within(field) if not err.field else err) from None
+
+
+def _check_text(cell: str) -> None:
+    """Refuse a control character or line break inside a cell (a NUL from a broken
+    export, a quoted newline): it would become part of a move's one-line field."""
+    for char in cell:
+        if unicodedata.category(char) in _CONTROL:
+            raise ModelError(
+                "",
+                f"holds U+{ord(char):04X}, a control character or line break "
+                "(a field is one line of text)",
+            )
 
 
 def _rows(path: Path, mapping: Mapping) -> tuple[list[str], list[tuple[int, list[str]]]]:
-    """The header, and each non-blank row with its number in the file (header: 1)."""
+    """The header, and each non-blank row with the number of the line it starts on
+    (header: 1). Only ``\\r`` and ``\\n`` end a line: a form feed, U+0085 or U+2028 in
+    a cell stays in it (for the cell's check to name), as a quoted newline does."""
     try:
-        text = path.read_text(encoding="utf-8-sig")  # Excel writes a byte-order mark
+        # Excel writes a byte-order mark; line ends are left to the CSV reader
+        with path.open(encoding="utf-8-sig", newline="") as handle:
+            text = handle.read()
     except UnicodeDecodeError as err:
         raise ModelError(
             "", f"not UTF-8 text (save the export as UTF-8): {err}".splitlines()[0], str(path)
         ) from None
-    lines = text.splitlines()
-    if not lines or not lines[0].strip():
+    first = re.split(r"\r\n|\r|\n", text, maxsplit=1)[0]
+    if not first.strip():
         raise ModelError("", "is empty (a header row and one work order a row)", str(path))
-    delimiter = mapping.delimiter or max(",;\t", key=lambda d: lines[0].count(d))
-    reader = csv.reader(lines, delimiter=delimiter)
+    delimiter = mapping.delimiter or max(",;\t", key=first.count)
+    reader = csv.reader(io.StringIO(text, newline=""), delimiter=delimiter)
     try:
         header = [h.strip() for h in next(reader)]
         rows: list[tuple[int, list[str]]] = []
-        for number, row in enumerate(reader, start=2):
+        number = reader.line_num + 1
+        for row in reader:
+            begins, number = number, reader.line_num + 1
             if not any(cell.strip() for cell in row):
                 continue
             if len(row) != len(header):
                 raise ModelError(
-                    f"row {number}", f"has {len(row)} cells, the header {len(header)}", str(path)
+                    f"row {begins}", f"has {len(row)} cells, the header {len(header)}", str(path)
                 )
             if len(rows) >= MAX_ROWS:
                 raise ModelError("", f"more than {MAX_ROWS:,} rows", str(path))
-            rows.append((number, [cell.strip() for cell in row]))
+            rows.append((begins, [cell.strip() for cell in row]))
     except csv.Error as err:
         raise ModelError("", f"not a readable CSV file: {err}", str(path)) from None
     if len(set(header)) != len(header):
@@ -251,6 +172,78 @@ def _in_export(field: str, number: int, names: dict[str, str]) -> str:
     return f"{row}.{rest}" if rest else row
 
 
+def _kept(header: list[str], mapping: Mapping, path: Path) -> list[tuple[str, str]]:
+    """The kept columns and the names of their move fields, no two of which may meet in
+    a schedule: one named like a schedule column is written ``meta_<name>`` there, so
+    ``crane`` and ``meta_crane`` would become one column (and one's values lost)."""
+    mapped = set(mapping.columns.values())
+    keep = [h for h in header if h not in mapped] if mapping.keep is None else list(mapping.keep)
+    named: dict[str, str] = {}  # move field name -> its column
+    for column in keep:
+        if column not in header:
+            raise ModelError(
+                "keep", f"column {column!r} is not in {path.name}'s header", mapping.source
+            )
+        name = mapping.names.get(column, column)
+        try:
+            _check_text(name)
+        except ModelError as err:
+            raise ModelError(
+                "keep", f"column {column!r}'s name {err.problem}", mapping.source
+            ) from None
+        if name in named:
+            raise ModelError(
+                "keep",
+                f"columns {named[name]!r} and {column!r} are both kept as {name!r}",
+                mapping.source,
+            )
+        named[name] = column
+    for name, column in named.items():
+        if name.startswith("meta_") and name[5:] in named:
+            other = named[name[5:]]
+            raise ModelError(
+                "keep",
+                f"columns {other!r} and {column!r} would both be the schedule's column "
+                f"{name!r} (a field named like a schedule column is written meta_<name>): "
+                f"keep one, or rename one (keep: {{{other}: tos_{name[5:]}, ...}})",
+                mapping.source,
+            )
+    return [(column, name) for name, column in named.items()]
+
+
+def _raw_move(
+    row: list[str],
+    index: dict[str, int],
+    mapping: Mapping,
+    start: dt.datetime | None,
+    unmatched: set[str],
+) -> dict[str, Any]:
+    """One row's mapped fields as an instance file's move entry (field -> value);
+    errors name the export's column (the caller adds the row)."""
+    raw: dict[str, Any] = {}
+    scale = WEIGHT_UNITS[mapping.weight_unit]
+    for key, column in mapping.columns.items():
+        cell = row[index[column]]
+        if not cell:
+            continue
+        try:
+            _check_text(cell)
+            if key in ("from", "to"):
+                raw[key], matched = _place(cell, mapping)
+                if not matched and mapping.places:
+                    unmatched.add(column)
+            elif key in TIME_FIELDS:
+                raw[key] = _time(cell, mapping, start, column)
+            elif key in ("size_ft", "weight"):
+                value = read_number(cell, mapping)
+                raw[key] = value * scale if key == "weight" else value
+            else:
+                raw[key] = cell
+        except ModelError as err:
+            raise (err.within(column) if not err.field else err) from None
+    return raw
+
+
 def _numbered_moves(
     path: Path, mapping: Mapping, start: dt.datetime | None
 ) -> list[tuple[int, Move]]:
@@ -262,41 +255,23 @@ def _numbered_moves(
                 f"column {column!r} is not in {path.name}'s header",
                 mapping.source,
             )
-    mapped = set(mapping.columns.values())
-    keep = [h for h in header if h not in mapped] if mapping.keep is None else list(mapping.keep)
-    for column in keep:
-        if column not in header:
-            raise ModelError(
-                "keep", f"column {column!r} is not in {path.name}'s header", mapping.source
-            )
+    kept = _kept(header, mapping, path)
     index = {h: i for i, h in enumerate(header)}
     names = _columns_of(mapping)
-    scale = WEIGHT_UNITS[mapping.weight_unit]
     moves = []
     for number, row in rows:
-        raw: dict[str, Any] = {}
         unmatched: set[str] = set()  # columns whose place code no rule matched
-        try:
-            for key, column in mapping.columns.items():
-                cell = row[index[column]]
-                if not cell:
-                    continue
-                where = f"row {number}.{column}"
-                if key in ("from", "to"):
-                    raw[key], matched = _place(cell, mapping)
-                    if not matched and mapping.places:
-                        unmatched.add(column)
-                elif key in TIME_FIELDS:
-                    raw[key] = _time(cell, mapping, start, where)
-                elif key in ("size_ft", "weight"):
-                    try:
-                        value = float(cell.replace(",", ".") if cell.count(",") == 1 else cell)
-                    except ValueError:
-                        raise ModelError(where, f"must be a number, got {cell!r}") from None
-                    raw[key] = value * scale if key == "weight" else value
-                else:
-                    raw[key] = cell
-            raw["metadata"] = {c: row[index[c]] for c in keep}
+        try:  # the cells read: errors name their column
+            raw = _raw_move(row, index, mapping, start, unmatched)
+            for column, _ in kept:
+                try:
+                    _check_text(row[index[column]])
+                except ModelError as err:
+                    raise err.within(column) from None
+        except ModelError as err:
+            raise err.within(f"row {number}").in_file(str(path)) from None
+        raw["metadata"] = {name: row[index[column]] for column, name in kept}
+        try:  # the move built: errors name its fields, which are the export's columns
             moves.append((number, parse_move(raw, f"row {number}")))
         except ModelError as err:
             field = _in_export(err.field, number, names)
