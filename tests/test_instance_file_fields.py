@@ -17,6 +17,9 @@ from yardopt.io.instance_file import fields
         (fields.number, True, "a.b: must be a number, got True"),
         (fields.integer, 2.5, "a.b: must be a whole number, got 2.5"),
         (fields.integer, False, "a.b: must be a whole number, got False"),
+        (fields.integer, 10**400, "a.b: must be a whole number, got one too large"),
+        (fields.number, 10**400, "a.b: must be a number, got one too large for a float"),
+        (fields.number, "0100", "a.b: must be a number, got '0100'"),  # YAML's loader keeps it
         (fields.text, None, "a.b: must be a text, got None"),
         (fields.text, ["x"], "a.b: must be a text, got ['x']"),
         (fields.listed, {"x": 1}, "a.b: must be a list, got dict"),

@@ -143,7 +143,10 @@ def _seconds(value: Any, path: str, start: dt.datetime | None) -> float:
     if isinstance(value, bool):
         raise ModelError(path, f"must be a time (seconds or a date-time), got {value!r}")
     if isinstance(value, int | float):
-        return float(value)
+        try:
+            return float(value)
+        except OverflowError:  # a whole number beyond a float's range
+            raise ModelError(path, f"is more than {MAX_TIME:,.0f} s from the start") from None
     if isinstance(value, str):
         text = value.strip()
         try:

@@ -59,7 +59,9 @@ _Loader.add_implicit_resolver(_INT_TAG, _INT, list("-+0123456789"))
 
 def _no_base_60(construct: Any) -> Any:
     """A number's constructor refusing base 60 (``!!int 12:30``, ``!!float 1:30.5``)
-    and leading zeros (YAML 1.1's octal), which only an explicit tag still reaches."""
+    and leading zeros (YAML 1.1's octal), which only an explicit tag still reaches, and
+    numbers too long to read, as YAML errors (a ``ValueError`` would leave the loader
+    unlabelled)."""
 
     def checked(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> Any:
         digits = str(node.value).replace("_", "").lstrip("+-")
@@ -72,7 +74,12 @@ def _no_base_60(construct: Any) -> Any:
                 "60 or 8): write it in decimal, or a clock time in quotes",
                 node.start_mark,
             )
-        return construct(loader, node)
+        try:
+            return construct(loader, node)
+        except ValueError:  # more digits than Python turns into a number (4300)
+            raise yaml.constructor.ConstructorError(
+                None, None, "a number with too many digits", node.start_mark
+            ) from None
 
     return checked
 

@@ -46,7 +46,10 @@ def mapping(
 def number(value: Any, path: str) -> float:
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ModelError(path, f"must be a number, got {value!r}")
-    return float(value)
+    try:
+        return float(value)
+    except OverflowError:  # a whole number beyond a float's range (a file may hold one)
+        raise ModelError(path, "must be a number, got one too large for a float") from None
 
 
 def integer(value: Any, path: str) -> int:
@@ -55,6 +58,8 @@ def integer(value: Any, path: str) -> int:
         value = int(value)
     if isinstance(value, bool) or not isinstance(value, int):
         raise ModelError(path, f"must be a whole number, got {value!r}")
+    if abs(value) > 2**53:  # beyond what the floats computed from it hold exactly
+        raise ModelError(path, "must be a whole number, got one too large")
     return value
 
 
