@@ -10,7 +10,7 @@ import pytest
 
 import yardopt
 from cli import main
-from yardopt.io.excel import _sheet_names, workbook_bytes
+from yardopt.io.excel import sheet_names, workbook_bytes
 from yardopt.tables import work_orders
 
 DATA = Path(__file__).parent / "data"
@@ -53,7 +53,7 @@ def test_work_order_sheets_hold_whole_seconds(late_day, tmp_path):
 
 
 def test_sheet_names_follow_excel_rules():
-    names = _sheet_names(["RMG/1", "rmg/1", "x" * 40, "KPIs"], {"schedule", "KPIs"})
+    names = sheet_names(["RMG/1", "rmg/1", "x" * 40, "KPIs"], {"schedule", "KPIs"})
     assert names[0] == "RMG_1" and names[1] == "rmg_1 (2)"
     assert len(names[2]) == 31 and names[3] == "KPIs (2)"
     assert len({n.lower() for n in names} | {"schedule", "kpis"}) == 6

@@ -174,3 +174,39 @@ def test_same_jobs_by_column_or_by_id():
     assert not same_jobs(claimed, moved)
     fewer = read_gcspet(DATA / "gcspet" / "hand.dat")
     assert not same_jobs(claimed, fewer)
+
+
+@pytest.mark.parametrize("cranes", [1, 2])
+def test_a_cell_that_is_not_a_number_is_a_problem_of_the_plan(ten_moves, tmp_path, cranes):
+    instance = with_cranes(ten_moves, cranes) if cranes > 1 else ten_moves
+    path = tmp_path / "plan.csv"
+    write_schedule_file(yardopt.solve(instance, "fcfs"), path)
+    frame = pd.read_csv(path, dtype=str, keep_default_na=False)
+    frame.loc[2, "drop"] = "abc"
+    frame.to_csv(path, index=False)
+    check = check_schedule_file(instance, path)
+    assert check.problems == ("row 3, drop: 'abc' is not a finite number",)
+    assert not check.valid
+
+
+def test_a_cell_of_the_trajectories_names_their_file(two_cranes, tmp_path):
+    instance, result = two_cranes
+    path = tmp_path / "plan.csv"
+    write_schedule_file(result, path)
+    beside = tmp_path / "plan.trajectories.csv"
+    frame = pd.read_csv(beside, dtype=str, keep_default_na=False)
+    frame.loc[0, "t"] = "soon"
+    frame.to_csv(beside, index=False)
+    assert check_schedule_file(instance, path).problems == (
+        f"{beside}: row 1, t: 'soon' is not a finite number",
+    )
+
+
+def test_a_schedule_beside_another_plans_trajectories_is_bad_input(two_cranes, tmp_path):
+    instance, result = two_cranes
+    write_schedule_file(result, tmp_path / "plan.csv")
+    write_schedule_file(yardopt.solve(instance, "nearest"), tmp_path / "new.csv")
+    (tmp_path / "new.trajectories.csv").replace(tmp_path / "plan.trajectories.csv")
+    with pytest.raises(yardopt.ModelError, match="belongs to another plan") as refused:
+        check_schedule_file(instance, tmp_path / "plan.csv")
+    assert "plan.csv" in str(refused.value) and "plan.trajectories.csv" in str(refused.value)

@@ -11,7 +11,6 @@ sweep resumes where it stopped.
 
 from __future__ import annotations
 
-import io
 import json
 import os
 import resource
@@ -28,6 +27,7 @@ import pandas as pd
 from yardopt import api
 from yardopt.errors import ModelError, UnsupportedProblem, YardoptError
 from yardopt.io.atomic import atomic_write
+from yardopt.io.cells import csv_text, restored_frame
 from yardopt.io.markdown import markdown_table
 from yardopt.registry import get
 from yardopt.sources import READERS, read_source
@@ -248,9 +248,9 @@ def warm_up() -> None:
 
 
 def _write(frame: pd.DataFrame, out: Path) -> None:
-    buffer = io.StringIO()
-    frame.to_csv(buffer, index=False)
-    atomic_write(out, buffer.getvalue())
+    """The run table, no text cell a spreadsheet would run (an instance named
+    ``=HYPERLINK(...)``: :func:`~yardopt.io.cells.csv_text`); :func:`_done` reads it back."""
+    atomic_write(out, csv_text(frame))
 
 
 def _done(out: Path | None) -> pd.DataFrame:
@@ -260,7 +260,7 @@ def _done(out: Path | None) -> pd.DataFrame:
         return pd.DataFrame(columns=list(ROW_COLUMNS))
 
     try:
-        frame = pd.read_csv(out)
+        frame = restored_frame(pd.read_csv(out))  # the texts as they were, apostrophes off
     except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
         raise ModelError("", f"cannot resume from it: {err}".splitlines()[0], str(out)) from None
     frame = frame.reindex(columns=list(ROW_COLUMNS))

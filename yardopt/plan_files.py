@@ -18,7 +18,7 @@ from pathlib import Path
 from yardopt.errors import ModelError
 from yardopt.io.excel import write_workbook
 from yardopt.io.gcspet import GcspetInstance, read_sched, trajectories_of, write_sched
-from yardopt.io.schedule import read_schedule, read_trajectories, trajectory_path, write_schedule
+from yardopt.io.schedule import CellError, read_pair, read_schedule, trajectory_path, write_schedule
 from yardopt.model import Instance
 from yardopt.result import Result
 from yardopt.timing.problem import Problem
@@ -94,25 +94,41 @@ def write_schedule_file(result: Result, path: str | Path, yard: Instance | None 
 
 def check_schedule_file(instance: Instance, path: str | Path) -> PlanCheck:
     """A schedule CSV checked by the validator; with several cranes with the
-    trajectories written beside it (:func:`~yardopt.io.schedule.trajectory_path`).
+    trajectories written beside it (:func:`~yardopt.io.schedule.trajectory_path`),
+    found to be written with it (:func:`~yardopt.io.schedule.read_pair`). A cell that is
+    not what its column holds (text where a number belongs) is a problem of the plan.
 
     Raises
     ------
     ModelError
-        If the schedule cannot be read, or with several cranes its trajectories.
+        If the schedule cannot be read, or with several cranes its trajectories, or the
+        two files are not of one plan.
     """
-    schedule = read_schedule(path)
-    trajectories = None
-    if len(instance.cranes) > 1:
-        beside = trajectory_path(path)
-        try:
-            trajectories = read_trajectories(beside)
-        except ModelError:
-            raise ModelError(
-                "",
-                "several cranes: the trajectories written beside the schedule are needed",
-                str(beside),
-            ) from None
+    beside = trajectory_path(path)
+    try:
+        if len(instance.cranes) == 1:  # one crane never meets another: no trajectories
+            schedule, trajectories = read_schedule(path), None
+        else:
+            schedule, trajectories = read_pair(path)
+    except CellError as err:
+        line = f"{err.field}: {err.problem}" if err.source == str(path) else str(err)
+        return PlanCheck((line,))
+    except ModelError as err:
+        if err.source != str(beside):
+            raise
+        raise ModelError(
+            "",
+            "several cranes: the trajectories written beside the schedule are needed "
+            f"({err.problem})",
+            str(beside),
+        ) from None
+    if len(instance.cranes) > 1 and trajectories is None:
+        raise ModelError(
+            "",
+            "several cranes: the trajectories written beside the schedule are needed "
+            "(no such file)",
+            str(beside),
+        )
     problems = schedule_problems(instance, schedule, trajectories=trajectories)
     if problems:
         return PlanCheck(tuple(problems))

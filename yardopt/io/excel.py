@@ -2,7 +2,11 @@
 
 Written with openpyxl (through pandas) into memory and then atomically to the file,
 so a workbook is never left half-written. Clock times are written as Excel
-date-times in the instance's own time zone (Excel has none).
+date-times in the instance's own time zone (Excel has none). Every text is a text cell,
+never a formula, whatever it begins with (a container ``=HYPERLINK(...)``); what no
+workbook holds (a NUL in a move's field) is written as its escape
+(:func:`yardopt.io.cells.workbook_text`), so writing never fails on a plan's texts.
+Sheet names follow Excel's rules (:func:`sheet_names`).
 """
 
 from __future__ import annotations
@@ -10,33 +14,49 @@ from __future__ import annotations
 import io
 import re
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import pandas as pd
 
 from yardopt.formatting import printed_orders, shown_late
 from yardopt.io.atomic import atomic_write
+from yardopt.io.cells import workbook_frame
 from yardopt.tables import kpi_table, work_orders
 
 if TYPE_CHECKING:
     from yardopt.model import Instance
     from yardopt.result import Result
 
-#: Characters Excel does not allow in a sheet name.
-_BAD_SHEET = re.compile(r"[\[\]:*?/\\]")
+#: Characters Excel does not allow in a sheet name (and what no workbook holds).
+_BAD_SHEET = re.compile(r"[\[\]:*?/\\\x00-\x1f\x7f\ud800-\udfff\ufffe\uffff]")
+#: The longest sheet name Excel takes.
+SHEET_NAME_LIMIT = 31
+#: A sheet name Excel keeps for itself (in any case).
+RESERVED_SHEET = "history"
 
 
-def _sheet_names(names: list[str], taken: set[str]) -> list[str]:
-    """Excel's rules: at most 31 characters, none of ``[]:*?/\\``, unique ignoring case."""
+def sheet_name(name: str) -> str:
+    """``name`` as Excel takes a sheet's: none of ``[]:*?/\\`` or control characters
+    (each becomes ``_``), at most 31 characters, no apostrophe first or last (taken
+    off), not ``History`` in any case (``History_``), not empty (``crane``)."""
+    text = _BAD_SHEET.sub("_", name)[:SHEET_NAME_LIMIT].strip("'") or "crane"
+    if text.lower() == RESERVED_SHEET:
+        text += "_"
+    return text
+
+
+def sheet_names(names: list[str], taken: set[str]) -> list[str]:
+    """Each name as a sheet's (:func:`sheet_name`), unique ignoring case among
+    themselves and ``taken``: a repeat gets `` (2)``, `` (3)``... within 31 characters."""
     out = []
     used = {t.lower() for t in taken}
     for name in names:
-        base = _BAD_SHEET.sub("_", name)[:31] or "crane"
+        base = sheet_name(name)
         candidate, n = base, 1
         while candidate.lower() in used:
             n += 1
             suffix = f" ({n})"
-            candidate = base[: 31 - len(suffix)] + suffix
+            candidate = base[: SHEET_NAME_LIMIT - len(suffix)] + suffix
         used.add(candidate.lower())
         out.append(candidate)
     return out
@@ -84,16 +104,30 @@ def workbook_bytes(result: Result, instance: Instance | None = None) -> bytes:
     if result.schedule is None:
         raise ValueError("a workbook needs a plan with a schedule")
     orders = printed_orders(work_orders(result, instance))
-    names = _sheet_names(list(orders), {"schedule", "KPIs"})
+    names = sheet_names(list(orders), {"schedule", "KPIs"})
+    sheets = {
+        "schedule": _local(result.schedule),
+        **{n: _order_sheet(o) for n, o in zip(names, orders.values(), strict=True)},
+        "KPIs": kpi_frame(result),
+    }
     buffer = io.BytesIO()
     with pd.ExcelWriter(buffer, engine="openpyxl") as writer:
-        _local(result.schedule).to_excel(writer, sheet_name="schedule", index=False)
-        for name, order in zip(names, orders.values(), strict=True):
-            _order_sheet(order).to_excel(writer, sheet_name=name, index=False)
-        kpi_frame(result).to_excel(writer, sheet_name="KPIs", index=False)
+        for name, frame in sheets.items():
+            workbook_frame(frame).to_excel(writer, sheet_name=name, index=False)
         for sheet in writer.sheets.values():
             sheet.freeze_panes = "A2"  # the header row stays in view
+            _texts_as_text(sheet)
     return buffer.getvalue()
+
+
+def _texts_as_text(sheet: Any) -> None:
+    """Every text cell of an openpyxl ``sheet`` typed as text: openpyxl makes a text
+    beginning with ``=`` a formula, which a spreadsheet would run (``=HYPERLINK``,
+    ``=cmd|...``); yardopt writes no formula of its own."""
+    for row in sheet.iter_rows():
+        for cell in row:
+            if cell.data_type == "f":
+                cell.data_type = "s"
 
 
 def write_workbook(path: str | Path, result: Result, instance: Instance | None = None) -> None:
