@@ -23,6 +23,7 @@ import yardopt.formatting as formatting
 import yardopt.tables as tables
 from yardopt.errors import YardoptError
 from yardopt.io import atomic_write
+from yardopt.io.cells import csv_text
 from yardopt.io.gcspet import RAILS
 from yardopt.io.schedule import trajectory_path
 from yardopt.objectives import COMPONENTS, OBJECTIVE_HELP
@@ -235,10 +236,10 @@ def write_plan(source: Source, result: yardopt.Result, out: Path) -> None:
 
 
 def write_csv(path: str | Path, frame: pd.DataFrame) -> None:
-    """A table as a CSV file without its index, atomically."""
-    buffer = io.StringIO()
-    frame.to_csv(buffer, index=False)
-    atomic_write(Path(path), buffer.getvalue())
+    """A table as a CSV file without its index, atomically, no text cell a spreadsheet
+    would run (:func:`yardopt.io.cells.csv_text`: ``'=...``); every command's table
+    (simulate's runs and trains, motion's replay) goes through here."""
+    atomic_write(Path(path), csv_text(frame))
 
 
 def plotting() -> ModuleType:
