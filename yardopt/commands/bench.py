@@ -19,6 +19,7 @@ from yardopt.commands.common import (
     chosen_solvers,
     count,
     plotting,
+    png_file,
     positive_float,
     save_png,
 )
@@ -40,7 +41,7 @@ def add_parser(subparsers: Subparsers) -> None:
     p.add_argument("--cluster", help="Dask scheduler address (or YARDOPT_DASK_SCHEDULER)")
     p.add_argument("--out", default="bench_runs.csv", help="run table; resumed if it exists")
     p.add_argument("--markdown", help="write the summary table")
-    p.add_argument("--plot", help="write gap-vs-time and convergence figures (PNG)")
+    p.add_argument("--plot", type=png_file, help="write gap-vs-time and convergence figures (PNG)")
 
 
 def run(args: argparse.Namespace) -> int:

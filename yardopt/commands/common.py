@@ -68,6 +68,36 @@ def positive_float(text: str) -> float:
     return value
 
 
+def nonnegative_float(text: str) -> float:
+    """A finite number, 0 or above."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not value >= 0 or not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a number >= 0, got {text!r}")
+    return value
+
+
+def png_file(text: str) -> str:
+    """A PNG file to write (``--plot``): its name ends in ``.png``, so a figure never
+    goes out under a name that says it is something else."""
+    if Path(text).suffix.lower() != ".png":
+        raise argparse.ArgumentTypeError(f"writes a PNG: name a .png file, got {text!r}")
+    return text
+
+
+def figure_folder(text: str) -> str:
+    """A folder the figures go in (``solve --plot``): not a file, nor a name that
+    says PNG (the figures would be files inside a folder of that name)."""
+    path = Path(text)
+    if path.suffix.lower() == ".png":
+        raise argparse.ArgumentTypeError(f"names a folder for the figures, got {text!r}")
+    if path.exists() and not path.is_dir():
+        raise argparse.ArgumentTypeError(f"names a folder for the figures; {text!r} is a file")
+    return text
+
+
 def whole(minimum: int) -> Callable[[str], int]:
     """A whole number of at least ``minimum``."""
 
@@ -254,9 +284,12 @@ def plotting() -> ModuleType:
 
 
 def save_png(fig: Any, path: Path) -> Path:
-    """A figure as a PNG file, atomically."""
+    """A figure as a PNG file, atomically; a name that does not end in ``.png`` is
+    refused (``--plot`` takes :func:`png_file`, which refuses it before any work)."""
     from yardopt.plot.common import png_bytes  # lazy, as plotting(): matplotlib
 
+    if path.suffix.lower() != ".png":
+        raise BadInput(f"--plot: writes a PNG: name a .png file, got {str(path)!r}")
     atomic_write(path, png_bytes(fig))
     return path
 

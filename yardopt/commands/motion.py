@@ -14,6 +14,7 @@ from yardopt.commands.common import (
     add_command,
     note,
     plotting,
+    png_file,
     positive_float,
     save_png,
     write_csv,
@@ -39,7 +40,7 @@ def add_parser(subparsers: Subparsers) -> None:
     p.add_argument("--speed", type=positive_float, help="m/s (default: the axis's)")
     p.add_argument("--acceleration", type=positive_float, help="m/s^2")
     p.add_argument("--csv", help="write the chosen profile's replay: t, x, v, a, theta")
-    p.add_argument("--plot", help="write a PNG of position, velocity and swing")
+    p.add_argument("--plot", type=png_file, help="write a PNG of position, velocity and swing")
 
 
 def run(args: argparse.Namespace) -> int:

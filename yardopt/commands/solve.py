@@ -20,6 +20,7 @@ from yardopt.commands.common import (
     add_solve_options,
     check_out,
     count,
+    figure_folder,
     kpi_table,
     level_lines,
     note,
@@ -48,7 +49,9 @@ def add_parser(subparsers: Subparsers) -> None:
         "sheet per crane's work order, .sched for GCSPET)",
     )
     p.add_argument("--json", action="store_true", help="print the result as JSON")
-    p.add_argument("--plot", help="write gantt.png, time_space.png and yard_map.png here")
+    p.add_argument(
+        "--plot", type=figure_folder, help="write gantt.png, time_space.png and yard_map.png here"
+    )
     add_rails_option(p)
 
     p = add_command(subparsers, "report", "write a self-contained HTML plan with work orders",
