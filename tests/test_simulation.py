@@ -111,3 +111,105 @@ def test_bad_simulation_arguments(day, kwargs, problem):
     args = {"policy": "static", "deviations": ""} | kwargs
     with pytest.raises(ModelError, match=problem):
         simulate(day, **args)
+
+
+# ---------------------------------------------------------------- sweeps kept on disk
+
+
+@pytest.fixture(scope="module")
+def tiny():
+    from yardopt.generate import day
+
+    return day(1, 2, 4, 1, 4.0, tracks=1, seed=0)
+
+
+#: iteration limits: the runs repeat themselves, and take a fraction of a second
+QUICK = {"iterations": (50, 10), "every": 600.0}
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "problem"),
+    [
+        ({"every": 900.0}, "every: must be >= 0 s and shorter than the notices"),
+        ({"stability": -1.0}, "stability"),
+        ({"slack": math.inf}, "slack"),
+        ({"iterations": (10, 0)}, "iterations"),
+        ({"policies": ["static", "static"]}, "policy"),
+        ({"runs": 0}, "runs"),
+        ({"seed": -1}, "seed"),
+    ],
+)
+def test_a_sweep_checks_its_options_before_the_morning_plan(tiny, tmp_path, kwargs, problem):
+    from yardopt.day.simulation import run_days
+
+    args = {"policies": ["static"], "runs": 1, **QUICK, "out": tmp_path / "r.csv"} | kwargs
+    with pytest.raises(ModelError, match=problem):
+        run_days(tiny, **args)
+    assert not (tmp_path / "r.csv").exists()  # refused before anything was written
+
+
+def test_run_days_resumes_the_runs_of_the_same_options(tiny, tmp_path):
+    from yardopt.day.simulation import RUN_COLUMNS, run_days, simulate_runs, trains_of
+
+    out = tmp_path / "runs.csv"
+    first = run_days(tiny, ["static", "fcfs"], runs=2, out=out, **QUICK)
+    assert not first.interrupted and first.resumed == 0 and len(first.table) == 4
+    told: list[tuple[str, int]] = []
+
+    def on_run(run, done, todo):
+        told.append((run.policy, run.seed))
+
+    again = run_days(tiny, ["static", "fcfs"], runs=3, out=out, **QUICK, on_run=on_run)
+    assert told == [("static", 2), ("fcfs", 2)] and again.resumed == 4
+    assert list(pd.read_csv(out).columns) == list(RUN_COLUMNS)
+    # what the file gives back is what was run: the same rows as a sweep without a file
+    fresh = simulate_runs(tiny, ["static", "fcfs"], runs=3, **QUICK)
+    numbers = [c for c in fresh.columns if not c.startswith("latency")]
+    pd.testing.assert_frame_equal(again.table[numbers], fresh[numbers], check_dtype=False)
+    assert len(trains_of(again.table)) == 6  # one train a run
+
+
+def test_a_ctrl_c_a_solve_swallows_is_still_seen():
+    import os
+    import signal
+
+    from yardopt.day.sweep import Interrupts
+
+    with Interrupts() as seen:
+        assert not seen.pending()
+        # a solve's own handler: the first Ctrl-C only asks the solver for its best
+        previous = signal.signal(signal.SIGINT, lambda signum, frame: None)
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+        finally:
+            signal.signal(signal.SIGINT, previous)
+        assert seen.pending()
+        assert not seen.pending()  # told once
+
+
+def test_a_sweep_stops_at_a_ctrl_c_that_lands_inside_a_re_plan(tiny, tmp_path, monkeypatch):
+    import os
+    import signal
+
+    import yardopt.day.simulation as simulation
+
+    real, calls = simulation.replan, []
+
+    def replan(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 6:  # in the second day: caught where a solve catches it
+            previous = signal.signal(signal.SIGINT, lambda signum, frame: None)
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+            finally:
+                signal.signal(signal.SIGINT, previous)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(simulation, "replan", replan)
+    out = tmp_path / "runs.csv"
+    done = simulation.run_days(tiny, ["static"], runs=4, out=out, **QUICK)
+    assert done.interrupted and 1 <= len(done.table) < 4
+    assert list(pd.read_csv(out)["seed"]) == list(done.table["seed"])  # what is done, kept
+    calls[:] = [1] * 5  # the next re-plan is where the Ctrl-C lands again
+    with pytest.raises(KeyboardInterrupt):  # simulate_runs, without a file, raises it
+        simulation.simulate_runs(tiny, ["static"], runs=2, **QUICK)

@@ -1,15 +1,21 @@
 """``yardopt simulate``: drawn days (trucks and trains off their times, no-shows, crane
-breakdowns) run under dispatch policies, and what each realises compared."""
+breakdowns) run under dispatch policies, and what each realises compared.
+
+Every option and output is checked before the first run, and a line on stderr says
+what the runs will cost. Each run goes to ``--out`` as it ends, so the same command
+resumes a sweep that was stopped; Ctrl-C stops it at once (the run under way is
+dropped), shows the finished runs and exits 130.
+"""
 
 from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any
 
 import yardopt
 from yardopt.commands.common import (
@@ -17,14 +23,28 @@ from yardopt.commands.common import (
     Subparsers,
     add_command,
     count,
+    nonnegative_float,
     note,
     plotting,
+    png_file,
     positive_float,
     save_png,
     seed,
     write_csv,
 )
-from yardopt.day.simulation import POLICIES, summary, trains_table
+from yardopt.day.simulation import (
+    POLICIES,
+    DayRun,
+    Deviations,
+    Runs,
+    check_options,
+    replans_ahead,
+    run_days,
+    summary,
+    trains_of,
+)
+from yardopt.errors import ModelError
+from yardopt.model import Instance
 
 
 def add_parser(subparsers: Subparsers) -> None:
@@ -49,14 +69,18 @@ def add_parser(subparsers: Subparsers) -> None:
                    help="seconds for the morning plan (fleet)")  # fmt: skip
     p.add_argument("--replan-time", type=positive_float, default=0.5,
                    help="seconds per re-plan (policy replan)")  # fmt: skip
-    p.add_argument("--every", type=float, default=300.0,
-                   help="the planner's cycle (s): news is planned in at its next tick")  # fmt: skip
-    p.add_argument("--stability", type=float, default=300.0, help="as in yardopt replan")
-    p.add_argument("--slack", type=float, default=900.0,
+    p.add_argument("--every", type=nonnegative_float, default=300.0,
+                   help="the planner's cycle (s): news is planned in at its next tick; "
+                   "shorter than the notices")  # fmt: skip
+    p.add_argument("--stability", type=nonnegative_float, default=300.0,
+                   help="as in yardopt replan")  # fmt: skip
+    p.add_argument("--slack", type=nonnegative_float, default=900.0,
                    help="the replan policy's time in hand before due times (s)")  # fmt: skip
-    p.add_argument("--out", default="runs.csv", help="the runs table (CSV)")
+    p.add_argument("--out", default="runs.csv",
+                   help="the runs table (CSV), a line a run as it ends; resumed if it "
+                   "exists")  # fmt: skip
     p.add_argument("--trains-out", help="also write every train's lateness per run (CSV)")
-    p.add_argument("--plot", help="write a PNG comparing the policies across runs")
+    p.add_argument("--plot", type=png_file, help="write a PNG comparing the policies across runs")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
 
 
@@ -66,28 +90,118 @@ def _policies(text: str) -> list[str]:
     if unknown or not policies:
         raise BadInput(f"--policy: unknown {unknown[0] if unknown else '(none)'!r} "
                        f"(one or more of {', '.join(POLICIES)})")  # fmt: skip
+    twice = [p for i, p in enumerate(policies) if p in policies[:i]]
+    if twice:
+        raise BadInput(f"--policy: {twice[0]!r} named twice")
     return policies
 
 
+def _outputs(args: argparse.Namespace) -> None:
+    """Every output writable before the first run: the right suffix, not a folder, no
+    two the same file, and a folder it can go in (made here if missing)."""
+    named = [("--out", args.out, ".csv"), ("--trains-out", args.trains_out, ".csv"),
+             ("--plot", args.plot, ".png")]  # fmt: skip
+    seen: dict[Path, str] = {}
+    for flag, value, suffix in named:
+        if not value:
+            continue
+        path = Path(value)
+        if path.suffix.lower() != suffix:
+            raise BadInput(f"{flag}: writes a {suffix} file, got {value!r}")
+        if path.exists() and not path.is_file():
+            raise BadInput(f"{flag}: {path} is not a file (a folder?)")
+        if path.resolve() in seen:
+            raise BadInput(f"{flag}: {path} is already written by {seen[path.resolve()]}")
+        seen[path.resolve()] = flag
+    for flag, value, _ in named:
+        if not value:
+            continue
+        folder = Path(value).parent
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+        except OSError as err:
+            raise BadInput(f"{flag}: cannot make the folder {folder}: {err.strerror}") from None
+        if not os.access(folder, os.W_OK | os.X_OK):
+            raise BadInput(f"{flag}: the folder {folder} cannot be written")
+
+
 def _throttled(every: float) -> Callable[[str], None]:
-    """A progress line on stderr at most every ``every`` seconds (a run's end always)."""
+    """A progress line on stderr at most every ``every`` seconds."""
     last = [-math.inf]
 
     def say(text: str) -> None:
         now = time.perf_counter()
-        if text.startswith("run ") or now - last[0] >= every:
+        if now - last[0] >= every:
             last[0] = now
             print(text, file=sys.stderr)
 
     return say
 
 
+def _duration(seconds: float) -> str:
+    if seconds < 10:
+        return f"{seconds:.1f} s"
+    if seconds < 120:
+        return f"{seconds:,.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:,.0f} min"
+    if seconds < 172_800:
+        return f"{seconds / 3600:,.1f} h"
+    return f"{seconds / 86_400:,.1f} days"
+
+
+def _cost_line(
+    args: argparse.Namespace, instance: Instance, deviations: Deviations, policies: list[str]
+) -> Callable[[Sequence[tuple[str, int]]], None]:
+    """Before the first run, what the runs left will cost at their time limits: a
+    morning plan a day for static and replan, a re-plan's limit for each of the
+    replan policy's re-plans (the dispatch rules' re-plans take well under theirs)."""
+
+    def say(todo: Sequence[tuple[str, int]]) -> None:
+        if args.quiet:
+            return
+        replans = replans_ahead(instance, deviations, args.seed, args.every)
+        mornings = len({s for p, s in todo if p in ("static", "replan")})
+        limits = mornings * args.plan_time
+        limits += sum(p == "replan" for p, _ in todo) * replans * args.replan_time
+        asked = args.runs * len(policies)
+        resumed = f", {asked - len(todo):,} of them done in {args.out}" if len(todo) < asked else ""
+        print(f"simulate: {len(todo):,} runs to do ({args.runs:,} days x {len(policies)} "
+              f"policies{resumed}), about {replans:,} re-plans a day; the time limits alone "
+              f"(morning plan {args.plan_time:g} s, re-plan {args.replan_time:g} s) come to "
+              f"~{_duration(limits)}", file=sys.stderr)  # fmt: skip
+
+    return say
+
+
+def _run_line(args: argparse.Namespace) -> Callable[[DayRun, int, int], None]:
+    """After each run: what it realised, the time so far and about how much is left."""
+    started = time.perf_counter()
+
+    def say(run: DayRun, done: int, todo: int) -> None:
+        if args.quiet:
+            return
+        elapsed = time.perf_counter() - started
+        left = elapsed / done * (todo - done)
+        print(f"run {done}/{todo} {run.policy} seed {run.seed}: truck wait mean "
+              f"{run.kpis['truck_wait_mean']:,.1f} s, lateness {run.kpis['lateness']:,.0f} s; "
+              f"{_duration(elapsed)} so far, about {_duration(left)} left",
+              file=sys.stderr)  # fmt: skip
+
+    return say
+
+
 def run(args: argparse.Namespace) -> int:
-    instance = yardopt.read_instance(args.instance)
     policies = _policies(args.policy)
-    deviations = yardopt.parse_deviations(args.deviation)
-    kept: list[Any] = []
-    runs = yardopt.simulate_runs(
+    try:  # before anything is read or run, each named by its option
+        deviations = yardopt.parse_deviations(args.deviation)
+        check_options(deviations, every=args.every, stability=args.stability, slack=args.slack,
+                      plan_time=args.plan_time, replan_time=args.replan_time)  # fmt: skip
+    except ModelError as err:
+        raise BadInput(f"--{err.field.replace('_', '-')}: {err.problem}") from None
+    instance = yardopt.read_instance(args.instance)
+    _outputs(args)
+    done = run_days(
         instance,
         policies,
         deviations,
@@ -98,21 +212,41 @@ def run(args: argparse.Namespace) -> int:
         every=args.every,
         stability=args.stability,
         slack=args.slack,
+        out=args.out,
         progress=None if args.quiet else _throttled(5.0),
-        keep=kept,
+        on_start=_cost_line(args, instance, deviations, policies),
+        on_run=_run_line(args),
     )
-    write_csv(args.out, runs)
+    _report(args, instance, deviations, done)
+    if done.interrupted:
+        print(f"yardopt: interrupted: {len(done.table)} of {done.asked} runs done, kept in "
+              f"{args.out}; the same command runs the rest", file=sys.stderr)  # fmt: skip
+        return 130
+    return 0
+
+
+def _report(
+    args: argparse.Namespace, instance: Instance, deviations: Deviations, done: Runs
+) -> None:
+    """The summary of the finished runs on stdout, and the per-train table and figure."""
+    runs = done.table
+    if done.other:
+        note(args, f"{args.out}: {done.other} runs of other options kept there, not shown")
+    note(args, f"runs written to {args.out}")
     if args.trains_out:
-        write_csv(args.trains_out, trains_table(kept))
+        write_csv(args.trains_out, trains_of(runs))
         note(args, f"per-train lateness written to {args.trains_out}")
+    if runs.empty:
+        note(args, "no run finished: nothing to compare")
+        return
     table = summary(runs)
     if args.json:
         print(table.to_json(orient="records", indent=1))
     else:
-        print(f"{instance.name}: {args.runs} drawn days ({deviations}) per policy")
+        days = runs["seed"].nunique()
+        shown = f"{days} drawn days" if days == args.runs else f"{days} of {args.runs} drawn days"
+        print(f"{instance.name}: {shown} ({deviations}) per policy")
         print(table.set_index("policy").T.to_string(float_format=lambda v: f"{v:,.2f}"))
-    note(args, f"runs written to {args.out}")
     if args.plot:
         save_png(plotting().plot_runs(runs), Path(args.plot))
         note(args, f"figure written to {args.plot}")
-    return 0

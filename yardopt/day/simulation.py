@@ -27,11 +27,13 @@ included.
 
 from __future__ import annotations
 
+import json
 import math
 import re
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -40,6 +42,7 @@ import pandas as pd
 from yardopt.api import solve
 from yardopt.day.events import Event, apply_events
 from yardopt.day.replanning import Plan, check_day, replan
+from yardopt.day.sweep import Interrupts, RunFile, sigint_deferred
 from yardopt.errors import ModelError
 from yardopt.model import Instance
 from yardopt.result import Result
@@ -246,6 +249,20 @@ def _day_end(instance: Instance) -> float:
     return max(times, default=0.0) + 7200.0
 
 
+#: The realised figures of a run (:meth:`DayRun.row`): the evaluator's, then two of its own.
+KPI_COLUMNS = (
+    "due_violations", "late_trains", "lateness", "truck_wait_mean", "truck_wait_p95",
+    "truck_wait_max", "empty_travel", "makespan", "utilisation", "dropped_moves",
+)  # fmt: skip
+#: The columns of a runs table (:meth:`DayRun.row`).
+ROW_COLUMNS = ("policy", "seed", *KPI_COLUMNS, "events", "replans", "latency_median_s",
+               "latency_p95_s", "latency_max_s")  # fmt: skip
+#: The columns of a runs file (:func:`run_days`): a row, the run's trains (JSON: train,
+#: departure, finish, late), the options it ran with (:func:`options_text`), and last a
+#: column a row cut short lacks.
+RUN_COLUMNS = (*ROW_COLUMNS, "trains", "options", "complete")
+
+
 @dataclass(frozen=True)
 class DayRun:
     """What one policy realised on one drawn day."""
@@ -289,8 +306,12 @@ def simulate(
     slack: float = 900.0,
     morning: Any = None,
     progress: Callable[[str], None] | None = None,
+    interrupted: Callable[[], bool] | None = None,
 ) -> DayRun:
     """Run one drawn day under ``policy`` (see the module docstring).
+
+    A Ctrl-C ends the run with ``KeyboardInterrupt``: a day planned on a search cut short
+    is not the day asked for, so nothing of it is returned.
 
     Parameters
     ----------
@@ -311,12 +332,15 @@ def simulate(
     morning
         A morning plan to start from (a :class:`~yardopt.result.Result`), so several
         policies share one; by default made here.
+    interrupted
+        Asked after each re-plan: True ends the run as a Ctrl-C does (a Ctrl-C that
+        landed where the re-plan's solve caught it, :func:`run_days`).
     """
     if policy not in POLICIES:
         raise ModelError("policy", f"unknown policy {policy!r} (one of {', '.join(POLICIES)})")
     dev = parse_deviations(deviations) if isinstance(deviations, str) else deviations
-    if not 0 <= every < min(dev.truck_notice, dev.train_notice):
-        raise ModelError("every", f"must be >= 0 and shorter than the notices, got {every:g}")
+    check_options(dev, every=every, stability=stability, slack=slack, plan_time=plan_time,
+                  replan_time=replan_time, iterations=iterations)  # fmt: skip
     drawn = draw(instance, dev, seed)
     solver = POLICY_SOLVER[policy]
     known = [e for e in drawn.events if e.time <= 0]
@@ -355,6 +379,8 @@ def simulate(
                         seed=seed, stability=stability, checked=False,
                         slack=slack if policy == "replan" else 0.0)  # fmt: skip
         latencies.append(time.perf_counter() - began)
+        if result.stop_reason == "interrupted" or (interrupted is not None and interrupted()):
+            raise KeyboardInterrupt  # the search was cut short: not the day asked for
         current = Plan.of(result)
         now = t_next
         if progress is not None:
@@ -380,12 +406,50 @@ def simulate(
 def _morning(
     start: Instance, solver: str, plan_time: float, iterations: tuple[int, int] | None, seed: int
 ) -> Result:
-    """The plan made before the day begins, with what is known then."""
+    """The plan made before the day begins, with what is known then (a Ctrl-C during
+    its search raises ``KeyboardInterrupt``: a plan cut short is not the one asked for)."""
     if solver != "fleet":  # the dispatch rules take no time to speak of
-        return solve(start, solver, seed=seed)
-    if iterations:
-        return solve(start, solver, max_iterations=iterations[0], seed=seed)
-    return solve(start, solver, time_limit=plan_time, seed=seed)
+        result = solve(start, solver, seed=seed)
+    elif iterations:
+        result = solve(start, solver, max_iterations=iterations[0], seed=seed)
+    else:
+        result = solve(start, solver, time_limit=plan_time, seed=seed)
+    if result.stop_reason == "interrupted":
+        raise KeyboardInterrupt
+    return result
+
+
+def check_options(
+    deviations: Deviations,
+    *,
+    every: float,
+    stability: float,
+    slack: float,
+    plan_time: float,
+    replan_time: float,
+    iterations: tuple[int, int] | None = None,
+) -> None:
+    """Refuse what no run could use, before the first run (each a :class:`ModelError`
+    naming the option): a planner's cycle no shorter than a notice (it would plan the
+    news in after it came true), a stability or slack that is no time (re-planning
+    checks those only at the first re-plan, after the morning plan), limits that are
+    not positive."""
+    if not 0 <= every < min(deviations.truck_notice, deviations.train_notice):
+        raise ModelError(
+            "every",
+            f"must be >= 0 s and shorter than the notices ({deviations.truck_notice:g} s, "
+            f"{deviations.train_notice:g} s), got {every!r}",
+        )
+    for name, value in (("stability", stability), ("slack", slack)):
+        if not (math.isfinite(value) and value >= 0):
+            raise ModelError(name, f"must be >= 0 seconds, got {value!r}")
+    for name, value in (("plan_time", plan_time), ("replan_time", replan_time)):
+        if not (math.isfinite(value) and value > 0):
+            raise ModelError(name, f"must be > 0 seconds, got {value!r}")
+    if iterations is not None and (
+        len(iterations) != 2 or not all(isinstance(i, int) and i >= 1 for i in iterations)
+    ):
+        raise ModelError("iterations", f"needs two whole numbers >= 1, got {iterations!r}")
 
 
 def _next_delay(
@@ -407,11 +471,7 @@ def _realised(instance: Instance, schedule: pd.DataFrame, dropped: int) -> dict[
     cranes = len(instance.cranes)
     span = float(schedule["end"].max() - min(0.0, float(schedule["start"].min())))
     work = figures["empty_travel"] + figures["loaded_travel"] + figures["handling"]
-    keep = (
-        "due_violations", "late_trains", "lateness", "truck_wait_mean", "truck_wait_p95",
-        "truck_wait_max", "empty_travel", "makespan",
-    )  # fmt: skip
-    out = {k: float(figures[k]) for k in keep}
+    out = {k: float(figures[k]) for k in KPI_COLUMNS[:-2]}
     out["utilisation"] = work / (cranes * span) if span > 0 else 0.0
     out["dropped_moves"] = float(dropped)
     return out
@@ -440,29 +500,187 @@ def simulate_runs(
     keep: list[DayRun] | None = None,
 ) -> pd.DataFrame:
     """``runs`` drawn days (seeds ``seed``, ``seed + 1``, ...) under every policy: one
-    row per run and policy. ``static`` and ``replan`` share each day's morning plan.
-    ``keep`` collects every :class:`DayRun` (schedules, per-train lateness)."""
-    rows = []
-    for r in range(runs):
-        s = seed + r
-        shared = None
-        for policy in policies:
-            if policy in ("static", "replan") and shared is None:
-                known = [e for e in draw(instance, _as_dev(deviations), s).events if e.time <= 0]
-                start = apply_events(instance, known, 0.0).instance
-                shared = _morning(start, "fleet", plan_time, iterations, s)
-            run = simulate(instance, policy, deviations, s, plan_time=plan_time,
-                           replan_time=replan_time, iterations=iterations, every=every,
-                           stability=stability, slack=slack,
-                           morning=shared, progress=progress)  # fmt: skip
-            rows.append(run.row())
-            if keep is not None:
-                keep.append(run)
-            if progress is not None:
-                progress(f"run {r + 1}/{runs} {policy}: truck wait mean "
-                         f"{run.kpis['truck_wait_mean']:,.1f} s, lateness "
-                         f"{run.kpis['lateness']:,.0f} s")  # fmt: skip
-    return pd.DataFrame(rows)
+    row per run and policy (:data:`ROW_COLUMNS`). ``static`` and ``replan`` share each
+    day's morning plan. ``keep`` collects every :class:`DayRun` (schedules, per-train
+    lateness). A Ctrl-C raises ``KeyboardInterrupt``; :func:`run_days` keeps the runs
+    done before it, in a file that a later call resumes from."""
+
+    def kept(run: DayRun, done: int, todo: int) -> None:
+        if keep is not None:
+            keep.append(run)
+        if progress is not None:
+            progress(f"run {run.seed - seed + 1}/{runs} {run.policy}: truck wait mean "
+                     f"{run.kpis['truck_wait_mean']:,.1f} s, lateness "
+                     f"{run.kpis['lateness']:,.0f} s")  # fmt: skip
+
+    done = run_days(instance, policies, deviations, runs, seed, plan_time=plan_time,
+                    replan_time=replan_time, iterations=iterations, every=every,
+                    stability=stability, slack=slack, progress=progress,
+                    on_run=kept)  # fmt: skip
+    if done.interrupted:
+        raise KeyboardInterrupt
+    return done.table[list(ROW_COLUMNS)]
+
+
+@dataclass(frozen=True)
+class Runs:
+    """What :func:`run_days` did: the runs asked for that are finished, in their order
+    (seed, then policy; :data:`RUN_COLUMNS`), how many of them came from the file, and
+    whether a Ctrl-C ended the sweep before every one was run."""
+
+    table: pd.DataFrame
+    asked: int
+    resumed: int = 0
+    other: int = 0
+    interrupted: bool = False
+
+
+def run_days(
+    instance: Instance,
+    policies: Sequence[str] = POLICIES,
+    deviations: Deviations | str = "",
+    runs: int = 30,
+    seed: int = 0,
+    *,
+    plan_time: float = 30.0,
+    replan_time: float = 0.5,
+    iterations: tuple[int, int] | None = None,
+    every: float = 300.0,
+    stability: float = 300.0,
+    slack: float = 900.0,
+    out: str | Path | None = None,
+    progress: Callable[[str], None] | None = None,
+    on_start: Callable[[Sequence[tuple[str, int]]], None] | None = None,
+    on_run: Callable[[DayRun, int, int], None] | None = None,
+) -> Runs:
+    """:func:`simulate_runs`, each run written to ``out`` as it ends and resumed from it.
+
+    Every option is checked before the first run. With ``out`` (a CSV file, made now if
+    missing), each finished run is appended to it as one whole line, flushed to disk,
+    so a sweep killed at any point leaves a file of the runs it finished; a later call
+    with the same options (:func:`options_text`) runs only the (policy, seed) pairs
+    the file lacks. Rows of other options stay in the file, outside the table
+    (``Runs.other``). The first Ctrl-C ends the sweep at once: the run under way is
+    dropped (a day planned on a search cut short is no measurement), the finished
+    ones are returned with ``interrupted`` set. ``on_start(todo)`` is told the (policy,
+    seed) pairs left to run before the first, ``on_run(run, done, todo)`` of each
+    new run.
+    """
+    policies = list(policies)
+    _check_sweep(policies, runs, seed)
+    dev = _as_dev(deviations)
+    limits: dict[str, Any] = {"plan_time": plan_time, "replan_time": replan_time,
+                              "iterations": iterations, "every": every,
+                              "stability": stability, "slack": slack}  # fmt: skip
+    check_options(dev, **limits)
+    options = options_text(instance, dev, **limits)
+    store = RunFile(Path(out), RUN_COLUMNS) if out is not None else None
+    previous = store.read() if store is not None else pd.DataFrame(columns=list(RUN_COLUMNS))
+    mine = previous[previous["options"] == options]
+    rows = {(str(r["policy"]), int(r["seed"])): r for r in mine.to_dict("records")}
+    asked = [(p, seed + r) for r in range(runs) for p in policies]
+    resumed = sum(key in rows for key in asked)
+    todo = [key for key in asked if key not in rows]
+    interrupted = False
+    if on_start is not None:
+        on_start(todo)
+    with Interrupts() as interrupts:
+        try:
+            mornings: dict[int, Result] = {}  # static and replan share a day's morning
+            for done, (policy, s) in enumerate(todo, 1):
+                shared = mornings.get(s)
+                if policy in ("static", "replan") and shared is None:
+                    known = [e for e in draw(instance, dev, s).events if e.time <= 0]
+                    start = apply_events(instance, known, 0.0).instance
+                    shared = mornings[s] = _morning(start, "fleet", plan_time, iterations, s)
+                    mornings.pop(s - 1, None)
+                    if interrupts.pending():
+                        raise KeyboardInterrupt
+                run = simulate(instance, policy, dev, s, morning=shared, progress=progress,
+                               interrupted=interrupts.pending, **limits)  # fmt: skip
+                row = {**run.row(), "trains": _trains_json(run.trains), "options": options,
+                       "complete": True}  # fmt: skip
+                with sigint_deferred():  # the row kept and written, or neither
+                    rows[(policy, s)] = row
+                    if store is not None:
+                        store.append(row)
+                if on_run is not None:
+                    on_run(run, done, len(todo))
+        except KeyboardInterrupt:
+            interrupted = True
+    table = pd.DataFrame([rows[k] for k in asked if k in rows], columns=list(RUN_COLUMNS))
+    return Runs(table=table, asked=len(asked), resumed=resumed,
+                other=len(previous) - len(mine), interrupted=interrupted)  # fmt: skip
+
+
+def _check_sweep(policies: Sequence[str], runs: int, seed: int) -> None:
+    unknown = [p for p in policies if p not in POLICIES]
+    if unknown or not policies or len(set(policies)) < len(policies):
+        shown = ", ".join(policies) or "(none)"
+        raise ModelError("policy", f"needs each of {', '.join(POLICIES)} once at most, got "
+                         f"{shown}")  # fmt: skip
+    if isinstance(runs, bool) or not isinstance(runs, int) or runs < 1:
+        raise ModelError("runs", f"must be a whole number >= 1, got {runs!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise ModelError("seed", f"must be a whole number >= 0, got {seed!r}")
+
+
+def options_text(
+    instance: Instance,
+    deviations: Deviations,
+    *,
+    plan_time: float,
+    replan_time: float,
+    iterations: tuple[int, int] | None,
+    every: float,
+    stability: float,
+    slack: float,
+) -> str:
+    """What a run ran with besides its policy and seed, as the runs file keeps it: a run
+    is resumed only under the same (numbers exact, as ``repr`` writes them)."""
+    dev = ",".join(f"{k}={v!r}" for k, v in asdict(deviations).items())
+    if iterations:  # the time limits then play no part
+        limits = f"iterations={list(iterations)!r}"
+    else:
+        limits = f"plan_time={float(plan_time)!r},replan_time={float(replan_time)!r}"
+    cycle = f"every={float(every)!r},stability={float(stability)!r},slack={float(slack)!r}"
+    return f"instance={instance.name!r},moves={instance.n_moves};{dev};{limits},{cycle}"
+
+
+def replans_ahead(instance: Instance, deviations: Deviations, seed: int, every: float) -> int:
+    """About how many re-plans a drawn day brings (the day of ``seed``): one a planner's
+    tick with news, a breakdown and a delayed move each; fewer where they fall after
+    the day's last move."""
+    drawn = draw(instance, deviations, seed)
+    ticks = set()
+    for e in drawn.events:
+        if e.time <= 0:
+            continue  # known in the morning
+        if e.kind == "crane_down" or every <= 0:
+            ticks.add(e.time)
+        else:
+            ticks.add(math.ceil(e.time / every - 1e-9) * every)
+    return len(ticks) + len(drawn.delays)
+
+
+def _trains_json(trains: pd.DataFrame) -> str:
+    shown = trains.reindex(columns=["train", "departure", "finish", "late"])
+    return json.dumps([
+        {"train": str(t.train), "departure": float(t.departure), "finish": float(t.finish),
+         "late": float(t.late)} for t in shown.itertuples()
+    ])  # fmt: skip
+
+
+def trains_of(table: pd.DataFrame) -> pd.DataFrame:
+    """Every train of every run of a runs table of :func:`run_days` (its ``trains``
+    column), as :func:`trains_table` gives them."""
+    columns = ["policy", "seed", "train", "departure", "finish", "late"]
+    rows = [
+        {"policy": r["policy"], "seed": int(r["seed"]), **t}
+        for r in table.to_dict("records")
+        for t in json.loads(r["trains"])
+    ]
+    return pd.DataFrame(rows, columns=columns)
 
 
 def _as_dev(deviations: Deviations | str) -> Deviations:
