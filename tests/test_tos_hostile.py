@@ -209,6 +209,7 @@ def test_numbers_read_in_the_stated_marks(cell, decimal, thousands, value):
         ("1,234,567", None, None, "must be a number"),
         ("1.3.200", None, ".", "must be a number"),
         ("13,20", None, ",", "must be a number"),  # a group of two
+        ("0.001", ",", ".", "must be a number"),  # no group begins with 0
         ("13.200", ",", None, "must be a number"),
         ("1_000", None, None, "must be a number"),
         ("nan", None, None, "must be a number"),

@@ -342,7 +342,7 @@ def read_number(cell: str, mapping: Mapping) -> float:
     decimal, thousands = mapping.decimal, mapping.thousands
     whole = "[0-9]+"
     if thousands:
-        whole = f"[0-9]{{1,3}}(?:{re.escape(thousands)}[0-9]{{3}})+|[0-9]+"
+        whole = f"[1-9][0-9]{{0,2}}(?:{re.escape(thousands)}[0-9]{{3}})+|[0-9]+"
     marks = [decimal] if decimal else [m for m in DECIMAL_MARKS if m != thousands]
     found = re.fullmatch(
         rf"([+-]?)({whole})(?:([{re.escape(''.join(marks))}])([0-9]+))?([eE][+-]?[0-9]+)?", cell
