@@ -3,7 +3,8 @@
 An event says, at ``time`` (when the planner learns it), that a fact of the day has
 changed. :func:`apply_events` turns a day's instance and the events known by ``now``
 into the day as it stands then (:class:`DayState`), which :func:`yardopt.day.replanning.replan`
-plans the rest of. The kinds (``docs/replanning.md``):
+plans the rest of. The kinds (``docs/replanning.md``), each with the fields it takes
+(:data:`TAKES`; any other is refused):
 
 ``truck_arrival``
     ``move`` (or ``truck``: every move of that truck) arrives at ``at`` (default: the
@@ -14,7 +15,7 @@ plans the rest of. The kinds (``docs/replanning.md``):
     ``train`` arrives / leaves at ``at``.
 ``new_move``
     a move to add: ``move`` (its id), ``container``, ``from``, ``to`` and optionally
-    ``size_ft``, ``weight``, ``release``, ``due``, ``truck``, ``cranes``.
+    ``size_ft``, ``weight``, ``release``, ``due``, ``truck``, ``cranes``, ``not_before``.
 ``crane_down``
     ``crane`` is out of service from ``at`` (default: the event's time) until ``until``;
     a move it has already picked it finishes first.
@@ -26,26 +27,31 @@ plans the rest of. The kinds (``docs/replanning.md``):
 
 Events come as a CSV file (a header row ``time,kind,...`` with the fields above as
 columns, empty cells for fields an event does not use) or a JSON list of objects with
-the same keys; :func:`read_events` reads either, with one-line errors naming the file,
-the row and the field.
+the same keys, read as strictly as instance files (no key or column given twice, no
+nesting too deep, no row cut short); :func:`read_events` reads either, with one-line
+errors naming the file, the row and the field. Reading and applying are linear in the
+number of events (100,000 in well under a second).
 """
 
 from __future__ import annotations
 
+import csv
 import datetime as dt
-import json
 import math
-from collections.abc import Iterable, Mapping, Sequence
+import os
+import re
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
 import pandas as pd
 
-from yardopt.errors import ModelError
+from yardopt.errors import InvalidArgument, ModelError
 from yardopt.io.atomic import regular_file
-from yardopt.io.instance_file import MOVE_COLUMNS, move_to_dict, parse_move
+from yardopt.io.instance_file import MOVE_COLUMNS, load_document, move_to_dict, parse_move
 from yardopt.model import Instance, Move, clock
+from yardopt.model.checks import MAX_TIME, plan_time
 
 #: Event kinds and the fields each needs (besides ``time`` and ``kind``).
 KINDS: dict[str, tuple[str, ...]] = {
@@ -60,14 +66,38 @@ KINDS: dict[str, tuple[str, ...]] = {
 }
 #: The fields of a new move (as the moves of an instance file's CSV, but its id: ``move``).
 _MOVE_FIELDS = tuple(c for c in MOVE_COLUMNS if c != "id")
+#: The fields each kind takes besides ``time`` and ``kind`` (a field it does not take is
+#: refused: a ``cancel`` with an ``extra`` is a row meant as something else).
+TAKES: dict[str, tuple[str, ...]] = {
+    "truck_arrival": ("move", "truck", "at"),
+    "cancel": ("move",),
+    "train_arrival": ("train", "at"),
+    "train_departure": ("train", "at"),
+    "new_move": ("move", *_MOVE_FIELDS),
+    "crane_down": ("crane", "at", "until"),
+    "crane_up": ("crane",),
+    "move_delay": ("move", "extra"),
+}
+_TAKEN = {kind: frozenset(("time", "kind", *fields)) for kind, fields in TAKES.items()}
 #: Every column an events file may have.
 FIELDS = (
     "time", "kind", "move", "truck", "train", "crane", "at", "until", "extra",
     *(c for c in _MOVE_FIELDS if c != "truck"),
 )  # fmt: skip
-_NUMBERS = ("time", "at", "until", "extra", "size_ft", "weight", "release", "due")
-#: Of those, the times (seconds, or a clock time when the instance has a start).
-_TIMES = ("time", "at", "until", "release", "due")
+_FIELD_SET = frozenset(FIELDS)
+#: The fields holding times (seconds, or a clock time when the instance has a start).
+_TIMES = frozenset(("time", "at", "until", "release", "due", "not_before"))
+#: The fields holding numbers: the times and these.
+_NUMBERS = frozenset(("extra", "size_ft", "weight", *_TIMES))
+#: The ids an event names (texts).
+_IDS = frozenset(("move", "truck", "train", "crane"))
+#: An event's fields its own checks leave to others (the kind is checked first, the
+#: new move by :class:`Move`).
+_UNCHECKED = frozenset(("kind", "new", "source"))
+#: A new move's fields as its event names them (a move's own errors name its fields).
+_AS_EVENT = {"id": "move", "origin": "from", "destination": "to"}
+#: Characters of a value quoted in a message: a 5 MB cell must not become a 5 MB line.
+_SHOWN = 60
 
 
 @dataclass(frozen=True)
@@ -91,15 +121,29 @@ class Event:
     source: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
-        if self.kind not in KINDS:
-            raise ModelError("kind", f"unknown event {self.kind!r} (one of {', '.join(KINDS)})")
-        for name in ("time", "at", "until", "extra"):
-            value = getattr(self, name)
-            if value is not None and (
+        # one pass over the fields that are set (100,000 events are read in a re-plan's
+        # second: this runs for each)
+        kind = self.kind
+        if not isinstance(kind, str) or kind not in KINDS:
+            raise ModelError("kind", f"unknown event {shown(kind)} (one of {', '.join(KINDS)})")
+        taken = _TAKEN[kind]
+        for name, value in self.__dict__.items():
+            if value is None or name in _UNCHECKED:
+                continue
+            if name not in taken:
+                raise ModelError(name, _not_taken(kind, name))
+            if name in _IDS:
+                if not isinstance(value, str) or not value.strip():
+                    raise ModelError(name, f"must be a non-empty text, got {shown(value)}")
+            elif (
                 isinstance(value, bool) or not isinstance(value, int | float)
-                or not math.isfinite(value) or value < 0
+                or not 0 <= value <= MAX_TIME
             ):  # fmt: skip
-                raise ModelError(name, f"must be a number >= 0, got {value!r}")
+                raise _bad_time(name, value)
+        self._check_kind()
+
+    def _check_kind(self) -> None:
+        """The fields this kind needs, and the ones that go together."""
         if self.kind == "truck_arrival" and (self.move is None) == (self.truck is None):
             raise ModelError("move", "a truck_arrival names a move or a truck (one of them)")
         for name in KINDS[self.kind]:
@@ -107,8 +151,14 @@ class Event:
                 continue  # in ``new``
             if getattr(self, name) is None:
                 raise ModelError(name, f"is required for a {self.kind} event")
-        if self.kind == "new_move" and self.new is None:
-            raise ModelError("move", "a new_move event needs the move's fields")
+        if self.kind == "new_move":
+            if not isinstance(self.new, Move):
+                raise ModelError("move", "a new_move event needs the move's fields")
+            if self.new.id != self.move:
+                problem = f"is {shown(self.move)} but the new move's id {shown(self.new.id)}"
+                raise ModelError("move", problem)
+        elif self.new is not None:
+            raise ModelError("new", f"only a new_move event adds a move ({self.kind})")
         if self.kind == "crane_down" and self.until is not None and self.until <= self.begins:
             raise ModelError("until", f"{self.until:g} s is not after the outage begins")
 
@@ -122,66 +172,169 @@ class Event:
         return self.source or f"event at {self.time:g} s ({self.kind})"
 
 
+def shown(value: Any) -> str:
+    """``value`` as a message quotes it: its ``repr``, cut short; a nested list or a
+    number of thousands of digits (whose ``repr`` Python refuses) is described."""
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 200:
+        return f"a whole number of about {int(value.bit_length() * 0.30103)} digits"
+    if isinstance(value, list | dict | tuple):
+        return f"a {'list' if isinstance(value, list | tuple) else 'mapping'}"
+    text = repr(value) if isinstance(value, str | int | float | bool) else type(value).__name__
+    return text if len(text) <= _SHOWN else f"{text[: _SHOWN - 4]}...{text[-1]}"
+
+
+def _bad_time(name: str, value: Any) -> ModelError:
+    """Why a time (or ``extra``) of an event is refused: beyond :data:`MAX_TIME` no plan
+    can hold it (it was refused later as a crane's ``hold.until``)."""
+    if isinstance(value, int | float) and not isinstance(value, bool) and value > MAX_TIME:
+        try:
+            plan_time(value, name)
+        except ModelError as err:
+            return err
+    return ModelError(name, f"must be a number >= 0, got {shown(value)}")
+
+
+def _not_taken(kind: str, name: str) -> str:
+    if (name in _MOVE_FIELDS and name != "truck") or name == "new":
+        return f"only a new_move event has this field ({kind})"
+    return f"a {kind} event does not take this field (it takes {', '.join(TAKES[kind])})"
+
+
 def event_from_mapping(
     raw: Mapping[str, Any], source: str = "", start: dt.datetime | None = None
 ) -> Event:
     """An event from one row or object (keys :data:`FIELDS`); errors name ``source``.
-    Times may be clock times against the instance's ``start`` (:mod:`yardopt.model.clock`)."""
-    unknown = [k for k in raw if k not in FIELDS]
-    if unknown:
-        raise ModelError(unknown[0], f"unknown field (allowed: {', '.join(FIELDS)})", source)
-    values = {k: v for k, v in raw.items() if v is not None and not _blank(v)}
-    for key in ("time", "kind"):
-        if key not in values:
-            raise ModelError(key, "is required", source)
-    for key in _NUMBERS:
-        if key in values:
-            if key in _TIMES:
-                try:
-                    values[key] = clock.seconds(values[key], key, start)
-                except ModelError as err:
-                    raise ModelError(key, err.problem, source) from None
-            values[key] = _number(values[key], key, source)
+    Times may be clock times against the instance's ``start`` (:mod:`yardopt.model.clock`).
+
+    Raises
+    ------
+    ModelError
+        Naming ``source`` and the field: an unknown field, one the kind does not take,
+        a value that is not what the field holds.
+    """
     try:
-        if values["kind"] == "new_move":
-            if "move" not in values:
-                raise ModelError("move", "is required for a new_move event")
-            move = {k: values.pop(k) for k in list(values) if k in _MOVE_FIELDS}
-            move["id"] = values["move"]
-            values["new"] = parse_move(move, "")
-        else:
-            extra = sorted(k for k in values if k in _MOVE_FIELDS and k != "truck")
-            if extra:
-                raise ModelError(
-                    extra[0], f"only a new_move event has this field ({values['kind']})"
-                )
-        for key in ("move", "truck", "train", "crane", "kind"):
-            if key in values:
-                values[key] = str(values[key]).strip()
-        return Event(source=source, **values)
+        return _event(raw, source, start)
     except ModelError as err:
-        raise ModelError(err.field.lstrip("."), err.problem, source) from None
+        raise ModelError(err.field, err.problem, source or None) from None
 
 
-def _blank(value: Any) -> bool:
-    return isinstance(value, str) and not value.strip()
+def _event(raw: Any, source: str, start: dt.datetime | None) -> Event:
+    """:func:`event_from_mapping` with errors naming the field alone."""
+    if not isinstance(raw, Mapping):
+        raise ModelError("", f"must be an object with time, kind, ..., got {shown(raw)}")
+    values: dict[str, Any] = {}
+    for key, value in raw.items():
+        if key not in _FIELD_SET:
+            raise ModelError(_key(key), f"unknown field (allowed: {', '.join(FIELDS)})")
+        if value is None or (type(value) is str and not value.strip()):
+            continue
+        values[key] = value
+    kind = values.pop("kind", None)
+    if kind is None or "time" not in values:
+        raise ModelError("kind" if kind is None else "time", "is required")
+    kind = kind.strip() if isinstance(kind, str) else kind
+    if not isinstance(kind, str) or kind not in KINDS:
+        raise ModelError("kind", f"unknown event {shown(kind)} (one of {', '.join(KINDS)})")
+    taken = _TAKEN[kind]
+    for key, value in values.items():
+        if key not in taken:
+            raise ModelError(key, _not_taken(kind, key))
+        if key in _IDS:
+            values[key] = value.strip() if type(value) is str else _text(value, key)
+        elif key in _NUMBERS:
+            values[key] = _number(value, key, start)
+    if kind == "new_move":
+        values["new"] = _new_move(values)
+    values["kind"], values["source"] = kind, source
+    # the fields given, set at once and then checked (Event.__post_init__): a frozen
+    # dataclass's __init__ sets its eleven fields one by one, half the time of reading
+    # an events file; the fields not given read their defaults from the class
+    event: Event = object.__new__(Event)
+    event.__dict__.update(values)
+    event.__post_init__()
+    return event
 
 
-def _number(value: Any, key: str, source: str) -> float:
-    if isinstance(value, bool):
-        raise ModelError(key, f"must be a number, got {value!r}", source)
+def _new_move(values: dict[str, Any]) -> Move:
+    """The move a ``new_move`` event adds (its fields taken out of ``values``)."""
+    if "move" not in values:
+        raise ModelError("move", "is required for a new_move event")
+    move = {k: values.pop(k) for k in list(values) if k in _MOVE_FIELDS}
+    move["id"] = values["move"]
     try:
-        number = float(value)
-    except (TypeError, ValueError):
-        raise ModelError(key, f"must be a number, got {value!r}", source) from None
+        return parse_move(move, "")
+    except ModelError as err:
+        name, dot, rest = err.field.lstrip(".").partition(".")
+        name = _AS_EVENT.get(name, name)
+        raise ModelError(f"{name}{dot}{rest}", err.problem) from None
+
+
+def _key(key: Any) -> str:
+    """A field's name as an error names it (a column without a name, a key cut short)."""
+    text = key if isinstance(key, str) else shown(key)
+    if not text.strip():
+        return "(a column without a name)"
+    return text if len(text) <= _SHOWN else shown(text)
+
+
+def _number(value: Any, key: str, start: dt.datetime | None) -> float:
+    """A number field as a float: seconds (or a clock time, for a time field)."""
+    kind = type(value)
+    if kind is str or kind is float or kind is int:
+        try:
+            number = float(value)  # the common case: seconds
+        except OverflowError:  # a whole number of hundreds of digits
+            raise ModelError(key, f"must be a finite number, got {shown(value)}") from None
+        except ValueError:
+            number = _not_seconds(value, key, start)
+    elif key in _TIMES and isinstance(value, dt.date):
+        number = _not_seconds(value, key, start)
+    else:
+        raise ModelError(key, f"must be a number, got {shown(value)}")
     if not math.isfinite(number):
-        raise ModelError(key, f"must be finite, got {value!r}", source)
+        raise ModelError(key, f"must be finite, got {shown(value)}")
     return number
 
 
-def read_events(path: str | Path, start: dt.datetime | None = None) -> tuple[Event, ...]:
+def _not_seconds(value: Any, key: str, start: dt.datetime | None) -> float:
+    """A time written as a clock time or a date-time; a number field refuses it."""
+    if key not in _TIMES:
+        raise ModelError(key, f"must be a number, got {shown(value)}")
+    try:
+        return clock.seconds(value, key, start)
+    except ModelError as err:
+        raise ModelError(key, _shortened(err.problem)) from None
+    except (ValueError, OverflowError):  # a date-time out of range, should clock let one by
+        raise ModelError(
+            key, f"must be a time (seconds, HH:MM or a date-time), got {shown(value)}"
+        ) from None
+
+
+def _shortened(problem: str) -> str:
+    """A message from elsewhere with the value it quotes cut short."""
+    return problem if len(problem) <= 3 * _SHOWN else f"{problem[: 3 * _SHOWN]}..."
+
+
+def _text(value: Any, key: str) -> str:
+    """An id: a text, or a whole number written as one (``7``)."""
+    if isinstance(value, str):
+        return value.strip()
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() <= 200:
+        return str(value)
+    if isinstance(value, float) and value.is_integer() and abs(value) < 1e15:
+        return str(int(value))
+    raise ModelError(key, f"must be a text, got {shown(value)}")
+
+
+def read_events(
+    path: str | os.PathLike[str], start: dt.datetime | None = None
+) -> tuple[Event, ...]:
     """Events from a ``.csv`` or ``.json`` file, in the file's order; times are seconds,
     or clock times against ``start`` (the instance's :attr:`~yardopt.model.Instance.start`).
+
+    JSON is read as instance files are (:func:`yardopt.io.instance_file.load_document`:
+    no key given twice, no nesting too deep); a CSV file's header names each column
+    once and every row has as many cells as the header.
 
     Raises
     ------
@@ -189,36 +342,120 @@ def read_events(path: str | Path, start: dt.datetime | None = None) -> tuple[Eve
         One line naming the file, the row (CSV: counting the header as row 1; JSON: the
         list index) and the field.
     """
-    path = regular_file(path)
-    if path.suffix.lower() == ".json":
-        try:
-            data = json.loads(path.read_text(encoding="utf-8"))
-        except (json.JSONDecodeError, UnicodeDecodeError) as err:
-            raise ModelError("", f"not valid JSON: {err}".splitlines()[0], str(path)) from None
-        if not isinstance(data, list):
-            raise ModelError("", "must be a JSON list of events", str(path))
-        rows: Iterable[tuple[str, Any]] = ((f"[{i}]", row) for i, row in enumerate(data))
-    elif path.suffix.lower() == ".csv":
-        try:
-            frame = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
-        except (pd.errors.ParserError, pd.errors.EmptyDataError, UnicodeDecodeError) as err:
-            raise ModelError(
-                "", f"not a readable CSV file: {err}".splitlines()[0], str(path)
-            ) from None
-        rows = ((f"row {i + 2}", row) for i, row in enumerate(frame.to_dict("records")))
+    path = regular_file(Path(path))
+    suffix = path.suffix.lower()
+    if suffix == ".json":
+        rows = _json_rows(path)
+    elif suffix == ".csv":
+        rows = _csv_rows(path)
     else:
         raise ModelError("", "events must be a .csv or .json file", str(path))
     events = []
-    for where, row in rows:
-        if not isinstance(row, Mapping):
-            raise ModelError(where, "must be an object with time, kind, ...", str(path))
-        try:
-            event = event_from_mapping(row, start=start)
-        except ModelError as err:
-            field = f"{where}.{err.field}" if err.field else where
-            raise ModelError(field, err.problem, str(path)) from None
-        events.append(replace(event, source=f"{path.name} {where}"))
+    name = path.name
+    try:
+        for where, row in rows:
+            try:
+                events.append(_event(row, f"{name} {where}", start))
+            except ModelError as err:
+                field = f"{where}.{err.field}" if err.field else where
+                raise ModelError(field, err.problem, str(path)) from None
+    except RecursionError:  # a row's value nested past what Python can walk
+        raise ModelError("", "nested too deeply to be events", str(path)) from None
     return tuple(events)
+
+
+def _json_rows(path: Path) -> Iterator[tuple[str, Any]]:
+    """A JSON events file's objects, each with its place in the list (``[3]``)."""
+    try:
+        data = load_document(path)
+    except ModelError as err:  # said of instances there
+        if "nested too deeply" in err.problem:
+            raise ModelError("", "nested too deeply to be events", str(path)) from None
+        if "digits" in err.problem:  # Python refuses to read a number that long
+            raise ModelError(
+                "", "not valid JSON: a number of thousands of digits", str(path)
+            ) from None
+        raise
+    if not isinstance(data, list):
+        raise ModelError("", "must be a JSON list of events", str(path))
+    return ((f"[{i}]", row) for i, row in enumerate(data))
+
+
+#: Line breaks and runs of spaces in the csv module's messages (an error is one line).
+_CSV_ERROR = re.compile(r"\s+")
+
+
+def _csv_rows(path: Path) -> Iterator[tuple[str, dict[str, str]]]:
+    """A CSV events file's rows as ``{column: cell}``, each with its row number (the
+    header is row 1); blank lines are skipped.
+
+    The file is read whole first, so a broken line anywhere is refused before any
+    event is built (and the reading is one pass of the C ``csv`` reader)."""
+    try:
+        with path.open(newline="", encoding="utf-8-sig") as handle:
+            lines = list(csv.reader(handle, skipinitialspace=True))
+    except (csv.Error, UnicodeDecodeError) as err:
+        problem = _CSV_ERROR.sub(" ", f"not a readable CSV file: {err}")
+        raise ModelError("", _shortened(problem), str(path)) from None
+    rows = iter(enumerate(lines, start=1))
+    header = next((cells for _, cells in rows if cells), None)
+    if header is None:
+        raise ModelError("", "is empty (a header row time,kind,... and one event a row)", str(path))
+    names = [cell.strip() for cell in header]
+    for i, name in enumerate(names):
+        if name in names[:i]:
+            raise ModelError(_key(name), "column given twice", str(path))
+    width = len(names)
+    return _csv_records(path, names, width, rows)
+
+
+def _csv_records(
+    path: Path, names: list[str], width: int, rows: Iterator[tuple[int, list[str]]]
+) -> Iterator[tuple[str, dict[str, str]]]:
+    for number, cells in rows:
+        if not cells:
+            continue
+        if len(cells) != width:
+            raise ModelError(
+                f"row {number}",
+                f"has {len(cells)} cells, the header {width} (a line cut short?)",
+                str(path),
+            )
+        yield f"row {number}", dict(zip(names, cells, strict=True))
+
+
+def as_events(events: Any, start: dt.datetime | None = None) -> tuple[Event, ...]:
+    """The events a caller gives (:func:`yardopt.replan`'s ``events``): an events file
+    (a path or its name as text, read by :func:`read_events`), or a sequence of
+    :class:`Event` and mappings of an event's fields (:func:`event_from_mapping`, each
+    named ``events[i]`` in its errors).
+
+    Raises
+    ------
+    InvalidArgument
+        ``events`` is none of those (a single mapping, a number, a set).
+    ModelError
+        An event that is not valid, naming the file and row or ``events[i]``.
+    """
+    if isinstance(events, str | os.PathLike):
+        return read_events(events, start)
+    if isinstance(events, Mapping | bytes) or not isinstance(events, Sequence):
+        raise InvalidArgument(
+            "events must be an events file (a path) or a list of Event or of mappings of "
+            f"an event's fields, got {type(events).__name__}"
+        )
+    out = []
+    for i, event in enumerate(events):
+        if isinstance(event, Event):
+            out.append(event)
+        elif isinstance(event, Mapping):
+            out.append(event_from_mapping(event, f"events[{i}]", start))
+        else:
+            raise InvalidArgument(
+                f"events[{i}] must be an Event or a mapping of its fields, got "
+                f"{type(event).__name__}"
+            )
+    return tuple(out)
 
 
 def events_frame(events: Sequence[Event]) -> pd.DataFrame:
@@ -277,113 +514,196 @@ class DayState:
 
 def apply_events(instance: Instance, events: Sequence[Event], now: float) -> DayState:
     """The day at ``now``: ``instance`` with every event dated at or before ``now``
-    applied, in time order (events after ``now`` are not known yet).
+    applied, in time order (events after ``now`` are not known yet). Linear in the
+    number of events: each looks up what it names by id.
 
     Raises
     ------
     ModelError
-        Naming the event, when it refers to something the day does not have or would
-        make the day inconsistent (two trains on one track at once, a slot filled twice).
+        Naming the event (its file, row and field), when it refers to something the day
+        does not have or would make the day inconsistent (two trains on one track at
+        once, a slot filled twice, a container moved twice).
     """
     known = sorted((e for e in events if e.time <= now), key=lambda e: e.time)
-    moves = {m.id: m for m in instance.moves}
-    trains = {t.id: t for t in instance.terminal.trains}
-    cranes = {c.id for c in instance.cranes}
-    outages: list[list[Any]] = []
-    delays: dict[str, float] = {}
-    notes: list[str] = []
-    cancelled: list[str] = []
+    changes = _Changes(instance)
     for e in known:
         try:
-            _apply(e, moves, trains, cranes, outages, delays, notes, cancelled)
+            changes.apply(e)
         except ModelError as err:
             raise ModelError(err.field, err.problem, e.where) from None
     try:
         terminal = replace(
-            instance.terminal, trains=tuple(trains.get(t.id, t) for t in instance.terminal.trains)
+            instance.terminal,
+            trains=tuple(changes.trains.get(t.id, t) for t in instance.terminal.trains),
         )
     except ModelError as err:
-        raise ModelError(err.field, f"{err.problem} (after the events up to {now:g} s)") from None
+        raise changes.blamed(err, now) from None
+    moves = changes.released()
     for move_id, why in _after_departure(terminal, moves.values()):
-        notes.append(why)
+        changes.notes.append(why)
         del moves[move_id]
-        cancelled.append(move_id)
+        changes.cancelled.append(move_id)
     try:
-        day = replace(instance, terminal=terminal, moves=tuple(moves.values()))
+        day = replace(
+            instance,
+            terminal=terminal,
+            moves=tuple(moves.values()),
+            # a cancelled move's work order goes with it
+            work_orders=tuple(w for w in instance.work_orders if w[0] in moves),
+        )
     except ModelError as err:
-        raise ModelError(err.field, f"{err.problem} (after the events up to {now:g} s)") from None
+        raise changes.blamed(err, now, terminal) from None
     return DayState(
         instance=day,
         now=float(now),
-        outages=tuple((str(c), float(a), float(b)) for c, a, b in outages),
-        delays=delays,
-        notes=tuple(notes),
-        later=sum(1 for e in events if e.time > now),
-        cancelled=tuple(cancelled),
+        outages=tuple((str(c), float(a), float(b)) for c, a, b in changes.outages),
+        delays=changes.delays,
+        notes=tuple(changes.notes),
+        later=len(events) - len(known),
+        cancelled=tuple(changes.cancelled),
     )
 
 
-def _apply(
-    e: Event,
-    moves: dict[str, Move],
-    trains: dict[str, Any],
-    cranes: set[str],
-    outages: list[list[Any]],
-    delays: dict[str, float],
-    notes: list[str],
-    cancelled: list[str],
-) -> None:
-    def move_named(move_id: str | None) -> Move:
-        if move_id not in moves:
-            raise ModelError("move", f"no move {move_id!r} in the day")
-        return moves[str(move_id)]
+class _Changes:
+    """The day's facts as the events change them, each found by its id."""
 
-    if e.kind == "truck_arrival":
+    def __init__(self, instance: Instance) -> None:
+        self.moves = {m.id: m for m in instance.moves}
+        self.trucks: dict[str, list[str]] = {}
+        for m in instance.moves:
+            if m.truck is not None:
+                self.trucks.setdefault(m.truck, []).append(m.id)
+        #: A truck's arrival per move, applied once at the end (a move rebuilt per
+        #: event would check all its fields again each time).
+        self.arrivals: dict[str, float] = {}
+        self.trains = {t.id: t for t in instance.terminal.trains}
+        self.cranes = {c.id for c in instance.cranes}
+        self.outages: list[list[Any]] = []
+        #: Per crane, its outages that may still be running (``until`` after the last
+        #: event's time: events come in time order, so an ended one never runs again).
+        self.running: dict[str, list[list[Any]]] = {}
+        self.delays: dict[str, float] = {}
+        self.notes: list[str] = []
+        self.cancelled: list[str] = []
+        #: The last event that changed a move or a train: what the day's own checks
+        #: blame when the changed day does not hold together.
+        self.changed_move: dict[str, Event] = {}
+        self.changed_train: dict[str, Event] = {}
+        self.last_train: Event | None = None
+
+    def move_named(self, move_id: str | None) -> Move:
+        if move_id not in self.moves:
+            raise ModelError("move", f"no move {shown(move_id)} in the day")
+        return self.moves[str(move_id)]
+
+    def apply(self, e: Event) -> None:
+        """One event; errors name its field."""
+        if e.kind == "truck_arrival":
+            self._truck(e)
+        elif e.kind == "cancel":
+            self.move_named(e.move)
+            self._drop(str(e.move))
+        elif e.kind in ("train_arrival", "train_departure"):
+            if e.train not in self.trains:
+                raise ModelError("train", f"no train {shown(e.train)} in the day")
+            key = "arrival" if e.kind == "train_arrival" else "departure"
+            times: dict[str, Any] = {key: e.begins}
+            self.trains[str(e.train)] = replace(self.trains[str(e.train)], **times)
+            self.changed_train[str(e.train)] = self.last_train = e
+        elif e.kind == "new_move":
+            assert e.new is not None
+            if e.new.id in self.moves:
+                raise ModelError("move", f"move {e.new.id} is already in the day")
+            self.moves[e.new.id] = e.new
+            self.changed_move[e.new.id] = e
+            if e.new.truck is not None:
+                self.trucks.setdefault(e.new.truck, []).append(e.new.id)
+        elif e.kind in ("crane_down", "crane_up"):
+            self._crane(e)
+        elif e.kind == "move_delay":
+            self.move_named(e.move)
+            self.delays[str(e.move)] = self.delays.get(str(e.move), 0.0) + float(e.extra or 0.0)
+
+    def _drop(self, move_id: str) -> None:
+        del self.moves[move_id]
+        self.arrivals.pop(move_id, None)
+        self.changed_move.pop(move_id, None)
+        self.cancelled.append(move_id)
+
+    def _truck(self, e: Event) -> None:
         arrival = e.begins
-        chosen = [move_named(e.move)] if e.move is not None else [
-            m for m in moves.values() if m.truck == e.truck
-        ]  # fmt: skip
-        if not chosen:
-            raise ModelError("truck", f"no move with truck {e.truck!r} in the day")
+        if e.move is not None:
+            chosen = [self.move_named(e.move)]
+        else:
+            named = self.trucks.get(str(e.truck), ())
+            chosen = [
+                self.moves[i] for i in named if i in self.moves and self.moves[i].truck == e.truck
+            ]
+            if not chosen:
+                raise ModelError("truck", f"no move with truck {shown(e.truck)} in the day")
         for m in chosen:
             if m.due is not None and arrival > m.due:
-                del moves[m.id]
-                cancelled.append(m.id)
-                notes.append(
+                self._drop(m.id)
+                self.notes.append(
                     f"move {m.id}: its truck arrives at {arrival:g} s, after the move is due "
                     f"at {m.due:g} s: dropped from the plan (rebook the box)"
                 )
             else:
-                moves[m.id] = replace(m, release=arrival)
-    elif e.kind == "cancel":
-        move_named(e.move)
-        del moves[str(e.move)]
-        cancelled.append(str(e.move))
-    elif e.kind in ("train_arrival", "train_departure"):
-        if e.train not in trains:
-            raise ModelError("train", f"no train {e.train!r} in the day")
-        train = trains[str(e.train)]
-        key = "arrival" if e.kind == "train_arrival" else "departure"
-        trains[str(e.train)] = replace(train, **{key: float(e.begins)})
-    elif e.kind == "new_move":
-        assert e.new is not None
-        if e.new.id in moves:
-            raise ModelError("move", f"move {e.new.id} is already in the day")
-        moves[e.new.id] = e.new
-    elif e.kind in ("crane_down", "crane_up"):
-        if e.crane not in cranes:
-            raise ModelError("crane", f"no crane {e.crane!r} in the day")
+                self.arrivals[m.id] = arrival
+                self.changed_move[m.id] = e
+
+    def _crane(self, e: Event) -> None:
+        if e.crane not in self.cranes:
+            raise ModelError("crane", f"no crane {shown(e.crane)} in the day")
+        crane = str(e.crane)
         if e.kind == "crane_down":
-            outages.append([e.crane, e.begins, e.until])
-        else:
-            active = [o for o in outages if o[0] == e.crane and o[1] <= e.time < o[2]]
-            if not active:
-                notes.append(f"crane {e.crane} is back at {e.time:g} s (it was not out of service)")
-            for outage in active:
-                outage[2] = e.time
-    elif e.kind == "move_delay":
-        move_named(e.move)
-        delays[str(e.move)] = delays.get(str(e.move), 0.0) + float(e.extra or 0.0)
+            outage = [crane, e.begins, e.until]
+            self.outages.append(outage)
+            self.running.setdefault(crane, []).append(outage)
+            return
+        running = [o for o in self.running.get(crane, ()) if e.time < o[2]]
+        active = [o for o in running if o[1] <= e.time]
+        if not active:
+            self.notes.append(f"crane {crane} is back at {e.time:g} s (it was not out of service)")
+        for outage in active:
+            outage[2] = e.time
+        self.running[crane] = [o for o in running if o[1] > e.time]
+
+    def released(self) -> dict[str, Move]:
+        """The moves, each with its truck's known arrival."""
+        moves = self.moves
+        for move_id, arrival in self.arrivals.items():
+            try:
+                moves[move_id] = replace(moves[move_id], release=arrival)
+            except ModelError as err:
+                raise ModelError(err.field, err.problem, self.changed_move[move_id].where) from None
+        return moves
+
+    def blamed(self, err: ModelError, now: float, terminal: Any = None) -> ModelError:
+        """The day's own check failing after the events, as the error of the event that
+        changed what it names (a new move's container moved twice: that event's row and
+        field; a move whose train now comes too late: that train's event), else of the
+        events up to ``now``. Without ``terminal``, the trains failed their checks."""
+        after = f"{err.problem} (after the events up to {now:g} s)"
+        if terminal is None:
+            if self.last_train is not None:
+                return ModelError("at", err.problem, self.last_train.where)
+            return ModelError(err.field, after)
+        match = re.match(r"moves\[(\d+)\]\.?(.*)", err.field)
+        ids = list(self.moves)
+        if not match or int(match[1]) >= len(ids):
+            return ModelError(err.field, after)
+        move = self.moves[ids[int(match[1])]]
+        event = self.changed_move.get(move.id)
+        for place in (move.origin, move.destination):
+            train = terminal.train_at(place)
+            if event is None and train is not None:
+                event = self.changed_train.get(train.id)
+        if event is None:
+            return ModelError(f"move {move.id}", after)
+        if event.kind == "new_move":
+            return ModelError(_AS_EVENT.get(match[2], match[2]) or "move", err.problem, event.where)
+        return ModelError("at", f"move {move.id}: {err.problem}", event.where)
 
 
 def _after_departure(terminal: Any, moves: Iterable[Move]) -> list[tuple[str, str]]:
