@@ -16,13 +16,15 @@ from yardopt.commands.common import (
     add_solve_options,
     check_out,
     kpi_table,
+    nonnegative_float,
     note,
     positive_float,
     progress,
     write_plan,
 )
 from yardopt.errors import ModelError
-from yardopt.model import Instance, clock
+from yardopt.model import MAX_TIME, Instance, clock
+from yardopt.objectives import parse_objective
 from yardopt.sources import YardSource
 
 
@@ -40,20 +42,21 @@ def add_parser(subparsers: Subparsers) -> None:
     add_solve_options(p, solver="fleet", time_limit=1.0)
     p.add_argument(
         "--stability",
-        type=float,
+        type=nonnegative_float,
         default=300.0,
         help="seconds of truck waiting a work order of the next hour is worth keeping on "
         "its crane (0: free to move)",
     )
     p.add_argument("--horizon", type=positive_float, default=3600.0,
                    help="work orders issued this far ahead (s)")  # fmt: skip
-    p.add_argument("--slack", type=float, default=0.0,
+    p.add_argument("--slack", type=nonnegative_float, default=0.0,
                    help="plan each due move (a train's) to end this many s early")  # fmt: skip
     p.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
 def run(args: argparse.Namespace) -> int:
     check_out(args.out, YardSource.plan_suffixes)
+    _check_options(args)
     source = YardSource(yardopt.read_instance(args.instance))
     result = _replanned(args, source.instance)
     write_plan(source, result, Path(args.out))
@@ -71,11 +74,47 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _check_options(args: argparse.Namespace) -> None:
+    """Every option refused before any work: argparse has checked the numbers' types
+    and signs; here the seconds no plan can hold (beyond
+    :data:`~yardopt.model.MAX_TIME`), the solver's name and the objective's text."""
+    installed = yardopt.available_solvers()
+    if args.solver != "auto" and args.solver not in installed:
+        raise BadInput(
+            f"--solver: unknown solver {args.solver[:60]!r} (installed: "
+            f"{', '.join(sorted(installed))})"
+        )
+    if args.objective is not None:
+        try:
+            parse_objective(args.objective)
+        except ModelError as err:
+            raise BadInput(f"--objective: {err.problem}") from None
+    for name in ("stability", "horizon", "slack"):
+        if getattr(args, name) > MAX_TIME:
+            raise BadInput(
+                f"--{name}: {getattr(args, name):g} s is more than {MAX_TIME:,.0f} s "
+                "(about 30 years)"
+            )
+
+
+def _now(text: str, instance: Instance) -> float:
+    """``--now`` as seconds of the day's clock; errors name ``--now``."""
+    try:
+        now = clock.seconds(text, "--now", instance.start)
+    except ModelError as err:
+        raise BadInput(f"--now: {err.problem}") from None
+    except (ValueError, OverflowError):
+        raise BadInput(f"--now: not a time: {text[:60]!r}") from None
+    if not (math.isfinite(now) and now >= 0):
+        raise BadInput(f"--now: must be at or after the instance's start, got {text[:60]!r}")
+    if now > MAX_TIME:
+        raise BadInput(f"--now: {now:g} s is more than {MAX_TIME:,.0f} s (about 30 years)")
+    return now
+
+
 def _replanned(args: argparse.Namespace, instance: Instance) -> yardopt.Result:
     """The whole day's new plan; an error of the plan or the events names its file."""
-    now = clock.seconds(args.now, "--now", instance.start)
-    if not (math.isfinite(now) and now >= 0):
-        raise BadInput(f"--now: must be at or after the instance's start, got {args.now!r}")
+    now = _now(args.now, instance)
     plan = yardopt.read_plan(args.plan)
     events = yardopt.read_events(args.events, instance.start) if args.events else []
     try:
@@ -99,5 +138,5 @@ def _replanned(args: argparse.Namespace, instance: Instance) -> yardopt.Result:
     except ModelError as err:  # the plan or the events do not fit the day: say which file
         if err.source:
             raise
-        named = {"events": args.events, "plan": args.plan, "now": "--now"}.get(err.field)
+        named = {"events": args.events, "plan": args.plan}.get(err.field)
         raise ModelError(err.field, err.problem, named or args.plan) from None
