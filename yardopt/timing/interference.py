@@ -323,8 +323,12 @@ def schedule(
         longest = crossing_ticks(
             pick, drop, rails.extent, k, float(rails.safety), float(rails.speed)
         )
-        busy_start = np.concatenate([start[1:], rails.hold_since])
-        busy_end = np.concatenate([end[1:], rails.hold_until])
+        # a hold's ends are instants, not a busy span: between them it holds the same
+        # range (and path) throughout, so a crane down for a week or a box stuck for a
+        # day is cut short like any idle stretch (IdleTime), not realised tick by tick
+        marks = np.concatenate([rails.hold_since, rails.hold_arrives, rails.hold_until])
+        busy_start = np.concatenate([start[1:], marks])
+        busy_end = np.concatenate([end[1:], marks])
         idle = IdleTime(busy_start, busy_end, longest + 2)
         short_start, short_end = idle.compress(start), idle.compress(end)
         x, bad_crane, bad_time, forward = realise_kernel(
@@ -359,6 +363,9 @@ class IdleTime:
     So each such stretch is realised as ``keep`` ticks, and the cranes then hold still
     until the stretch's real end. Realising costs the busy time, not the horizon: a
     truck booked for the year 2058 costs as much as one booked for the next minute.
+    A crane held when the plan begins (re-planning) holds one range, and one path,
+    between its hold's ends (since, arrives, until): those ends are instants here, not a
+    busy span, so an outage of a week or a box stuck for a day is cut short the same way.
     """
 
     def __init__(self, starts: np.ndarray, ends: np.ndarray, keep: int) -> None:
