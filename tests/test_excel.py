@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import openpyxl
@@ -10,7 +11,8 @@ import pytest
 
 import yardopt
 from cli import main
-from yardopt.io.excel import sheet_names, workbook_bytes
+from yardopt.io import instance_to_dict
+from yardopt.io.excel import sheet_name, sheet_names, workbook_bytes
 from yardopt.tables import work_orders
 
 DATA = Path(__file__).parent / "data"
@@ -69,3 +71,39 @@ def test_cli_refuses_unknown_output_type(tmp_path, capsys):
     assert main(["solve", str(DATA / "small.yaml"), "--out", str(tmp_path / "x.xls")]) == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err and "unknown file type '.xls'" in err
+
+
+@pytest.mark.parametrize(
+    ("name", "sheet"),
+    [
+        ("History", "History_"),  # Excel keeps History for itself, in any case
+        ("hIsToRy", "hIsToRy_"),
+        ("'RMG1'", "RMG1"),  # no apostrophe first or last
+        ("'''", "crane"),
+        ("a'b", "a'b"),
+        ("R[1]:*?/\\", "R_1______"),
+        ("RMG\x001", "RMG_1"),
+        ("x" * 30 + "'y", "x" * 30),  # cut to 31, then the apostrophe taken off
+        ("", "crane"),
+    ],
+)
+def test_a_sheet_name_excel_takes(name, sheet):
+    assert sheet_name(name) == sheet
+
+
+def test_sheet_names_stay_unique_after_cleaning():
+    names = sheet_names(["'A'", "A", "a", "History", "history_"], {"schedule", "KPIs"})
+    assert names == ["A", "A (2)", "a (3)", "History_", "history_ (2)"]
+
+
+def test_a_nul_in_a_move_field_does_not_fail_the_workbook(tmp_path, capsys):
+    """Import keeps such a field; the workbook writes it as its escape, after the
+    solve as before it: never an internal error."""
+    data = instance_to_dict(yardopt.read_instance(DATA / "clock_day.yaml"))
+    data["moves"][0]["metadata"] = {"NOTE": "a\x00b", "History": "x"}
+    day = tmp_path / "nul.json"
+    day.write_text(json.dumps(data))
+    out = tmp_path / "plan.xlsx"
+    assert main(["solve", str(day), "--cranes", "1", "--out", str(out), "-q"]) == 0
+    sheet = pd.read_excel(out, sheet_name="schedule")
+    assert sheet["NOTE"].iloc[list(sheet["move"]).index(data["moves"][0]["id"])] == "a\\x00b"

@@ -16,8 +16,8 @@ so that the cell is quoted and read back whole; others end them in ``\\n``.
 A workbook has typed cells: every text is a text cell (never a formula, whatever it
 begins with), so it needs no apostrophe. What a workbook cannot hold at all is
 replaced (:func:`workbook_text`): a control character other than tab, line feed and
-carriage return is written as its escape (``\\x00``), and a text longer than Excel's
-32,767 characters is cut there.
+carriage return is written as its escape (``\\x00``), a carriage return as a line feed,
+and a text longer than Excel's 32,767 characters is cut there.
 """
 
 from __future__ import annotations
@@ -127,8 +127,9 @@ def csv_text(frame: pd.DataFrame) -> str:
 def workbook_text(text: str) -> str:
     """``text`` as a workbook can hold it: control characters (but tab, line feed and
     carriage return), half surrogate pairs and the non-characters U+FFFE and U+FFFF as
-    escapes (``\\x00``), at most :data:`EXCEL_CELL_LIMIT` characters."""
-    clean = _NOT_IN_WORKBOOK.sub(_escape, text)
+    escapes (``\\x00``), a carriage return as a line feed (the workbook's XML would read
+    it so), at most :data:`EXCEL_CELL_LIMIT` characters."""
+    clean = _NOT_IN_WORKBOOK.sub(_escape, text).replace("\r\n", "\n").replace("\r", "\n")
     return clean[:EXCEL_CELL_LIMIT]
 
 
