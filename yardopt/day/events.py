@@ -35,8 +35,10 @@ number of events (100,000 in well under a second).
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import datetime as dt
+import gc
 import math
 import os
 import re
@@ -45,6 +47,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pandas as pd
 
 from yardopt.errors import InvalidArgument, ModelError
@@ -344,23 +347,64 @@ def read_events(
     """
     path = regular_file(Path(path))
     suffix = path.suffix.lower()
-    if suffix == ".json":
-        rows = _json_rows(path)
-    elif suffix == ".csv":
-        rows = _csv_rows(path)
-    else:
+    if suffix not in (".csv", ".json"):
         raise ModelError("", "events must be a .csv or .json file", str(path))
+    with _collector_paused():
+        return _csv_events(path, start) if suffix == ".csv" else _json_events(path, start)
+
+
+@contextlib.contextmanager
+def _collector_paused() -> Iterator[None]:
+    """Python's cycle collector paused while a file's events are built: they hold no
+    cycles, and the collector walked each of 100,000 again and again (half the time of
+    reading them). Restored as it was, whatever happens."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+def _json_events(path: Path, start: dt.datetime | None) -> tuple[Event, ...]:
+    """A JSON events file's events, one object at a time."""
+    rows = _json_rows(path)
     events = []
     name = path.name
     try:
         for where, row in rows:
-            try:
-                events.append(_event(row, f"{name} {where}", start))
-            except ModelError as err:
-                field = f"{where}.{err.field}" if err.field else where
-                raise ModelError(field, err.problem, str(path)) from None
+            events.append(_read_row(row, name, where, path, start))
     except RecursionError:  # a row's value nested past what Python can walk
         raise ModelError("", "nested too deeply to be events", str(path)) from None
+    return tuple(events)
+
+
+def _read_row(row: Any, name: str, where: str, path: Path, start: dt.datetime | None) -> Event:
+    """One row of an events file read on its own; errors name the file, row and field."""
+    try:
+        return _event(row, f"{name} {where}", start)
+    except ModelError as err:
+        field = f"{where}.{err.field}" if err.field else where
+        raise ModelError(field, err.problem, str(path)) from None
+
+
+def _csv_events(path: Path, start: dt.datetime | None) -> tuple[Event, ...]:
+    """A CSV events file's events: the rows plainly valid built from their checked
+    columns (:func:`_quick_rows`), the others read one by one."""
+    names, records = _csv_table(path)
+    events = []
+    name = path.name
+    new = object.__new__
+    for (number, cells), given in zip(records, _quick_rows(names, records), strict=True):
+        if given is None:
+            row = dict(zip(names, cells, strict=True))
+            events.append(_read_row(row, name, f"row {number}", path, start))
+            continue
+        given["source"] = f"{name} row {number}"
+        event = new(Event)
+        object.__setattr__(event, "__dict__", given)  # its fields checked: no __init__
+        events.append(event)
     return tuple(events)
 
 
@@ -385,43 +429,126 @@ def _json_rows(path: Path) -> Iterator[tuple[str, Any]]:
 _CSV_ERROR = re.compile(r"\s+")
 
 
-def _csv_rows(path: Path) -> Iterator[tuple[str, dict[str, str]]]:
-    """A CSV events file's rows as ``{column: cell}``, each with its row number (the
-    header is row 1); blank lines are skipped.
+def _csv_table(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
+    """A CSV events file's column names and its rows' cells, each row with its number
+    in the file (the header is row 1); blank lines are skipped.
 
-    The file is read whole first, so a broken line anywhere is refused before any
-    event is built (and the reading is one pass of the C ``csv`` reader)."""
+    Raises
+    ------
+    ModelError
+        Not readable as CSV, empty, a column named twice, or a row not as wide as the
+        header (a line cut short).
+    """
     try:
         with path.open(newline="", encoding="utf-8-sig") as handle:
             lines = list(csv.reader(handle, skipinitialspace=True))
     except (csv.Error, UnicodeDecodeError) as err:
         problem = _CSV_ERROR.sub(" ", f"not a readable CSV file: {err}")
         raise ModelError("", _shortened(problem), str(path)) from None
-    rows = iter(enumerate(lines, start=1))
-    header = next((cells for _, cells in rows if cells), None)
-    if header is None:
+    rows = [(number, cells) for number, cells in enumerate(lines, start=1) if cells]
+    if not rows:
         raise ModelError("", "is empty (a header row time,kind,... and one event a row)", str(path))
-    names = [cell.strip() for cell in header]
+    names = [cell.strip() for cell in rows[0][1]]
     for i, name in enumerate(names):
         if name in names[:i]:
             raise ModelError(_key(name), "column given twice", str(path))
     width = len(names)
-    return _csv_records(path, names, width, rows)
-
-
-def _csv_records(
-    path: Path, names: list[str], width: int, rows: Iterator[tuple[int, list[str]]]
-) -> Iterator[tuple[str, dict[str, str]]]:
     for number, cells in rows:
-        if not cells:
-            continue
         if len(cells) != width:
             raise ModelError(
                 f"row {number}",
                 f"has {len(cells)} cells, the header {width} (a line cut short?)",
                 str(path),
             )
-        yield f"row {number}", dict(zip(names, cells, strict=True))
+    return names, rows[1:]
+
+
+#: A bit per field, for the fields a row gives (:func:`_quick_rows`).
+_BIT = {name: 1 << i for i, name in enumerate(FIELDS)}
+#: Per kind but ``new_move`` (whose move the model checks), the bits of the fields it
+#: takes and of those it needs.
+_QUICK_KINDS = {
+    kind: (
+        sum(_BIT[f] for f in ("time", "kind", *TAKES[kind])),
+        sum(_BIT[f] for f in ("time", "kind", *KINDS[kind])),
+    )
+    for kind in KINDS
+    if kind != "new_move"
+}
+_QUICK_NUMBERS = ("time", "at", "until", "extra")
+
+
+def _quick_rows(
+    names: list[str], records: list[tuple[int, list[str]]]
+) -> list[dict[str, Any] | None]:
+    """Per row, the fields of its event when the row is plainly valid (a kind but
+    ``new_move``, the fields it takes and needs, times in seconds in range, an outage
+    that ends after it begins), checked column by column; ``None`` for a row to read
+    one by one (:func:`_event`: a clock time, a new move, an error to name).
+
+    The rules are :meth:`Event.__post_init__`'s, on whole columns: reading 100,000
+    events row by row took seconds of a re-plan's second (the fuzz tests check both
+    ways read every file alike)."""
+    n = len(records)
+    if not n or not {"time", "kind"} <= set(names) or not set(names) <= _FIELD_SET:
+        return [None] * n
+    cells = zip(*(cells for _, cells in records), strict=True)
+    columns = {
+        name: list(map(str.strip, column)) for name, column in zip(names, cells, strict=True)
+    }
+    given = np.zeros(n, dtype=np.int64)
+    for name, column in columns.items():
+        given |= np.fromiter(map(bool, column), bool, n).astype(np.int64) * _BIT[name]
+    kinds = np.array(columns["kind"], dtype=object)
+    fine = np.zeros(n, dtype=bool)
+    for kind, (takes, needs) in _QUICK_KINDS.items():
+        fine |= (kinds == kind) & (given & ~takes == 0) & (given & needs == needs)
+    numbers = {}
+    for name in _QUICK_NUMBERS:
+        if name in columns:
+            values = np.fromiter(map(_seconds_or_nan, columns[name]), float, n)
+            has = given & _BIT[name] != 0
+            fine &= ~has | ((values >= 0) & (values <= MAX_TIME))  # NaN: one by one
+            numbers[name] = values
+    one_of = (given & _BIT["move"] != 0) != (given & _BIT["truck"] != 0)
+    fine &= (kinds != "truck_arrival") | one_of
+    if "until" in numbers:
+        begins = numbers["time"]
+        if "at" in numbers:
+            begins = np.where(given & _BIT["at"] != 0, numbers["at"], begins)
+        fine &= (kinds != "crane_down") | (numbers["until"] > begins)
+    return _quick_fields(columns, numbers, given, fine)
+
+
+def _seconds_or_nan(cell: str) -> float:
+    """A cell as seconds, or NaN (blank, a clock time, not a number: read one by one)."""
+    if not cell:
+        return math.nan
+    try:
+        return float(cell)
+    except ValueError:
+        return math.nan
+
+
+def _quick_fields(
+    columns: dict[str, list[str]],
+    numbers: dict[str, np.ndarray],
+    given: np.ndarray,
+    fine: np.ndarray,
+) -> list[dict[str, Any] | None]:
+    """The rows :func:`_quick_rows` found plainly valid as their events' fields, built
+    a group of rows giving the same fields at a time (a handful of groups)."""
+    out: list[dict[str, Any] | None] = [None] * len(fine)
+    values: dict[str, Any] = {name: numbers[name] for name in numbers}
+    values |= {name: np.array(columns[name], dtype=object) for name in (*_IDS, "kind")
+               if name in columns}  # fmt: skip
+    for pattern in np.unique(given[fine]).tolist():
+        rows = np.flatnonzero(fine & (given == pattern))
+        names = [name for name in FIELDS if pattern & _BIT[name]]
+        picked = [values[name][rows].tolist() for name in names]
+        for row, fields in zip(rows.tolist(), zip(*picked, strict=True), strict=True):
+            out[row] = dict(zip(names, fields, strict=True))
+    return out
 
 
 def as_events(events: Any, start: dt.datetime | None = None) -> tuple[Event, ...]:
