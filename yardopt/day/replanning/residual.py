@@ -17,6 +17,7 @@ import numpy as np
 import pandas as pd
 
 from yardopt.day.events import DayState
+from yardopt.day.replanning.plan_check import picked_after_release
 from yardopt.errors import ModelError
 from yardopt.io.schedule import Plan
 from yardopt.model import Crane, Hold, Instance, Move
@@ -143,14 +144,7 @@ def _plan_against_day(day: DayState, plan: Plan) -> tuple[pd.DataFrame, pd.DataF
     for move_id in day.delays:
         if move_id not in frozen_ids:
             raise ModelError("events", f"move {move_id} is reported delayed but has not started")
-    for move_id, pick in zip(started["move"], started["pick"].astype(float), strict=True):
-        release = inst.window(inst.move_index(move_id))[0]
-        if pick < release - 1e-6:
-            raise ModelError(
-                "events",
-                f"move {move_id} was picked at {pick:g} s, before the events let it start "
-                f"({release:g} s: its truck's or train's arrival)",
-            )
+    picked_after_release(day, started)
     return schedule, started
 
 
