@@ -62,7 +62,7 @@ def _outcome(path: Path) -> tuple[Event, ...] | str:
 
 def _one_by_one(path: Path) -> tuple[Event, ...] | str:
     """As :func:`_outcome`, every row read on its own (no column-wise reading)."""
-    with mock.patch.object(module, "_quick_rows", lambda names, records: [None] * len(records)):
+    with mock.patch.object(module, "quick_rows", lambda names, records: [None] * len(records)):
         return _outcome(path)
 
 

@@ -47,53 +47,26 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 import pandas as pd
 
+from yardopt.day.event_fields import (
+    FIELD_SET,
+    FIELDS,
+    IDS,
+    KINDS,
+    MOVE_FIELDS,
+    NUMBERS,
+    TAKEN,
+    TAKES,
+    TIMES,
+    quick_rows,
+)
 from yardopt.errors import InvalidArgument, ModelError
 from yardopt.io.atomic import regular_file
-from yardopt.io.instance_file import MOVE_COLUMNS, load_document, move_to_dict, parse_move
+from yardopt.io.instance_file import load_document, move_to_dict, parse_move
 from yardopt.model import Instance, Move, clock
 from yardopt.model.checks import MAX_TIME, plan_time
 
-#: Event kinds and the fields each needs (besides ``time`` and ``kind``).
-KINDS: dict[str, tuple[str, ...]] = {
-    "truck_arrival": (),
-    "cancel": ("move",),
-    "train_arrival": ("train", "at"),
-    "train_departure": ("train", "at"),
-    "new_move": ("move", "container", "from", "to"),
-    "crane_down": ("crane", "until"),
-    "crane_up": ("crane",),
-    "move_delay": ("move", "extra"),
-}
-#: The fields of a new move (as the moves of an instance file's CSV, but its id: ``move``).
-_MOVE_FIELDS = tuple(c for c in MOVE_COLUMNS if c != "id")
-#: The fields each kind takes besides ``time`` and ``kind`` (a field it does not take is
-#: refused: a ``cancel`` with an ``extra`` is a row meant as something else).
-TAKES: dict[str, tuple[str, ...]] = {
-    "truck_arrival": ("move", "truck", "at"),
-    "cancel": ("move",),
-    "train_arrival": ("train", "at"),
-    "train_departure": ("train", "at"),
-    "new_move": ("move", *_MOVE_FIELDS),
-    "crane_down": ("crane", "at", "until"),
-    "crane_up": ("crane",),
-    "move_delay": ("move", "extra"),
-}
-_TAKEN = {kind: frozenset(("time", "kind", *fields)) for kind, fields in TAKES.items()}
-#: Every column an events file may have.
-FIELDS = (
-    "time", "kind", "move", "truck", "train", "crane", "at", "until", "extra",
-    *(c for c in _MOVE_FIELDS if c != "truck"),
-)  # fmt: skip
-_FIELD_SET = frozenset(FIELDS)
-#: The fields holding times (seconds, or a clock time when the instance has a start).
-_TIMES = frozenset(("time", "at", "until", "release", "due", "not_before"))
-#: The fields holding numbers: the times and these.
-_NUMBERS = frozenset(("extra", "size_ft", "weight", *_TIMES))
-#: The ids an event names (texts).
-_IDS = frozenset(("move", "truck", "train", "crane"))
 #: An event's fields its own checks leave to others (the kind is checked first, the
 #: new move by :class:`Move`).
 _UNCHECKED = frozenset(("kind", "new", "source"))
@@ -129,13 +102,13 @@ class Event:
         kind = self.kind
         if not isinstance(kind, str) or kind not in KINDS:
             raise ModelError("kind", f"unknown event {shown(kind)} (one of {', '.join(KINDS)})")
-        taken = _TAKEN[kind]
+        taken = TAKEN[kind]
         for name, value in self.__dict__.items():
             if value is None or name in _UNCHECKED:
                 continue
             if name not in taken:
                 raise ModelError(name, _not_taken(kind, name))
-            if name in _IDS:
+            if name in IDS:
                 if not isinstance(value, str) or not value.strip():
                     raise ModelError(name, f"must be a non-empty text, got {shown(value)}")
             elif (
@@ -198,7 +171,7 @@ def _bad_time(name: str, value: Any) -> ModelError:
 
 
 def _not_taken(kind: str, name: str) -> str:
-    if (name in _MOVE_FIELDS and name != "truck") or name == "new":
+    if (name in MOVE_FIELDS and name != "truck") or name == "new":
         return f"only a new_move event has this field ({kind})"
     return f"a {kind} event does not take this field (it takes {', '.join(TAKES[kind])})"
 
@@ -227,7 +200,7 @@ def _event(raw: Any, source: str, start: dt.datetime | None) -> Event:
         raise ModelError("", f"must be an object with time, kind, ..., got {shown(raw)}")
     values: dict[str, Any] = {}
     for key, value in raw.items():
-        if key not in _FIELD_SET:
+        if key not in FIELD_SET:
             raise ModelError(_key(key), f"unknown field (allowed: {', '.join(FIELDS)})")
         if value is None or (type(value) is str and not value.strip()):
             continue
@@ -238,13 +211,13 @@ def _event(raw: Any, source: str, start: dt.datetime | None) -> Event:
     kind = kind.strip() if isinstance(kind, str) else kind
     if not isinstance(kind, str) or kind not in KINDS:
         raise ModelError("kind", f"unknown event {shown(kind)} (one of {', '.join(KINDS)})")
-    taken = _TAKEN[kind]
+    taken = TAKEN[kind]
     for key, value in values.items():
         if key not in taken:
             raise ModelError(key, _not_taken(kind, key))
-        if key in _IDS:
+        if key in IDS:
             values[key] = value.strip() if type(value) is str else _text(value, key)
-        elif key in _NUMBERS:
+        elif key in NUMBERS:
             values[key] = _number(value, key, start)
     if kind == "new_move":
         values["new"] = _new_move(values)
@@ -262,7 +235,7 @@ def _new_move(values: dict[str, Any]) -> Move:
     """The move a ``new_move`` event adds (its fields taken out of ``values``)."""
     if "move" not in values:
         raise ModelError("move", "is required for a new_move event")
-    move = {k: values.pop(k) for k in list(values) if k in _MOVE_FIELDS}
+    move = {k: values.pop(k) for k in list(values) if k in MOVE_FIELDS}
     move["id"] = values["move"]
     try:
         return parse_move(move, "")
@@ -290,7 +263,7 @@ def _number(value: Any, key: str, start: dt.datetime | None) -> float:
             raise ModelError(key, f"must be a finite number, got {shown(value)}") from None
         except ValueError:
             number = _not_seconds(value, key, start)
-    elif key in _TIMES and isinstance(value, dt.date):
+    elif key in TIMES and isinstance(value, dt.date):
         number = _not_seconds(value, key, start)
     else:
         raise ModelError(key, f"must be a number, got {shown(value)}")
@@ -301,7 +274,7 @@ def _number(value: Any, key: str, start: dt.datetime | None) -> float:
 
 def _not_seconds(value: Any, key: str, start: dt.datetime | None) -> float:
     """A time written as a clock time or a date-time; a number field refuses it."""
-    if key not in _TIMES:
+    if key not in TIMES:
         raise ModelError(key, f"must be a number, got {shown(value)}")
     try:
         return clock.seconds(value, key, start)
@@ -391,12 +364,12 @@ def _read_row(row: Any, name: str, where: str, path: Path, start: dt.datetime | 
 
 def _csv_events(path: Path, start: dt.datetime | None) -> tuple[Event, ...]:
     """A CSV events file's events: the rows plainly valid built from their checked
-    columns (:func:`_quick_rows`), the others read one by one."""
+    columns (:func:`quick_rows`), the others read one by one."""
     names, records = _csv_table(path)
     events = []
     name = path.name
     new = object.__new__
-    for (number, cells), given in zip(records, _quick_rows(names, records), strict=True):
+    for (number, cells), given in zip(records, quick_rows(names, records), strict=True):
         if given is None:
             row = dict(zip(names, cells, strict=True))
             events.append(_read_row(row, name, f"row {number}", path, start))
@@ -463,94 +436,6 @@ def _csv_table(path: Path) -> tuple[list[str], list[tuple[int, list[str]]]]:
     return names, rows[1:]
 
 
-#: A bit per field, for the fields a row gives (:func:`_quick_rows`).
-_BIT = {name: 1 << i for i, name in enumerate(FIELDS)}
-#: Per kind but ``new_move`` (whose move the model checks), the bits of the fields it
-#: takes and of those it needs.
-_QUICK_KINDS = {
-    kind: (
-        sum(_BIT[f] for f in ("time", "kind", *TAKES[kind])),
-        sum(_BIT[f] for f in ("time", "kind", *KINDS[kind])),
-    )
-    for kind in KINDS
-    if kind != "new_move"
-}
-_QUICK_NUMBERS = ("time", "at", "until", "extra")
-
-
-def _quick_rows(
-    names: list[str], records: list[tuple[int, list[str]]]
-) -> list[dict[str, Any] | None]:
-    """Per row, the fields of its event when the row is plainly valid (a kind but
-    ``new_move``, the fields it takes and needs, times in seconds in range, an outage
-    that ends after it begins), checked column by column; ``None`` for a row to read
-    one by one (:func:`_event`: a clock time, a new move, an error to name).
-
-    The rules are :meth:`Event.__post_init__`'s, on whole columns: reading 100,000
-    events row by row took seconds of a re-plan's second (the fuzz tests check both
-    ways read every file alike)."""
-    n = len(records)
-    if not n or not {"time", "kind"} <= set(names) or not set(names) <= _FIELD_SET:
-        return [None] * n
-    cells = zip(*(cells for _, cells in records), strict=True)
-    columns = {
-        name: list(map(str.strip, column)) for name, column in zip(names, cells, strict=True)
-    }
-    given = np.zeros(n, dtype=np.int64)
-    for name, column in columns.items():
-        given |= np.fromiter(map(bool, column), bool, n).astype(np.int64) * _BIT[name]
-    kinds = np.array(columns["kind"], dtype=object)
-    fine = np.zeros(n, dtype=bool)
-    for kind, (takes, needs) in _QUICK_KINDS.items():
-        fine |= (kinds == kind) & (given & ~takes == 0) & (given & needs == needs)
-    numbers = {}
-    for name in _QUICK_NUMBERS:
-        if name in columns:
-            values = np.fromiter(map(_seconds_or_nan, columns[name]), float, n)
-            has = given & _BIT[name] != 0
-            fine &= ~has | ((values >= 0) & (values <= MAX_TIME))  # NaN: one by one
-            numbers[name] = values
-    one_of = (given & _BIT["move"] != 0) != (given & _BIT["truck"] != 0)
-    fine &= (kinds != "truck_arrival") | one_of
-    if "until" in numbers:
-        begins = numbers["time"]
-        if "at" in numbers:
-            begins = np.where(given & _BIT["at"] != 0, numbers["at"], begins)
-        fine &= (kinds != "crane_down") | (numbers["until"] > begins)
-    return _quick_fields(columns, numbers, given, fine)
-
-
-def _seconds_or_nan(cell: str) -> float:
-    """A cell as seconds, or NaN (blank, a clock time, not a number: read one by one)."""
-    if not cell:
-        return math.nan
-    try:
-        return float(cell)
-    except ValueError:
-        return math.nan
-
-
-def _quick_fields(
-    columns: dict[str, list[str]],
-    numbers: dict[str, np.ndarray],
-    given: np.ndarray,
-    fine: np.ndarray,
-) -> list[dict[str, Any] | None]:
-    """The rows :func:`_quick_rows` found plainly valid as their events' fields, built
-    a group of rows giving the same fields at a time (a handful of groups)."""
-    out: list[dict[str, Any] | None] = [None] * len(fine)
-    values: dict[str, Any] = {name: numbers[name] for name in numbers}
-    values |= {name: np.array(columns[name], dtype=object) for name in (*_IDS, "kind")
-               if name in columns}  # fmt: skip
-    for pattern in np.unique(given[fine]).tolist():
-        rows = np.flatnonzero(fine & (given == pattern))
-        names = [name for name in FIELDS if pattern & _BIT[name]]
-        picked = [values[name][rows].tolist() for name in names]
-        for row, fields in zip(rows.tolist(), zip(*picked, strict=True), strict=True):
-            out[row] = dict(zip(names, fields, strict=True))
-    return out
-
-
 def as_events(events: Any, start: dt.datetime | None = None) -> tuple[Event, ...]:
     """The events a caller gives (:func:`yardopt.replan`'s ``events``): an events file
     (a path or its name as text, read by :func:`read_events`), or a sequence of
@@ -603,7 +488,7 @@ def events_frame(events: Sequence[Event]) -> pd.DataFrame:
         if e.new is not None:
             fields = move_to_dict(e.new)
             row["move"] = e.new.id
-            row.update({k: fields.get(k) for k in _MOVE_FIELDS})
+            row.update({k: fields.get(k) for k in MOVE_FIELDS})
         rows.append(row)
     return pd.DataFrame(rows, columns=list(FIELDS))
 
