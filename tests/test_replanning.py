@@ -15,7 +15,7 @@ import yardopt
 from tests.conftest import DATA
 from yardopt.day.events import Event, apply_events
 from yardopt.day.replanning import Plan, read_plan, replan, residual
-from yardopt.errors import ModelError
+from yardopt.errors import InvalidArgument, ModelError
 from yardopt.timing.validate import schedule_problems
 
 NOW = 3000.0
@@ -222,7 +222,7 @@ def test_bad_plan_files(tmp_path, content, problem):
     [({"now": -1.0}, "now"), ({"now": float("nan")}, "now"), ({"stability": -5.0}, "stability")],
 )
 def test_bad_arguments(day, morning, kwargs, problem):
-    with pytest.raises(ModelError, match=problem):
+    with pytest.raises(InvalidArgument, match=problem):
         replan(day, morning, [], **({"now": NOW} | kwargs))
 
 
@@ -273,5 +273,5 @@ def test_slack_plans_due_moves_early_and_judges_on_the_real_times(day, morning):
         due = day.window(day.move_index(move.id))[1]
         if due is not None:  # the whole day's rows carry the real due time
             assert timeline.loc[move.id, "due"] == pytest.approx(due)
-    with pytest.raises(ModelError, match="slack"):
+    with pytest.raises(InvalidArgument, match="slack"):
         replan(day, morning, [], NOW, slack=-1.0)

@@ -3,21 +3,24 @@ call's one clock, the whole day merged and validated."""
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
+from os import PathLike
 from typing import Any
 
 import pandas as pd
 
 from yardopt.api import available_solvers, solve
-from yardopt.day.events import DayState, Event, apply_events
+from yardopt.day.events import DayState, Event, apply_events, as_events, shown
 from yardopt.day.replanning.merge import merge
+from yardopt.day.replanning.plan_check import check_plan
 from yardopt.day.replanning.residual import Residual, residual
-from yardopt.errors import ModelError, SolverError
+from yardopt.errors import InvalidArgument, SolverError
 from yardopt.io.schedule import Plan
-from yardopt.model import Instance
+from yardopt.model import MAX_TIME, Instance
 from yardopt.objectives import Cost
 from yardopt.result import Result
 from yardopt.sources import YardSource
@@ -31,11 +34,13 @@ MERGE_SECONDS_PER_MOVE = 1e-4
 #: The objective of a re-plan unless the caller names another.
 DEFAULT_OBJECTIVE = "replan"
 
+log = logging.getLogger("yardopt")
+
 
 def replan(
     instance: Instance,
     plan: Any,
-    events: Sequence[Event] = (),
+    events: Sequence[Event | Mapping[str, Any]] | str | PathLike[str] = (),
     now: float = 0.0,
     *,
     solver: str = "fleet",
@@ -61,10 +66,12 @@ def replan(
         The plan being worked: a :class:`~yardopt.result.Result`, a schedule
         DataFrame (one crane), a ``(schedule, trajectories)`` pair or a :class:`Plan`.
     events
-        What has changed (:mod:`yardopt.day.events`); those dated after ``now`` are not
-        known yet and are left out.
+        What has changed (:mod:`yardopt.day.events`): an events file (a path or its
+        name), or a sequence of :class:`~yardopt.day.events.Event` or of mappings of an
+        event's fields; those dated after ``now`` are not known yet and are left out.
     now
-        The time of the re-plan (s, the day's clock).
+        The time of the re-plan (s, the day's clock, 0 to
+        :data:`~yardopt.model.MAX_TIME`).
     solver
         A solver that declares re-planning (``fleet``, ``nearest``, ``fcfs``,
         ``ortools``), or ``static``: the old plan's order kept, re-timed.
@@ -99,17 +106,26 @@ def replan(
     Result
         The new plan of the open moves (``routes``, ``cost``: the residual's), with
         ``schedule``, ``trajectories`` and ``kpis`` of the whole day, validated; the
-        message says what was kept and what changed.
+        message says what was kept and what changed (the events' notes counted, the
+        first few quoted: :func:`~yardopt.day.events.apply_events` gives them all, and
+        they are logged at INFO, ``yardopt -v``).
+
+    Raises
+    ------
+    InvalidArgument
+        An argument of the wrong type or out of range, naming it (before any work).
+    ModelError
+        An event, or the plan, that does not fit the day, naming its file and row.
     """
     started = time.perf_counter() if started is None else started
-    if not (isinstance(now, int | float) and math.isfinite(now) and now >= 0):
-        raise ModelError("now", f"must be a time >= 0 (s), got {now!r}")
-    if stability < 0 or not math.isfinite(stability):
-        raise ModelError("stability", f"must be >= 0 seconds, got {stability!r}")
-    day = apply_events(instance, events, now)
+    _check_arguments(
+        now=now, time_limit=time_limit, max_iterations=max_iterations, seed=seed,
+        stability=stability, horizon=horizon, slack=slack,
+    )  # fmt: skip
+    given = as_events(events, instance.start)  # a file read once
+    day = apply_events(instance, given, now)
     old = Plan.of(plan)
-    if slack < 0 or not math.isfinite(slack):
-        raise ModelError("slack", f"must be >= 0 seconds, got {slack!r}")
+    day, old = check_plan(day, old, given, validate=checked)
     rest = residual(day, old, stability=stability, horizon=horizon, slack=slack)
     solve_args = {"seed": seed, "max_iterations": max_iterations, "options": options,
                   "callbacks": callbacks}  # fmt: skip
@@ -188,8 +204,43 @@ def _solve_rest(
     )
 
 
+#: Notes of the events quoted in a re-plan's message; the rest are counted (100,000
+#: events' notes made one 5.8 MB line).
+NOTES_SHOWN = 3
+
+
+def _check_arguments(**values: Any) -> None:
+    """Every argument of :func:`replan` that is a number checked before any work, as
+    :func:`yardopt.api.solve` checks its own (a call with nothing left to plan never
+    reaches the solve); each error names the argument."""
+    for name in ("max_iterations", "seed"):
+        value = values[name]
+        if value is None and name == "max_iterations":
+            continue
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise InvalidArgument(f"{name} must be a whole number >= 0, got {shown(value)}")
+    for name, low, high in (
+        ("time_limit", ">= 0", math.inf), ("now", ">= 0", MAX_TIME),
+        ("stability", ">= 0", MAX_TIME), ("horizon", "> 0", MAX_TIME),
+        ("slack", ">= 0", MAX_TIME),
+    ):  # fmt: skip
+        value = values[name]
+        if value is None and name == "time_limit":
+            continue
+        number = isinstance(value, int | float) and not isinstance(value, bool)
+        if not (
+            number and math.isfinite(value) and value <= high
+            and (value > 0 if low == "> 0" else value >= 0)
+        ):  # fmt: skip
+            most = f" and at most {high:,.0f}" if high < math.inf else ""
+            raise InvalidArgument(
+                f"{name} must be a finite number of seconds {low}{most}, got {shown(value)}"
+            )
+
+
 def _message(day: DayState, rest: Residual, changed: int, horizon: float) -> str:
-    """What the re-plan kept and what it changed, and what the events said."""
+    """What the re-plan kept and what it changed, and what the events said: the first
+    :data:`NOTES_SHOWN` notes, the rest counted (each is logged at INFO)."""
     now = day.now
     planned = 0 if rest.instance is None else rest.instance.n_moves
     message = (
@@ -199,9 +250,13 @@ def _message(day: DayState, rest: Residual, changed: int, horizon: float) -> str
     )
     if day.later:
         message += f"; {day.later} events after {now:g} s not yet applied"
-    notes = "; ".join(day.notes)
-    if notes:
-        message += f"; {notes}"
+    for note in day.notes:  # all of them for yardopt -v, none lost
+        log.info("%s", note)
+    if day.notes:
+        message += "; " + "; ".join(day.notes[:NOTES_SHOWN])
+        more = len(day.notes) - NOTES_SHOWN
+        if more > 0:
+            message += f" (and {more:,} more notes; yardopt -v lists them)"
     return message
 
 
