@@ -544,10 +544,7 @@ def apply_events(instance: Instance, events: Sequence[Event], now: float) -> Day
         except ModelError as err:
             raise ModelError(err.field, err.problem, e.where) from None
     try:
-        terminal = replace(
-            instance.terminal,
-            trains=tuple(changes.trains.get(t.id, t) for t in instance.terminal.trains),
-        )
+        terminal = replace(instance.terminal, trains=changes.trains_now())
     except ModelError as err:
         raise changes.blamed(err, now) from None
     moves = changes.released()
@@ -589,6 +586,8 @@ class _Changes:
         #: event would check all its fields again each time).
         self.arrivals: dict[str, float] = {}
         self.trains = {t.id: t for t in instance.terminal.trains}
+        #: ``[arrival, departure]`` per train an event moved.
+        self.train_times: dict[str, list[float]] = {}
         self.cranes = {c.id for c in instance.cranes}
         self.outages: list[list[Any]] = []
         #: Per crane, its outages that may still be running (``until`` after the last
@@ -618,10 +617,15 @@ class _Changes:
         elif e.kind in ("train_arrival", "train_departure"):
             if e.train not in self.trains:
                 raise ModelError("train", f"no train {shown(e.train)} in the day")
-            key = "arrival" if e.kind == "train_arrival" else "departure"
-            times: dict[str, Any] = {key: e.begins}
-            self.trains[str(e.train)] = replace(self.trains[str(e.train)], **times)
-            self.changed_train[str(e.train)] = self.last_train = e
+            # the times kept, the train rebuilt once at the end (:meth:`trains_now`)
+            train = self.trains[str(e.train)]
+            times = self.train_times.setdefault(train.id, [train.arrival, train.departure])
+            times[e.kind == "train_departure"] = e.begins
+            if times[1] <= times[0]:  # as the train's own check says it
+                raise ModelError(
+                    "departure", f"{times[1]:g} s is not after the arrival {times[0]:g} s"
+                )
+            self.changed_train[train.id] = self.last_train = e
         elif e.kind == "new_move":
             assert e.new is not None
             if e.new.id in self.moves:
@@ -680,6 +684,20 @@ class _Changes:
         for outage in active:
             outage[2] = e.time
         self.running[crane] = [o for o in running if o[1] > e.time]
+
+    def trains_now(self) -> tuple[Any, ...]:
+        """The day's trains with the times the events gave them."""
+        out = []
+        for train in self.trains.values():
+            times = self.train_times.get(train.id)
+            if times is not None:
+                try:
+                    train = replace(train, arrival=times[0], departure=times[1])
+                except ModelError as err:
+                    where = self.changed_train[train.id].where
+                    raise ModelError(err.field, err.problem, where) from None
+            out.append(train)
+        return tuple(out)
 
     def released(self) -> dict[str, Move]:
         """The moves, each with its truck's known arrival."""
