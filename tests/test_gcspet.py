@@ -209,3 +209,18 @@ def test_a_sched_numbering_jobs_from_one_is_refused(tmp_path, capsys):
     assert cli.main(["validate", str(GCSPET / "example.dat"), "--schedule", str(bad)]) == 2
     err = capsys.readouterr().err
     assert "numbers the jobs 1 to" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize(("rails", "fails"), [("bounded", True), ("open", False)])
+def test_a_job_beyond_every_cranes_reach_is_the_files_error(tmp_path, rails, fails, capsys):
+    # found by tests/test_fuzz.py: a job at bay -1 left no crane eligible, and the
+    # zoning of the dispatch rules failed on it (an internal error, exit 1)
+    path = tmp_path / "x.dat"
+    path.write_text("3\n2\n1,10\n-1,6,9\n1,1,1\n10,10,10\n1,1,1\n0,0,0\n")
+    code = cli.main(["solve", str(path), "--rails", rails, "-q"])
+    err = capsys.readouterr().err
+    if fails:
+        assert code == 2 and err.count("\n") == 1
+        assert "job positions: job 0 at bay -1 is beyond every crane's reach" in err
+    else:
+        assert code == 0 and not err

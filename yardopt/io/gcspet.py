@@ -198,6 +198,14 @@ class GcspetInstance:
         eligible = np.ones((k, n + 1), bool)
         for c in range(k):
             eligible[c, 1:] = (pos[1:] >= rails.low[c] - 1e-9) & (pos[1:] <= rails.high[c] + 1e-9)
+        orphans = np.flatnonzero(~eligible[:, 1:].any(axis=0))
+        if orphans.size:  # no crane reaches it: the file's error, not a solver's
+            j = int(orphans[0])
+            raise ModelError(
+                "job positions",
+                f"job {self.ids[j]} at bay {pos[j + 1]:g} is beyond every crane's reach "
+                f"(bays {rails.low.min():g} to {rails.high.max():g} under rails {self.rails})",
+            )
         return Problem.from_travel(
             travel,
             name=self.name,
