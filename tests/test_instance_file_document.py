@@ -99,3 +99,28 @@ def test_nan_and_inf_stay_numbers_for_the_fields_to_refuse(tmp_path):
     path.write_text("a: [.nan, .inf, -.inf]\n")
     a = load_document(path)["a"]
     assert a[0] != a[0] and a[1:] == [float("inf"), float("-inf")]
+
+
+@pytest.mark.parametrize(
+    ("text", "field"),
+    [
+        ('{"name": "\\ud800"}', "name"),
+        ('{"moves": [{"id": "M1"}, {"id": "x\\udfff"}]}', "moves[1].id"),
+        ('{"moves": [{"metadata": {"\\ud83d": "v"}}]}', "moves[0].metadata"),
+        ('"\\udc00"', "(the document)"),
+    ],
+)
+def test_half_a_surrogate_pair_is_refused_naming_the_field(tmp_path, text, field):
+    # JSON may escape half a pair; no UTF-8 file, workbook or database can hold it, so
+    # it was refused only when a plan was written, after the solve
+    path = tmp_path / "day.json"
+    path.write_text(text)
+    with pytest.raises(ModelError, match="holds half a surrogate pair") as caught:
+        load_document(path)
+    assert caught.value.field == field
+
+
+def test_a_whole_surrogate_pair_is_a_character(tmp_path):
+    path = tmp_path / "day.json"
+    path.write_text('{"name": "\\ud83d\\ude00"}')
+    assert load_document(path) == {"name": "\U0001f600"}

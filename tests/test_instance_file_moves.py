@@ -3,8 +3,10 @@ and written (own fields as ``meta.`` columns), every error naming its row and fi
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 import datetime as dt
+import io
 from pathlib import Path
 
 import pytest
@@ -85,6 +87,23 @@ def test_the_moves_csv_round_trips_with_its_own_fields(tmp_path):
     # a column is a field of every row: a move without it reads it as empty
     assert second.metadata == (("vessel", "CMA"), ("berth", ""))
     assert dataclasses.replace(second, metadata=moves[1].metadata) == moves[1]
+
+
+def test_the_moves_csv_is_inert_in_a_spreadsheet_and_reads_back(tmp_path):
+    # ids and fields from a terminal's export may begin like a formula (CSV injection)
+    fields = {
+        "id": '=HYPERLINK("http://x","y")',
+        "container": "@SUM(1)",
+        "truck": "+T1",
+        "metadata": {"note": "=cmd|' /C calc'!A0", "q": "'quoted"},
+    }
+    move = parse_move({**RAW, **fields}, "m")
+    text = moves_csv_text([move])
+    cells = next(csv.reader(io.StringIO(text.splitlines()[1])))
+    assert not [c for c in cells if c[:1] in ("=", "+", "@")]
+    path = tmp_path / "moves.csv"
+    path.write_text(text)
+    assert read_moves_csv(path) == [move]
 
 
 @pytest.mark.parametrize(

@@ -96,6 +96,10 @@ def _load_yaml(text: str) -> Any:
         loader.dispose()
 
 
+#: Half a surrogate pair: a JSON escape no text may hold alone.
+_SURROGATE = re.compile("[\ud800-\udfff]")
+
+
 def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, value in pairs:
@@ -131,4 +135,28 @@ def load_document(path: str | Path) -> Any:
         where = f"line {mark.line + 1}: " if mark is not None else ""
         what = getattr(err, "problem", None) or "syntax error"
         raise ModelError("", f"not valid YAML: {where}{what}", str(path)) from None
+    half = _half_surrogate(data)
+    if half is not None:  # JSON's "\ud800": no UTF-8 file, workbook or database holds it
+        raise ModelError(half, "holds half a surrogate pair (\\ud800 to \\udfff alone), "
+                         "which is no character", str(path))  # fmt: skip
     return data
+
+
+def _half_surrogate(data: Any) -> str | None:
+    """The field path of the first text (key or value) holding half a surrogate pair,
+    or ``None``; walked without recursion, as a document may nest deeply."""
+    stack: list[tuple[str, Any]] = [("", data)]
+    while stack:
+        where, value = stack.pop()
+        if isinstance(value, str):
+            if _SURROGATE.search(value):
+                return where or "(the document)"
+        elif isinstance(value, dict):
+            for key, item in value.items():
+                field = f"{where}.{key}" if where else str(key)
+                if isinstance(key, str) and _SURROGATE.search(key):
+                    return where or "(the document)"
+                stack.append((field, item))
+        elif isinstance(value, list):
+            stack.extend((f"{where}[{i}]", item) for i, item in enumerate(value))
+    return None

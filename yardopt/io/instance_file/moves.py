@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import csv
 import datetime as dt
-import io
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -14,6 +13,7 @@ import pandas as pd
 
 from yardopt.errors import ModelError
 from yardopt.io.atomic import regular_file
+from yardopt.io.cells import csv_text, restored_frame
 from yardopt.io.instance_file.fields import build, integer, mapping, number, text, written
 from yardopt.model import Move, Place, clock
 
@@ -151,6 +151,7 @@ def _moves_frame(path: Path) -> pd.DataFrame:
     try:
         _whole_rows(path)
         frame = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
+        frame = restored_frame(frame)  # the apostrophe the writer put before a formula
     except FileNotFoundError:
         raise ModelError("moves_csv", f"file {path} does not exist") from None
     except pd.errors.EmptyDataError:
@@ -226,6 +227,6 @@ def moves_csv_text(moves: Iterable[Move]) -> str:
         rows.append(row)
     extra = list(dict.fromkeys(k for row in rows for k in row if k.startswith(META)))
     frame = pd.DataFrame(rows, columns=[*MOVE_COLUMNS, *extra])
-    buffer = io.StringIO()
-    frame.to_csv(buffer, index=False)
-    return buffer.getvalue()
+    # ids and fields from a terminal's export may begin like a formula: inert for a
+    # spreadsheet, read back as they were (yardopt.io.cells)
+    return csv_text(frame)
