@@ -163,15 +163,23 @@ def test_plot_names_a_png_for_every_command(tmp_path, capsys, command, says):
 # ---------------------------------------------------------------- Ctrl-C and kill
 
 
-def _start(tiny: str, out: Path) -> tuple[subprocess.Popen[str], list[str]]:
+def _start(
+    tiny: str, out: Path, *, ignored: bool = False
+) -> tuple[subprocess.Popen[str], list[str]]:
     """The command in a process of its own, with limits long enough that a run takes
-    seconds and four take a while; returned once its first run is in ``out``."""
+    seconds and four take a while; returned once its first run is in ``out``.
+    ``ignored``: started with Ctrl-C ignored, as a shell script's ``cmd &`` starts it."""
     args = [sys.executable, "-m", "yardopt", "simulate", tiny, "--policy", "static,replan",
             "--runs", "2", "--plan-time", "0.5", "--replan-time", "1", "--every", "600",
             "--out", str(out)]  # fmt: skip
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
+
+    def ignore() -> None:
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+
     proc = subprocess.Popen(args, cwd=ROOT, env=env, text=True, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE)  # fmt: skip
+                            stderr=subprocess.PIPE,
+                            preexec_fn=ignore if ignored else None)  # fmt: skip
     deadline = time.monotonic() + 240
     while not (out.exists() and len(out.read_text().splitlines()) >= 2):
         assert proc.poll() is None, proc.communicate()
@@ -180,9 +188,10 @@ def _start(tiny: str, out: Path) -> tuple[subprocess.Popen[str], list[str]]:
     return proc, args[3:]
 
 
-def test_ctrl_c_keeps_the_finished_runs_shows_them_and_exits_130(tiny, tmp_path):
+@pytest.mark.parametrize("ignored", [False, True], ids=["foreground", "started_ignoring_it"])
+def test_ctrl_c_keeps_the_finished_runs_shows_them_and_exits_130(tiny, tmp_path, ignored):
     out = tmp_path / "runs.csv"
-    proc, _ = _start(tiny, out)
+    proc, _ = _start(tiny, out, ignored=ignored)
     proc.send_signal(signal.SIGINT)  # once
     stdout, stderr = proc.communicate(timeout=120)
     assert proc.returncode == 130, stderr

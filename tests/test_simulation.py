@@ -187,6 +187,23 @@ def test_a_ctrl_c_a_solve_swallows_is_still_seen():
         assert not seen.pending()  # told once
 
 
+def test_a_ctrl_c_ignored_since_the_start_interrupts_a_sweep():
+    import os
+    import signal
+
+    from yardopt.day.sweep import Interrupts
+
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # a script's `cmd &`
+    try:
+        with pytest.raises(KeyboardInterrupt), Interrupts():
+            os.kill(os.getpid(), signal.SIGINT)
+            for _ in range(1000):  # the handler runs between two bytecodes
+                pass
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN  # as it was
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def test_a_sweep_stops_at_a_ctrl_c_that_lands_inside_a_re_plan(tiny, tmp_path, monkeypatch):
     import os
     import signal

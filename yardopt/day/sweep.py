@@ -106,12 +106,19 @@ class Interrupts:
     caught signal's number to its wake-up file descriptor whichever handler is set, so
     a pipe there sees them all (what it reads is passed on to a descriptor set before,
     an event loop's).
+
+    A process started with Ctrl-C ignored (a shell script's background job: ``cmd &``)
+    would lose every Ctrl-C that comes between two solves, which catch it whatever the
+    process inherited: inside, Ctrl-C raises ``KeyboardInterrupt`` there too.
     """
 
     def __enter__(self) -> Interrupts:
         self._read, self._write, self._previous = -1, -1, -1
+        self._disposition: Any = None
         if threading.current_thread() is not threading.main_thread():
             return self
+        if signal.getsignal(signal.SIGINT) in (signal.SIG_IGN, signal.SIG_DFL, None):
+            self._disposition = signal.signal(signal.SIGINT, signal.default_int_handler)
         read, write = os.pipe()
         try:
             os.set_blocking(read, False)
@@ -138,6 +145,8 @@ class Interrupts:
         return signal.SIGINT in seen
 
     def __exit__(self, *exc: object) -> None:
+        if self._disposition is not None:
+            signal.signal(signal.SIGINT, self._disposition)
         if self._read < 0:
             return
         self.pending()
