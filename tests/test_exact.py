@@ -21,13 +21,17 @@ ONE_WORKER = {"workers": 1, "hint_seconds": 0.2}
 
 @st.composite
 def yard_problems(draw):
-    """Random one-crane problems: travel, service, optional release times."""
-    n = draw(st.integers(2, 12)) + 1
+    """Random one-crane problems: travel, service, optional release times.
+
+    With release times at most 9 moves: one CP-SAT worker proves those within 5 s (40
+    seeds measured, the worst 4.9 s), while some of 12 took over 60 s (the default
+    limit), and the test asks for a proof."""
+    timed = draw(st.booleans())
+    n = draw(st.integers(2, 9 if timed else 12)) + 1
     seed = draw(st.integers(0, 2**32 - 1))
     rng = np.random.default_rng(seed)
     travel = rng.integers(0, 200, (1, n, n))
     service = np.concatenate([[0], rng.integers(10, 100, n - 1)])[None]
-    timed = draw(st.booleans())
     release = np.concatenate([[0], rng.integers(0, 1500, n - 1)]) if timed else np.zeros(n)
     return Problem.from_travel(
         travel,

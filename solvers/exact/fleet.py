@@ -17,6 +17,7 @@ import itertools
 from dataclasses import dataclass, field
 from typing import Any
 
+import networkx as nx
 import numpy as np
 from ortools.sat.python import cp_model
 
@@ -283,10 +284,6 @@ def _redundant(
     """Implied constraints that make the search and its bound stronger: each crane
     does one move at a time; at most K moves at once; and moves that conflict on
     every pair of cranes form cliques that never overlap (edge finding on them)."""
-    # networkx takes 0.6 s to import and only this model needs it: the registry loads
-    # every solver module (this one too) for any solve
-    import networkx as nx
-
     n, k = problem.n_nodes, problem.n_cranes
     service = problem.service
     eligible = problem.eligible

@@ -17,6 +17,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+# networkx at import, not on a call's clock: its first import takes about 0.4 s
+import networkx as nx
 import numpy as np
 from scipy.optimize import linear_sum_assignment, linprog
 
@@ -299,8 +301,6 @@ def _fastest_service(problem: Problem) -> np.ndarray:
 def earliest_completion(problem: Problem) -> np.ndarray:
     """``(N,)`` a lower bound on each node's completion: release, the nearest crane's
     reach from its start, the precedence chain, and the fastest service."""
-    import networkx as nx
-
     n = problem.n_nodes
     big = np.iinfo(np.int64).max // 4
     reach = np.where(problem.eligible, problem.start_travel, big).min(axis=0)
@@ -368,8 +368,6 @@ def _violated_cuts(
     n: int, rows: np.ndarray, cols: np.ndarray, x: np.ndarray, known: set[frozenset[int]]
 ) -> list[frozenset[int]]:
     """Node sets ``S`` (with node 0) whose outgoing flow ``x(delta+(S))`` is below 1."""
-    import networkx as nx
-
     support = nx.DiGraph()
     support.add_nodes_from(range(n))
     used = x > 1e-9

@@ -28,9 +28,10 @@ from yardopt.timing.evaluate import kpis
 from yardopt.timing.validate import schedule_problems
 
 #: Seconds per move of the day kept back from the solver for merging and validating the
-#: whole day (measured, 2-core x86_64: 0.06 s for a day of 804 moves on 3 cranes, 0.13 to
-#: 0.17 s for 2,003 moves on 4; with a margin).
-MERGE_SECONDS_PER_MOVE = 1e-4
+#: whole day (measured on 2 cores, load 3, day_800_3rmg re-planned at 20,400 s: the
+#: merge 0.17 s and the day's validation 0.52 s, 0.86 ms a move; the overrun of
+#: --time-limit 2, 3 and 5 was 0.6 to 0.7 s with 0.1 ms a move kept back).
+MERGE_SECONDS_PER_MOVE = 1e-3
 #: The objective of a re-plan unless the caller names another.
 DEFAULT_OBJECTIVE = "replan"
 
