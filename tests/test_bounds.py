@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -10,7 +12,7 @@ from hypothesis import strategies as st
 import yardopt
 from yardopt import Problem
 from yardopt.io.tsplib import read_tsplib
-from yardopt.timing.bounds import assignment_bound, assignment_duals
+from yardopt.timing.bounds import assignment_bound, assignment_duals, earliest_completion
 
 from .conftest import SHARED
 
@@ -44,6 +46,19 @@ def test_release_times_raise_the_bound(ten_moves):
     p = yardopt.build_problem(ten_moves, objective="makespan")
     release_part = (p.release[1:] + p.service[0, 1:]).max()
     assert assignment_bound(p) >= release_part
+
+
+def test_no_move_is_done_before_its_crane_is_free(ten_moves):
+    # a re-plan's cranes are busy until now or later: "could leave on time, earliest
+    # possible 581 s" was said of a train at 3,000 s
+    problem = yardopt.build_problem(ten_moves, objective="makespan")
+    busy = dataclasses.replace(problem, ready=np.array([30_000], dtype=np.int64))
+    later = earliest_completion(busy)
+    assert (later[1:] >= 30_000 + problem.service[0, 1:]).all()
+    assert (later >= earliest_completion(problem)).all()
+    # still a bound: no plan of the busy crane ends before it
+    makespan = busy.objective_value(yardopt.solve(busy, "nearest").routes)[0]
+    assert makespan >= later[1:].max()
 
 
 def test_solve_reports_bound_and_gap(prncs_55):

@@ -300,10 +300,13 @@ def _fastest_service(problem: Problem) -> np.ndarray:
 
 def earliest_completion(problem: Problem) -> np.ndarray:
     """``(N,)`` a lower bound on each node's completion: release, the nearest crane's
-    reach from its start, the precedence chain, and the fastest service."""
+    reach from its start (from when it is free: a re-plan's cranes are busy until
+    now or later), the precedence chain, and the fastest service."""
     n = problem.n_nodes
     big = np.iinfo(np.int64).max // 4
-    reach = np.where(problem.eligible, problem.start_travel, big).min(axis=0)
+    free = problem.ready if problem.ready.size else np.zeros(problem.n_cranes, np.int64)
+    arrive = free[:, None] + problem.start_travel
+    reach = np.where(problem.eligible, arrive, big).min(axis=0)
     service = _fastest_service(problem)
     start = np.maximum(problem.release, reach)
     done = start + service
