@@ -8,6 +8,7 @@ CSV: an apostrophe before a text beginning with = + - @, a tab or a carriage ret
 
 from __future__ import annotations
 
+import csv
 import dataclasses
 import io
 import json
@@ -21,6 +22,7 @@ import yardopt
 from cli import main
 from yardopt.bench import RunSpec, run_sweep
 from yardopt.commands.common import write_csv
+from yardopt.day.sweep import RunFile
 from yardopt.generate import with_cranes
 from yardopt.io import instance_to_dict
 from yardopt.io.cells import csv_text, neutralise, restore, restored_frame
@@ -206,3 +208,16 @@ def test_csv_text_keeps_a_table_as_it_was(tmp_path):
     back = restored_frame(pd.read_csv(io.StringIO(text), keep_default_na=False))
     assert list(back.columns) == ["", "@n", "t"]
     assert back[""].tolist() == ["-x", "'y"] and back["@n"].tolist() == [1, -2]
+
+
+def test_simulates_runs_file_is_inert_and_resumes_the_same_texts(tmp_path):
+    # the instance's name goes into the options column: the user's text
+    runs = RunFile(tmp_path / "runs.csv", ["policy", "seed", "options", "complete"])
+    runs.read()
+    row = {"policy": "static", "seed": 0, "options": "=HYPERLINK(\"http://x\",\"y\")",
+           "complete": True}  # fmt: skip
+    runs.append(row)
+    line = (tmp_path / "runs.csv").read_text().splitlines()[1]
+    assert next(csv.reader([line]))[2].startswith("'=")
+    again = runs.read()
+    assert again.loc[0, "options"] == row["options"] and again.loc[0, "seed"] == 0

@@ -21,6 +21,7 @@ import pandas as pd
 
 from yardopt.errors import ModelError
 from yardopt.io.atomic import atomic_write
+from yardopt.io.cells import neutral_frame, restored_frame
 
 
 class RunFile:
@@ -61,13 +62,16 @@ class RunFile:
         except (pd.errors.ParserError, UnicodeDecodeError, ValueError) as err:
             text = f"cannot resume from it: {err}".splitlines()[0]
             raise ModelError("", text, str(path)) from None
+        frame = restored_frame(frame)
         whole = frame[frame[self.columns[-1]].astype(str) == "True"]
         return whole.reset_index(drop=True)
 
     def append(self, row: dict[str, Any]) -> None:
         """One finished run, as a whole line at the file's end, on disk when this
         returns."""
-        line = pd.DataFrame([row], columns=self.columns).to_csv(
+        # the instance's name and the options are the user's texts: inert in a
+        # spreadsheet, read back as they were (yardopt.io.cells)
+        line = neutral_frame(pd.DataFrame([row], columns=self.columns)).to_csv(
             header=False, index=False, lineterminator="\n"
         )
         data = line.encode("utf-8")
