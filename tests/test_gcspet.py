@@ -67,6 +67,9 @@ def test_problem_from_the_example():
         ("huge_integer", "line 4 (job positions): a value is beyond 64-bit integers"),
         ("billion_jobs", "line 4 (job positions): has 3 values, expected 1000000000"),
         ("not_utf8", "file: is not a text file (UTF-8)"),
+        # found by tests/test_fuzz.py: a count line blank or a list was an IndexError
+        ("blank_count", "line 1 (jobs): expected one integer, got ','"),
+        ("two_counts", "line 2 (cranes): expected one integer, got '2,3'"),
     ],
 )
 def test_bad_files_are_named_with_the_line(name, message, capsys):

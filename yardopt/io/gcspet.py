@@ -262,6 +262,15 @@ def _ints(text: str, where: str, *, strip_label: str | None = None) -> np.ndarra
         raise ModelError(where, "a value is beyond 64-bit integers") from None
 
 
+def _one_int(text: str, where: str) -> int:
+    """The line's one integer (a count, an id); a blank or a list is the file's error."""
+    values = _ints(text, where)
+    if values.size != 1:
+        shown = text.strip()[:60]
+        raise ModelError(where, f"expected one integer, got {shown!r}")
+    return int(values[0])
+
+
 def _coded(values: np.ndarray, where: str) -> np.ndarray:
     if not np.isin(values, (1, 2)).all():
         raise ModelError(where, "values must be 1 or 2")
@@ -285,8 +294,8 @@ def _instance(
 ) -> tuple[GcspetInstance, int]:
     if len(lines) < 2 + len(_LINES) + with_ids:
         raise ModelError("file", "too few lines for a GCSPET instance")
-    n = int(_ints(lines[0], "line 1 (jobs)")[0])
-    k = int(_ints(lines[1], "line 2 (cranes)")[0])
+    n = _one_int(lines[0], "line 1 (jobs)")
+    k = _one_int(lines[1], "line 2 (cranes)")
     if n < 1 or k < 1:
         raise ModelError("line 1-2", "needs at least one job and one crane")
     starts = _ints(lines[2], "line 3 (crane start positions)")
@@ -356,7 +365,7 @@ def read_sched(
         for c in range(inst.n_cranes):
             if at + 4 > len(lines):
                 raise ModelError("trajectories", f"missing the trajectory of crane {c + 1}")
-            crane = int(_ints(lines[at], f"line {at + 1} (crane id)")[0])
+            crane = _one_int(lines[at], f"line {at + 1} (crane id)")
             x = _ints(lines[at + 1], f"line {at + 2} (x)", strip_label="x")
             t = _ints(lines[at + 2], f"line {at + 3} (t)", strip_label="t")
             j = _ints(lines[at + 3], f"line {at + 4} (j)", strip_label="j")
