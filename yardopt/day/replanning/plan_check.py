@@ -23,7 +23,7 @@ It also drops the boxes of a train reported gone (:func:`without_gone_trains`).
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import replace
 from itertools import pairwise
 
@@ -50,6 +50,23 @@ TOLERANCE = 1e-6
 PLACE_TOLERANCE = 1e-3
 #: A pick this close before ``now`` is a move picked (kept), as the residual has it.
 PICKED = 1e-9
+
+
+def _finite(
+    frame: pd.DataFrame, column: str, row: Callable[[int], str], *, blank_ok: bool = False
+) -> np.ndarray:
+    """``frame[column]`` as floats, each finite (a blank allowed where ``blank_ok``);
+    else the error names the row (``row(position)``) and the column."""
+    values = pd.to_numeric(frame[column], errors="coerce").to_numpy(float)
+    bad = ~np.isfinite(values)
+    if blank_ok:
+        bad &= frame[column].notna().to_numpy()  # an empty cell: not there
+    if bad.any():
+        pos = int(np.flatnonzero(bad)[0])
+        raise ModelError(
+            f"{row(pos)}.{column}", f"{frame[column].iloc[pos]!r} is not a finite number"
+        )
+    return values
 
 
 def check_plan(
@@ -120,17 +137,8 @@ def _parsed(raw: pd.DataFrame) -> pd.DataFrame:
             raise ModelError(f"{_row(schedule, pos)}.{column}", "is empty")
         schedule[column] = text.astype(str)
     for column in (*NUMBERS, *(c for c in OPTIONAL_NUMBERS if c in schedule)):
-        values = pd.to_numeric(schedule[column], errors="coerce").to_numpy(float)
-        bad = ~np.isfinite(values)
-        if column in OPTIONAL_NUMBERS:
-            bad &= schedule[column].notna().to_numpy()  # an empty cell: not there
-        if bad.any():
-            pos = int(np.flatnonzero(bad)[0])
-            raise ModelError(
-                f"{_row(schedule, pos)}.{column}",
-                f"{schedule[column].iloc[pos]!r} is not a finite number",
-            )
-        schedule[column] = values
+        schedule[column] = _finite(schedule, column, lambda pos: _row(schedule, pos),
+                                   blank_ok=column in OPTIONAL_NUMBERS)  # fmt: skip
     seq = schedule["seq"].to_numpy(float)
     bad = (seq < 0) | (seq != np.round(seq))
     if bad.any():
@@ -272,15 +280,7 @@ def _trajectories(
     paths["crane"] = paths["crane"].astype(str)
     paths["move"] = paths["move"].fillna("").astype(str).replace("nan", "")
     for column in ("t", "x"):
-        values = pd.to_numeric(paths[column], errors="coerce").to_numpy(float)
-        bad = ~np.isfinite(values)
-        if bad.any():
-            pos = int(np.flatnonzero(bad)[0])
-            raise ModelError(
-                f"trajectories row {pos + 2}.{column}",
-                f"{paths[column].iloc[pos]!r} is not a finite number",
-            )
-        paths[column] = values
+        paths[column] = _finite(paths, column, lambda pos: f"trajectories row {pos + 2}")
     cranes = {c.id for c in day.instance.cranes}
     unknown = sorted(set(paths["crane"]) - cranes)
     if unknown:
