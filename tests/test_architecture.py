@@ -179,8 +179,8 @@ def test_external_libraries_stay_behind_their_adapter(library, allowed):
 
 def test_library_code_neither_prints_nor_picks_a_backend():
     for name, path in _modules().items():
-        if name in ("cli", "yardopt.commands") or name.startswith("yardopt.commands."):
-            continue  # the command line prints: that is its work
+        if name == "cli":
+            continue  # the console script owns the streams: the commands say() to it
         tree = ast.parse(path.read_text())
         for node in ast.walk(tree):
             if isinstance(node, ast.Call):

@@ -16,7 +16,8 @@ import pytest
 
 import cli
 import yardopt
-from yardopt.commands import COMMANDS, build_parser, main
+from cli import main
+from yardopt.commands import COMMANDS, build_parser
 from yardopt.commands.common import (
     BadInput,
     Printable,
@@ -38,8 +39,14 @@ ORDER = ["solve", "report", "validate", "solvers", "bench", "tsp", "motion", "ge
          "warmup", "import", "replan", "simulate"]  # fmt: skip
 
 
-def test_cli_is_the_command_packages_entry():
-    assert cli.main is main and cli.build_parser is build_parser and cli.BadInput is BadInput
+def test_cli_is_the_command_packages_entry_and_owns_the_streams(capsys):
+    assert cli.build_parser is build_parser and cli.BadInput is BadInput
+    lines: list[tuple[str, bool]] = []
+    assert yardopt.commands.main(["solvers"], lambda text, err: lines.append((text, err))) == 0
+    assert not any(err for _, err in lines) and any(t.startswith("fcfs ") for t, _ in lines)
+    assert capsys.readouterr() == ("", "")  # every line went to the writer given
+    with pytest.raises(RuntimeError, match="through the console script"):
+        yardopt.commands.common.say("no script")
 
 
 def test_every_module_adds_its_commands_in_the_listed_order():

@@ -42,6 +42,8 @@ JSON_INVALID = [
     ('[{"time": ' + "9" * 5001 + ', "kind": "cancel", "move": "G1"}]', "thousands of digits"),
     ('[{"time": 10, "time": 20, "kind": "cancel", "move": "G1"}]', "given twice"),
     ('[{"time": 10, "kind": ["cancel"], "move": "G1"}]', "[0].kind"),
+    # found by tests/test_fuzz_events.py: a key with a line break made a two-line error
+    ('[{"0\\n": null}]', "[0].'0\\n': unknown field"),
     ('[{"time": 10, "kind": "cancel", "move": {"id": "G1"}}]', "[0].move: must be a text"),
     ('[{"time": 10, "kind": "cancel", "move": ' + "[" * 900 + "]" * 900 + "}]", "[0].move"),
     ('[{"time": true, "kind": "cancel", "move": "G1"}]', "[0].time"),

@@ -11,8 +11,8 @@ import pandas as pd
 import pytest
 
 import yardopt
+from cli import main
 from tests.conftest import DATA
-from yardopt.commands import main
 from yardopt.day.events import Event
 from yardopt.day.replanning import replan
 from yardopt.errors import InvalidArgument, ModelError

@@ -1,7 +1,7 @@
-"""``python -m yardopt``: the command line (:mod:`yardopt.commands`)."""
+"""``python -m yardopt``: the console script's command line (``cli.main``)."""
 
 import sys
 
-from yardopt.commands import main
+from cli import main
 
 sys.exit(main())

@@ -37,8 +37,11 @@ from yardopt.commands.common import (
     BadInput,
     Parser,
     Printable,
+    Write,
     common_options,
     refuse_overwriting_inputs,
+    say,
+    writing_with,
 )
 from yardopt.errors import SolverError, YardoptError
 
@@ -62,13 +65,15 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``yardopt`` with ``argv`` (default: the process's arguments); the exit status.
-    Everything printed shows control characters as escapes."""
+def main(argv: Sequence[str] | None, write: Write) -> int:
+    """Run ``yardopt`` with ``argv`` (``None``: the process's arguments); the exit status.
+    The console script (``cli.main``) owns the streams: every line goes out through its
+    ``write``, with control characters shown as escapes."""
     streams = sys.stdout, sys.stderr
     sys.stdout, sys.stderr = Printable(sys.stdout), Printable(sys.stderr)
     try:
-        return _main(argv)
+        with writing_with(write):
+            return _main(argv)
     finally:
         sys.stdout, sys.stderr = streams
 
@@ -101,22 +106,22 @@ def _run(args: argparse.Namespace) -> int:
         refuse_overwriting_inputs(args)
         return int(args.run(args))
     except YardoptError as err:
-        print(f"yardopt: error: {err}".splitlines()[0], file=sys.stderr)
+        say(f"yardopt: error: {err}".splitlines()[0], file=sys.stderr)
         return 2
     except BrokenPipeError:  # the reader (e.g. head) closed the pipe: not an error
         sys.stdout = open(os.devnull, "w")
         return 0
     except KeyboardInterrupt:
-        print("yardopt: interrupted", file=sys.stderr)
+        say("yardopt: interrupted", file=sys.stderr)
         return 130
     except OSError as err:
-        print(f"yardopt: error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
+        say(f"yardopt: error: {err.filename or ''}: {err.strerror or err}", file=sys.stderr)
         return 2
     except (SolverError, Exception) as err:  # a bug in yardopt, not the user's doing
         if args.verbose:
-            traceback.print_exc()
+            say(traceback.format_exc().rstrip(), file=sys.stderr)
         text = f"{type(err).__name__}: {err}".splitlines()[0]
-        print(
+        say(
             f"yardopt: internal error: {text} (a bug in yardopt; please report it with the "
             f"command and the input at {BUG_REPORTS}; -v shows the traceback)",
             file=sys.stderr,

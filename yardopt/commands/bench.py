@@ -22,6 +22,7 @@ from yardopt.commands.common import (
     png_file,
     positive_float,
     save_png,
+    say,
 )
 from yardopt.io import atomic_write
 
@@ -66,7 +67,7 @@ def run(args: argparse.Namespace) -> int:
     where = f"Dask cluster {cluster}" if cluster else f"{args.workers} worker process(es)"
     if not args.quiet:
         most = sum(spec.time_limit or 0.0 for spec in specs) / max(1, args.workers)
-        print(
+        say(
             f"bench: {len(specs)} runs on {where}, {cores} core(s) per run; at most about "
             f"{most:,.0f} s of search (the time limits)",
             file=sys.stderr,
@@ -74,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
     progress = None if args.quiet else _progress_line(time.perf_counter())
     runs = run_sweep(specs, workers=args.workers, out=args.out, cluster=cluster, progress=progress)
     text = summary_markdown(runs)
-    print(text)
+    say(text)
     if args.markdown:
         atomic_write(args.markdown, text + "\n")
     if args.plot:
@@ -92,7 +93,7 @@ def _progress_line(started: float) -> Callable[[dict[str, Any], int, int], None]
         elapsed = time.perf_counter() - started
         # what is left at the pace so far (done and total count only runs not resumed)
         eta = elapsed / max(done, 1) * (total - done)
-        print(
+        say(
             f"[{'#' * filled}{'.' * (30 - filled)}] {done}/{total} {elapsed:6.0f} s, "
             f"about {eta:,.0f} s left  {row['instance']} {row['solver']} seed {row['seed']}: "
             f"{shown}",

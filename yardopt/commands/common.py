@@ -310,10 +310,34 @@ def progress(args: argparse.Namespace) -> Iterator[list[Any]]:
         yield [display]
 
 
+#: How the console script writes a line: ``write(text, to_stderr)``. The streams are
+#: the script's (``cli.py``); the commands hand it their lines (:func:`say`).
+Write: TypeAlias = Callable[[str, bool], None]
+_WRITERS: list[Write] = []
+
+
+@contextlib.contextmanager
+def writing_with(write: Write) -> Iterator[None]:
+    """Inside, :func:`say` hands its lines to ``write`` (the console script's)."""
+    _WRITERS.append(write)
+    try:
+        yield
+    finally:
+        _WRITERS.pop()
+
+
+def say(text: object = "", *, file: Any = None) -> None:
+    """One line of the command's output, on stdout, or on stderr with
+    ``file=sys.stderr``: written by the console script that runs the command."""
+    if not _WRITERS:
+        raise RuntimeError("the commands write through the console script: call cli.main")
+    _WRITERS[-1](str(text), file is sys.stderr)
+
+
 def note(args: argparse.Namespace, text: str) -> None:
     """What was written where: on stderr, so stdout holds results only."""
     if not getattr(args, "quiet", False):
-        print(text, file=sys.stderr)
+        say(text, file=sys.stderr)
 
 
 def kpi_table(results: dict[str, yardopt.Result], *, seconds: bool = True) -> str:

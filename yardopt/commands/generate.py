@@ -8,7 +8,15 @@ from collections.abc import Callable
 
 import yardopt
 import yardopt.generate as generators
-from yardopt.commands.common import BadInput, Subparsers, add_command, count, positive_float, seed
+from yardopt.commands.common import (
+    BadInput,
+    Subparsers,
+    add_command,
+    count,
+    positive_float,
+    say,
+    seed,
+)
 from yardopt.io.gcspet import write_dat
 from yardopt.model import Instance
 
@@ -38,7 +46,7 @@ def add_parser(subparsers: Subparsers) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    print(WRITERS[args.kind](args))
+    say(WRITERS[args.kind](args))
     return 0
 
 

@@ -7,7 +7,7 @@ import argparse
 from pathlib import Path
 
 import yardopt
-from yardopt.commands.common import BadInput, Subparsers, add_command
+from yardopt.commands.common import BadInput, Subparsers, add_command, say
 from yardopt.io.tos import import_instance
 
 
@@ -38,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
     yardopt.write_instance(instance, args.out, moves_csv=args.csv)
     kept = sorted({k for m in instance.moves for k, _ in m.metadata})
     start = f", day starts {instance.start.isoformat()}" if instance.start else ""
-    print(
+    say(
         f"wrote {args.out}: {instance.n_moves} moves from {args.export} on "
         f"{len(instance.cranes)} cranes{start}"
         + (f"; kept as move fields: {', '.join(kept)}" if kept else "")

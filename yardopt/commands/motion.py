@@ -17,6 +17,7 @@ from yardopt.commands.common import (
     png_file,
     positive_float,
     save_png,
+    say,
     write_csv,
 )
 from yardopt.motion.compare import compare_profiles
@@ -51,12 +52,12 @@ def run(args: argparse.Namespace) -> int:
     table, _, runs = compare_profiles(
         args.distance, speed, accel, args.cable_length, args.swing_limit, args.residual_limit
     )
-    print(
+    say(
         f"{args.axis}: {args.distance:g} m at up to {speed:g} m/s and {accel:g} m/s^2, cable "
         f"{args.cable_length:g} m, swing limit {args.swing_limit:g} deg, residual limit "
         f"{args.residual_limit:g} deg (swing simulated non-linearly)"
     )
-    print(_shown(table).to_string())
+    say(_shown(table).to_string())
     if args.csv:
         write_csv(args.csv, runs[args.profile][["t", "x", "v", "a", "theta"]])
         note(args, f"{args.profile} profile written to {args.csv}")

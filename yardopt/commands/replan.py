@@ -20,6 +20,7 @@ from yardopt.commands.common import (
     note,
     positive_float,
     progress,
+    say,
     write_plan,
 )
 from yardopt.errors import ModelError
@@ -63,13 +64,13 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         payload = result.to_dict()
         payload.pop("schedule", None)
-        print(json.dumps(payload, indent=1, default=str))
+        say(json.dumps(payload, indent=1, default=str))
     else:
-        print(f"{source.name}: {result.message}")
-        print(f"solver {result.solver}: {result.status} in {result.runtime:.2f} s (the whole call)")
+        say(f"{source.name}: {result.message}")
+        say(f"solver {result.solver}: {result.status} in {result.runtime:.2f} s (the whole call)")
         for line in result.late_trains():
-            print(line)
-        print(kpi_table({"whole day": result}))
+            say(line)
+        say(kpi_table({"whole day": result}))
     note(args, f"schedule written to {args.out}")
     return 0
 

@@ -29,6 +29,7 @@ from yardopt.commands.common import (
     png_file,
     positive_float,
     save_png,
+    say,
     seed,
     write_csv,
 )
@@ -129,13 +130,13 @@ def _throttled(every: float) -> Callable[[str], None]:
     """A progress line on stderr at most every ``every`` seconds."""
     last = [-math.inf]
 
-    def say(text: str) -> None:
+    def tell(text: str) -> None:
         now = time.perf_counter()
         if now - last[0] >= every:
             last[0] = now
-            print(text, file=sys.stderr)
+            say(text, file=sys.stderr)
 
-    return say
+    return tell
 
 
 def _duration(seconds: float) -> str:
@@ -157,7 +158,7 @@ def _cost_line(
     morning plan a day for static and replan, a re-plan's limit for each of the
     replan policy's re-plans (the dispatch rules' re-plans take well under theirs)."""
 
-    def say(todo: Sequence[tuple[str, int]]) -> None:
+    def tell(todo: Sequence[tuple[str, int]]) -> None:
         if args.quiet:
             return
         replans = replans_ahead(instance, deviations, args.seed, args.every)
@@ -166,29 +167,29 @@ def _cost_line(
         limits += sum(p == "replan" for p, _ in todo) * replans * args.replan_time
         asked = args.runs * len(policies)
         resumed = f", {asked - len(todo):,} of them done in {args.out}" if len(todo) < asked else ""
-        print(f"simulate: {len(todo):,} runs to do ({args.runs:,} days x {len(policies)} "
+        say(f"simulate: {len(todo):,} runs to do ({args.runs:,} days x {len(policies)} "
               f"policies{resumed}), about {replans:,} re-plans a day; the time limits alone "
               f"(morning plan {args.plan_time:g} s, re-plan {args.replan_time:g} s) come to "
               f"~{_duration(limits)}", file=sys.stderr)  # fmt: skip
 
-    return say
+    return tell
 
 
 def _run_line(args: argparse.Namespace) -> Callable[[DayRun, int, int], None]:
     """After each run: what it realised, the time so far and about how much is left."""
     started = time.perf_counter()
 
-    def say(run: DayRun, done: int, todo: int) -> None:
+    def tell(run: DayRun, done: int, todo: int) -> None:
         if args.quiet:
             return
         elapsed = time.perf_counter() - started
         left = elapsed / done * (todo - done)
-        print(f"run {done}/{todo} {run.policy} seed {run.seed}: truck wait mean "
+        say(f"run {done}/{todo} {run.policy} seed {run.seed}: truck wait mean "
               f"{run.kpis['truck_wait_mean']:,.1f} s, lateness {run.kpis['lateness']:,.0f} s; "
               f"{_duration(elapsed)} so far, about {_duration(left)} left",
               file=sys.stderr)  # fmt: skip
 
-    return say
+    return tell
 
 
 def run(args: argparse.Namespace) -> int:
@@ -219,7 +220,7 @@ def run(args: argparse.Namespace) -> int:
     )
     _report(args, instance, deviations, done)
     if done.interrupted:
-        print(f"yardopt: interrupted: {len(done.table)} of {done.asked} runs done, kept in "
+        say(f"yardopt: interrupted: {len(done.table)} of {done.asked} runs done, kept in "
               f"{args.out}; the same command runs the rest", file=sys.stderr)  # fmt: skip
         return 130
     return 0
@@ -241,12 +242,12 @@ def _report(
         return
     table = summary(runs)
     if args.json:
-        print(table.to_json(orient="records", indent=1))
+        say(table.to_json(orient="records", indent=1))
     else:
         days = runs["seed"].nunique()
         shown = f"{days} drawn days" if days == args.runs else f"{days} of {args.runs} drawn days"
-        print(f"{instance.name}: {shown} ({deviations}) per policy")
-        print(table.set_index("policy").T.to_string(float_format=lambda v: f"{v:,.2f}"))
+        say(f"{instance.name}: {shown} ({deviations}) per policy")
+        say(table.set_index("policy").T.to_string(float_format=lambda v: f"{v:,.2f}"))
     if args.plot:
         save_png(plotting().plot_runs(runs), Path(args.plot))
         note(args, f"figure written to {args.plot}")

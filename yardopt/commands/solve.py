@@ -27,6 +27,7 @@ from yardopt.commands.common import (
     plotting,
     progress,
     read_source,
+    say,
     solve_options,
     write_plan,
 )
@@ -96,10 +97,10 @@ def run_solve(args: argparse.Namespace) -> int:
         write_plan(source, result, Path(args.out))
     written = write_figures(source, results, Path(args.plot)) if args.plot else []
     if args.json:
-        print(json.dumps(_payload(results, args.compare), indent=1, default=str))
+        say(json.dumps(_payload(results, args.compare), indent=1, default=str))
     else:
         for line in _solve_lines(source, results):
-            print(line)
+            say(line)
     if args.out:
         note(args, f"schedule written to {args.out}")
     for path in written:
@@ -161,18 +162,18 @@ def run_validate(args: argparse.Namespace) -> int:
     source = read_source(args)
     if not source.plan_suffixes:  # no plan file to check against it
         raise BadInput(f"{args.instance}: validate checks yard and GCSPET files")
-    print(f"{args.instance}: valid {source.describe()}")
+    say(f"{args.instance}: valid {source.describe()}")
     if not args.schedule:
         return 0
     path = Path(args.schedule)
     check = source.check_plan(path, instance_file=args.instance)
     if check.mismatch:
-        print(f"{path}: INVALID ({check.mismatch})")
+        say(f"{path}: INVALID ({check.mismatch})")
         return 1
     for line in check.problems:
-        print(f"{path}: {line}")
+        say(f"{path}: {line}")
     if check.problems:
-        print(f"{path}: INVALID ({len(check.problems)} problem(s))")
+        say(f"{path}: INVALID ({len(check.problems)} problem(s))")
         return 1
-    print(f"{path}: valid schedule, {check.summary}")
+    say(f"{path}: valid schedule, {check.summary}")
     return 0

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 
 import yardopt
-from yardopt.commands.common import Subparsers, add_command
+from yardopt.commands.common import Subparsers, add_command, say
 from yardopt.objectives import COMPONENTS
 from yardopt.registry import unavailable
 
@@ -21,7 +21,7 @@ def run(args: argparse.Namespace) -> int:
         words = ", ".join([*caps.words(), "objectives: " + ", ".join(
             c for c in COMPONENTS if c in caps.components
         )])  # fmt: skip
-        print(f"{name:<10} {solver.description}  [{words}]")
+        say(f"{name:<10} {solver.description}  [{words}]")
     for name, reason in sorted(unavailable().items()):
-        print(f"{name:<10} not available: {reason}")
+        say(f"{name:<10} not available: {reason}")
     return 0

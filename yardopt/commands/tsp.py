@@ -15,6 +15,7 @@ from yardopt.commands.common import (
     note,
     positive_float,
     progress,
+    say,
     seed,
 )
 from yardopt.io.tsplib import write_tour
@@ -60,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
     )
     if instance.optimum:
         line += f"; optimum {instance.optimum:g}, gap {100 * (cost / instance.optimum - 1):.3f} %"
-    print(line)
+    say(line)
     if args.tour:
         write_tour(
             args.tour,

@@ -8,7 +8,7 @@ import time
 
 import yardopt
 from yardopt.api import prepare
-from yardopt.commands.common import Subparsers, add_command, chosen_solvers
+from yardopt.commands.common import Subparsers, add_command, chosen_solvers, say
 
 
 def add_parser(subparsers: Subparsers) -> None:
@@ -24,5 +24,5 @@ def run(args: argparse.Namespace) -> int:
         began = time.perf_counter()
         prepare(name)  # the timing kernels, and the solver's own where it has some
         what = "compiled" if installed[name].kernels else "no kernels of its own"
-        print(f"{name}: ready, {what} ({time.perf_counter() - began:.1f} s)")
+        say(f"{name}: ready, {what} ({time.perf_counter() - began:.1f} s)")
     return 0

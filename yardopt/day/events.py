@@ -250,7 +250,9 @@ def _key(key: Any) -> str:
     text = key if isinstance(key, str) else shown(key)
     if not text.strip():
         return "(a column without a name)"
-    return text if len(text) <= _SHOWN else shown(text)
+    # a name with a line break or another control character is quoted: one line
+    plain = text.isprintable() and len(text) <= _SHOWN
+    return text if plain else shown(text)
 
 
 def _number(value: Any, key: str, start: dt.datetime | None) -> float:
