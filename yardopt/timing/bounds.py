@@ -25,6 +25,7 @@ from scipy.optimize import linear_sum_assignment, linprog
 from yardopt.objectives import Cost, level_bounds, truck_waits
 from yardopt.timing.bounds_kernels import cheapest_in_kernel, reduction_dual
 from yardopt.timing.problem import Problem
+from yardopt.timing.waiting_bound import chain_seconds, precedence_gaps, truck_chain_bound
 
 #: Cost that forbids an arc (the diagonal) in the assignment.
 FORBIDDEN = 1e15
@@ -140,6 +141,7 @@ class _Bounding:
 
     problem: Problem
     affordable: bool
+    budget: float | None = None
     _done: np.ndarray | None = None
 
     @property
@@ -187,15 +189,21 @@ def _makespan_bound(b: _Bounding) -> tuple[float, str]:
 
 def _truck_waiting_bound(b: _Bounding) -> tuple[float, str]:
     problem, nodes = b.problem, b.nodes
-    starts = b.done[nodes] - _fastest_service(problem)[nodes]
+    fastest = _fastest_service(problem)
+    starts = b.done[nodes] - fastest[nodes]
     waits = truck_waits(
         problem.truck_moves[nodes], starts, b.done[nodes], problem.truck_arrival[nodes]
     )
-    free_flow = float(np.maximum(waits, 0).sum())
-    queue = queue_bound(problem)
-    if queue > free_flow:
-        return queue, "trucks queueing for the cranes (SRPT)"
-    return free_flow, "earliest completion"
+    found = [
+        (float(np.maximum(waits, 0).sum()), "earliest completion"),
+        (queue_bound(problem), "trucks queueing for the cranes (SRPT)"),
+    ]
+    trucks = int((problem.truck_moves[1:] > 0).sum())
+    if b.budget is None or chain_seconds(trucks) <= b.budget:
+        chains = truck_chain_bound(problem, b.done - fastest, fastest)
+        if chains is not None:
+            found.append((chains, "each crane's trucks a chain (assignment, gantry travel)"))
+    return max(found, key=lambda pair: pair[0])
 
 
 def _lateness_bound(b: _Bounding) -> tuple[float, str]:
@@ -232,7 +240,9 @@ def component_bounds(
     """
     n = problem.n_moves
     budget = DEFAULT_BOUND_SECONDS if time_budget is None else time_budget
-    shared = _Bounding(problem, affordable=n <= 300 or assignment_seconds(n) <= budget)
+    shared = _Bounding(
+        problem, affordable=n <= 300 or assignment_seconds(n) <= budget, budget=budget
+    )
     values: dict[str, float] = {}
     methods: dict[str, str] = {}
     for component, bound in COMPONENT_BOUNDS.items():
@@ -311,13 +321,19 @@ def earliest_completion(problem: Problem) -> np.ndarray:
     start = np.maximum(problem.release, reach)
     done = start + service
     if problem.precedence.size:
+        # between a move and its successor the gantry travels, or (on two cranes) the
+        # first makes room for the second (:func:`precedence_gaps`)
+        gaps = precedence_gaps(problem)
         graph = nx.DiGraph()
         graph.add_nodes_from(range(1, n))
-        graph.add_edges_from(map(tuple, problem.precedence.tolist()))
+        for (a, c), gap in zip(problem.precedence.tolist(), gaps.tolist(), strict=True):
+            known = graph.get_edge_data(a, c)
+            graph.add_edge(a, c, gap=gap if known is None else min(gap, known["gap"]))
         for node in nx.topological_sort(graph):  # a cycle raises: no schedule exists
-            preds = list(graph.predecessors(node))
-            if preds:
-                done[node] = max(start[node], max(done[p] for p in preds)) + service[node]
+            edges = graph.in_edges(node, data="gap")
+            if edges:
+                after = max(done[p] + gap for p, _, gap in edges)
+                done[node] = max(start[node], after) + service[node]
     done[0] = 0
     return done
 
