@@ -14,6 +14,7 @@ import numpy as np
 
 from yardopt import kernel_cache, registry
 from yardopt.errors import InvalidArgument, ScheduleError, UnsupportedProblem
+from yardopt.motion.kernels import prepare as prepare_travel
 from yardopt.objectives import Cost, Objective, level_bounds
 from yardopt.result import Result
 from yardopt.solver import Callback, SolveContext, Solver, check_supported
@@ -53,7 +54,7 @@ def prepare(solver: str) -> None:
     once, outside any time limit; the first time after installing a version this
     compiles and says so (logger ``yardopt``, level WARNING)."""
     solver_cls = registry.get(solver)
-    for family, run in (("timing", prepare_timing), (solver_cls.kernels, solver_cls.prepare)):
+    for family, run in (("timing", _prepare_timing), (solver_cls.kernels, solver_cls.prepare)):
         if family is not None and kernel_cache.needs_compiling(family):
             log.warning(
                 "compiling %s kernels, once, about %d s",
@@ -64,6 +65,14 @@ def prepare(solver: str) -> None:
             kernel_cache.mark_compiled(family)
         else:
             run()
+
+
+def _prepare_timing() -> None:
+    """The kernels every yard solve runs, whichever the solver: the travel matrices
+    (:mod:`yardopt.motion.kernels`, serial and on every core) and the timing of cranes
+    on shared rails."""
+    prepare_travel()
+    prepare_timing()
 
 
 def solve(

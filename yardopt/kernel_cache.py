@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 #: Rough seconds each solver family's first compilation takes on the 2-core machine.
-COMPILE_SECONDS = {"aco": 15, "fleet": 35, "exact": 50, "timing": 20}
+COMPILE_SECONDS = {"aco": 15, "fleet": 35, "exact": 50, "timing": 30}
 
 
 def cache_dir() -> Path:

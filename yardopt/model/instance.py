@@ -158,6 +158,15 @@ class Instance:
     def window(self, move_index: int) -> tuple[float, float | None]:
         """``(release, due)`` of a move in seconds: its own, narrowed by the train it
         unloads or loads (no earlier than the arrival, due by the departure)."""
+        return self._windows[move_index]
+
+    @cached_property
+    def _windows(self) -> tuple[tuple[float, float | None], ...]:
+        """Every move's :meth:`window`, worked out once (the evaluator, the validator and
+        the problem each ask for every move's)."""
+        return tuple(self._window(i) for i in range(len(self.moves)))
+
+    def _window(self, move_index: int) -> tuple[float, float | None]:
         move = self.moves[move_index]
         release = max(move.release or 0.0, move.not_before or 0.0)
         due = move.due
@@ -270,6 +279,20 @@ class Instance:
     @property
     def has_release_times(self) -> bool:
         return any(self.window(i)[0] > 0 for i in range(self.n_moves))
+
+    def can_serve(self, crane: Crane) -> np.ndarray:
+        """``(n,)`` :meth:`crane_can_serve` of every move at once."""
+        weight = np.array([m.weight for m in self.moves], float)
+        able = weight <= crane.capacity
+        for i, move in enumerate(self.moves):
+            if move.cranes and crane.id not in move.cranes:
+                able[i] = False
+        reach = crane.reach
+        for p in (self.picks, self.drops):
+            able &= (reach.x_min <= p[:, 0]) & (p[:, 0] <= reach.x_max)
+            able &= (reach.y_min <= p[:, 1]) & (p[:, 1] <= reach.y_max)
+            able &= p[:, 2] <= crane.travel_height
+        return able
 
     def crane_can_serve(self, crane: Crane, move_index: int) -> bool:
         """Whether ``crane`` can lift this move's box at both of its ends."""

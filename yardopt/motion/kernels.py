@@ -1,11 +1,12 @@
 """Compiled matrix builders of the travel-time models (numba): the same formulas as the
 vectorised models, one pass over every origin and destination without temporaries, so
-the empty-travel matrix of 10,000 moves (10^8 pairs) takes seconds, not minutes."""
+the empty-travel matrix of 10,000 moves (10^8 pairs) takes seconds, not minutes.
+:func:`travel_units_into` builds the rows on every core, into the problem's own matrix."""
 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from numba import njit, prange
 
 
 @njit(cache=True)
@@ -87,3 +88,34 @@ def travel_matrix(frm, to, axes, tables, travel_height, hoist_speed, hoist_acc, 
                 # clamped, never wrapped: the problem refuses what is out of range
                 units[i, j] = min(np.ceil(row[j] / unit - 1e-9), 2147483647.0)
     return seconds, units
+
+
+@njit(cache=True, parallel=True)
+def travel_units_into(
+    frm, to, axes, tables, travel_height, hoist_speed, hoist_acc, same_spot, unit, out
+):
+    """:func:`travel_matrix` in whole ``unit``s (``unit > 0``), its rows shared out over
+    every core and written into ``out`` (``(m, n)`` ``int32``, a view of the problem's
+    matrix: no block to copy). Each entry is the same arithmetic on the same numbers as
+    the serial kernel's, so the matrix is the same to the bit."""
+    m, n = frm.shape[0], to.shape[0]
+    lower = _lowers(to, travel_height, hoist_speed, hoist_acc)
+    for i in prange(m):
+        row = np.empty(n)
+        _row(frm, i, to, lower, axes, tables, travel_height, hoist_speed, hoist_acc,
+             same_spot, row)  # fmt: skip
+        for j in range(n):
+            # clamped, never wrapped: the problem refuses what is out of range
+            out[i, j] = min(np.ceil(row[j] / unit - 1e-9), 2147483647.0)
+
+
+def prepare() -> None:
+    """Compile (or load from the cache) the matrix kernels on a tiny matrix, for both
+    kinds of tables (kinematic axes, swing-control duration tables)."""
+    points = np.array([[0.0, 0.0, 1.0], [5.0, 2.0, 3.0]])
+    axes = np.array([1.0, 0.5, 1.0, 0.5])
+    for tables in (np.zeros((0, 3)), np.array([[0.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0]])):
+        for unit in (0.0, 0.1):
+            travel_matrix(points, points, axes, tables, 10.0, 1.0, 0.5, 1e-3, unit)
+        out = np.zeros((3, 3), np.int32)
+        travel_units_into(points, points, axes, tables, 10.0, 1.0, 0.5, 1e-3, 0.1, out[1:, 1:])

@@ -7,8 +7,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from yardopt.motion.kernels import travel_matrix
-from yardopt.motion.travel import SAME_SPOT
+from yardopt.motion.kernels import travel_matrix, travel_units_into
+from yardopt.motion.travel import SAME_SPOT, check_units_out
 
 if TYPE_CHECKING:
     from yardopt.model import Crane
@@ -62,18 +62,32 @@ class KinematicModel:
         return np.where(same, direct, lift + xy + lower)
 
     def matrix(
-        self, crane: Crane, frm: np.ndarray, to: np.ndarray, *, loaded: bool, unit: float = 0.0
+        self,
+        crane: Crane,
+        frm: np.ndarray,
+        to: np.ndarray,
+        *,
+        loaded: bool,
+        unit: float = 0.0,
+        out: np.ndarray | None = None,
     ) -> np.ndarray:
         """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled (in
-        whole ``unit``s, ``int32``, when ``unit`` is given)."""
+        whole ``unit``s, ``int32``, when ``unit`` is given). With ``out`` (an ``(m, n)``
+        ``int32`` array, ``unit`` given) the rows are built on every core into it, and
+        it is returned: the same numbers as without."""
         axes = np.array(
             [crane.gantry.speed, crane.gantry.acceleration, crane.trolley.speed,
              crane.trolley.acceleration]
         )  # fmt: skip
         speed = crane.hoist.speed_loaded if loaded else crane.hoist.speed_empty
-        seconds, units = travel_matrix(
+        arguments = (
             np.ascontiguousarray(frm, dtype=float), np.ascontiguousarray(to, dtype=float),
             axes, np.zeros((0, 3)), float(crane.travel_height), float(speed),
             float(crane.hoist.acceleration), SAME_SPOT, float(unit),
         )  # fmt: skip
+        if out is not None:
+            check_units_out(out, len(frm), len(to), unit)
+            travel_units_into(*arguments, out)
+            return out
+        seconds, units = travel_matrix(*arguments)
         return units if unit else seconds

@@ -21,10 +21,10 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from yardopt.motion.kernels import travel_matrix
+from yardopt.motion.kernels import travel_matrix, travel_units_into
 from yardopt.motion.kinematic import hoist_legs
 from yardopt.motion.profiles import FAMILIES, design
-from yardopt.motion.travel import SAME_SPOT
+from yardopt.motion.travel import SAME_SPOT, check_units_out
 
 if TYPE_CHECKING:
     from yardopt.model import Crane
@@ -154,14 +154,27 @@ class SwingLimitedModel:
         return np.where(same, direct, lift + xy + lower)
 
     def matrix(
-        self, crane: Crane, frm: np.ndarray, to: np.ndarray, *, loaded: bool, unit: float = 0.0
+        self,
+        crane: Crane,
+        frm: np.ndarray,
+        to: np.ndarray,
+        *,
+        loaded: bool,
+        unit: float = 0.0,
+        out: np.ndarray | None = None,
     ) -> np.ndarray:
         """``(m, n)`` :meth:`duration` from each of ``frm`` to each of ``to``, compiled (in
-        whole ``unit``s, ``int32``, when ``unit`` is given)."""
+        whole ``unit``s, ``int32``, when ``unit`` is given). With ``out`` (an ``(m, n)``
+        ``int32`` array, ``unit`` given) the rows are built on every core into it, and
+        it is returned: the same numbers as without."""
         frm = np.ascontiguousarray(frm, dtype=float)
         to = np.ascontiguousarray(to, dtype=float)
+        if out is not None:
+            check_units_out(out, len(frm), len(to), unit)
         if len(frm) == 0 or len(to) == 0:
-            return np.zeros((len(frm), len(to)), np.int32 if unit else float)
+            return (
+                np.zeros((len(frm), len(to)), np.int32 if unit else float) if out is None else out
+            )
         reach_x, reach_y = (
             float(max(to[:, a].max() - frm[:, a].min(), frm[:, a].max() - to[:, a].min(), 0.0))
             for a in (0, 1)
@@ -172,8 +185,12 @@ class SwingLimitedModel:
             rows.append(np.concatenate([[table.roots[0], table.roots[1] - table.roots[0]],
                                         table.durations]))  # fmt: skip
         speed = crane.hoist.speed_loaded if loaded else crane.hoist.speed_empty
-        seconds, units = travel_matrix(
+        arguments = (
             frm, to, np.zeros(4), np.stack(rows), float(crane.travel_height), float(speed),
             float(crane.hoist.acceleration), SAME_SPOT, float(unit),
         )  # fmt: skip
+        if out is not None:
+            travel_units_into(*arguments, out)
+            return out
+        seconds, units = travel_matrix(*arguments)
         return units if unit else seconds

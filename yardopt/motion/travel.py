@@ -44,6 +44,13 @@ def empty_matrix(model: TravelTimeModel, crane: Crane, frm: ArrayLike, to: Array
     return model.duration(crane, frm[:, None, :], to[None, :, :], loaded=False)
 
 
+def check_units_out(out: np.ndarray, m: int, n: int, unit: float) -> None:
+    """A model's ``matrix(..., out=out)`` writes whole ``unit``s into ``out``: it must be
+    an ``(m, n)`` ``int32`` array, and a unit given."""
+    if not unit or out.dtype != np.int32 or out.shape != (m, n):
+        raise ValueError(f"out must be ({m}, {n}) int32 with a unit, got {out.shape} {out.dtype}")
+
+
 def loaded_times(
     model: TravelTimeModel, crane: Crane, picks: ArrayLike, drops: ArrayLike
 ) -> np.ndarray:

@@ -21,6 +21,7 @@ What a plan costs is :meth:`Problem.objective_value`: its components
 from __future__ import annotations
 
 import dataclasses
+import inspect
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -34,7 +35,7 @@ from yardopt.motion import empty_matrix, loaded_times, model_for
 from yardopt.motion.travel import TravelTimeModel
 from yardopt.objectives import TIMED, Cost, Objective, truck_waits
 from yardopt.objectives import objective as resolve_objective
-from yardopt.timing.interference import Rails, Timing, precedence_csr, schedule
+from yardopt.timing.interference import EPS, Rails, Timing, precedence_csr, schedule
 from yardopt.timing.interference_kernels import route_times
 
 #: Seconds per integer cost unit for yard instances (deciseconds).
@@ -541,19 +542,22 @@ def build_problem(
     cranes = instance.cranes
     models = list(models) if models is not None else [model_for(c) for c in cranes]
     n = instance.n_moves
+    # one matrix per kind of crane, allocated once and filled in place: no block copied
+    # in, no stack of them copied out (at 20,000 moves each is 1.6 GB)
     kinds: dict[tuple[Any, ...], int] = {}
-    matrices: list[np.ndarray] = []
     matrix_of = np.zeros(len(cranes), np.int64)
+    for k, (crane, model) in enumerate(zip(cranes, models, strict=True)):
+        matrix_of[k] = kinds.setdefault((_motion_key(crane), id(model)), len(kinds))
+    matrices = np.zeros((len(kinds), n + 1, n + 1), np.int32)
+    built: set[int] = set()
     start_travel = np.zeros((len(cranes), n + 1), np.int64)
     service = np.zeros((len(cranes), n + 1), np.int64)
     for k, (crane, model) in enumerate(zip(cranes, models, strict=True)):
-        key = (_motion_key(crane), id(model))
-        if key not in kinds:
-            kinds[key] = len(matrices)
-            block = np.zeros((n + 1, n + 1), np.int32)
-            block[1:, 1:] = _travel_rows(model, crane, instance.drops, instance.picks)
-            matrices.append(block)
-        matrix_of[k] = kinds[key]
+        if matrix_of[k] not in built:  # the first crane of its kind builds it
+            built.add(int(matrix_of[k]))
+            _travel_rows(
+                model, crane, instance.drops, instance.picks, matrices[matrix_of[k], 1:, 1:]
+            )
         start_travel[k, 1:] = to_units(
             empty_matrix(model, crane, instance.crane_starts[k][None, :], instance.picks)[0]
         )
@@ -564,15 +568,17 @@ def build_problem(
     release = np.zeros(n + 1, np.int64)
     due = np.full(n + 1, NO_DUE, np.int64)
     arrival = np.zeros(n + 1, np.int64)
-    for i in range(1, n + 1):
-        window = instance.window(i - 1)
-        release[i] = to_units(window[0])
-        arrival[i] = to_units(instance.truck_arrival(i - 1))
-        if window[1] is not None:
-            due[i] = to_units(window[1], up=False)
+    windows = [instance.window(i) for i in range(n)]
+    release[1:] = to_units(np.array([w[0] for w in windows], float))
+    arrival[1:] = to_units(np.array([instance.truck_arrival(i) for i in range(n)], float))
+    dated = [(i, w[1]) for i, w in enumerate(windows) if w[1] is not None]
+    if dated:
+        due[np.array([i for i, _ in dated]) + 1] = to_units(
+            np.array([d for _, d in dated], float), up=False
+        )
     eligible = np.ones((len(cranes), n + 1), bool)
     for k, crane in enumerate(cranes):
-        eligible[k, 1:] = [instance.crane_can_serve(crane, i) for i in range(n)]
+        eligible[k, 1:] = instance.can_serve(crane)
     trucks = np.array([0] + [m.truck_role for m in instance.moves], np.int8)
     precedence = np.asarray(instance.precedences, np.int64).reshape(-1, 2) + 1
     rails, pick_x, drop_x = None, np.zeros(0), np.zeros(0)
@@ -581,8 +587,8 @@ def build_problem(
         pick_x = np.concatenate([[0.0], instance.picks[:, 0]])
         drop_x = np.concatenate([[0.0], instance.drops[:, 0]])
         low, high = np.minimum(pick_x, drop_x), np.maximum(pick_x, drop_x)
-        for k in range(len(cranes)):
-            eligible[k, 1:] &= [rails.can_hold(k, low[j], high[j]) for j in range(1, n + 1)]
+        for k in range(len(cranes)):  # Rails.can_hold of every move at once
+            eligible[k, 1:] &= (rails.low[k] - EPS <= low[1:]) & (high[1:] <= rails.high[k] + EPS)
     ready = np.array([to_units(c.ready) for c in cranes], np.int64)
     reassign = np.zeros((len(cranes), n + 1), np.int64)
     if instance.work_orders and instance.reassign_cost > 0:
@@ -601,7 +607,7 @@ def build_problem(
         )
     return Problem(
         name=instance.name,
-        matrices=np.stack(matrices),
+        matrices=matrices,
         matrix_of=matrix_of,
         start_travel=start_travel,
         service=service,
@@ -630,16 +636,25 @@ ROW_BLOCK = 512
 
 
 def _travel_rows(
-    model: TravelTimeModel, crane: Crane, drops: np.ndarray, picks: np.ndarray
+    model: TravelTimeModel,
+    crane: Crane,
+    drops: np.ndarray,
+    picks: np.ndarray,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
-    """``(n, n)`` empty travel (integer units) from every drop to every pick, by blocks
-    of rows so the model's float temporaries stay small at thousands of moves."""
+    """``(n, n)`` empty travel (integer units) from every drop to every pick, into ``out``
+    (a new array without), by blocks of rows so the model's float temporaries stay small
+    at thousands of moves; a compiled model writes each block on every core, in place."""
     n = drops.shape[0]
-    out = np.empty((n, n), np.int32)
+    out = np.empty((n, n), np.int32) if out is None else out
     fast = getattr(model, "matrix", None)
+    # yardopt's models write into the matrix; a model of the caller's may return blocks
+    in_place = fast is not None and "out" in inspect.signature(fast).parameters
     for lo in range(0, n, ROW_BLOCK):
         hi = min(n, lo + ROW_BLOCK)
-        if fast is not None:  # compiled, rounded in place: no float block
+        if fast is not None and in_place:  # compiled, rounded in place: no block, no copy
+            fast(crane, drops[lo:hi], picks, loaded=False, unit=TIME_UNIT, out=out[lo:hi])
+        elif fast is not None:
             out[lo:hi] = fast(crane, drops[lo:hi], picks, loaded=False, unit=TIME_UNIT)
         else:
             out[lo:hi] = to_units(empty_matrix(model, crane, drops[lo:hi], picks))
