@@ -66,7 +66,7 @@ def identifier(value: str, field_name: str) -> str:
     """``value``, a non-empty text without spaces (an id)."""
     if not isinstance(value, str) or not value.strip():
         raise ModelError(field_name, f"must be a non-empty text, got {value!r}")
-    if any(ch.isspace() for ch in value):
+    if value.split() != [value]:  # a space anywhere (str.split splits on every kind)
         raise ModelError(field_name, f"must not contain spaces, got {value!r}")
     return value
 

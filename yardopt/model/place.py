@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal
 
 from yardopt.errors import ModelError
@@ -72,8 +73,10 @@ class Place:
         """``truck``, ``flatcar``, ``yard`` or ``point``: the move-kind word."""
         return PLACE_ROLE[self.kind]
 
-    @property
+    @cached_property
     def label(self) -> str:
+        """The text form (worked out once: the evaluator and the validator write and
+        compare every move's places)."""
         head = [self.kind] if self.ref is None else [self.kind, self.ref]
         for key in _PLACE_KEYS[self.kind]:
             value = getattr(self, key)

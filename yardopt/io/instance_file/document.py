@@ -3,8 +3,11 @@ with the checks instance files get (no key given twice, no nesting too deep)."""
 
 from __future__ import annotations
 
+import gc
 import json
 import re
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +34,52 @@ class _Loader(getattr(yaml, "CSafeLoader", yaml.SafeLoader)):  # type: ignore[mi
                     )
                 seen.add(key)
         return super().construct_mapping(node, deep)
+
+    def construct_document(self, node: yaml.Node) -> Any:
+        """The document as the constructor builds it, built directly where it holds only
+        texts, numbers, booleans, nulls, lists and mappings of distinct keys (every
+        instance file yardopt writes); anything else (an alias, a merge key, another
+        tag, a key given twice, nesting past Python's depth) is built the usual way, so
+        it reads, or fails, as before."""
+        try:
+            return self._plain(node, set())
+        except (_NotPlain, RecursionError):
+            self.constructed_objects: dict[Any, Any] = {}
+            return super().construct_document(node)
+
+    def _plain(self, node: yaml.Node, seen: set[int]) -> Any:
+        if id(node) in seen:  # an alias: the usual way shares the one object
+            raise _NotPlain
+        seen.add(id(node))
+        tag = node.tag
+        if isinstance(node, yaml.ScalarNode):
+            if tag == _STR_TAG:
+                return node.value
+            if tag in _PLAIN_SCALARS:
+                return self.yaml_constructors[tag](self, node)
+            raise _NotPlain
+        if isinstance(node, yaml.SequenceNode) and tag == _SEQ_TAG:
+            return [self._plain(child, seen) for child in node.value]
+        if isinstance(node, yaml.MappingNode) and tag == _MAP_TAG:
+            out: dict[Any, Any] = {}
+            for key_node, value_node in node.value:
+                if key_node.tag in _SPECIAL_KEYS:  # "<<" merges, "=" values
+                    raise _NotPlain
+                key = self._plain(key_node, seen)
+                if not isinstance(key, str | int | float | bool | None) or key in out:
+                    raise _NotPlain  # an unhashable key, or one given twice: said as before
+                out[key] = self._plain(value_node, seen)
+            return out
+        raise _NotPlain
+
+
+class _NotPlain(Exception):
+    """A node :meth:`_Loader._plain` leaves to the usual constructor."""
+
+
+_STR_TAG, _SEQ_TAG, _MAP_TAG = (f"tag:yaml.org,2002:{t}" for t in ("str", "seq", "map"))
+_PLAIN_SCALARS = frozenset(f"tag:yaml.org,2002:{t}" for t in ("int", "float", "bool", "null"))
+_SPECIAL_KEYS = frozenset(("tag:yaml.org,2002:merge", "tag:yaml.org,2002:value"))
 
 
 _INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
@@ -84,6 +133,33 @@ def _no_base_60(construct: Any) -> Any:
     return checked
 
 
+#: The implicit resolvers by a plain scalar's first character, the wildcard ones after
+#: them: what ``BaseResolver.resolve`` concatenates for every scalar, joined once.
+_BY_FIRST = {
+    first: tuple(resolvers + _Loader.yaml_implicit_resolvers.get(None, []))
+    for first, resolvers in _Loader.yaml_implicit_resolvers.items()
+    if first is not None
+}
+_WILDCARD = tuple(_Loader.yaml_implicit_resolvers.get(None, []))
+
+
+def _resolve(self: _Loader, kind: type, value: Any, implicit: tuple[bool, bool]) -> str:
+    """``BaseResolver.resolve`` for a loader without path resolvers (this one), the same
+    tag for every node, without building a list per scalar: called for each of the
+    hundreds of thousands of scalars of a big day's file."""
+    if kind is yaml.ScalarNode:
+        if implicit[0]:
+            for tag, regexp in _BY_FIRST.get(value[:1], _WILDCARD):
+                if regexp.match(value):
+                    return str(tag)
+        return str(self.DEFAULT_SCALAR_TAG)
+    if kind is yaml.SequenceNode:
+        return str(self.DEFAULT_SEQUENCE_TAG)
+    return str(self.DEFAULT_MAPPING_TAG)
+
+
+assert not _Loader.yaml_path_resolvers  # what _resolve leaves out
+_Loader.resolve = _resolve
 _Loader.add_constructor(_INT_TAG, _no_base_60(yaml.SafeLoader.construct_yaml_int))
 _Loader.add_constructor(_FLOAT_TAG, _no_base_60(yaml.SafeLoader.construct_yaml_float))
 
@@ -107,6 +183,21 @@ def _unique_keys(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
             raise ValueError(f"key {key!r} given twice")
         out[key] = value
     return out
+
+
+@contextmanager
+def collector_paused() -> Iterator[None]:
+    """Python's cycle collector paused: reading makes hundreds of thousands of objects
+    and no cycles, and each collection walks every object still alive, so on a big
+    day's file the collections grew with the square of its size. It runs as before
+    once the block ends (if it was on)."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
 
 
 def load_document(path: str | Path) -> Any:

@@ -10,7 +10,7 @@ from typing import Any
 
 from yardopt.errors import ModelError
 from yardopt.io.atomic import regular_file
-from yardopt.io.instance_file.document import load_document
+from yardopt.io.instance_file.document import collector_paused, load_document
 from yardopt.io.instance_file.fields import FORMAT, UNITS, listed, mapping, number, text
 from yardopt.io.instance_file.moves import inside, parse_move, read_moves_csv
 from yardopt.io.instance_file.sections import read_crane, read_terminal
@@ -40,11 +40,12 @@ def read_instance(path: str | Path) -> Instance:
         With a one-line message naming the file, the field and the problem.
     """
     path = regular_file(path)
-    data = load_document(path)
-    try:
-        return parse_instance(data, base=path.parent, name=path.stem)
-    except ModelError as err:
-        raise (err if err.source else err.in_file(str(path))) from None
+    with collector_paused():  # linear in the file's size (see collector_paused)
+        data = load_document(path)
+        try:
+            return parse_instance(data, base=path.parent, name=path.stem)
+        except ModelError as err:
+            raise (err if err.source else err.in_file(str(path))) from None
 
 
 def parse_instance(data: Any, *, base: Path | None = None, name: str = "instance") -> Instance:
