@@ -166,9 +166,11 @@ def train_table(instance: Instance, problem: Problem, schedule: pd.DataFrame) ->
     earliest = earliest_completion(problem) * problem.unit
     index = {m.id: i for i, m in enumerate(instance.moves)}
     rows = []
+    # each train's rows in one pass (a filter per train was trains x moves)
+    groups = dict(tuple(schedule.groupby("train", sort=False)))
     for train in instance.terminal.trains:
-        mine = schedule[schedule["train"] == train.id]
-        if mine.empty:
+        mine = groups.get(train.id)
+        if mine is None or mine.empty:
             continue
         finish = float(mine["end"].max())
         could = max(float(earliest[index[m] + 1]) for m in mine["move"])

@@ -284,14 +284,23 @@ def _time_on_rails(
         frames.append(_frame(instance, lg, pick, end, wait))
     if not realise:
         return frames, None
-    rows = []
-    for lg, (t, xs, node) in zip(legs, timing.trajectories, strict=True):
-        crane_id = instance.cranes[lg.k].id
-        for ti, xi, ni in zip(t, xs, node, strict=True):
-            rows.append(
-                (crane_id, ti * unit, float(xi), instance.moves[ni - 1].id if ni > 0 else "")
-            )
-    paths = pd.DataFrame(rows, columns=["crane", "t", "x", "move"])
+    ids = np.array(["", *(m.id for m in instance.moves)], dtype=object)  # node 0: none
+    cranes, t, xs, moves = [], [], [], []
+    for lg, (ti, xi, ni) in zip(legs, timing.trajectories, strict=True):
+        cranes += [instance.cranes[lg.k].id] * len(ti)
+        t.append(np.asarray(ti) * unit)
+        xs.append(np.asarray(xi, float))
+        moves.append(ids[np.maximum(np.asarray(ni, np.int64), 0)])
+    if not cranes:
+        return frames, pd.DataFrame([], columns=["crane", "t", "x", "move"])
+    paths = pd.DataFrame(
+        {
+            "crane": np.array(cranes, dtype=object),
+            "t": np.concatenate(t),
+            "x": np.concatenate(xs),
+            "move": np.concatenate(moves),
+        }
+    )
     return frames, paths
 
 

@@ -236,14 +236,15 @@ def _compress(
     nodes: list[int] = [-1]
     cursor = 0
     spans = [(int(start[j]), int(end[j]), int(j)) for j in routes] + [(horizon, horizon, -1)]
+    # every grid point where the slope changes, found once: a free stretch's turns are
+    # those strictly inside it (its own differences are the same numbers)
+    turning = np.flatnonzero(np.abs(np.diff(np.diff(x))) > 1e-9) + 1
     for s, e, j in spans:
         if s > cursor:  # free motion: the points where the slope changes
-            seg = x[cursor : s + 1]
-            slopes = np.diff(seg)
-            turns = np.flatnonzero(np.abs(np.diff(slopes)) > 1e-9) + 1
-            for t in turns:
-                times.append(cursor + int(t))
-                xs.append(float(seg[t]))
+            lo, hi = np.searchsorted(turning, [cursor + 1, s])
+            for t in turning[lo:hi].tolist():
+                times.append(t)
+                xs.append(float(x[t]))
                 nodes.append(-1)
             if j < 0:
                 times.append(s)

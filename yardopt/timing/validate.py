@@ -151,13 +151,16 @@ def _precedence_problems(instance: Instance, schedule: pd.DataFrame, tol: float)
             picks[m.origin.label] = m.id
         if m.destination.kind != "lane":
             drops[m.destination.label] = m.id
-    rows = schedule.set_index(schedule["move"].astype(str))
+    # each move once by now (schedule_problems said so first): a lookup, not a search
+    moves = schedule["move"].astype(str)
+    end = dict(zip(moves, schedule["end"], strict=True))
+    pick = dict(zip(moves, schedule["pick"], strict=True))
     problems = []
     for place, first in picks.items():
         second = drops.get(place)
         if second is None:
             continue
-        ends, starts = float(rows.loc[first, "end"]), float(rows.loc[second, "pick"])
+        ends, starts = float(end[first]), float(pick[second])
         if starts < ends - tol:
             problems.append(
                 f"move {second} starts at {starts:.3f} s, before move {first}, which empties "
@@ -294,16 +297,17 @@ def _check_crane(
         problems.append(f"crane {crane.id}: seq is not 0..{len(rows) - 1}")
     position = tuple(float(v) for v in crane.start)
     free_at = crane.ready  # still busy when the plan begins (re-planning)
+    able = instance.can_serve(crane)  # crane_can_serve of every move at once
+    places = instance.picks.tolist(), instance.drops.tolist()  # Terminal.locate of each
     # first the places and the chain of positions, then every travel time at once
     legs: list[tuple[Any, str, tuple[float, ...], tuple[float, ...], tuple[float, ...]]] = []
     for row in rows.itertuples(index=False):
-        move = instance.moves[instance.move_index(str(row.move))]
+        i = instance.move_index(str(row.move))
+        move = instance.moves[i]
         tag = f"crane {crane.id} move {move.id}"
-        i = instance.move_index(move.id)
-        if not instance.crane_can_serve(crane, i):
+        if not able[i]:
             problems.append(f"{tag}: the crane cannot reach or lift this move")
-        pick = tuple(float(v) for v in instance.terminal.locate(move.origin))
-        drop = tuple(float(v) for v in instance.terminal.locate(move.destination))
+        pick, drop = tuple(places[0][i]), tuple(places[1][i])
         for label, claimed, actual in (
             ("pick", (row.pick_x, row.pick_y, row.pick_z), pick),
             ("drop", (row.drop_x, row.drop_y, row.drop_z), drop),
@@ -370,11 +374,9 @@ def _rail_problems(
 ) -> list[str]:
     """The yard schedule's trajectories against the instance's rails."""
     moves = []
-    for m in instance.moves:
-        pick = instance.terminal.locate(m.origin)
-        drop = instance.terminal.locate(m.destination)
-        release = instance.window(instance.move_index(m.id))[0]
-        moves.append((m.id, float(pick[0]), float(drop[0]), float(release)))
+    picks, drops = instance.picks[:, 0].tolist(), instance.drops[:, 0].tolist()
+    for i, m in enumerate(instance.moves):  # the places as Terminal.locate gives them
+        moves.append((m.id, picks[i], drops[i], float(instance.window(i)[0])))
     jobs = pd.DataFrame(moves, columns=["job", "pick_x", "drop_x", "release"])
     planned = schedule.set_index(schedule["move"].astype(str)).reindex(jobs["job"])
     jobs["start"] = planned["pick"].to_numpy(float)
