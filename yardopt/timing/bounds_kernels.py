@@ -140,11 +140,42 @@ def _ways_in_and_out(matrix, eligible_k, n):
 
 
 @njit(cache=True)
+def least_handling(service_k, eligible_k, pick_x, drop_x, speed):
+    """The least time crane ``k`` spends on a move beyond its gantry travel at
+    ``speed``: its service less the x distance over the fastest gantry speed (the lock,
+    hoisting and unlock). A chain with a move between two others costs at least this
+    beyond the x distance it covers. 0 when no move is eligible."""
+    least = np.inf
+    for j in range(1, service_k.shape[0]):
+        if not eligible_k[j]:
+            continue
+        moving = 0.0
+        if speed > 0.0 and speed < np.inf:
+            moving = abs(drop_x[j] - pick_x[j]) / speed
+        handling = service_k[j] - moving
+        if handling < least:
+            least = handling
+    if least == np.inf or least < 0.0:
+        return 0.0
+    return least
+
+
+@njit(cache=True)
+def distance_time(x_from, x_to, speed, handling):
+    """The least time to get from ``x_from`` to ``x_to`` at the fastest gantry speed,
+    plus ``handling`` (0 for a direct travel, :func:`least_handling` past a move)."""
+    if speed > 0.0 and speed < np.inf:
+        return np.int64(np.ceil(abs(x_to - x_from) / speed + handling - 1e-6))
+    return np.int64(np.ceil(handling - 1e-6))
+
+
+@njit(cache=True)
 def gap_kernel(matrix, i, j, out, into, least_service, geo):
     """A lower bound on the time from move ``i``'s end to move ``j``'s pick when a crane
     (its ``matrix``, ways ``out`` and ``into``) does ``j`` after ``i``, any moves
     between: the direct travel, or a way out of ``i``, at least one service and a way
-    into ``j``, never less than the x distance at the fastest gantry speed (``geo``)."""
+    into ``j``, never less than ``geo`` (the x distance at the fastest gantry speed
+    plus the least handling of a move between)."""
     direct = np.int64(matrix[i, j])
     around = out[i] + least_service + into[j]
     if geo > around:
@@ -178,6 +209,7 @@ def truck_arc_kernel(
                     least = service[k, j]
                 if start_travel[k, j] < first_out:
                     first_out = start_travel[k, j]
+        handling = least_handling(service[k], el, pick_x, drop_x, speed)
         for c in range(m):
             j = trucks[c]
             if not el[j]:
@@ -199,9 +231,7 @@ def truck_arc_kernel(
                 i = trucks[r]
                 if r == c or not el[i]:
                     continue
-                geo = np.int64(0)
-                if speed > 0.0 and speed < np.inf:
-                    geo = np.int64(np.ceil(abs(drop_x[i] - pick_x[j]) / speed - 1e-6))
+                geo = distance_time(drop_x[i], pick_x[j], speed, handling)
                 gap = gap_kernel(matrix, i, j, out, into, least, geo)
                 wait = earliest[r] + service[k, i] + gap - earliest[c]
                 if wait < 0:
@@ -234,6 +264,7 @@ def precedence_gap_kernel(
         for j in range(1, n):
             if el[j] and service[k, j] < least:
                 least = service[k, j]
+        handling = least_handling(service[k], el, pick_x, drop_x, speed)
         for p in range(p_count):
             i, j = pairs[p, 0], pairs[p, 1]
             if not (el[i] and el[j]):
@@ -241,10 +272,9 @@ def precedence_gap_kernel(
             # directly, or with a move between: at least its service, and never faster
             # than the gantry (the ways in and out are left at 0: n^2 at 20,000 moves)
             around = np.int64(least)
-            if speed > 0.0 and speed < np.inf:
-                geo = np.int64(np.ceil(abs(drop_x[i] - pick_x[j]) / speed - 1e-6))
-                if geo > around:
-                    around = geo
+            geo = distance_time(drop_x[i], pick_x[j], speed, handling)
+            if geo > around:
+                around = geo
             gap = np.int64(matrix[i, j])
             if around < gap:
                 gap = around
