@@ -248,3 +248,18 @@ def test_a_trajectorys_breakpoints_are_found_as_before(seed):
         _compress(x, routes, start, end), _compress_per_stretch(x, routes, start, end), strict=True
     ):
         assert np.array_equal(ours, before)
+
+
+def test_a_yard_source_builds_a_problem_once_while_it_is_held():
+    import copy
+    import gc
+    import pickle
+
+    source = yardopt.sources.as_source(yardopt.read_instance(ROOT / "instances" / "mixed_150.yaml"))
+    problem = source.problem(None)
+    assert source.problem(None) is problem  # bench asks, then yardopt.solve asks again
+    assert source.problem("makespan") is not problem
+    assert pickle.loads(pickle.dumps(source)) == source == copy.deepcopy(source)
+    del problem
+    gc.collect()
+    assert all(ref() is None for ref in source._built.values())  # keeps no matrix alive

@@ -152,7 +152,8 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     )
     row["optimum"] = optimum
     try:
-        reason = solver.supports(source.problem(None))
+        problem = source.problem(None)  # held through the solve: built once (YardSource)
+        reason = solver.supports(problem)
     except YardoptError as err:
         row.update(valid=False, status="error", message=str(err))
         return row

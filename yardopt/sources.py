@@ -14,8 +14,9 @@ format is one reader here.
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, ClassVar, Protocol, Self
 
@@ -157,6 +158,15 @@ class YardSource:
     #: (the day simulation validates the realised day).
     checked: bool = True
     plan_suffixes: ClassVar[tuple[str, ...]] = SCHEDULE_SUFFIXES
+    #: The problem last built, while a caller still holds it (a weak reference: the
+    #: source keeps no matrix alive), so asking twice builds the matrices once.
+    _built: dict[Any, weakref.ref[Problem]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
+
+    def __getstate__(self) -> dict[str, Any]:
+        # a copy or a pickle (another process) starts without the weak references
+        return {**self.__dict__, "_built": {}}
 
     @property
     def name(self) -> str:
@@ -171,7 +181,17 @@ class YardSource:
         return len(self.instance.cranes)
 
     def problem(self, objective: str | Objective | None, waiting_weight: float = 1.0) -> Problem:
-        return build_problem(self.instance, objective=objective, waiting_weight=waiting_weight)
+        key = (objective, waiting_weight) if isinstance(objective, str | None) else None
+        held = self._built.get(key) if key is not None else None
+        problem = held() if held is not None else None
+        if problem is None:
+            problem = build_problem(
+                self.instance, objective=objective, waiting_weight=waiting_weight
+            )
+            if key is not None:
+                self._built.clear()
+                self._built[key] = weakref.ref(problem)
+        return problem
 
     def attach(self, problem: Problem, result: Result) -> Result:
         attached = attach_schedule(
