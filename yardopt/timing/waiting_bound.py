@@ -3,18 +3,27 @@
 Each crane serves its truck moves one after another, so the truck moves of a plan lie on
 at most ``K`` chains, one per crane, each begun at its crane's start. A truck move
 ``j`` that follows truck move ``i`` on a crane starts no earlier than ``i``'s earliest
-end plus the least time from ``i``'s drop to ``j``'s pick (:func:`travel_gaps`: the
-direct travel, or a way out, a service and a way in when other moves come between,
-never less than the rails' distance at the fastest gantry speed the times admit), and
-no earlier than its own earliest start. Every plan thus gives each truck move one
+end plus the least time from ``i``'s drop to ``j``'s pick
+(:func:`~yardopt.timing.bounds_kernels.gap_kernel`: the direct travel, or a way out, a
+service and a way in when other moves come between, never less than the rails' distance
+at the fastest gantry speed the times admit plus a move's handling), and no earlier
+than its own earliest start. Every plan thus gives each truck move one
 predecessor (a crane's start, used once, or another truck move, used once) whose arc
 costs at most the waiting the plan adds beyond the earliest start. The cheapest such
-assignment is a lower bound on the added waiting: the assignment relaxation of a
-vehicle-routing problem with time windows (Fisher 1994, "Optimal solution of vehicle
-routing problems using minimum K-trees", and the path-cover relaxations of parallel
-machine scheduling with setups, e.g. Baker & Trietsch 2009, ch. 8), here with the
-arc's delay as its cost. Chains of delays are not carried on (each arc starts from its
-predecessor's earliest end), which keeps it a relaxation.
+assignment is a lower bound on the added waiting: the assignment relaxation of the
+asymmetric TSP (Balas & Toth 1985, in Lawler et al., *The Traveling Salesman Problem*,
+ch. 10) with ``K`` copies of the depot, as for the asymmetric vehicle-routing problem
+(Laporte, Mercure & Nobert 1986, *Networks* 16), the arc's delay as its cost. Chains of
+delays are not carried on (each arc starts from its predecessor's earliest end), which
+keeps it a relaxation: ``O((m + K) m)`` to build, an ``m x m`` assignment to solve.
+
+References
+----------
+E. Balas and P. Toth, "Branch and bound methods", in E. L. Lawler, J. K. Lenstra,
+A. H. G. Rinnooy Kan and D. B. Shmoys (eds.), The Traveling Salesman Problem, Wiley, 1985.
+
+G. Laporte, H. Mercure and Y. Nobert, "An exact algorithm for the asymmetrical
+capacitated vehicle routing problem", Networks 16(1), 33-46, 1986.
 """
 
 from __future__ import annotations
@@ -62,9 +71,10 @@ def gantry_speed(problem: Problem) -> float:
 
 def precedence_gaps(problem: Problem) -> np.ndarray:
     """``(P,)`` for each precedence ``(i, j)`` the least time between ``i``'s end and
-    ``j``'s pick: on one crane the gantry travel between them (:func:`travel_gaps`'
-    rule), on two the clearance the rails' timing demands of cranes whose bodies come
-    closer than the safety distance; 0 without rails (where no crane waits for another)."""
+    ``j``'s pick: on one crane the gantry travel between them (the direct travel, or a
+    service when moves come between, never faster than the gantry), on two the
+    clearance the rails' timing demands of cranes whose bodies come closer than the
+    safety distance; 0 without rails (where no crane waits for another)."""
     pairs = np.asarray(problem.precedence, np.int64).reshape(-1, 2)
     rails = problem.rails
     if rails is None or not pairs.size:
@@ -97,6 +107,12 @@ def truck_chain_bound(problem: Problem, earliest: np.ndarray, fastest: np.ndarra
         ``(N,)`` a lower bound on every node's pick (release, crane reach, precedences).
     fastest
         ``(N,)`` each node's fastest service on a crane that may do it.
+
+    Returns
+    -------
+    float or None
+        A lower bound on the truck waiting of every plan (integer units), or ``None``
+        when not computed (too many truck moves, or a truck move no crane may reach).
     """
     trucks = np.flatnonzero(problem.truck_moves[1:] > 0) + 1
     if trucks.size == 0:
