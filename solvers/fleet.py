@@ -125,9 +125,8 @@ class Engine:
             # a crane busy when the plan begins (re-planning) is free at ``ready``
             np.repeat(problem.ready[None, :].astype(np.int64), m + 1, axis=0),  # ck_ready
             np.zeros((m + 1, k), np.int64),  # ck_last
-            np.zeros((m + 1, k), np.int64),  # ck_len
-            np.zeros((k, m), np.int64),  # route
-            np.zeros((m + 1, 4), np.int64),  # pre
+            np.zeros(n, np.int64),  # prev_on
+            np.zeros(4, np.int64),  # totals
             np.zeros(m + 1, np.int64),  # pre_max
             np.zeros(m + 1, np.int64),  # suf_max
             np.zeros(m + 1, np.int64),  # suf_min_start
@@ -198,6 +197,42 @@ class Engine:
         return tuple(tuple(r) for r in routes), tuple(order)
 
 
+class Sweep:
+    """The windows of places the search works on, in turn: ``span`` places at a time,
+    each window half over the last (a rolling horizon over the dispatch list, in the
+    order the moves are dispatched), ``dwell`` steps per place before it moves on, and
+    back to the first window after the last.
+
+    Why windows: at thousands of moves a step drawn anywhere in the day is compared,
+    by late acceptance, with plans whose differences lie elsewhere, so the acceptance
+    loosens with the size of the day; a window keeps the history about the same moves.
+    The whole list is still timed as one plan (the re-timing runs on past the window as
+    far as a change reaches), so windows never meet at a seam that is not validated.
+    """
+
+    def __init__(self, n_moves: int, span: int, dwell: int) -> None:
+        self.n_moves = n_moves
+        self.span = n_moves if span <= 0 else min(span, n_moves)
+        self.dwell = dwell
+        self.lo = 0
+        self.spent = 0
+
+    @property
+    def hi(self) -> int:
+        return min(self.lo + self.span, self.n_moves)
+
+    def advance(self, steps: int) -> bool:
+        """Count ``steps`` in the current window; True when the search moves on."""
+        if self.span >= self.n_moves:
+            return False
+        self.spent += steps
+        if self.spent < self.dwell * self.span:
+            return False
+        self.lo = 0 if self.hi >= self.n_moves else self.lo + max(1, self.span // 2)
+        self.spent = 0
+        return True
+
+
 def warm_up_problem(objective: str) -> Problem:
     """Three moves on two cranes on rails (a truck, a release, crane ranges), with the
     arrays every problem has (the integer types a built problem holds): a solve on it
@@ -249,6 +284,15 @@ class Fleet(SolverBase):
         a kick (default ``max(20000, 1000 n)``; 0: never).
     kick
         Share of the moves the kick relocates at random (at least two).
+    span
+        Places of the dispatch list per window of the sweep (:class:`Sweep`; 0: the
+        whole list at once).
+    dwell
+        Steps per place a window gets before the sweep moves on.
+    every
+        How often (in places re-timed) a long re-timing looks whether its trial can
+        still be accepted, and gives it up when not (0: never; see
+        :func:`solvers.fleet_kernels.trial_levels`).
     keep_warm_start
         Search from the warm start even where a constructed start is better
         lexicographically; the constructed starts are still compared with the search's
@@ -286,6 +330,9 @@ class Fleet(SolverBase):
         restart_after: int | None = None,
         kick: float = 0.1,
         keep_warm_start: bool | None = None,
+        span: int = 400,
+        dwell: int = 5,
+        every: int = 2,
     ) -> None:
         for label, value in (("history", history), ("window", window)):
             if value is not None and (not isinstance(value, int) or value < 1):
@@ -296,12 +343,19 @@ class Fleet(SolverBase):
             raise UnsupportedProblem("fleet: restart_after must be >= 0")
         if not 0 <= kick <= 1:
             raise UnsupportedProblem("fleet: kick must lie in [0, 1]")
+        for label, value in (("span", span), ("dwell", dwell), ("every", every)):
+            if not isinstance(value, int) or value < 0 or (label == "dwell" and value < 1):
+                raise UnsupportedProblem(f"fleet: {label} must be a whole number >= "
+                                         f"{1 if label == 'dwell' else 0}")  # fmt: skip
         self.history = history
         self.window = window
         self.chunk = chunk
         self.restart_after = restart_after
         self.kick = kick
         self.keep_warm_start = keep_warm_start
+        self.span = span
+        self.dwell = dwell
+        self.every = every
 
     @classmethod
     def prepare(cls) -> None:
@@ -412,21 +466,28 @@ class Fleet(SolverBase):
             else max(20_000, 1000 * problem.n_moves)
         )
         last_best, restarts = 0, 0
+        sweep = Sweep(problem.n_moves, self.span, self.dwell)
+        dirty = np.array([problem.n_moves, -1], np.int64)  # the current list is the best
         while problem.n_moves > 1 and not context.stopped(steps):
             left = context.iterations_left()
             chunk = self.chunk if left is None else max(1, min(self.chunk, left))
             uniforms = rng.random((chunk, 5))
             cursor, found = late_acceptance(
                 engine.P, engine.S, engine.T, problem.eligible, window, uniforms,
-                engine.focus(), history, cursor, current, best, best_order, best_crane,
+                engine.focus(), sweep.lo, sweep.hi, history, cursor, current, best,
+                best_order, best_crane, dirty, self.every,
             )  # fmt: skip
             steps += chunk
+            if sweep.advance(chunk):
+                # the history was the last window's: acceptance starts afresh here
+                history[:] = current
             if found:
                 context.offer(Cost(best, problem.objective.level_names), steps)
                 last_best = steps
             elif patience and steps - last_best >= patience:
                 engine.load(best_order, best_crane)
                 self._kick(engine, rng)
+                dirty[:] = 0, problem.n_moves - 1
                 current[:] = engine.levels()
                 history[:] = current
                 last_best, restarts = steps, restarts + 1

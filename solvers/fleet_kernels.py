@@ -9,12 +9,14 @@ moves goes first, searching it decides the priorities at conflicts (which crane 
 not only each crane's sequence: a serial schedule-generation scheme, which can
 represent an optimal schedule for these regular objectives.
 
-The current plan keeps its state before every position (each crane's ready time, last
-move and route length) and prefix sums of its components, so a change at positions
-``p..q`` is re-timed from ``p`` only, and stops as soon as the new timing meets the old
-one again: every crane ready at the same time at the same place, and every move whose
-timing changed long enough ago (a full rail crossing) to constrain no later move. The
-rest of the plan is then the old one, and its components come from the prefix sums.
+The current plan keeps its state before every position (each crane's ready time and
+last move), each move's predecessor on its crane and the plan's totals, so a change at
+positions ``p..q`` is re-timed from ``p`` only, and stops as soon as the new timing meets
+the old one again: every crane ready at the same time at the same place, and every move
+whose timing changed long enough ago (a full rail crossing) to constrain no later move.
+The rest of the plan is then the old one: the trial's components are the totals plus
+what the re-timed moves changed, and committing it touches the re-timed places only
+(and the running maxima as far as they change), so neither costs the size of the day.
 "Long enough" is measured against the earliest start of any move still to come in the
 current plan: such a change can bind no later move, and the old binding ones are gone
 with it.
@@ -48,7 +50,8 @@ from yardopt.timing.interference_kernels import clearance, ticks
 #   15 speed, 16 horizon, 17 init_clear, 18 weights, 19 reassign
 # The current plan ("S"), as a tuple:
 #   0 order, 1 pos_of, 2 crane_of, 3 start, 4 end, 5 hop, 6 ck_ready, 7 ck_last,
-#   8 ck_len, 9 route, 10 pre, 11 pre_max, 12 suf_max, 13 suf_min_start
+#   8 prev_on (the move before each on its crane, 0: none), 9 totals (lateness,
+#   waiting, travel, reassigned), 10 pre_max, 11 suf_max, 12 suf_min_start
 # Scratch of a trial ("T"), as a tuple:
 #   0 t_start, 1 t_end, 2 t_hop, 3 stamp, 4 tail, 5 tail_len, 6 ready, 7 last,
 #   8 counter (one-element array: the trial's stamp), 9 components
@@ -98,10 +101,10 @@ def _start_of(P, S, T, p, j, k, b):
     every move dispatched before it on another crane (the trial's own first)."""
     pick_x, drop_x, lo, hi = P[10], P[11], P[12], P[13]
     safety, speed, horizon, init_clear = P[14], P[15], P[16], P[17]
-    end, ck_len, route = S[4], S[8], S[9]
+    end, ck_last, prev_on = S[4], S[7], S[8]
     t_end, tail, tail_len = T[1], T[4], T[5]
     e = max(b, init_clear[k, j])
-    for u in range(route.shape[0]):
+    for u in range(tail_len.shape[0]):
         if u == k:
             continue
         scan_prefix = True
@@ -115,28 +118,47 @@ def _start_of(P, S, T, p, j, k, b):
                 e = max(e, t_end[i] + ticks(d, speed))
         if not scan_prefix:
             continue
-        for idx in range(ck_len[p, u] - 1, -1, -1):
-            i = route[u, idx]
+        i = ck_last[p, u]
+        while i != 0:
             if end[i] + horizon <= e:
                 break
             d = clearance(u, k, drop_x[i], lo[i], hi[i], pick_x[j], lo[j], hi[j], safety)
             if d >= 0:
                 e = max(e, end[i] + ticks(d, speed))
+            i = prev_on[i]
     return e
 
 
 @njit(cache=True)
-def trial_levels(P, S, T, p, q, seg, seg_crane, out):
+def _partial_levels(comp, late, waiting, moving, moved, latest, weights, out):
+    comp[:] = 0.0
+    comp[LATENESS] = late
+    comp[WAITING] = waiting
+    comp[TRAVEL] = moving
+    comp[MAKESPAN] = latest
+    comp[REASSIGNED] = moved
+    levels_of(comp, weights, out)
+
+
+@njit(cache=True)
+def trial_levels(P, S, T, p, q, seg, seg_crane, out, limit, every):
     """The objective's levels (``out``) of the current plan with positions ``p..q``
     replaced by ``seg`` on cranes ``seg_crane``; re-timed from ``p`` until the timing
     meets the current one again. Returns the position it met it at (``N`` if never,
-    -1 if the change breaks a precedence: ``out`` is then ``INFEASIBLE``)."""
+    -1 if the change breaks a precedence: ``out`` is then ``INFEASIBLE``).
+
+    With ``every > 0``, every ``every`` places past ``p`` the levels so far (the
+    re-timed moves' changes, the rest as it was) are compared with ``limit``; a trial
+    already worse is given up (returns -2). A delay mostly grows as it travels down the
+    list, so this rarely gives up a trial that would have ended below ``limit``, and
+    it never accepts one that does not: it is a filter of the search, not of the
+    costs, which stay exact for every trial run to its end."""
     matrices, matrix_of, start_travel, service = P[0], P[1], P[2], P[3]
     release, due, truck, arrival, pred_ptr, pred_idx = P[4], P[5], P[6], P[7], P[8], P[9]
     horizon, weights, reassign = P[16], P[18], P[19]
     order, pos_of, crane_of, start, end, hop_of = S[0], S[1], S[2], S[3], S[4], S[5]
-    ck_ready, ck_last, pre, pre_max, suf_max = S[6], S[7], S[10], S[11], S[12]
-    suf_min_start = S[13]
+    ck_ready, ck_last, totals, pre_max, suf_max = S[6], S[7], S[9], S[10], S[11]
+    suf_min_start = S[12]
     t_start, t_end, t_hop, stamp, tail, tail_len = T[0], T[1], T[2], T[3], T[4], T[5]
     ready, last, counter, comp = T[6], T[7], T[8], T[9]
     n_cranes = ready.shape[0]
@@ -147,10 +169,12 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
         ready[k] = ck_ready[p, k]
         last[k] = ck_last[p, k]
         tail_len[k] = 0
-    late = pre[p, 0]
-    waiting = pre[p, 1]
-    moving = pre[p, 2]
-    moved = pre[p, 3]
+    # the totals, then what each re-timed move changes (the moves at places p..met - 1
+    # are the same set before and after: the change permutes places p..q < met)
+    late = totals[0]
+    waiting = totals[1]
+    moving = totals[2]
+    moved = totals[3]
     latest = pre_max[p]
     changed_end = -1  # the latest end (new or old) of a move whose timing changed
     met = n
@@ -179,13 +203,21 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
         tail_len[k] += 1
         ready[k] = e
         last[k] = j
-        moving += hop
-        moved += reassign[k, j]
-        late += max(e - due[j], 0)
-        waiting += _truck_wait(truck, arrival, j, s, e)
+        old_k = crane_of[j]
+        moving += hop - hop_of[j]
+        moved += reassign[k, j] - reassign[old_k, j]
+        late += max(e - due[j], 0) - max(end[j] - due[j], 0)
+        waiting += _truck_wait(truck, arrival, j, s, e) - _truck_wait(
+            truck, arrival, j, start[j], end[j]
+        )
         latest = max(latest, e)
         if s != start[j] or k != crane_of[j] or hop != hop_of[j]:
             changed_end = max(changed_end, max(e, end[j]))
+        if every > 0 and r > p and (r - p) % every == 0:
+            _partial_levels(comp, late, waiting, moving, moved, max(latest, suf_max[r + 1]),
+                            weights, out)  # fmt: skip
+            if not lex_leq(out, limit):
+                return -2
         if r >= q and r + 1 < n and changed_end + horizon <= suf_min_start[r + 1]:
             same = True
             for c in range(n_cranes):
@@ -194,37 +226,26 @@ def trial_levels(P, S, T, p, q, seg, seg_crane, out):
                     break
             if same:
                 met = r + 1
-                late += pre[n, 0] - pre[met, 0]
-                waiting += pre[n, 1] - pre[met, 1]
-                moving += pre[n, 2] - pre[met, 2]
-                moved += pre[n, 3] - pre[met, 3]
                 latest = max(latest, suf_max[met])
                 break
-    comp[:] = 0.0
-    comp[LATENESS] = late
-    comp[WAITING] = waiting
-    comp[TRAVEL] = moving
-    comp[MAKESPAN] = latest
-    comp[REASSIGNED] = moved
-    levels_of(comp, weights, out)
+    _partial_levels(comp, late, waiting, moving, moved, latest, weights, out)
     return met
 
 
 @njit(cache=True)
-def rebuild(P, S, start_pos, met):
-    """Re-derive the current plan's bookkeeping (checkpoints, routes, prefix and suffix
-    figures) after its times changed at positions ``start_pos..met - 1`` only (the rest
-    kept its times): in full there, and beyond only what the change shifts (route
-    lengths where a move changed crane, prefix sums, suffix figures below)."""
-    due, truck, arrival, reassign = P[5], P[6], P[7], P[19]
-    order, pos_of, crane_of, start, end, hop_of = S[0], S[1], S[2], S[3], S[4], S[5]
-    ck_ready, ck_last, ck_len, route, pre, pre_max, suf_max = (
-        S[6], S[7], S[8], S[9], S[10], S[11], S[12],
+def rebuild(S, start_pos, met):
+    """Re-derive the current plan's bookkeeping (checkpoints, each move's predecessor
+    on its crane, running maxima) after its times changed at positions
+    ``start_pos..met - 1`` only (the rest kept its times): in full there, and beyond
+    only as far as the running figures change. Beyond ``met`` every crane's ready time
+    and last move are the old ones (that is where the timing met), so the checkpoints
+    and the links of later moves stand."""
+    order, pos_of, crane_of, start, end = S[0], S[1], S[2], S[3], S[4]
+    ck_ready, ck_last, prev_on, pre_max, suf_max, suf_min_start = (
+        S[6], S[7], S[8], S[10], S[11], S[12],
     )  # fmt: skip
-    suf_min_start = S[13]
     n = order.shape[0]
     n_cranes = ck_ready.shape[1]
-    old_len = ck_len[met].copy()
     for r in range(start_pos, met):
         j = order[r]
         k = crane_of[j]
@@ -232,37 +253,15 @@ def rebuild(P, S, start_pos, met):
         for c in range(n_cranes):
             ck_ready[r + 1, c] = ck_ready[r, c]
             ck_last[r + 1, c] = ck_last[r, c]
-            ck_len[r + 1, c] = ck_len[r, c]
-        route[k, ck_len[r, k]] = j
-        ck_len[r + 1, k] = ck_len[r, k] + 1
+        prev_on[j] = ck_last[r, k]
         ck_ready[r + 1, k] = end[j]
         ck_last[r + 1, k] = j
-        pre[r + 1, 0] = pre[r, 0] + max(end[j] - due[j], 0)
-        pre[r + 1, 1] = pre[r, 1] + _truck_wait(truck, arrival, j, start[j], end[j])
-        pre[r + 1, 2] = pre[r, 2] + hop_of[j]
-        pre[r + 1, 3] = pre[r, 3] + reassign[k, j]
         pre_max[r + 1] = max(pre_max[r], end[j])
-    # beyond ``met`` times, cranes' ready times and last moves are the old ones; route
-    # lengths differ only for cranes that gained or lost a move
-    moved = False
-    for c in range(n_cranes):
-        if ck_len[met, c] != old_len[c]:
-            moved = True
-    if met < n:
-        for r in range(met, n):
-            j = order[r]
-            k = crane_of[j]
-            pos_of[j] = r
-            if moved:
-                for c in range(n_cranes):
-                    ck_len[r + 1, c] = ck_len[r, c]
-                route[k, ck_len[r, k]] = j
-                ck_len[r + 1, k] = ck_len[r, k] + 1
-            pre[r + 1, 0] = pre[r, 0] + max(end[j] - due[j], 0)
-            pre[r + 1, 1] = pre[r, 1] + _truck_wait(truck, arrival, j, start[j], end[j])
-            pre[r + 1, 2] = pre[r, 2] + hop_of[j]
-            pre[r + 1, 3] = pre[r, 3] + reassign[k, j]
-            pre_max[r + 1] = max(pre_max[r], end[j])
+    for r in range(met, n):  # the running maximum, until it is the old one again
+        value = max(pre_max[r], end[order[r]])
+        if value == pre_max[r + 1]:
+            break
+        pre_max[r + 1] = value
     if met >= n:
         suf_max[n] = 0
         suf_min_start[n] = np.iinfo(np.int64).max // 4
@@ -278,8 +277,8 @@ def rebuild(P, S, start_pos, met):
 @njit(cache=True)
 def commit(P, S, T, p, q, seg, seg_crane, met):
     """Make the trial just evaluated (``trial_levels``) the current plan."""
-    order, crane_of, start, end, hop_of = S[0], S[2], S[3], S[4], S[5]
-    t_start, t_end, t_hop = T[0], T[1], T[2]
+    order, crane_of, start, end, hop_of, totals = S[0], S[2], S[3], S[4], S[5], S[9]
+    t_start, t_end, t_hop, comp = T[0], T[1], T[2], T[9]
     for r in range(p, q + 1):
         order[r] = seg[r - p]
         crane_of[seg[r - p]] = seg_crane[r - p]
@@ -288,13 +287,18 @@ def commit(P, S, T, p, q, seg, seg_crane, met):
         start[j] = t_start[j]
         end[j] = t_end[j]
         hop_of[j] = t_hop[j]
-    rebuild(P, S, p, met)
+    totals[0] = np.int64(comp[LATENESS])
+    totals[1] = np.int64(comp[WAITING])
+    totals[2] = np.int64(comp[TRAVEL])
+    totals[3] = np.int64(comp[REASSIGNED])
+    rebuild(S, p, met)
 
 
 @njit(cache=True)
 def full_timing(P, S, T):
     """Time the whole current list from scratch (after loading a plan)."""
-    order, crane_of, start, end, hop_of = S[0], S[2], S[3], S[4], S[5]
+    due, truck, arrival, reassign = P[5], P[6], P[7], P[19]
+    order, crane_of, start, end, hop_of, totals = S[0], S[2], S[3], S[4], S[5], S[9]
     n = order.shape[0]
     seg = order.copy()
     seg_crane = np.empty(n, np.int64)
@@ -303,29 +307,34 @@ def full_timing(P, S, T):
     out = np.empty(P[18].shape[0])
     # a trial over every position with no current timing to meet: mark all changed
     start[:] = -1
-    met = trial_levels(P, S, T, 0, n - 1, seg, seg_crane, out)
+    met = trial_levels(P, S, T, 0, n - 1, seg, seg_crane, out, out, 0)
     if met < 0:
         return False
     t_start, t_end, t_hop = T[0], T[1], T[2]
+    totals[:] = 0
     for r in range(n):
         j = order[r]
         start[j] = t_start[j]
         end[j] = t_end[j]
         hop_of[j] = t_hop[j]
-    rebuild(P, S, 0, n)
+        totals[0] += max(end[j] - due[j], 0)
+        totals[1] += _truck_wait(truck, arrival, j, start[j], end[j])
+        totals[2] += hop_of[j]
+        totals[3] += reassign[crane_of[j], j]
+    rebuild(S, 0, n)
     return True
 
 
 @njit(cache=True)
 def current_levels(P, S, out):
     comp = np.zeros(N_COMPONENTS)
-    pre, pre_max = S[10], S[11]
+    totals, pre_max = S[9], S[10]
     n = S[0].shape[0]
-    comp[LATENESS] = pre[n, 0]
-    comp[WAITING] = pre[n, 1]
-    comp[TRAVEL] = pre[n, 2]
+    comp[LATENESS] = totals[0]
+    comp[WAITING] = totals[1]
+    comp[TRAVEL] = totals[2]
     comp[MAKESPAN] = pre_max[n]
-    comp[REASSIGNED] = pre[n, 3]
+    comp[REASSIGNED] = totals[3]
     levels_of(comp, P[18], out)
 
 
@@ -333,9 +342,10 @@ def current_levels(P, S, out):
 
 
 @njit(cache=True)
-def _propose(S, eligible, window, u, focus, seg, seg_crane):
+def _propose(S, eligible, window, u, focus, lo, hi, seg, seg_crane):
     """A random neighbour of the current list as ``(p, q)`` and the new ``seg`` /
-    ``seg_crane`` for those positions; ``q < p`` when the draw is void.
+    ``seg_crane`` for those positions, all within places ``lo..hi - 1``; ``q < p`` when
+    the draw is void.
 
     Moves: relocate a move (keeping its crane, or with another), swap two moves'
     places (who goes first), give a move to another crane, or swap two moves' cranes.
@@ -346,12 +356,15 @@ def _propose(S, eligible, window, u, focus, seg, seg_crane):
     order, crane_of = S[0], S[2]
     n = order.shape[0]
     n_cranes = eligible.shape[0]
+    width = hi - lo
     if u[4] < 0.5 or focus.shape[0] != n:
-        a = min(int(u[1] * n), n - 1)
+        a = lo + min(int(u[1] * width), width - 1)
     else:
-        a = min(int(np.searchsorted(focus, u[1] * focus[n - 1], side="right")), n - 1)
+        below = focus[lo - 1] if lo > 0 else 0.0
+        drawn = below + u[1] * (focus[hi - 1] - below)
+        a = min(max(int(np.searchsorted(focus, drawn, side="right")), lo), hi - 1)
     offset = min(int(u[2] * (2 * window + 1)), 2 * window) - window
-    b = min(max(a + offset, 0), n - 1)
+    b = min(max(a + offset, lo), hi - 1)
     kind = u[0]
     j = order[a]
     if kind < 0.35 or kind >= 0.85:  # relocate, maybe onto another crane
@@ -413,27 +426,36 @@ def _propose(S, eligible, window, u, focus, seg, seg_crane):
 
 @njit(cache=True)
 def late_acceptance(
-    P, S, T, eligible, window, uniforms, focus, history, cursor, current, best, best_order,
-    best_crane,
+    P, S, T, eligible, window, uniforms, focus, lo, hi, history, cursor, current, best,
+    best_order, best_crane, dirty, every,
 ):  # fmt: skip
     """``uniforms.shape[0]`` steps of late-acceptance hill climbing (Burke & Bykov 2017)
-    over the dispatch list: a neighbour is kept when it is no worse (lexicographically,
-    on the objective's levels) than the current plan or than the plan ``len(history)``
-    steps ago. Works in place; returns the history cursor and whether the best improved.
+    over places ``lo..hi - 1`` of the dispatch list (the rest is re-timed as the changes
+    reach it): a neighbour is kept when it is no worse (lexicographically, on the
+    objective's levels) than the current plan or than the plan ``len(history)`` steps
+    ago. Works in place; returns the history cursor and whether the best improved.
+    ``dirty``: the places where the current list may differ from the best one (first,
+    last; empty when last < first), so that keeping a new best copies those only.
+    ``every``: how often a long re-timing looks whether it can still be accepted
+    (``trial_levels``; 0: never).
     """
     levels = P[18].shape[0]
+    limit = np.empty(levels)
     seg = np.empty(2 * window + 2, np.int64)
     seg_crane = np.empty(2 * window + 2, np.int64)
     cost = np.empty(levels)
     found = False
     for step in range(uniforms.shape[0]):
-        p, q = _propose(S, eligible, window, uniforms[step], focus, seg, seg_crane)
+        p, q = _propose(S, eligible, window, uniforms[step], focus, lo, hi, seg, seg_crane)
         if q < p:
             continue
-        met = trial_levels(P, S, T, p, q, seg, seg_crane, cost)
         slot = cursor % history.shape[0]
-        if met >= 0 and (lex_leq(cost, current) or lex_leq(cost, history[slot])):
+        limit[:] = history[slot] if lex_leq(current, history[slot]) else current
+        met = trial_levels(P, S, T, p, q, seg, seg_crane, cost, limit, every)
+        if met >= 0 and lex_leq(cost, limit):
             commit(P, S, T, p, q, seg, seg_crane, met)
+            dirty[0] = min(dirty[0], p)
+            dirty[1] = max(dirty[1], q)
             if levels > 1 and cost[0] < current[0]:
                 # the most important level improved (a late train fixed): every plan in
                 # the history is now worse than anything with the new value, and would
@@ -442,8 +464,11 @@ def late_acceptance(
             current[:] = cost
             if lex_less(cost, best):
                 best[:] = cost
-                best_order[:] = S[0]
-                best_crane[:] = S[2]
+                for r in range(dirty[0], dirty[1] + 1):
+                    best_order[r] = S[0][r]
+                    best_crane[S[0][r]] = S[2][S[0][r]]
+                dirty[0] = S[0].shape[0]
+                dirty[1] = -1
                 found = True
         history[slot, :] = current
         cursor += 1

@@ -159,3 +159,43 @@ def test_a_kept_warm_start_never_ends_worse_than_a_fresh_start():
     result = yardopt.solve(day, "fleet", max_iterations=1, warm_start=backwards,
                            options={"keep_warm_start": True})  # fmt: skip
     assert result.cost <= fresh
+
+
+@pytest.mark.parametrize(
+    ("n", "span", "windows"),
+    [
+        (10, 4, [(0, 4), (2, 6), (4, 8), (6, 10), (0, 4)]),
+        (10, 0, [(0, 10), (0, 10)]),
+        (3, 8, [(0, 3), (0, 3)]),
+        (7, 4, [(0, 4), (2, 6), (4, 7), (0, 4)]),
+    ],
+)
+def test_the_sweep_covers_every_place_in_half_overlapping_windows(n, span, windows):
+    from solvers.fleet import Sweep
+
+    sweep = Sweep(n, span, dwell=1)
+    seen = []
+    for _ in windows:
+        seen.append((sweep.lo, sweep.hi))
+        sweep.advance(max(1, sweep.span))
+    assert seen == windows
+
+
+def test_a_large_day_is_searched_in_windows_the_same_for_the_same_budget():
+    """A day longer than a window: the sweep moves on (the same steps, the same plan),
+    and the plan is as good as the best start at least."""
+    day = yardopt.generate.day(3, 6, 40, 2, 12.0, seed=4)
+    runs = [
+        yardopt.solve(day, "fleet", max_iterations=6000, seed=2, options={"span": 40, "dwell": 5})
+        for _ in range(2)
+    ]
+    assert runs[0].routes == runs[1].routes and runs[0].order == runs[1].order
+    assert runs[0].cost <= yardopt.solve(day, "nearest").cost
+
+
+@pytest.mark.parametrize(
+    ("option", "value"), [("span", -1), ("dwell", 0), ("every", -2), ("span", 2.5)]
+)
+def test_bad_sweep_options_are_refused(option, value):
+    with pytest.raises(yardopt.UnsupportedProblem, match=option):
+        Fleet(**{option: value})
