@@ -20,9 +20,11 @@ two conflicting moves goes first, and times the plan interference-free
    moves' places (who goes first at a conflict), give a move to another crane, or swap
    two moves' cranes. Every candidate is timed by the same dispatch the evaluator
    realises, re-timed only from the first changed place until the timing meets the
-   current plan's again, so a step costs what it changes, not the size of the day.
-   After a stall the search restarts from the best plan with a kick (iterated local
-   search, Lourenco, Martin & Stuetzle 2003).
+   current plan's again (and given up on the way once it cannot be accepted), so a
+   step costs what it changes, not the size of the day. The search sweeps the list in
+   half-overlapping windows of places (:class:`Sweep`, a rolling horizon over the
+   plan, timed whole). After a stall the search restarts from the best plan with a
+   kick (iterated local search, Lourenco, Martin & Stuetzle 2003).
 
 Zones alone are interference-free only when cranes never need each other's
 space; the search, timing every plan with the non-crossing dispatch, decides
