@@ -129,3 +129,24 @@ def test_a_successor_waits_for_the_gantry_or_the_clearance():
     service = _fastest_service(problem)
     for (before, after), gap in zip(problem.precedence.tolist(), gaps.tolist(), strict=True):
         assert done[after] - service[after] >= done[before] + gap
+
+
+def test_the_clearance_on_arrays_is_the_timings_own():
+    from yardopt.timing.interference_kernels import clearance, ticks
+    from yardopt.timing.waiting_bound import _clearance_ticks
+
+    problem = yardopt.build_problem(day(2, 4, 30, 3, 6.0, seed=1, tracks=2, track_length=120.0))
+    rails = problem.rails
+    rng = np.random.default_rng(0)
+    first = rng.integers(1, problem.n_nodes, 200)
+    then = rng.integers(1, problem.n_nodes, 200)
+    pick, drop = problem.pick_x, problem.drop_x
+    lo, hi = np.minimum(pick, drop), np.maximum(pick, drop)
+    for u in range(problem.n_cranes):
+        for w in range(problem.n_cranes):
+            if u == w:
+                continue
+            got = _clearance_ticks(problem, u, w, first, then)
+            for a, (i, j) in enumerate(zip(first, then, strict=True)):
+                d = clearance(u, w, drop[i], lo[i], hi[i], pick[j], lo[j], hi[j], rails.safety)
+                assert got[a] == (ticks(d, rails.speed) if d >= 0 else 0)
