@@ -348,7 +348,11 @@ def _propose(S, eligible, window, u, focus, lo, hi, seg, seg_crane):
     the draw is void.
 
     Moves: relocate a move (keeping its crane, or with another), swap two moves'
-    places (who goes first), give a move to another crane, or swap two moves' cranes.
+    places (who goes first), give a move to another crane, swap two moves' cranes, or
+    give a run of one crane's moves (up to ``4 window`` places from the drawn one) to
+    another crane as a block: a crane's hour of work moved at once, as after a
+    breakdown, where one move at a time would first have to cross the zone border
+    alone.
     The place changed is drawn uniformly half the time, else from ``focus`` (a
     cumulative weight per place, e.g. how long its truck waits), so the search spends
     its steps where the plan costs.
@@ -410,6 +414,19 @@ def _propose(S, eligible, window, u, focus, lo, hi, seg, seg_crane):
         seg[0] = j
         seg_crane[0] = target
         return a, a
+    if kind >= 0.8:  # a run of one crane's work to another (a crane's hour, a breakdown's)
+        target = min(int(u[3] * n_cranes), n_cranes - 1)
+        source = crane_of[j]
+        if target == source:
+            return 0, -1
+        p = a
+        q = min(hi - 1, a + int(u[2] * 4 * window))
+        for r in range(p, q + 1):
+            i = order[r]
+            seg[r - p] = i
+            move = crane_of[i] == source and eligible[target, i]
+            seg_crane[r - p] = target if move else crane_of[i]
+        return p, q
     # swap the cranes of two moves
     i = order[b]
     ki, kj = crane_of[i], crane_of[j]
@@ -441,8 +458,8 @@ def late_acceptance(
     """
     levels = P[18].shape[0]
     limit = np.empty(levels)
-    seg = np.empty(2 * window + 2, np.int64)
-    seg_crane = np.empty(2 * window + 2, np.int64)
+    seg = np.empty(4 * window + 2, np.int64)
+    seg_crane = np.empty(4 * window + 2, np.int64)
     cost = np.empty(levels)
     found = False
     for step in range(uniforms.shape[0]):
@@ -451,7 +468,12 @@ def late_acceptance(
             continue
         slot = cursor % history.shape[0]
         limit[:] = history[slot] if lex_leq(current, history[slot]) else current
-        met = trial_levels(P, S, T, p, q, seg, seg_crane, cost, limit, every)
+        # while the first level is above zero (a train late) a repair may pass through
+        # worse places on the way (the late moves further down finish earlier): no
+        # look-ahead then. At zero it is exact on the first level (what is late so far
+        # stays late), a filter on the others
+        look = every if levels == 1 or current[0] <= 0.0 else 0
+        met = trial_levels(P, S, T, p, q, seg, seg_crane, cost, limit, look)
         if met >= 0 and lex_leq(cost, limit):
             commit(P, S, T, p, q, seg, seg_crane, met)
             dirty[0] = min(dirty[0], p)

@@ -28,10 +28,12 @@ from yardopt.timing.evaluate import kpis
 from yardopt.timing.validate import schedule_problems
 
 #: Seconds per move of the day kept back from the solver for merging and validating the
-#: whole day (measured on 2 cores, load 3, day_800_3rmg re-planned at 20,400 s: the
-#: merge 0.17 s and the day's validation 0.52 s, 0.86 ms a move; the overrun of
-#: --time-limit 2, 3 and 5 was 0.6 to 0.7 s with 0.1 ms a move kept back).
-MERGE_SECONDS_PER_MOVE = 1e-3
+#: whole day. Measured on 2 cores, load 3-4: the generated 804-move day re-planned
+#: after a breakdown with 497 moves open, the merge 0.07 s and the day's check 0.16 s,
+#: 0.29 ms a move, 0.17 ms on the 2,003-move day (0.86 ms before the validator's
+#: linear-time pass); with 1 ms
+#: kept back a 1 s re-plan of that day searched not at all).
+MERGE_SECONDS_PER_MOVE = 2.5e-4
 #: The objective of a re-plan unless the caller names another.
 DEFAULT_OBJECTIVE = "replan"
 
