@@ -48,7 +48,9 @@ def test_the_parallel_kernel_writes_the_serial_kernels_units(tabled):
     assert (out[0] == -1).all() and (out[-1] == -1).all() and (out[:, 0] == -1).all()
 
 
-@pytest.mark.parametrize("model", [KinematicModel(), SwingLimitedModel("zv")], ids=str)
+@pytest.mark.parametrize(
+    "model", [KinematicModel(), SwingLimitedModel("zv")], ids=["kinematic", "zv"]
+)
 def test_a_models_matrix_into_out_is_its_matrix(model):
     instance = yardopt.read_instance(ROOT / "instances" / "mixed_150.yaml")
     crane = instance.cranes[0]

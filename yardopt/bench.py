@@ -12,7 +12,6 @@ sweep resumes where it stopped.
 from __future__ import annotations
 
 import json
-import os
 import resource
 import time
 from collections.abc import Callable, Iterable, Sequence
@@ -21,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numba
 import numpy as np
 import pandas as pd
 
@@ -130,7 +130,10 @@ def run_one(spec: RunSpec) -> dict[str, Any]:
     a GCSPET plan against GCSPET's rules. A run cut short by Ctrl-C raises
     ``KeyboardInterrupt`` instead of giving a row.
     """
-    os.environ.setdefault("NUMBA_NUM_THREADS", str(spec.cores))
+    # the run's share of the cores for the compiled kernels that run on several (the
+    # travel matrices): a mask on numba's pool, not NUMBA_NUM_THREADS, which numba
+    # refuses to see change once its threads have started in this process
+    numba.set_num_threads(max(1, min(spec.cores, numba.config.NUMBA_NUM_THREADS)))
     row: dict[str, Any] = {
         "instance": Path(spec.path).stem,
         "path": spec.path,

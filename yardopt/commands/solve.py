@@ -77,14 +77,15 @@ def add_parser(subparsers: Subparsers) -> None:
 def _solved(args: argparse.Namespace, source: Source) -> dict[str, yardopt.Result]:
     """The solver's result (progress on stderr) and the ``--compare`` baseline's (no
     progress lines), by solver name."""
-    options = solve_options(args)
+    options: dict[str, Any] = dict(solve_options(args))
     with progress(args) as callbacks:
         result = yardopt.solve(source, args.solver, **options, callbacks=callbacks)
     results = {args.solver: result}
     if args.compare:
         if args.compare == args.solver:
             raise BadInput(f"--compare: {args.compare} is the solver itself")
-        results[args.compare] = yardopt.solve(source, args.compare, **(options | {"started": None}))
+        baseline: dict[str, Any] = {**options, "started": None}
+        results[args.compare] = yardopt.solve(source, args.compare, **baseline)
     return results
 
 
