@@ -128,7 +128,11 @@ def replan(
     given = as_events(events, instance.start)  # a file read once
     day = apply_events(instance, given, now)
     old = Plan.of(plan)
-    day, old = check_plan(day, old, given, validate=checked)
+    # the moves picked before now are validated with the whole merged day below; a plan
+    # yardopt made (a Result) was validated when it was made, so only a plan from a
+    # file is validated first too, to name its fault before a search (on the 2,003-move
+    # day with 500 moves open this took 0.36 s of a 1 s re-plan)
+    day, old = check_plan(day, old, given, validate=checked and not isinstance(plan, Result))
     rest = residual(day, old, stability=stability, horizon=horizon, slack=slack)
     solve_args = {"seed": seed, "max_iterations": max_iterations, "options": options,
                   "callbacks": callbacks}  # fmt: skip
