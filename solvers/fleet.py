@@ -200,6 +200,24 @@ class Engine:
         return tuple(tuple(r) for r in routes), tuple(order)
 
 
+def default_history(n_moves: int) -> int:
+    """Late acceptance's history for ``n_moves`` moves: ``5 n``, at most 2,000 and at
+    most ``5,000,000 / n`` on big days, at least 50.
+
+    A longer history explores more and converges later; what pays depends on the steps
+    a move gets. Measured at 60 s (the steps each size gets on this project's machine):
+    the 2,003-move day on 4 cranes waits its trucks 287.8 s on average with 500, 230.7 s
+    with 1,000, 210.0 s with 2,000; 5,000 moves on 6 cranes 191.3 s with 500, 193.2 s
+    with 1,000, 237.6 s with 2,000. With the same 10 M steps, 2,000 against 500: 144.5
+    against 153.7 s on the 804-move day, 145.9 against 156.1 s on a 1,455-move one.
+    (Before the history started afresh when a train was got on time, a history of 4,000
+    let truck waiting drift ninefold on the 804-move day while lateness was repaired.)
+    The sweep restarts the history at each window (every ``dwell x span`` steps), so
+    longer than that changes nothing.
+    """
+    return int(max(50, min(2000, 5 * n_moves, 5_000_000 // max(n_moves, 1))))
+
+
 class Sweep:
     """The windows of places the search works on, in turn: ``span`` places at a time,
     each window half over the last (a rolling horizon over the dispatch list, in the
@@ -275,9 +293,7 @@ class Fleet(SolverBase):
     Parameters
     ----------
     history
-        Late acceptance's history length (default: ``5 n`` within 50..500; on a day of
-        800 moves a history of 4,000 let truck waiting drift ninefold while lateness
-        was repaired, 50 to 500 halved it).
+        Late acceptance's history length (default: :func:`default_history`).
     window
         How many places a move moves at most in one step (default: ``max(12, 6 K)``).
     chunk
@@ -459,7 +475,7 @@ class Fleet(SolverBase):
         current = engine.levels()
         best = current.copy()
         best_order, best_crane = best_plan[0].copy(), best_plan[1].copy()
-        size = self.history or min(500, max(50, 5 * problem.n_moves))
+        size = self.history or default_history(problem.n_moves)
         history = np.tile(current, (size, 1))
         window = self._window(problem)
         cursor, steps = 0, 0
