@@ -201,21 +201,22 @@ class Engine:
 
 
 def default_history(n_moves: int) -> int:
-    """Late acceptance's history for ``n_moves`` moves: ``5 n``, at most 2,000 and at
-    most ``5,000,000 / n`` on big days, at least 50.
+    """Late acceptance's history for ``n_moves`` moves: ``5 n`` within 50..2,000 up to
+    2,500 moves, 500 above.
 
-    A longer history explores more and converges later; what pays depends on the steps
-    a move gets. Measured at 60 s (the steps each size gets on this project's machine):
-    the 2,003-move day on 4 cranes waits its trucks 287.8 s on average with 500, 230.7 s
-    with 1,000, 210.0 s with 2,000; 5,000 moves on 6 cranes 191.3 s with 500, 193.2 s
-    with 1,000, 237.6 s with 2,000. With the same 10 M steps, 2,000 against 500: 144.5
-    against 153.7 s on the 804-move day, 145.9 against 156.1 s on a 1,455-move one.
-    (Before the history started afresh when a train was got on time, a history of 4,000
-    let truck waiting drift ninefold on the 804-move day while lateness was repaired.)
-    The sweep restarts the history at each window (every ``dwell x span`` steps), so
-    longer than that changes nothing.
+    A longer history explores more and converges later, and it takes more steps, so
+    each costs more; what pays depends on the steps a move gets. Measured at 60 s on
+    this project's machine: the 2,003-move day on 4 cranes waits its trucks 287.8 s on
+    average with 500, 230.7 s with 1,000, 210.0 s with 2,000; the 5,000-move day on 6
+    cranes 133.7 s with 500 and 191.4 s with 1,000 (5.8 M steps against 9.9 M), a
+    generated 5,000 x 6 day 191.3 s with 500, 193.2 s with 1,000, 237.6 s with 2,000.
+    With the same 10 M steps, 2,000 against 500: 144.5 against 153.7 s on the 804-move
+    day, 145.9 against 156.1 s on a 1,455-move one. (Before the history started afresh
+    when a train was got on time, a history of 4,000 let truck waiting drift ninefold
+    on the 804-move day while lateness was repaired.) The sweep restarts the history at
+    each window (every ``dwell x span`` steps), so longer than that changes nothing.
     """
-    return int(max(50, min(2000, 5 * n_moves, 5_000_000 // max(n_moves, 1))))
+    return int(max(50, min(2000, 5 * n_moves))) if n_moves <= 2500 else 500
 
 
 class Sweep:
