@@ -200,23 +200,28 @@ class Engine:
         return tuple(tuple(r) for r in routes), tuple(order)
 
 
-def default_history(n_moves: int) -> int:
-    """Late acceptance's history for ``n_moves`` moves: ``5 n`` within 50..2,000 up to
-    2,500 moves, 500 above.
+def default_history(n_moves: int, seconds: float | None, steps: int | None) -> int:
+    """Late acceptance's history for ``n_moves`` moves, given the run's budget (its
+    ``seconds`` or ``steps`` left, ``None``: no such limit): ``5 n`` within 50..500, and
+    within 50..2,000 for a day of up to 2,500 moves searched long (at least 10,000 steps
+    or 20 ms a move).
 
-    A longer history explores more and converges later, and it takes more steps, so
-    each costs more; what pays depends on the steps a move gets. Measured at 60 s on
-    this project's machine: the 2,003-move day on 4 cranes waits its trucks 287.8 s on
+    A longer history explores more and converges later, and it takes more steps, each
+    costing more: it pays only where a move gets many steps. Measured at 60 s on this
+    project's machine: the 2,003-move day on 4 cranes waits its trucks 287.8 s on
     average with 500, 230.7 s with 1,000, 210.0 s with 2,000; the 5,000-move day on 6
-    cranes 133.7 s with 500 and 191.4 s with 1,000 (5.8 M steps against 9.9 M), a
-    generated 5,000 x 6 day 191.3 s with 500, 193.2 s with 1,000, 237.6 s with 2,000.
-    With the same 10 M steps, 2,000 against 500: 144.5 against 153.7 s on the 804-move
-    day, 145.9 against 156.1 s on a 1,455-move one. (Before the history started afresh
+    cranes 133.7 s with 500 and 191.4 s with 1,000 (5.8 M steps against 9.9 M). With the
+    same 10 M steps, 2,000 against 500: 144.5 against 153.7 s on the 804-move day, 145.9
+    against 156.1 s on a 1,455-move one. In 1 s re-plans of 500 open moves, 2,000
+    waited the trucks 2.4 to 6 times as long as 500 (benchmarks/replan.py). (Before the history started afresh
     when a train was got on time, a history of 4,000 let truck waiting drift ninefold
     on the 804-move day while lateness was repaired.) The sweep restarts the history at
     each window (every ``dwell x span`` steps), so longer than that changes nothing.
     """
-    return int(max(50, min(2000, 5 * n_moves))) if n_moves <= 2500 else 500
+    long = (steps is not None and steps >= 10_000 * n_moves) or (
+        steps is None and seconds is not None and seconds >= 0.02 * n_moves
+    )
+    return int(max(50, min(2000 if long and n_moves <= 2500 else 500, 5 * n_moves)))
 
 
 class Sweep:
@@ -476,7 +481,9 @@ class Fleet(SolverBase):
         current = engine.levels()
         best = current.copy()
         best_order, best_crane = best_plan[0].copy(), best_plan[1].copy()
-        size = self.history or default_history(problem.n_moves)
+        size = self.history or default_history(
+            problem.n_moves, context.time_left(), context.iterations_left()
+        )
         history = np.tile(current, (size, 1))
         window = self._window(problem)
         cursor, steps = 0, 0
