@@ -213,10 +213,12 @@ def default_history(n_moves: int, seconds: float | None, steps: int | None) -> i
     cranes 133.7 s with 500 and 191.4 s with 1,000 (5.8 M steps against 9.9 M). With the
     same 10 M steps, 2,000 against 500: 144.5 against 153.7 s on the 804-move day, 145.9
     against 156.1 s on a 1,455-move one. In 1 s re-plans of 500 open moves, 2,000
-    waited the trucks 2.4 to 6 times as long as 500 (benchmarks/replan.py). (Before the history started afresh
-    when a train was got on time, a history of 4,000 let truck waiting drift ninefold
-    on the 804-move day while lateness was repaired.) The sweep restarts the history at
-    each window (every ``dwell x span`` steps), so longer than that changes nothing.
+    waited the trucks 2.4 to 6 times as long as 500 (benchmarks/replan.py). (Before
+    the history started afresh when a train was got on time, a history of 4,000 let
+    truck waiting drift ninefold on the 804-move day while lateness was repaired.) The
+    sweep restarts the history at each window (every ``dwell x span`` steps), so
+    longer than that changes nothing. A run with an iteration limit is judged by its
+    steps alone, so it stays the same on any machine.
     """
     long = (steps is not None and steps >= 10_000 * n_moves) or (
         steps is None and seconds is not None and seconds >= 0.02 * n_moves
