@@ -199,3 +199,22 @@ def test_a_large_day_is_searched_in_windows_the_same_for_the_same_budget():
 def test_bad_sweep_options_are_refused(option, value):
     with pytest.raises(yardopt.UnsupportedProblem, match=option):
         Fleet(**{option: value})
+
+
+@pytest.mark.parametrize(
+    ("moves", "seconds", "steps", "history"),
+    [
+        (2003, 59.0, None, 2000),  # a day searched a minute: the long history
+        (2003, 29.0, None, 500),  # under 20 ms a move
+        (500, 0.6, None, 500),  # a re-plan of a second
+        (5000, 59.0, None, 500),  # over 2,500 moves
+        (10, None, 20, 50),
+        (800, None, 10_000_000, 2000),  # an iteration budget: the steps decide
+        (800, 1e9, 100, 500),
+        (800, None, None, 500),  # no limit given: the short one
+    ],
+)
+def test_the_history_is_long_only_for_a_long_search_of_a_day(moves, seconds, steps, history):
+    from solvers.fleet import default_history
+
+    assert default_history(moves, seconds, steps) == history
