@@ -35,10 +35,8 @@ number of events (100,000 in well under a second).
 
 from __future__ import annotations
 
-import contextlib
 import csv
 import datetime as dt
-import gc
 import math
 import os
 import re
@@ -64,6 +62,7 @@ from yardopt.day.event_fields import (
 from yardopt.errors import InvalidArgument, ModelError
 from yardopt.io.atomic import regular_file
 from yardopt.io.instance_file import load_document, move_to_dict, parse_move
+from yardopt.io.instance_file.document import collector_paused
 from yardopt.model import Instance, Move, clock
 from yardopt.model.checks import MAX_TIME, plan_time
 
@@ -324,22 +323,8 @@ def read_events(
     suffix = path.suffix.lower()
     if suffix not in (".csv", ".json"):
         raise ModelError("", "events must be a .csv or .json file", str(path))
-    with _collector_paused():
+    with collector_paused():  # the events hold no cycles either
         return _csv_events(path, start) if suffix == ".csv" else _json_events(path, start)
-
-
-@contextlib.contextmanager
-def _collector_paused() -> Iterator[None]:
-    """Python's cycle collector paused while a file's events are built: they hold no
-    cycles, and the collector walked each of 100,000 again and again (half the time of
-    reading them). Restored as it was, whatever happens."""
-    was = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if was:
-            gc.enable()
 
 
 def _json_events(path: Path, start: dt.datetime | None) -> tuple[Event, ...]:
