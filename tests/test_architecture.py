@@ -126,6 +126,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("yardopt.generate", "yardopt.plan_files", "yardopt.sources"),
     ("yardopt.api",),
     ("yardopt.day", "yardopt.bench", "yardopt.report"),
+    ("yardopt.service",),
     ("yardopt.commands", "yardopt.__main__", "yardopt", "cli"),
 )  # fmt: skip
 

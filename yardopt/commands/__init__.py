@@ -27,6 +27,7 @@ from yardopt.commands import (
     importing,
     motion,
     replan,
+    serve,
     simulate,
     solve,
     solver_list,
@@ -46,7 +47,9 @@ from yardopt.commands.common import (
 from yardopt.errors import SolverError, YardoptError
 
 #: The command modules, in the order ``yardopt --help`` lists their commands.
-COMMANDS = (solve, solver_list, bench, tsp, motion, generate, warmup, importing, replan, simulate)
+COMMANDS = (
+    solve, solver_list, bench, tsp, motion, generate, warmup, importing, replan, simulate, serve,
+)  # fmt: skip
 #: Where internal errors should be reported.
 BUG_REPORTS = "https://github.com/yardopt/yardopt/issues"
 
