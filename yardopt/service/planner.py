@@ -21,7 +21,7 @@ import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from multiprocessing import get_context
 from typing import Any
 
@@ -236,7 +236,7 @@ class Planner:
         current = store.load_plan(self.engine)
         assert current is not None
         events = [(e.id, e.fields) for e in store.live_events(self.engine, now)]
-        taken = time.perf_counter()
+        taken, taken_at = time.perf_counter(), time.time()
         self.busy = True
         try:
             job = self._pool.submit(_replanned, current.schedule, current.trajectories,
@@ -247,6 +247,8 @@ class Planner:
         if outcome.refused is not None:
             self._refuse(outcome.refused, batch, now)
             return None
+        if outcome.plan is not None:
+            outcome = replace(outcome, plan=replace(outcome.plan, taken_at=taken_at))
         version = self._commit(outcome, batch)
         if version is not None:
             self.latencies.append(time.perf_counter() - taken)

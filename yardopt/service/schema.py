@@ -68,13 +68,15 @@ completions = Table(
     Column("event_id", Integer, ForeignKey("events.id"), nullable=True),
 )
 
-#: Every committed plan: its version (only growing), the day's time it was made at, the
+#: Every committed plan: its version (only growing), the day's time it was made at (and
+#: the wall times its batch of events was taken and it was made), the
 #: whole day's schedule and trajectories (:mod:`yardopt.service.codec`) and its KPIs.
 plans = Table(
     "plans",
     metadata,
     Column("version", Integer, primary_key=True, autoincrement=False),
     Column("made_at", Float, nullable=False),
+    Column("taken_at", Float, nullable=True),
     Column("now", Float, nullable=False),
     Column("solver", String(64), nullable=False),
     Column("message", Text, nullable=False),

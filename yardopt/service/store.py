@@ -210,6 +210,7 @@ class StoredPlan:
     kpis: Mapping[str, float]
     schedule: pd.DataFrame
     trajectories: pd.DataFrame | None
+    taken_at: float | None = None
 
 
 def commit_plan(
@@ -224,8 +225,8 @@ def commit_plan(
         last = db.execute(select(func.max(p.c.version))).scalar_one()
         version = 1 if last is None else int(last) + 1
         db.execute(insert(p).values(
-            version=version, made_at=plan.made_at, now=plan.now, solver=plan.solver,
-            message=plan.message, runtime=plan.runtime,
+            version=version, made_at=plan.made_at, taken_at=plan.taken_at, now=plan.now,
+            solver=plan.solver, message=plan.message, runtime=plan.runtime,
             kpis=json.dumps(dict(plan.kpis), allow_nan=False),
             schedule=codec.encode(plan.schedule),
             trajectories=None if plan.trajectories is None else codec.encode(plan.trajectories),
@@ -256,7 +257,7 @@ def load_plan(engine: Engine, version: int | None = None) -> StoredPlan | None:
     paths = None if row.trajectories is None else codec.decode(row.trajectories)
     return StoredPlan(row.version, row.made_at, row.now, row.solver, row.message,
                       row.runtime, json.loads(row.kpis), codec.decode(row.schedule),
-                      paths)  # fmt: skip
+                      paths, row.taken_at)  # fmt: skip
 
 
 def record_failure(engine: Engine, now: float, message: str, ids: Sequence[int]) -> None:

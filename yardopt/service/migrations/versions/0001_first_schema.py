@@ -53,6 +53,7 @@ def upgrade() -> None:
         "plans",
         sa.Column("version", sa.Integer, primary_key=True, autoincrement=False),
         sa.Column("made_at", sa.Float, nullable=False),
+        sa.Column("taken_at", sa.Float, nullable=True),
         sa.Column("now", sa.Float, nullable=False),
         sa.Column("solver", sa.String(64), nullable=False),
         sa.Column("message", sa.Text, nullable=False),
