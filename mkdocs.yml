@@ -14,6 +14,7 @@ nav:
   - Scheduling model: scheduling.md
   - Motion model: motion.md
   - Re-planning: replanning.md
+  - Live service: service.md
   - Scale: scale.md
   - API reference: api.md
   - Developers: dev.md

@@ -55,7 +55,6 @@ import subprocess
 import tempfile
 import time
 import uuid
-from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, NoReturn
@@ -389,17 +388,25 @@ def postgres_url(request: pytest.FixtureRequest) -> str:
     return _session_server(request).url()
 
 
-@pytest.fixture
-def postgres_empty_url(request: pytest.FixtureRequest) -> Iterator[str]:
-    """The SQLAlchemy URL of a new, empty database for one test, dropped afterwards."""
+def new_database(request: pytest.FixtureRequest) -> str:
+    """The URL of a new, empty database on this process's server, dropped when
+    ``request``'s scope ends (a module-scoped fixture keeps it for its module)."""
     server = _session_server(request)
     name = f"yardopt_{uuid.uuid4().hex}"
     with server.connect() as connection:
         connection.execute(f'CREATE DATABASE "{name}"')
-    try:
-        yield server.url(name)
-    finally:
+
+    def drop() -> None:
         # FORCE: a connection the test left open (an engine not disposed) must not keep
         # the database, and the test's failure must not turn into a hang here
         with server.connect() as connection:
             connection.execute(f'DROP DATABASE IF EXISTS "{name}" WITH (FORCE)')
+
+    request.addfinalizer(drop)
+    return server.url(name)
+
+
+@pytest.fixture
+def postgres_empty_url(request: pytest.FixtureRequest) -> str:
+    """The SQLAlchemy URL of a new, empty database for one test, dropped afterwards."""
+    return new_database(request)

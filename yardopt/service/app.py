@@ -439,12 +439,12 @@ async def stream(request: Request, who: Reader) -> StreamingResponse:
     service = _service(request)
     queue: asyncio.Queue[tuple[str, dict[str, Any]]] = asyncio.Queue()
     service.listeners.add(queue)
-    version = store.latest_version(service.engine)
+    header = store.latest_header(service.engine)
 
     async def lines() -> AsyncIterator[str]:
         try:
-            if version is not None:
-                yield _sse("plan", {"version": version})
+            if header is not None:
+                yield _sse("plan", {"version": header[0], "now": header[1]})
             while True:
                 try:
                     kind, data = await asyncio.wait_for(queue.get(), HEARTBEAT)

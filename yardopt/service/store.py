@@ -244,6 +244,15 @@ def latest_version(engine: Engine) -> int | None:
     return None if last is None else int(last)
 
 
+def latest_header(engine: Engine) -> tuple[int, float] | None:
+    """The newest plan's version and the day's time it was made at (no plan read)."""
+    p = schema.plans
+    with engine.connect() as db:
+        row = db.execute(select(p.c.version, p.c.now).order_by(p.c.version.desc())
+                         .limit(1)).first()  # fmt: skip
+    return None if row is None else (int(row.version), float(row.now))
+
+
 def load_plan(engine: Engine, version: int | None = None) -> StoredPlan | None:
     """Plan ``version`` (default: the newest), or ``None`` where there is none."""
     p = schema.plans
@@ -325,7 +334,7 @@ def done_moves(engine: Engine) -> dict[str, tuple[str, float]]:
 __all__ = [
     "ANSWERED", "PENDING", "REJECTED", "StoredEvent", "StoredPlan", "access_of",
     "add_completion", "add_token", "append_events", "commit_plan", "count_pending",
-    "done_moves", "event_log", "last_failure", "latest_version", "live_events",
+    "done_moves", "event_log", "last_failure", "latest_header", "latest_version", "live_events",
     "load_day", "load_plan", "pending_ids", "record_failure", "reject_events",
     "revoke_token", "save_clock", "save_day",
 ]  # fmt: skip

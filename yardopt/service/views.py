@@ -160,7 +160,8 @@ def trajectories_json(plan: StoredPlan, since: float, until: float) -> dict[str,
 
 def _one_crane_path(plan: StoredPlan, since: float, until: float) -> dict[str, Any]:
     """A lone crane's path from its schedule (one crane has no trajectories table):
-    from where it starts to the pick, then to the drop, move after move."""
+    from where it starts to the pick, then to the drop, standing there until the move
+    ends and the next begins, move after move."""
     out: dict[str, dict[str, list[float]]] = {}
     rows = plan.schedule
     for crane, mine in rows.groupby(rows["crane"].astype(str), sort=False):
@@ -169,8 +170,9 @@ def _one_crane_path(plan: StoredPlan, since: float, until: float) -> dict[str, A
         t: list[float] = []
         x: list[float] = []
         for r in mine.itertuples(index=False):
-            t += [float(r.start), float(r.arrive), float(r.pick), float(r.drop)]
-            x += [float(r.from_x), float(r.pick_x), float(r.pick_x), float(r.drop_x)]
+            t += [float(r.start), float(r.arrive), float(r.pick), float(r.drop), float(r.end)]
+            x += [float(r.from_x), float(r.pick_x), float(r.pick_x), float(r.drop_x),
+                  float(r.drop_x)]  # fmt: skip
         out[crane] = {"t": t, "x": x}
     return out
 
