@@ -97,6 +97,51 @@ def test_an_outage_that_begins_later_asks_to_replan_then(day, morning):
         replan(day, morning, events, NOW)
 
 
+@pytest.mark.parametrize("late", [1.0, 60.0, 600.0], ids=["1s", "1min", "10min"])
+def test_an_outage_learnt_late_stops_the_crane_where_it_was_when_it_began(day, morning, late):
+    # a live service re-plans seconds or minutes after an outage began; the old plan had
+    # the crane travel and pick meanwhile, which did not happen
+    crane = day.cranes[0].id
+    began = NOW - late
+    events = [Event(began, "crane_down", crane=crane, at=began, until=NOW + 1800)]
+    result = replan(day, morning, events, NOW, time_limit=1.0)
+    _valid(day, events, NOW, result)
+    old = morning.schedule
+    picked_since = old[(old["crane"] == crane) & (old["pick"] >= began) & (old["pick"] < NOW)]
+    rows = result.schedule.set_index("move")
+    for move in picked_since["move"]:  # open again, and not picked while the crane was down
+        pick = float(rows.at[move, "pick"])
+        assert pick >= NOW - 1e-6 or rows.at[move, "crane"] != crane
+    mine = result.schedule[result.schedule["crane"] == crane]
+    assert not ((mine["pick"] >= began) & (mine["pick"] < NOW + 1800 - 1e-6)).any()
+
+
+def test_an_outage_over_before_the_replan_still_undoes_what_the_plan_had_the_crane_do(day, morning):
+    crane = day.cranes[0].id
+    events = [
+        Event(NOW - 600, "crane_down", crane=crane, at=NOW - 600, until=NOW + 3600),
+        Event(NOW - 120, "crane_up", crane=crane),
+    ]
+    result = replan(day, morning, events, NOW, time_limit=1.0)
+    _valid(day, events, NOW, result)
+    mine = result.schedule[result.schedule["crane"] == crane]
+    assert not ((mine["pick"] >= NOW - 600) & (mine["pick"] < NOW - 120)).any()
+
+
+def test_an_outage_the_plan_already_keeps_to_is_not_undone_again(day, morning):
+    # the second re-plan's plan was made knowing the outage: what it had the crane do
+    # after the outage ended happened, and stays
+    crane = day.cranes[0].id
+    events = [Event(NOW - 60, "crane_down", crane=crane, at=NOW - 60, until=NOW + 300)]
+    first = replan(day, morning, events, NOW, time_limit=1.0)
+    later = NOW + 1800
+    second = replan(day, first, events, later, time_limit=1.0)
+    _valid(day, events, later, second)
+    kept = _key(_started(Plan.of(first), later))
+    again = second.schedule[second.schedule["move"].isin(kept["move"])]
+    pd.testing.assert_frame_equal(_key(again), kept)
+
+
 def test_a_late_truck_is_waited_for_and_the_day_stays_valid(day, morning):
     move = morning.schedule[(morning.schedule["pick"] > NOW + 300)]
     move = move[move["truck"].fillna("") != ""].sort_values("pick").iloc[0]

@@ -85,17 +85,21 @@ def _merge_paths(day: DayState, plan: Plan, rest: Residual, result: Result | Non
         before = plan.trajectories[plan.trajectories["crane"].astype(str) == crane.id]
         mine = rest.frozen[rest.frozen["crane"] == crane.id]
         last = mine.sort_values("seq").iloc[-1] if len(mine) else None
+        cut = rest.cut[crane.id]
         if last is not None and float(last["end"]) > day.now + 1e-9:  # a move under way
             pieces += _path_to_end(before, crane, last)
+        elif cut < day.now - 1e-9:  # out of service since the cut: standing since then
+            pieces += _path_to_stop(before, crane, cut, day.now, rest.positions[crane.id])
         else:
             pieces += _path_to_now(before, crane, day.now, rest)
-        cut = rest.cut[crane.id]
         if new is not None:
-            # the new path from the cut (the hold's own path in between is the new plan's)
+            # the new path from the cut (the hold's own path in between is the new plan's),
+            # and never before now (a crane stopped before now stands until then)
+            since = max(cut, day.now)
             after = new[new["crane"].astype(str) == crane.id]
-            at_cut = (after["t"] - cut).abs() <= 1e-9
+            at_cut = (after["t"] - since).abs() <= 1e-9
             marks = after["move"].fillna("").astype(str) != ""  # a move picked at the cut
-            pieces.append(after[(after["t"] > cut + 1e-9) | (at_cut & marks)])
+            pieces.append(after[(after["t"] > since + 1e-9) | (at_cut & marks)])
         else:  # nothing left to plan: the crane stays where it is
             pieces.append(pd.DataFrame({"crane": [crane.id], "t": [cut], "x": [
                 float(last["drop_x"]) if last is not None and float(last["end"]) > day.now
@@ -113,6 +117,18 @@ def _path_to_end(before: pd.DataFrame, crane: Crane, last: pd.Series) -> list[pd
          "move": [str(last["move"])]}
     )  # fmt: skip
     return [head, tail]
+
+
+def _path_to_stop(
+    before: pd.DataFrame, crane: Crane, stopped: float, now: float, x: float
+) -> list[pd.DataFrame]:
+    """A crane out of service since ``stopped``: its old path up to then, then standing
+    at ``x`` until ``now`` (what the old plan had it do in between did not happen)."""
+    head = before[before["t"] <= stopped + 1e-9]  # with the end of a move finished then
+    times = [stopped, now] if not len(head) or head["t"].iloc[-1] < stopped - 1e-9 else [now]
+    standing = pd.DataFrame({"crane": [crane.id] * len(times), "t": times,
+                             "x": [x] * len(times), "move": [""] * len(times)})  # fmt: skip
+    return [head, standing]
 
 
 def _path_to_now(

@@ -97,10 +97,11 @@ def residual(
         picked, a delay reported after the crane has gone on).
     """
     inst, now = day.instance, day.now
-    schedule, started = _plan_against_day(day, plan)
+    stops = stopped_by_outages(day, plan)
+    schedule, started = _plan_against_day(day, plan, stops)
     _check_outages(day, started)
     frozen_ids = set(started["move"])
-    cranes, cut, positions, lead = _cranes_at_now(day, plan, started, frozen_ids)
+    cranes, cut, positions, lead = _cranes_at_now(day, plan, started, frozen_ids, stops)
     open_moves = _open_moves(inst, started, frozen_ids, now, slack)
     old = schedule[~schedule["move"].isin(frozen_ids)]
     old = old[old["move"].isin({m.id for m in open_moves})]
@@ -122,7 +123,9 @@ def residual(
 # ---------------------------------------------------------------- the plan against the day
 
 
-def _plan_against_day(day: DayState, plan: Plan) -> tuple[pd.DataFrame, pd.DataFrame]:
+def _plan_against_day(
+    day: DayState, plan: Plan, stops: Mapping[str, float]
+) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The plan's rows of the day's moves and of those picked before ``now``, and the
     picked ones with the reported delays applied, each checked against the day."""
     inst, now = day.instance, day.now
@@ -133,7 +136,7 @@ def _plan_against_day(day: DayState, plan: Plan) -> tuple[pd.DataFrame, pd.DataF
     if unknown:
         raise ModelError("plan", f"crane {unknown[0]} is not in the day")
     moves = {m.id for m in inst.moves}
-    started = schedule[schedule["pick"] < now - 1e-9].copy()
+    started = _not_since(schedule[schedule["pick"] < now - 1e-9], stops)
     for move_id in started["move"]:
         if move_id not in moves:
             why = "cancelled" if move_id in day.cancelled else "not in the day"
@@ -146,6 +149,49 @@ def _plan_against_day(day: DayState, plan: Plan) -> tuple[pd.DataFrame, pd.DataF
             raise ModelError("events", f"move {move_id} is reported delayed but has not started")
     picked_after_release(day, started)
     return schedule, started
+
+
+def stopped_by_outages(day: DayState, plan: Plan) -> dict[str, float]:
+    """Per crane, when an outage the old plan did not know stopped it: the earliest
+    outage begun before ``now`` in which the old plan still has the crane pick or travel
+    (an outage is often learnt, or re-planned, seconds or minutes after it began). An
+    outage the old plan already keeps to is not in it."""
+    now, schedule, paths = day.now, plan.schedule, plan.trajectories
+    out: dict[str, float] = {}
+    for k, a, b in day.outages:
+        if a >= now - 1e-9:
+            continue
+        rows = schedule[schedule["crane"].astype(str) == k]
+        pick, end = rows["pick"].to_numpy(float), rows["end"].to_numpy(float)
+        until = min(b, now)
+        under_way = end[(pick < a - 1e-9) & (end > a)]
+        stop = max(a, float(under_way.max())) if len(under_way) else a
+        works = bool(((pick >= a - 1e-9) & (pick < until - 1e-9)).any())
+        if paths is not None and stop < until:
+            mine = paths[paths["crane"].astype(str) == k]
+            t, x = mine["t"].to_numpy(float), mine["x"].to_numpy(float)
+            inside = np.concatenate([[stop, until], t[(t > stop) & (t < until)]])
+            if len(t):
+                works = works or bool(np.ptp(np.interp(inside, t, x)) > 1e-6)
+        elif paths is None:  # one crane: empty travel toward a pick in the outage
+            start = rows["start"].to_numpy(float)
+            works = works or bool(((start < until - 1e-9) & (pick > stop + 1e-9)
+                                   & (start >= stop - 1e-9)).any())  # fmt: skip
+        if works:
+            out[k] = min(out.get(k, math.inf), a)
+    return out
+
+
+def _not_since(started: pd.DataFrame, stopped: Mapping[str, float]) -> pd.DataFrame:
+    """The rows picked before ``now`` that were picked at all: a crane an outage
+    stopped at ``a`` (:func:`stopped_by_outages`) picked nothing from then on, whatever
+    the old plan said, so its rows picked since are open again."""
+    keep = np.ones(len(started), dtype=bool)
+    crane = started["crane"].astype(str).to_numpy()
+    pick = started["pick"].to_numpy(float)
+    for k, a in stopped.items():
+        keep &= ~((crane == k) & (pick >= a - 1e-9))
+    return started[keep].copy()
 
 
 def _delayed(started: pd.DataFrame, delays: Mapping[str, float]) -> pd.DataFrame:
@@ -178,8 +224,8 @@ def _delayed(started: pd.DataFrame, delays: Mapping[str, float]) -> pd.DataFrame
 
 
 def _check_outages(day: DayState, started: pd.DataFrame) -> None:
-    """An outage must have begun by ``now`` (re-plan when it begins), and no crane may
-    have picked a move while out of service."""
+    """An outage must have begun by ``now`` (re-plan when it begins); what the old plan
+    had the crane pick since it began is open again (:func:`_not_since`)."""
     now = day.now
     for k, a, _ in day.outages:
         if a > now:
@@ -188,23 +234,17 @@ def _check_outages(day: DayState, started: pd.DataFrame) -> None:
                 f"crane {k} is out of service from {a:g} s, after {now:g} s: re-plan when it "
                 "begins (yardopt replan --now)",
             )
-    for k, a, b in day.outages:
-        during = (started["pick"] >= a - 1e-9) & (started["pick"] < b - 1e-9)
-        rows = started[(started["crane"] == k) & during]
-        if len(rows):
-            first = rows.sort_values("pick").iloc[0]
-            raise ModelError(
-                "events",
-                f"crane {k} is out of service from {a:g} s, but the plan has it pick move "
-                f"{first['move']} at {float(first['pick']):g} s: re-plan at {a:g} s",
-            )
 
 
 # ---------------------------------------------------------------- the cranes at now
 
 
 def _cranes_at_now(
-    day: DayState, plan: Plan, started: pd.DataFrame, frozen_ids: set[str]
+    day: DayState,
+    plan: Plan,
+    started: pd.DataFrame,
+    frozen_ids: set[str],
+    stops: Mapping[str, float],
 ) -> tuple[list[Crane], dict[str, float], dict[str, float], dict[str, float]]:
     """Every crane as the residual has it (starting where it stands, holding what it is
     busy with), and per crane the cut, its gantry position and its lead travel (see
@@ -219,10 +259,18 @@ def _cranes_at_now(
         out_until = max(
             (b for k, a, b in day.outages if k == crane.id and a <= now < b), default=now
         )
-        leg = _leg_at(unstarted, crane.id, now)
-        start, hold, cut[crane.id], lead[crane.id] = _crane_at(
-            crane, now, last, leg, out_until, plan.trajectories
-        )
+        stopped = stops.get(crane.id, now)
+        if last is not None:  # a move picked before the outage is finished first
+            stopped = max(stopped, float(last["end"]))
+        if stopped < now - 1e-9:  # stopped by an outage the old plan did not know
+            start, hold, cut[crane.id], lead[crane.id] = _stopped(
+                crane, now, stopped, last, unstarted, out_until, plan.trajectories
+            )
+        else:
+            leg = _leg_at(unstarted, crane.id, now)
+            start, hold, cut[crane.id], lead[crane.id] = _crane_at(
+                crane, now, last, leg, out_until, plan.trajectories
+            )
         positions[crane.id] = hold.x
         cranes.append(replace(crane, start=start, hold=_on_grid(hold)))
     return cranes, cut, positions, lead
@@ -279,6 +327,33 @@ def _crane_at(
         x_now = _gantry_at(trajectories, crane.id, now, None, fallback)
         travelled = now - began + booked
     return (x_now, start[1], start[2]), _stands(now, x_now, out_until), now, travelled
+
+
+def _stopped(
+    crane: Crane,
+    now: float,
+    stopped: float,
+    last: pd.Series | None,
+    unstarted: pd.DataFrame,
+    out_until: float,
+    trajectories: pd.DataFrame | None,
+) -> Standing:
+    """A crane out of service since ``stopped`` (before ``now``): it stands where the old
+    plan had it then, not where the old plan went on to take it, so the cut (from which
+    the new plan's path replaces the old) is ``stopped``. The travel it did toward a
+    pick before it stopped is booked on its next move."""
+    start = crane.start if last is None else (
+        float(last["drop_x"]), float(last["drop_y"]), float(last["drop_z"])
+    )  # fmt: skip
+    leg = _leg_at(unstarted, crane.id, stopped)
+    travelled, fallback = 0.0, start[0]
+    if leg is not None:
+        began, arrives, target, booked = leg
+        share = min(max((stopped - began) / max(arrives - began, 1e-9), 0.0), 1.0)
+        fallback = start[0] + (target[0] - start[0]) * share
+        travelled = min(stopped, arrives) - began + booked
+    x = _gantry_at(trajectories, crane.id, stopped, None, fallback)
+    return (x, start[1], start[2]), _stands(now, x, out_until), stopped, travelled
 
 
 def _stands(now: float, x: float, out_until: float) -> Hold:
