@@ -9,17 +9,13 @@ from __future__ import annotations
 import os
 import re
 import shutil
-import socket
-import subprocess
-import sys
-import time
 from collections.abc import Iterator
-from pathlib import Path
 from typing import Any
 
 import pytest
 
-from .conftest import INSTANCES, ROOT
+from .conftest import INSTANCES
+from .serving import Served, add_token
 
 FLAGS = ["--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update",
@@ -35,62 +31,21 @@ def _chromium() -> str | None:
     return found
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-def _yardopt(*args: str, cwd: Path, **kw: Any) -> Any:
-    env = dict(
-        os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])
-    )
-    return kw.pop("runner", subprocess.run)([sys.executable, "-m", "yardopt", *args], cwd=cwd,
-                                            env=env, **kw)  # fmt: skip
-
-
 @pytest.fixture(scope="module")
 def service(tmp_path_factory) -> Iterator[dict[str, Any]]:
     """``yardopt serve`` on ten_moves (a simulated clock x10), a planner's token, the
-    first plan made; killed at the end."""
-    httpx = pytest.importorskip("httpx")
+    first plan made; stopped at the end."""
     where = tmp_path_factory.mktemp("board")
     db = f"sqlite:///{where / 'day.db'}"
-    made = _yardopt("serve", "--db", db, "--add-token", "board", "--role", "planner",
-                    cwd=where, capture_output=True, text=True, timeout=120)  # fmt: skip
-    assert made.returncode == 0, made.stderr[-2000:]
-    token = made.stdout.strip()
-    assert token and "\n" not in token, made.stdout
-    port = _free_port()
-    log = (where / "serve.log").open("w")
-    server = _yardopt("serve", str(INSTANCES / "ten_moves.yaml"), "--db", db,
-                      "--host", "127.0.0.1", "--port", str(port), "--plan-time", "2",
-                      "--replan-time", "0.5", "--speed", "10", "--quiet",
-                      cwd=where, stdout=log, stderr=subprocess.STDOUT,
-                      runner=subprocess.Popen)  # fmt: skip
-    base = f"http://127.0.0.1:{port}"
-    headers = {"Authorization": f"Bearer {token}"}
+    token = add_token(db, "board", "planner", where)
+    server = Served(db, where, INSTANCES / "ten_moves.yaml",
+                    ["--plan-time", "2", "--replan-time", "0.5", "--speed", "10"])  # fmt: skip
     try:
-        deadline = time.monotonic() + 90
-        while True:
-            assert server.poll() is None, (where / "serve.log").read_text()[-3000:]
-            assert time.monotonic() < deadline, "no plan within 90 s"
-            try:
-                health = httpx.get(f"{base}/api/health", headers=headers, timeout=5).json()
-                if health.get("version") is not None:
-                    break
-            except (httpx.HTTPError, ValueError):
-                pass
-            time.sleep(0.25)
-        yield {"base": base, "token": token, "headers": headers, "log": where / "serve.log"}
+        server.wait_for_plan(token, timeout=90)
+        yield {"base": server.base, "token": token,
+               "headers": {"Authorization": f"Bearer {token}"}, "log": server.log_path}  # fmt: skip
     finally:
-        server.terminate()
-        try:
-            server.wait(timeout=15)
-        except subprocess.TimeoutExpired:
-            server.kill()
-            server.wait(timeout=15)
-        log.close()
+        server.stop()
 
 
 @pytest.fixture(scope="module")

@@ -216,6 +216,8 @@ def _serve(
         port=args.port,
         log_level="error" if args.quiet else "warning",
         access_log=False,
+        # open streams (the boards) never end by themselves: a stop waits 2 s for them
+        timeout_graceful_shutdown=2,
     )
 
 
