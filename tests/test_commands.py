@@ -36,7 +36,7 @@ TEN = str(INSTANCES / "ten_moves.yaml")
 GCSPET = str(DATA / "gcspet" / "example.dat")
 TINY = str(DATA / "tsplib" / "tiny.atsp")
 ORDER = ["solve", "report", "validate", "solvers", "bench", "tsp", "motion", "generate",
-         "warmup", "import", "replan", "simulate"]  # fmt: skip
+         "warmup", "import", "replan", "simulate", "serve"]  # fmt: skip
 
 
 def test_cli_is_the_command_packages_entry_and_owns_the_streams(capsys):

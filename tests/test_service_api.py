@@ -241,37 +241,43 @@ def test_an_event_makes_a_new_plan_that_the_validator_passes(served):
     assert answer["version"] == version and len(answer["moves"]) == plan.schedule.shape[0]
 
 
-def test_a_job_reported_done_is_frozen_in_every_later_plan(served):
-    server, tokens = served["server"], served["tokens"]
-    crane_token = tokens["crane:RMG1"]
-    deadline = time.monotonic() + 60
-    while True:  # a job of RMG1 that has ended by the service's clock
-        plan = server.get("/api/plan", tokens["viewer"]).json()
-        now = server.get("/api/health", crane_token).json()["now"]
-        ended = [m for m in plan["moves"] if m["crane"] == "RMG1" and m["end"] <= now
-                 and not m["reported_done"]]  # fmt: skip
+def _an_ended_job(server: Served, token: str, timeout: float = 150) -> dict[str, Any]:
+    """A job not reported done that has ended by the service's clock (the day's first
+    jobs end a few minutes of day time after it starts: seconds at x10)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        plan = server.get("/api/plan", token).json()
+        now = server.get("/api/health", token).json()["now"]
+        ended = [m for m in plan["moves"] if m["end"] <= now and not m["reported_done"]]
         if ended:
-            break
-        assert time.monotonic() < deadline, "no job of RMG1 ended"
+            return min(ended, key=lambda m: m["end"])
+        assert time.monotonic() < deadline, f"no job ended by {now} s"
         time.sleep(0.5)
-    job = ended[0]
-    wrong_crane = server.post(
-        "/api/cranes/RMG2/done", tokens["planner"], json={"move": job["move"]}
-    )
+
+
+def test_a_job_reported_done_is_frozen_in_every_later_plan(served, tmp_path):
+    server, tokens = served["server"], served["tokens"]
+    job = _an_ended_job(server, tokens["viewer"])
+    crane = job["crane"]
+    other_crane = next(c for c in ("RMG1", "RMG2", "RMG3") if c != crane)
+    cab = add_token(served["db"], f"cab-{crane}-{job['move']}", f"crane:{crane}", tmp_path)
+    by_planner = {"move": job["move"]}
+    wrong_crane = server.post(f"/api/cranes/{other_crane}/done", tokens["planner"], json=by_planner)
     assert wrong_crane.status_code == 409 and wrong_crane.json()["field"] == "move"
-    other = server.post("/api/cranes/RMG2/done", crane_token, json={"move": job["move"]})
+    other = server.post(f"/api/cranes/{other_crane}/done", cab, json=by_planner)
     assert other.status_code == 403
-    done = server.post("/api/cranes/RMG1/done", crane_token,
+    done = server.post(f"/api/cranes/{crane}/done", cab,
                        json={"move": job["move"], "time": job["end"]})  # fmt: skip
     assert done.status_code == 201, done.text
-    again = server.post("/api/cranes/RMG1/done", crane_token, json={"move": job["move"]})
+    again = server.post(f"/api/cranes/{crane}/done", cab, json=by_planner)
     assert again.status_code == 409
-    orders = server.get("/api/cranes/RMG1/work-orders?next=50", crane_token).json()
+    orders = server.get(f"/api/cranes/{crane}/work-orders?next=50", cab).json()
     assert job["move"] not in {o["move"] for o in orders["work_orders"]}
     # a re-plan after the report: the job keeps its crane and its times
-    version = server.get("/api/health", crane_token).json()["version"]
+    version = server.get("/api/health", cab).json()["version"]
+    now = server.get("/api/health", cab).json()["now"]
     later = server.post("/api/events", tokens["planner"], json=[
-        {"kind": "crane_down", "crane": "RMG3", "until": now + 5000}])  # fmt: skip
+        {"kind": "crane_down", "crane": other_crane, "until": now + 5000}])  # fmt: skip
     assert later.status_code == 202, later.text
     server.wait_for_version(tokens["planner"], version + 1)
     moves = {m["move"]: m for m in server.get("/api/plan", tokens["viewer"]).json()["moves"]}

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import socket
 import sys
 
 from sqlalchemy import Engine
@@ -175,6 +176,21 @@ def _new_clock(args: argparse.Namespace, instance: Instance) -> DayClock:
     return DayClock.simulated(begin, args.speed or 1.0)
 
 
+def _check_port(host: str, port: int) -> None:
+    """The address is free to listen on (else one line and exit 2, before any work)."""
+    try:
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM)
+    except socket.gaierror as err:
+        raise BadInput(f"--host: {host!r} is not an address here ({err.strerror})") from None
+    family, kind, proto, _, address = infos[0]
+    with socket.socket(family, kind, proto) as probe:
+        probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            probe.bind(address)
+        except OSError as err:
+            raise BadInput(f"--port: cannot listen on {host}:{port}: {err.strerror}") from None
+
+
 def _serve(
     args: argparse.Namespace, engine: Engine, instance: Instance, day_clock: DayClock
 ) -> None:
@@ -184,6 +200,7 @@ def _serve(
     from yardopt.service.app import Service, create_app
     from yardopt.service.planner import Planner, Settings
 
+    _check_port(args.host, args.port)
     settings = Settings(
         plan_time=args.plan_time,
         replan_time=args.replan_time,

@@ -15,7 +15,7 @@ from alembic import command
 from alembic.config import Config
 from sqlalchemy import Engine, create_engine, event
 from sqlalchemy.engine import make_url
-from sqlalchemy.exc import ArgumentError
+from sqlalchemy.exc import ArgumentError, OperationalError
 
 from yardopt.errors import InvalidArgument
 
@@ -75,9 +75,22 @@ def migrate(engine: Engine) -> None:
 
 
 def connect(url: str) -> Engine:
-    """The engine for ``url``, its schema migrated to the newest."""
+    """The engine for ``url``, its schema migrated to the newest.
+
+    Raises
+    ------
+    InvalidArgument
+        The database cannot be opened (no server there, a wrong password, a folder
+        that does not exist), naming ``--db`` and what the driver said.
+    """
     engine = engine_for(url)
-    migrate(engine)
+    try:
+        migrate(engine)
+    except OperationalError as err:
+        engine.dispose()
+        shown = engine.url.render_as_string(hide_password=True)
+        said = str(err.orig or err).strip().splitlines()[0][:300]
+        raise InvalidArgument(f"--db: cannot open {shown}: {said}") from None
     return engine
 
 
