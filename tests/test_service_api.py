@@ -6,6 +6,7 @@ loses nothing committed and answers no event twice."""
 
 from __future__ import annotations
 
+import socket
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -134,6 +135,24 @@ def test_token_commands_refuse_bad_input_with_exit_2(tmp_path, args, problem):
     assert done.returncode == 2, done
     assert problem in done.stderr and "Traceback" not in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
+
+
+def test_a_database_or_an_address_the_service_cannot_use_is_exit_2(tmp_path):
+    day = str(INSTANCES / "ten_moves.yaml")
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = str(taken.getsockname()[1])
+        cases = [
+            (["--db", "postgresql://nobody@127.0.0.1:1/day"], "--db: cannot open"),
+            (["--db", f"sqlite:///{tmp_path / 'no' / 'day.db'}"], "--db: cannot open"),
+            (["--db", f"sqlite:///{tmp_path / 'day.db'}", "--port", port], "--port"),
+            (["--db", "sqlite://"], "must be a file"),
+        ]
+        for args, problem in cases:
+            done = yardopt("serve", day, *args, cwd=tmp_path, timeout=60)
+            assert done.returncode == 2, (args, done.stderr)
+            assert problem in done.stderr and len(done.stderr.strip().splitlines()) == 1
 
 
 def test_a_token_name_is_given_once(tmp_path):
