@@ -16,6 +16,10 @@ from typing import Any
 
 import httpx
 
+from yardopt.service import store
+from yardopt.service.database import connect
+from yardopt.service.tokens import parse_role
+
 from .conftest import ROOT
 
 
@@ -37,12 +41,15 @@ def _env() -> dict[str, str]:
     )
 
 
-def add_token(db: str, name: str, role: str, cwd: Path) -> str:
-    made = yardopt("serve", "--db", db, "--add-token", name, "--role", role, cwd=cwd)
-    assert made.returncode == 0, made.stderr[-2000:]
-    token = made.stdout.strip()
-    assert token and "\n" not in token, made.stdout
-    return token
+def add_token(db: str, name: str, role: str, cwd: Path | None = None) -> str:
+    """A new token on ``db`` (what ``yardopt serve --add-token`` prints; made here
+    without a process of its own: each would import yardopt anew, seconds apiece)."""
+    engine = connect(db)
+    try:
+        kind, crane = parse_role(role)
+        return store.add_token(engine, name, kind, crane)
+    finally:
+        engine.dispose()
 
 
 class Served:

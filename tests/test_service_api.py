@@ -15,22 +15,28 @@ from typing import Any
 import pytest
 from sqlalchemy import select
 
+from cli import main
 from yardopt import read_instance
 from yardopt.day.events import apply_events, event_from_mapping
 from yardopt.service import schema, store
 from yardopt.service.database import connect
 from yardopt.timing.validate import schedule_problems
 
-from .conftest import INSTANCES
+from .conftest import DATA, INSTANCES
 from .postgres import new_database, postgres_empty_url, postgres_url
-from .serving import Served, add_token, yardopt
+from .serving import Served, add_token
 
 __all__ = ["postgres_empty_url", "postgres_url"]
 
-DAY = INSTANCES / "day_800_3rmg.yaml"
+#: A day with trains and two cranes, small enough that a server starts in seconds
+DAY = DATA / "day_small.yaml"
 #: A move at the end of the day (a cancel of it is taken at any time of the tests).
 LAST = max(read_instance(DAY).moves, key=lambda m: (m.release or 0.0, m.id)).id
-OPTIONS = ["--speed", "10", "--plan-time", "2", "--replan-time", "0.5"]
+FIRST = read_instance(DAY).moves[0].id
+OPTIONS = ["--speed", "30", "--plan-time", "2", "--replan-time", "0.5"]
+#: One worker runs this module (``--dist loadgroup``): one server per database kind,
+#: not one per worker.
+pytestmark = pytest.mark.xdist_group("service")
 
 
 @pytest.fixture(params=["sqlite", "postgresql"])
@@ -106,8 +112,7 @@ def test_a_revoked_token_is_refused_at_once(served, tmp_path):
     server, db = served["server"], served["db"]
     token = add_token(db, "short-lived", "viewer", tmp_path)
     assert server.get("/api/plan", token).status_code == 200
-    ended = yardopt("serve", "--db", db, "--revoke-token", "short-lived", cwd=tmp_path)
-    assert ended.returncode == 0, ended.stderr
+    assert main(["serve", "--db", db, "--revoke-token", "short-lived", "-q"]) == 0
     assert server.get("/api/plan", token).status_code == 401
 
 
@@ -130,14 +135,23 @@ def test_tokens_are_stored_hashed(served):
     ],
     ids=["no-role", "unknown-role", "crane-without-id", "bad-name", "revoke-unknown", "role-alone"],
 )
-def test_token_commands_refuse_bad_input_with_exit_2(tmp_path, args, problem):
-    done = yardopt("serve", "--db", f"sqlite:///{tmp_path / 'day.db'}", *args, cwd=tmp_path)
-    assert done.returncode == 2, done
-    assert problem in done.stderr and "Traceback" not in done.stderr
-    assert len(done.stderr.strip().splitlines()) == 1
+def test_token_commands_refuse_bad_input_with_exit_2(tmp_path, capsys, args, problem):
+    assert main(["serve", "--db", f"sqlite:///{tmp_path / 'day.db'}", *args]) == 2
+    err = capsys.readouterr().err
+    assert problem in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
 
 
-def test_a_database_or_an_address_the_service_cannot_use_is_exit_2(tmp_path):
+def test_a_token_name_is_given_once(tmp_path, capsys):
+    db = f"sqlite:///{tmp_path / 'day.db'}"
+    assert main(["serve", "--db", db, "--add-token", "alice", "--role", "planner"]) == 0
+    token = capsys.readouterr().out.strip()
+    assert len(token) >= 40 and "\n" not in token  # the token alone on stdout
+    assert main(["serve", "--db", db, "--add-token", "alice", "--role", "viewer"]) == 2
+    assert "exists already" in capsys.readouterr().err
+
+
+def test_a_database_or_an_address_the_service_cannot_use_is_exit_2(tmp_path, capsys):
     day = str(INSTANCES / "ten_moves.yaml")
     with socket.socket() as taken:
         taken.bind(("127.0.0.1", 0))
@@ -150,25 +164,18 @@ def test_a_database_or_an_address_the_service_cannot_use_is_exit_2(tmp_path):
             (["--db", "sqlite://"], "must be a file"),
         ]
         for args, problem in cases:
-            done = yardopt("serve", day, *args, cwd=tmp_path, timeout=60)
-            assert done.returncode == 2, (args, done.stderr)
-            assert problem in done.stderr and len(done.stderr.strip().splitlines()) == 1
-
-
-def test_a_token_name_is_given_once(tmp_path):
-    db = f"sqlite:///{tmp_path / 'day.db'}"
-    add_token(db, "alice", "planner", tmp_path)
-    again = yardopt("serve", "--db", db, "--add-token", "alice", "--role", "viewer", cwd=tmp_path)
-    assert again.returncode == 2 and "exists already" in again.stderr
+            assert main(["serve", day, *args]) == 2, args
+            err = capsys.readouterr().err
+            assert problem in err and len(err.strip().splitlines()) == 1, err
 
 
 # ------------------------------------------------------------------ bodies refused whole
 
-CANCEL = '{"kind": "cancel", "move": "G0001"'
+CANCEL = f'{{"kind": "cancel", "move": "{FIRST}"'
 BAD_EVENTS = [
     ("not-json", b"[{", "body"),
-    ("key-twice", b'[{"kind": "cancel", "move": "G0001", "move": "G0002"}]', "body"),
-    ("nan", b'[{"kind": "move_delay", "move": "G0001", "extra": NaN}]', "body"),
+    ("key-twice", f'[{CANCEL}, "move": "{LAST}"}}]'.encode(), "body"),
+    ("nan", f'[{{"kind": "move_delay", "move": "{FIRST}", "extra": NaN}}]'.encode(), "body"),
     ("not-a-list", (CANCEL + "}").encode(), "body"),
     ("empty", b"[]", "body"),
     ("unknown-field", f'[{CANCEL}, "colour": "red"}}]'.encode(), "events[0].colour"),
@@ -178,7 +185,7 @@ BAD_EVENTS = [
     ("until-before", b'[{"kind": "crane_down", "crane": "RMG1", "at": 5000, "until": 10}]',
      "events[0].until"),
     ("second-bad", f'[{CANCEL}}}, {{"kind": "cancel"}}]'.encode(), "events[1].move"),
-    ("negative-time", b'[{"time": -5, "kind": "cancel", "move": "G0001"}]', "events[0].time"),
+    ("negative-time", f'[{CANCEL}, "time": -5}}]'.encode(), "events[0].time"),
     ("unknown-move", b'[{"kind": "cancel", "move": "NOPE"}]', "events[0].move"),
 ]  # fmt: skip
 
@@ -278,7 +285,7 @@ def test_a_job_reported_done_is_frozen_in_every_later_plan(served, tmp_path):
     server, tokens = served["server"], served["tokens"]
     job = _an_ended_job(server, tokens["viewer"])
     crane = job["crane"]
-    other_crane = next(c for c in ("RMG1", "RMG2", "RMG3") if c != crane)
+    other_crane = next(c for c in ("RMG1", "RMG2") if c != crane)
     cab = add_token(served["db"], f"cab-{crane}-{job['move']}", f"crane:{crane}", tmp_path)
     by_planner = {"move": job["move"]}
     wrong_crane = server.post(f"/api/cranes/{other_crane}/done", tokens["planner"], json=by_planner)
@@ -309,11 +316,11 @@ def test_a_job_reported_done_is_frozen_in_every_later_plan(served, tmp_path):
     ("body", "status", "field"),
     [
         ({"move": 5}, 422, "move"),
-        ({"move": "G0001", "time": "soon"}, 422, "time"),
-        ({"move": "G0001", "colour": "red"}, 422, "colour"),
+        ({"move": FIRST, "time": "soon"}, 422, "time"),
+        ({"move": FIRST, "colour": "red"}, 422, "colour"),
         ({"move": "NOPE"}, 422, "move"),
-        ({"move": "G0001", "time": 1e9}, 422, "time"),
-        (["G0001"], 422, "body"),
+        ({"move": FIRST, "time": 1e9}, 422, "time"),
+        ([FIRST], 422, "body"),
     ],
     ids=["move-not-text", "time-not-time", "unknown-field", "unknown-move", "future", "list"],
 )
@@ -331,7 +338,7 @@ def test_a_sigkill_mid_replan_loses_nothing_committed_and_answers_no_event_twice
     database, tmp_path
 ):
     token = add_token(database, "planner", "planner", tmp_path)
-    slow = ["--speed", "10", "--plan-time", "2", "--replan-time", "6"]
+    slow = ["--speed", "10", "--plan-time", "2", "--replan-time", "4"]
     first = Served(database, tmp_path, INSTANCES / "prncs_55_2rmg.yaml", slow)
     try:
         first.wait_for_plan(token)
@@ -372,12 +379,12 @@ def test_a_sigkill_mid_replan_loses_nothing_committed_and_answers_no_event_twice
     assert len({i for i, _ in answered}) == len(answered) == 2
 
 
-def test_a_restart_with_another_day_is_refused(database, tmp_path):
+def test_a_restart_with_another_day_is_refused(database, tmp_path, capsys):
     token = add_token(database, "planner", "planner", tmp_path)
     server = Served(database, tmp_path, INSTANCES / "ten_moves.yaml", ["--plan-time", "1"])
     try:
         server.wait_for_plan(token)
     finally:
         server.stop()
-    other = yardopt("serve", str(INSTANCES / "mixed_150.yaml"), "--db", database, cwd=tmp_path)
-    assert other.returncode == 2 and "holds another day" in other.stderr, other.stderr
+    assert main(["serve", str(INSTANCES / "mixed_150.yaml"), "--db", database]) == 2
+    assert "holds another day" in capsys.readouterr().err
