@@ -187,6 +187,8 @@ BAD_EVENTS = [
     ("second-bad", f'[{CANCEL}}}, {{"kind": "cancel"}}]'.encode(), "events[1].move"),
     ("negative-time", f'[{CANCEL}, "time": -5}}]'.encode(), "events[0].time"),
     ("unknown-move", b'[{"kind": "cancel", "move": "NOPE"}]', "events[0].move"),
+    ("half-surrogate", b'[{"kind": "cancel", "move": "\\ud800"}]', "body[0].move"),
+    ("too-deep", b"[" * 100_000 + b"]" * 100_000, "body"),
 ]  # fmt: skip
 
 

@@ -30,6 +30,7 @@ import yardopt
 from yardopt.day.event_fields import FIELDS, KINDS, NUMBERS
 from yardopt.day.events import Event, apply_events, event_from_mapping
 from yardopt.errors import InvalidArgument, ModelError
+from yardopt.io.instance_file.document import parse_json
 from yardopt.model import MAX_TIME, Instance, clock
 from yardopt.service import store, views
 from yardopt.service.clock import DayClock
@@ -131,7 +132,8 @@ def _service(request: Request) -> Service:
 
 async def _json_body(request: Request) -> Any:
     """The body as strict JSON: at most :data:`MAX_BODY` bytes, no key twice, no
-    ``NaN`` or ``Infinity``; 413 or 422 otherwise."""
+    ``NaN`` or ``Infinity``, no half surrogate pair (which PostgreSQL's text cannot
+    hold); 413 or 422 otherwise."""
     declared = request.headers.get("content-length")
     if declared is not None and declared.isdigit() and int(declared) > MAX_BODY:
         raise Refused(413, f"the body is {int(declared):,} bytes, more than {MAX_BODY:,}")
@@ -141,23 +143,10 @@ async def _json_body(request: Request) -> Any:
         if len(body) > MAX_BODY:
             raise Refused(413, f"the body is more than {MAX_BODY:,} bytes")
     try:
-        return json.loads(bytes(body), object_pairs_hook=_unique, parse_constant=_no_constant)
-    except (ValueError, RecursionError) as err:
-        raise Refused(422, f"the body is not JSON: {str(err).splitlines()[0][:200]}",
-                      "body") from None  # fmt: skip
-
-
-def _unique(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
-    out: dict[str, Any] = {}
-    for key, value in pairs:
-        if key in out:
-            raise ValueError(f"key {key!r} given twice")
-        out[key] = value
-    return out
-
-
-def _no_constant(name: str) -> Any:
-    raise ValueError(f"{name} is not a number JSON has")
+        return parse_json(bytes(body), "body", constants=False, what="a request")
+    except ModelError as err:
+        field = f"body{err.field if err.field.startswith('[') else '.' + err.field}"
+        raise Refused(422, str(err)[:300], field if err.field else "body") from None
 
 
 def _seconds(value: Any, where: str, instance: Instance) -> float:

@@ -210,15 +210,10 @@ def load_document(path: str | Path) -> Any:
         raise ModelError("", "no such file", str(path)) from None
     except (IsADirectoryError, PermissionError, UnicodeDecodeError) as err:
         raise ModelError("", f"cannot read: {err.__class__.__name__}", str(path)) from None
+    if path.suffix.lower() == ".json":
+        return parse_json(text, str(path))
     try:
-        if path.suffix.lower() == ".json":
-            data = json.loads(text, object_pairs_hook=_unique_keys)
-        else:
-            data = _load_yaml(text)
-    except json.JSONDecodeError as err:
-        raise ModelError("", f"not valid JSON: line {err.lineno}: {err.msg}", str(path)) from None
-    except ValueError as err:  # a duplicate key (JSON)
-        raise ModelError("", f"not valid JSON: {err}", str(path)) from None
+        data = _load_yaml(text)
     except RecursionError:
         raise ModelError("", "nested too deeply to be an instance", str(path)) from None
     except yaml.YAMLError as err:
@@ -231,6 +226,41 @@ def load_document(path: str | Path) -> Any:
         raise ModelError(half, "holds half a surrogate pair (\\ud800 to \\udfff alone), "
                          "which is no character", str(path))  # fmt: skip
     return data
+
+
+def parse_json(
+    text: str | bytes, source: str, *, constants: bool = True, what: str = "an instance"
+) -> Any:
+    """JSON text read as instance files are: no key given twice, no nesting too deep,
+    no text holding half a surrogate pair (which no UTF-8 file or database holds); with
+    ``constants=False`` no ``NaN`` or ``Infinity`` either (not JSON, though Python
+    writes them).
+
+    Raises
+    ------
+    ModelError
+        One line naming ``source`` (and the field, for half a surrogate pair).
+    """
+    hooks: dict[str, Any] = {"object_pairs_hook": _unique_keys}
+    if not constants:
+        hooks["parse_constant"] = _no_constant
+    try:
+        data = json.loads(text, **hooks)
+    except json.JSONDecodeError as err:
+        raise ModelError("", f"not valid JSON: line {err.lineno}: {err.msg}", source) from None
+    except ValueError as err:  # a duplicate key, a constant
+        raise ModelError("", f"not valid JSON: {err}", source) from None
+    except RecursionError:
+        raise ModelError("", f"nested too deeply to be {what}", source) from None
+    half = _half_surrogate(data)
+    if half is not None:
+        raise ModelError(half, "holds half a surrogate pair (\\ud800 to \\udfff alone), "
+                         "which is no character", source)  # fmt: skip
+    return data
+
+
+def _no_constant(name: str) -> Any:
+    raise ValueError(f"{name} is not a number JSON has")
 
 
 def _half_surrogate(data: Any) -> str | None:
