@@ -189,6 +189,8 @@ BAD_EVENTS = [
     ("unknown-move", b'[{"kind": "cancel", "move": "NOPE"}]', "events[0].move"),
     ("half-surrogate", b'[{"kind": "cancel", "move": "\\ud800"}]', "body[0].move"),
     ("too-deep", b"[" * 100_000 + b"]" * 100_000, "body"),
+    ("nul", b'[{"kind": "new_move", "move": "N1", "container": "A\\u0000", "from": "x",'
+     b' "to": "y"}]', "body"),
 ]  # fmt: skip
 
 

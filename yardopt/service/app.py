@@ -143,10 +143,29 @@ async def _json_body(request: Request) -> Any:
         if len(body) > MAX_BODY:
             raise Refused(413, f"the body is more than {MAX_BODY:,} bytes")
     try:
-        return parse_json(bytes(body), "body", constants=False, what="a request")
+        data = parse_json(bytes(body), "body", constants=False, what="a request")
     except ModelError as err:
         field = f"body{err.field if err.field.startswith('[') else '.' + err.field}"
         raise Refused(422, str(err)[:300], field if err.field else "body") from None
+    if _holds_nul(data):  # no database text holds NUL
+        raise Refused(422, "body: a text holds the NUL character (\\u0000)", "body")
+    return data
+
+
+def _holds_nul(data: Any) -> bool:
+    """Whether a key or text anywhere in ``data`` holds NUL (walked without recursion)."""
+    stack = [data]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, str):
+            if "\x00" in item:
+                return True
+        elif isinstance(item, dict):
+            stack.extend(item.keys())
+            stack.extend(item.values())
+        elif isinstance(item, list):
+            stack.extend(item)
+    return False
 
 
 def _seconds(value: Any, where: str, instance: Instance) -> float:
