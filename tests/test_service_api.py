@@ -214,6 +214,28 @@ def test_an_oversized_body_is_a_413_and_nothing_is_applied(served):
     assert _events_logged(served) == before
 
 
+@pytest.mark.parametrize(
+    ("path", "status", "field"),
+    [
+        ("/api/plan/versions/99999999999999999999", 404, "version"),
+        ("/api/plan/versions/-1", 404, "version"),
+        ("/api/plan/versions/one", 422, "version"),
+        ("/api/events?after=99999999999999999999", 422, "after"),
+        ("/api/events?limit=0", 422, "limit"),
+        ("/api/cranes/RMG1/work-orders?next=0", 422, "next"),
+        ("/api/cranes/NOPE/work-orders", 404, "crane"),
+        ("/api/plan/trajectories?since=5&until=1", 422, "since"),
+        ("/api/plan/trajectories?since=nan", 422, "since"),
+    ],
+    ids=["huge-version", "negative-version", "word-version", "huge-after", "no-limit",
+         "no-jobs", "unknown-crane", "window-backwards", "window-nan"],
+)  # fmt: skip
+def test_a_bad_query_is_refused_naming_it(served, path, status, field):
+    answer = served["server"].get(path, served["tokens"]["planner"])
+    assert answer.status_code == status, answer.text
+    assert answer.json()["field"] == field
+
+
 def test_the_api_is_described_by_its_openapi_schema(served):
     schema_ = served["server"].get("/openapi.json").json()
     paths = set(schema_["paths"])

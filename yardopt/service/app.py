@@ -44,6 +44,8 @@ MAX_BODY = 1_000_000
 MAX_EVENTS = 1000
 #: Seconds a crane's report may be ahead of the service's clock (their clocks differ).
 CLOCK_SKEW = 5.0
+#: The largest id or version a database integer holds (PostgreSQL's ``integer``).
+LARGEST_ID = 2**31 - 1
 #: Seconds between heartbeats on the stream (proxies drop an idle connection).
 HEARTBEAT = 15.0
 
@@ -372,7 +374,7 @@ def plan(request: Request, who: Reader) -> dict[str, Any]:
 @router.get("/api/plan/versions/{version}")
 def plan_version(version: int, request: Request, who: Reader) -> dict[str, Any]:
     service = _service(request)
-    found = store.load_plan(service.engine, version)
+    found = store.load_plan(service.engine, version) if 1 <= version <= LARGEST_ID else None
     if found is None:
         raise Refused(404, f"version: there is no plan version {version}", "version")
     return views.plan_json(found, service.instance, store.done_moves(service.engine))
@@ -403,6 +405,8 @@ def kpis(request: Request, who: Reader) -> dict[str, Any]:
 def event_log(request: Request, who: Reader, after: int = 0, limit: int = 1000) -> dict[str, Any]:
     if not 1 <= limit <= 10_000:
         raise Refused(422, "limit: 1 to 10,000 events a page", "limit")
+    if not 0 <= after <= LARGEST_ID:
+        raise Refused(422, f"after: an event id, 0 to {LARGEST_ID:,}", "after")
     return {"events": store.event_log(_service(request).engine, after, limit)}
 
 
