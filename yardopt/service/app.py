@@ -25,6 +25,7 @@ from fastapi.responses import FileResponse, JSONResponse, Response, StreamingRes
 from fastapi.staticfiles import StaticFiles
 from sqlalchemy import Engine
 from starlette.concurrency import run_in_threadpool
+from starlette.exceptions import HTTPException as StarletteHTTPException
 
 import yardopt
 from yardopt.day.event_fields import FIELDS, KINDS, NUMBERS
@@ -312,7 +313,7 @@ def create_app(service: Service) -> FastAPI:
 
 def _errors(app: FastAPI) -> None:
     async def refused(request: Request, err: Exception) -> Response:
-        assert isinstance(err, HTTPException)
+        assert isinstance(err, StarletteHTTPException)
         field = getattr(err, "field", None)
         return JSONResponse({"detail": err.detail, "field": field},
                             status_code=err.status_code, headers=err.headers)  # fmt: skip
@@ -324,7 +325,8 @@ def _errors(app: FastAPI) -> None:
         return JSONResponse({"detail": f"{where}: {first.get('msg')}", "field": where or None},
                             status_code=422)  # fmt: skip
 
-    app.add_exception_handler(HTTPException, refused)
+    # Starlette's own (no route, a method not allowed) in the same shape as ours
+    app.add_exception_handler(StarletteHTTPException, refused)
     app.add_exception_handler(RequestValidationError, invalid)
 
 
