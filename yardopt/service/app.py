@@ -14,6 +14,7 @@ import asyncio
 import contextlib
 import json
 import math
+import threading
 from collections.abc import AsyncIterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -69,6 +70,9 @@ class Service:
     planner: Planner | None = None
     listeners: set[asyncio.Queue[tuple[str, dict[str, Any]]]] = field(default_factory=set)
     loop: asyncio.AbstractEventLoop | None = None
+    #: Requests that write check what they write against the state as it is when they
+    #: write it: one at a time (two batches checked alone could clash together).
+    writing: threading.Lock = field(default_factory=threading.Lock)
 
     def now(self) -> float:
         return self.clock.now()
@@ -302,6 +306,10 @@ def create_app(service: Service) -> FastAPI:
         version=yardopt.__version__,
         description="Events in, every crane's next jobs out (docs/service.md).",
         lifespan=lifespan,
+        # the interactive pages load their scripts from a CDN: no use on a terminal's
+        # closed network; /openapi.json is the schema
+        docs_url=None,
+        redoc_url=None,
     )
     app.state.service = service
     _errors(app)
@@ -476,10 +484,11 @@ async def stream(request: Request, who: Reader) -> StreamingResponse:
 
 def _store_events(service: Service, body: Any, who: Access) -> dict[str, Any]:
     """The posted events checked and stored in one transaction; the re-planner woken."""
-    checked = _events_of(body, service)
-    bodies = [fields for _, fields in checked]
-    due = [_due(event) for event, _ in checked]
-    ids = store.append_events(service.engine, bodies, who.sender, due=due)
+    with service.writing:  # checked against the log as it is when they are stored
+        checked = _events_of(body, service)
+        bodies = [fields for _, fields in checked]
+        due = [_due(event) for event, _ in checked]
+        ids = store.append_events(service.engine, bodies, who.sender, due=due)
     if service.planner is not None:
         service.planner.wake()
     return {"ids": ids}
@@ -487,12 +496,13 @@ def _store_events(service: Service, body: Any, who: Access) -> dict[str, Any]:
 
 def _store_completion(service: Service, crane: str, body: Any, who: Access) -> dict[str, Any]:
     """A crane's report checked and stored (with the delay it implies, if any)."""
-    move, at, delay, note = _completion(service, crane, body)
-    due = None if delay is None else [float(delay["time"])]
-    try:
-        got = store.add_completion(service.engine, move, crane, at, who.sender, delay, due)
-    except InvalidArgument as err:  # reported twice
-        raise Refused(409, f"move: {err}", "move") from None
+    with service.writing:
+        move, at, delay, note = _completion(service, crane, body)
+        due = None if delay is None else [float(delay["time"])]
+        try:
+            got = store.add_completion(service.engine, move, crane, at, who.sender, delay, due)
+        except InvalidArgument as err:  # reported twice
+            raise Refused(409, f"move: {err}", "move") from None
     if delay is not None and service.planner is not None:
         service.planner.wake()
     return {"id": got, "move": move, "time": at, "delay_event": delay is not None, "note": note}
