@@ -121,7 +121,9 @@ def test_a_big_day_says_its_block_stands_in_for_other_stacks():
          "40 trains on 1 tracks in 10 h leave a train less than 1.5 h on its track: more "
          "tracks or hours, or fewer trains"),
         ({"trains": 2, "truck_moves": 100_000, "cranes": 1, "tracks": 1, "hours": 10.0},
-         "the yard block is full: fewer truck_moves or trains"),
+         "truck_moves: a day of 2 trains of 25 wagons lays out at most 20,391 gate trucks on "
+         "one terminal (its yard block, 107 bays by at most 64 rows of 3 tiers, holds 20,544 "
+         "boxes), got 100,000"),
     ],
 )  # fmt: skip
 def test_impossible_days_are_refused_in_one_line(kwargs, message):

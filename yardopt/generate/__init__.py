@@ -12,6 +12,11 @@ value is an assumption written into the instance.
 One module a generator (:mod:`.transshipment`, :mod:`.mixed_train`,
 :mod:`.terminal_day`, :mod:`.cranes`, :mod:`.gcspet_jobs`) over what they share
 (:mod:`.equipment`: wagons, the RMG, container ids).
+
+Each lays out every size it accepts on one terminal the instance model takes (rails of
+10 km at most): ``prncs`` a train of at most 638 boxes (724 on wagons of two), ``mixed``
+at most :data:`MIXED_MAX_MOVES` moves, ``day`` as many gate trucks and trains as its yard
+block holds; a larger size is refused before anything is drawn, naming the largest.
 """
 
 from yardopt.generate.cranes import with_cranes
@@ -26,7 +31,13 @@ from yardopt.generate.equipment import (
     WAGON_GAP,
 )
 from yardopt.generate.gcspet_jobs import GCSPET_LARGE, GCSPET_SMALL, gcspet
-from yardopt.generate.mixed_train import MAX_TRACKS, MIXED_SHARES, WAGONS_PER_TRACK, mixed
+from yardopt.generate.mixed_train import (
+    MAX_TRACKS,
+    MIXED_MAX_MOVES,
+    MIXED_SHARES,
+    WAGONS_PER_TRACK,
+    mixed,
+)
 from yardopt.generate.terminal_day import DIRECT_SHARE, day
 from yardopt.generate.transshipment import prncs
 
@@ -41,6 +52,7 @@ __all__ = [
     "GENERATORS",
     "LIEBHERR",
     "MAX_TRACKS",
+    "MIXED_MAX_MOVES",
     "MIXED_SHARES",
     "RMG_SAFETY_DISTANCE",
     "SINGLE_WAGON",

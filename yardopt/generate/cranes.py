@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import dataclasses
+import itertools
+import math
 
 from yardopt.errors import InvalidArgument
-from yardopt.generate.equipment import RMG_SAFETY_DISTANCE
+from yardopt.generate.equipment import LONGEST_RAILS, RMG_SAFETY_DISTANCE
 from yardopt.model import Instance
 
 
@@ -25,14 +27,25 @@ def with_cranes(
         return instance
     first = instance.cranes[0]
     length = instance.terminal.rails_length
-    if (n_cranes - 1) * safety_distance > length:
+    # the cranes start a stretch apart: the model wants them the safety distance apart
+    if (n_cranes - 1) * safety_distance > length or not _apart(
+        _starts(n_cranes, length), safety_distance
+    ):
         raise InvalidArgument(
             f"{n_cranes} cranes do not fit {safety_distance:g} m apart on the rails"
         )
     rails = length + (n_cranes - 1) * safety_distance
+    if rails > LONGEST_RAILS:
+        most = 1 + math.floor((LONGEST_RAILS - length) / safety_distance)
+        while most > 1 and length + (most - 1) * safety_distance > LONGEST_RAILS:
+            most -= 1
+        raise InvalidArgument(
+            f"n_cranes: at most {most} crane{'s' * (most > 1)} fit these rails: {n_cranes} "
+            f"need them {rails - length:g} m longer to park, {rails:,.0f} m, longer than the "
+            f"{LONGEST_RAILS:,.0f} m a terminal has"
+        )
     cranes = []
-    for k in range(n_cranes):
-        x = (k + 0.5) * length / n_cranes
+    for k, x in enumerate(_starts(n_cranes, length)):
         reach = dataclasses.replace(first.reach, x_max=max(first.reach.x_max, rails)) if (
             first.reach.x_max >= length
         ) else first.reach  # fmt: skip
@@ -57,3 +70,13 @@ def with_cranes(
         assumptions=(*instance.assumptions, note),
         best_known=None,
     )
+
+
+def _starts(n_cranes: int, length: float) -> list[float]:
+    """Where each crane starts: the middle of its equal stretch of the rails."""
+    return [(k + 0.5) * length / n_cranes for k in range(n_cranes)]
+
+
+def _apart(starts: list[float], safety_distance: float) -> bool:
+    """Whether neighbours start the safety distance apart, as the model checks it."""
+    return all(b - a >= safety_distance - 1e-9 for a, b in itertools.pairwise(starts))

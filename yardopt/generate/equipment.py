@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from yardopt.model import AxisLimits, HoistLimits, InstanceBuilder, Reach
+from yardopt.model import MAX_EXTENT, AxisLimits, HoistLimits, InstanceBuilder, Reach
 
 #: Wagon lengths (m) and slot offsets: single 40 ft platforms and two-platform
 #: articulated wagons for two 40 ft boxes.
@@ -29,6 +29,11 @@ CRANE_ASSUMPTIONS = (
     "accelerations are assumed (no datasheet gives them): gantry 0.1, trolley 0.3, hoist 0.2 m/s^2",
     "spreader lock and unlock take 10 s each (assumed)",
 )
+#: The longest rails (m) an instance may have (:data:`yardopt.model.MAX_EXTENT`): a size
+#: whose layout would need longer ones is refused, naming the largest that fits.
+LONGEST_RAILS = MAX_EXTENT
+#: What a refusal of a train too long for one terminal points to.
+LARGER_DAYS = "`yardopt generate day` makes larger days"
 #: Gantry-to-gantry distance (m) two RMGs keep: a portal about 20 m long along the
 #: rails plus 5 m of safety gap (an assumption, stated in files that use it).
 RMG_SAFETY_DISTANCE = 25.0

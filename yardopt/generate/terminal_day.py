@@ -9,21 +9,23 @@ by the arguments alone.
 
 from __future__ import annotations
 
+import itertools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from yardopt.errors import InvalidArgument
 from yardopt.generate.equipment import (
     CRANE_ASSUMPTIONS,
+    LONGEST_RAILS,
     RMG_SAFETY_DISTANCE,
     TRACK_PITCH,
     WAGON_80FT,
     add_rmg,
     container_id,
 )
-from yardopt.model import Block, Instance, InstanceBuilder, Reach
+from yardopt.model import MAX_TIME, Block, Instance, InstanceBuilder, Reach
 
 #: Share of a day's train boxes that go straight between the train and a truck.
 DIRECT_SHARE = 0.35
@@ -31,6 +33,12 @@ DIRECT_SHARE = 0.35
 _MARGIN = 30.0
 #: A train's turn on its track as drawn: id, track index, arrival and departure (s).
 _Turn = tuple[str, int, float, float]
+#: The yard block's most rows, its tiers (the Liebherr RMG lifts 9.8 m: one over three)
+#: and its bays' pitch (m).
+_MOST_ROWS, _TIERS, _BAY_PITCH = 64, 3, 6.5
+#: Standard deviations of the yard boxes' count kept spare when a day's boxes would fill
+#: the largest block: more than that many are drawn about once in a billion days.
+_SPARE_SDS = 6.0
 
 
 def day(
@@ -69,12 +77,18 @@ def day(
         RMGs on the rails, spread evenly, 25 m apart at least.
     hours
         Length of the day; trains arrive through it.
+
+    A day one terminal cannot hold is refused before anything is drawn, naming the
+    largest that fits: rails over 10 km (``track_length`` and the cranes' parking), the
+    cranes closer than 25 m along the tracks, the tracks beyond the cranes' reach, or
+    more yard boxes than a block of 64 rows holds (``truck_moves``, else ``trains``;
+    the expected count and six standard deviations to spare).
     """
     _check_arguments(trains, wagons, truck_moves, cranes, hours, tracks, track_length, fill)
+    _longest_stay(trains, tracks, hours)
+    _check_the_terminal(trains, wagons, truck_moves, cranes, tracks, track_length, fill)
     rng = np.random.default_rng(seed)
-    parking = (cranes - 1) * RMG_SAFETY_DISTANCE
-    rails = math.ceil(_MARGIN + track_length + _MARGIN + 2 * parking)
-    x0 = _MARGIN + parking  # where the tracks begin
+    rails, x0 = _rails(cranes, track_length)
     builder = InstanceBuilder(
         name or f"day_{trains}x{wagons}_{cranes}rmg", rails_length=rails,
         safety_distance=RMG_SAFETY_DISTANCE,
@@ -115,6 +129,13 @@ def _check_arguments(
         raise InvalidArgument(f"truck_moves must be a whole number >= 0, got {truck_moves!r}")
     if not hours > 0 or not math.isfinite(hours):
         raise InvalidArgument(f"hours must be > 0, got {hours!r}")
+    if hours * 3600.0 > MAX_TIME:
+        raise InvalidArgument(
+            f"hours: a day of at most {math.floor(MAX_TIME / 3600.0):,} h fits a plan's clock "
+            f"({MAX_TIME:,.0f} s), got {hours:g}"
+        )
+    if not track_length > 0 or not math.isfinite(track_length):
+        raise InvalidArgument(f"track_length must be > 0, got {track_length!r}")
     if not 0 < fill <= 1:
         raise InvalidArgument(f"fill must lie in (0, 1], got {fill!r}")
     length = WAGON_80FT[0]
@@ -124,19 +145,129 @@ def _check_arguments(
         )
 
 
+def _check_the_terminal(
+    trains: int,
+    wagons: int,
+    truck_moves: int,
+    cranes: int,
+    tracks: int,
+    track_length: float,
+    fill: float,
+) -> None:
+    """Refuse a day one terminal cannot hold, naming the most that fits: the rails, the
+    cranes along the tracks, the tracks under the cranes' reach, the yard block."""
+    if _rails(1, track_length)[0] > LONGEST_RAILS:
+        raise InvalidArgument(
+            f"track_length: at most {LONGEST_RAILS - 2 * _MARGIN:,.0f} m of tracks fit on "
+            f"rails of {LONGEST_RAILS:,.0f} m ({_MARGIN:g} m free at either end), got "
+            f"{track_length:g}"
+        )
+    if not _cranes_fit(cranes, track_length):
+        # no more cranes than start a safety distance apart along the tracks
+        most = min(cranes, math.floor(track_length / RMG_SAFETY_DISTANCE) + 1)
+        while most > 1 and not _cranes_fit(most, track_length):
+            most -= 1
+        raise InvalidArgument(
+            f"cranes: at most {most} cranes start {RMG_SAFETY_DISTANCE:g} m apart along "
+            f"{track_length:g} m of tracks and park beyond them on rails of "
+            f"{LONGEST_RAILS:,.0f} m at most, got {cranes}"
+        )
+    _check_the_yard(trains, wagons, truck_moves, track_length, fill)
+    block = _yard_block(trains, wagons, truck_moves, fill, track_length, 0.0, _lane_y(tracks))
+    if _reach_y(block) > LONGEST_RAILS:  # the block lies 4 m beyond the lane
+        # a track more moves the lane and the block a pitch further across
+        across = _reach_y(block) - _lane_y(tracks)
+        most = min(tracks, math.floor((LONGEST_RAILS - across - _lane_y(1)) / TRACK_PITCH) + 2)
+        while most > 1 and _reach_y(replace(block, y=_lane_y(most) + 4.0)) > LONGEST_RAILS:
+            most -= 1
+        raise InvalidArgument(
+            f"tracks: at most {most} tracks and the yard block beside them lie within the "
+            f"cranes' reach ({LONGEST_RAILS:,.0f} m across at most), got {tracks}"
+        )
+
+
+def _cranes_fit(cranes: int, track_length: float) -> bool:
+    """Whether the cranes start far enough apart and park on rails not too long."""
+    if (cranes - 1) * RMG_SAFETY_DISTANCE > track_length:
+        return False
+    rails, x0 = _rails(cranes, track_length)
+    xs = _crane_x(cranes, x0, track_length)
+    apart = all(b - a >= RMG_SAFETY_DISTANCE - 1e-9 for a, b in itertools.pairwise(xs))
+    return apart and rails <= LONGEST_RAILS
+
+
+def _yard_boxes(trains: int, wagons: int, truck_moves: int, fill: float) -> float:
+    """The yard boxes a day may bring, as :func:`_check_the_yard` counts them: the gate
+    trucks' and the expected train boxes through the yard, with :data:`_SPARE_SDS`
+    standard deviations to spare (each slot's box comes and goes independently)."""
+    boxes = trains * wagons * len(WAGON_80FT[1]) * 2
+    p = fill * (1 - DIRECT_SHARE)
+    return truck_moves + boxes * p + _SPARE_SDS * math.sqrt(boxes * p * (1 - p))
+
+
+def _yard_fits(trains: int, wagons: int, truck_moves: int, fill: float, length: float) -> bool:
+    block = _yard_block(trains, wagons, truck_moves, fill, length, 0.0, 0.0)
+    return _yard_boxes(trains, wagons, truck_moves, fill) <= block.bays * block.rows * block.tiers
+
+
+def _check_the_yard(
+    trains: int, wagons: int, truck_moves: int, track_length: float, fill: float
+) -> None:
+    """Refuse more yard boxes than the block holds: naming the most gate trucks beside
+    these trains, or the most trains when they alone are too many."""
+    if _yard_fits(trains, wagons, truck_moves, fill, track_length):
+        return
+    bays = math.floor(track_length / _BAY_PITCH)
+    cells = bays * _MOST_ROWS * _TIERS
+    block = f"its yard block, {bays} bays by at most {_MOST_ROWS} rows of {_TIERS} tiers, " \
+            f"holds {cells:,} boxes"  # fmt: skip
+    if _yard_fits(trains, wagons, 0, fill, track_length):
+        most = max(0, math.floor(cells - _yard_boxes(trains, wagons, 0, fill)))
+        while most > 0 and not _yard_fits(trains, wagons, most, fill, track_length):
+            most -= 1
+        raise InvalidArgument(
+            f"truck_moves: a day of {trains} trains of {wagons} wagons lays out at most "
+            f"{most:,} gate trucks on one terminal ({block}), got {truck_moves:,}"
+        )
+    # no more trains than bring the block's cells through the yard on average
+    through_the_yard = wagons * len(WAGON_80FT[1]) * 2 * fill * (1 - DIRECT_SHARE)
+    most = max(1, min(trains, math.floor(cells / through_the_yard)))
+    while most > 1 and not _yard_fits(most, wagons, 0, fill, track_length):
+        most -= 1
+    raise InvalidArgument(
+        f"trains: one terminal lays out at most {most:,} trains of {wagons} wagons, without "
+        f"gate trucks ({block}), got {trains:,}"
+    )
+
+
+def _rails(cranes: int, track_length: float) -> tuple[int, float]:
+    """The rails' length, and where the tracks begin: free rails at either end, and
+    room for the cranes to park beyond the tracks."""
+    parking = (cranes - 1) * RMG_SAFETY_DISTANCE
+    return math.ceil(_MARGIN + track_length + _MARGIN + 2 * parking), _MARGIN + parking
+
+
+def _track_y(track: int) -> float:
+    """The ``track``-th loading track's y (from 0): from y = 3 m, a pitch apart."""
+    return 3.0 + TRACK_PITCH * track
+
+
+def _lane_y(tracks: int) -> float:
+    """The truck lane's y, beyond the last track."""
+    return _track_y(tracks - 1) + 6.0
+
+
 def _lay_tracks_and_lane(builder: InstanceBuilder, tracks: int) -> float:
     """The loading tracks from y = 3 m, and the truck lane beyond them; its y."""
-    track_y = [3.0 + TRACK_PITCH * t for t in range(tracks)]
-    for t, y in enumerate(track_y):
-        builder.add_track(f"T{t + 1}", y=y, deck_height=1.2)
-    lane_y = track_y[-1] + 6.0
+    for t in range(tracks):
+        builder.add_track(f"T{t + 1}", y=_track_y(t), deck_height=1.2)
+    lane_y = _lane_y(tracks)
     builder.add_lane("L1", y=lane_y)
     return lane_y
 
 
-def _draw_turns(rng: np.random.Generator, trains: int, tracks: int, hours: float) -> list[_Turn]:
-    """The trains' turns: per track one after the other, evenly spread over the day;
-    in order of arrival."""
+def _longest_stay(trains: int, tracks: int, hours: float) -> float:
+    """The longest a train may stay on its track (s): refused under 1.5 h."""
     per_track = math.ceil(trains / tracks)
     spacing = hours * 3600.0 / per_track
     # a train arrives in the first quarter of its turn and is gone 30 min before the next
@@ -147,6 +278,14 @@ def _draw_turns(rng: np.random.Generator, trains: int, tracks: int, hours: float
             f"{trains} trains on {tracks} tracks in {hours:g} h leave a train less than 1.5 h "
             "on its track: more tracks or hours, or fewer trains"
         )
+    return longest
+
+
+def _draw_turns(rng: np.random.Generator, trains: int, tracks: int, hours: float) -> list[_Turn]:
+    """The trains' turns: per track one after the other, evenly spread over the day;
+    in order of arrival."""
+    longest = _longest_stay(trains, tracks, hours)
+    spacing = hours * 3600.0 / math.ceil(trains / tracks)
     schedule = []
     for i in range(trains):
         track, turn = i % tracks, i // tracks
@@ -170,12 +309,12 @@ def _yard_block(
     decide how big it must be (a quarter spare)."""
     slots = WAGON_80FT[1]
     expected_yard = trains * wagons * len(slots) * 2 * fill * (1 - DIRECT_SHARE) + truck_moves
-    bays = math.floor(track_length / 6.5)
-    tiers = 3  # the Liebherr RMG lifts 9.8 m: one over three
+    bays, tiers = math.floor(track_length / _BAY_PITCH), _TIERS
     # each box moves once, so a week's boxes need their own cells: beyond 12 rows the
     # block stands in for the terminal's other stacks (stated in the assumptions)
-    rows = min(64, max(2, math.ceil(1.25 * expected_yard / (bays * tiers))))
-    return Block("B1", x=x0, y=lane_y + 4.0, bays=bays, rows=rows, tiers=tiers, bay_pitch=6.5)
+    rows = min(_MOST_ROWS, max(2, math.ceil(1.25 * expected_yard / (bays * tiers))))
+    return Block("B1", x=x0, y=lane_y + 4.0, bays=bays, rows=rows, tiers=tiers,
+                 bay_pitch=_BAY_PITCH)  # fmt: skip
 
 
 @dataclass
@@ -297,12 +436,19 @@ def _cranes_along_the_tracks(
 ) -> None:
     """The RMGs, each starting over the lane in the middle of its equal stretch of the
     tracks, reaching from the first track to beyond the yard block."""
-    y_hi = block.y + block.rows * block.row_pitch + 1.0
-    for k in range(cranes):
-        x = x0 + (k + 0.5) * track_length / cranes
-        add_rmg(
-            builder, f"RMG{k + 1}", (round(x, 1), lane_y, 9.8), Reach(0.0, float(rails), 0.0, y_hi)
-        )
+    y_hi = _reach_y(block)
+    for k, x in enumerate(_crane_x(cranes, x0, track_length)):
+        add_rmg(builder, f"RMG{k + 1}", (x, lane_y, 9.8), Reach(0.0, float(rails), 0.0, y_hi))
+
+
+def _crane_x(cranes: int, x0: float, track_length: float) -> list[float]:
+    """Where each crane starts: in the middle of its equal stretch of the tracks."""
+    return [round(x0 + (k + 0.5) * track_length / cranes, 1) for k in range(cranes)]
+
+
+def _reach_y(block: Block) -> float:
+    """How far across the cranes reach: beyond the yard block."""
+    return block.y + block.rows * block.row_pitch + 1.0
 
 
 def _assumptions(
