@@ -69,7 +69,7 @@ def add_parser(subparsers: Subparsers) -> None:
     p.add_argument(
         "--replan-time",
         type=positive_float,
-        default=0.8,
+        default=0.7,
         help="seconds for each re-plan, the whole call",
     )
     p.add_argument("--seed", type=seed, default=0, help="the searches' seed")

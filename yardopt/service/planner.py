@@ -68,7 +68,7 @@ class Settings:
     """
 
     plan_time: float = 30.0
-    replan_time: float = 0.8
+    replan_time: float = 0.7
     seed: int = 0
     stability: float = 300.0
     horizon: float = 3600.0
@@ -91,6 +91,10 @@ def _start_worker(document: str, name: str, quiet: bool) -> None:
     log.setLevel(logging.ERROR if quiet else logging.WARNING)
     _DAY["instance"] = parse_instance(json.loads(document), name=name)
     prepare("fleet")
+
+
+def _ready() -> bool:
+    return "instance" in _DAY
 
 
 @dataclass(frozen=True)
@@ -140,7 +144,7 @@ def _replanned(
             instance, Plan(schedule, trajectories), given, now, solver="fleet",
             time_limit=settings.replan_time, seed=settings.seed,
             stability=settings.stability, horizon=settings.horizon, slack=settings.slack,
-            started=started,
+            started=started, trusted=True,  # a committed plan: validated when it was made
         )  # fmt: skip
     except (ModelError, InvalidArgument) as err:  # the day refuses an event
         return Outcome(refused=str(err))
@@ -197,6 +201,9 @@ class Planner:
             1, mp_context=get_context("spawn"), initializer=_start_worker,
             initargs=(document, self.instance.name, self.settings.quiet),
         )  # fmt: skip
+        # the worker starts (imports, compiled kernels loaded) now, not in the first
+        # re-plan: a pool starts its processes at the first job
+        self._pool.submit(_ready).result()
         self._thread = threading.Thread(target=self._run, name="yardopt-planner", daemon=True)
         self._thread.start()
 

@@ -58,6 +58,7 @@ def replan(
     callbacks: Sequence[Any] = (),
     started: float | None = None,
     checked: bool = True,
+    trusted: bool = False,
 ) -> Result:
     """Plan the rest of the day at ``now`` (see :mod:`yardopt.day.replanning`).
 
@@ -103,6 +104,10 @@ def replan(
         Validate the whole day (and the new plan); off only for a caller that validates
         what it builds from the result (:func:`yardopt.day.simulation.simulate` checks the
         realised day).
+    trusted
+        The plan is one yardopt made and validated (a committed plan of
+        ``yardopt serve``): it is not validated again before the search, as a
+        :class:`~yardopt.result.Result` is not; a plan from a file always is.
 
     Returns
     -------
@@ -132,7 +137,8 @@ def replan(
     # yardopt made (a Result) was validated when it was made, so only a plan from a
     # file is validated first too, to name its fault before a search (on the 2,003-move
     # day with 500 moves open this took 0.36 s of a 1 s re-plan)
-    day, old = check_plan(day, old, given, validate=checked and not isinstance(plan, Result))
+    made_here = trusted or isinstance(plan, Result)
+    day, old = check_plan(day, old, given, validate=checked and not made_here)
     rest = residual(day, old, stability=stability, horizon=horizon, slack=slack)
     solve_args = {"seed": seed, "max_iterations": max_iterations, "options": options,
                   "callbacks": callbacks}  # fmt: skip
