@@ -320,3 +320,37 @@ def test_slack_plans_due_moves_early_and_judges_on_the_real_times(day, morning):
             assert timeline.loc[move.id, "due"] == pytest.approx(due)
     with pytest.raises(InvalidArgument, match="slack"):
         replan(day, morning, [], NOW, slack=-1.0)
+
+
+def _move_with_room_after(plan, room):
+    """A move of a crane whose next pick comes at least ``room`` s after it ends."""
+    rows = plan.schedule.sort_values(["crane", "seq"])
+    for crane, mine in rows.groupby("crane"):
+        picks, ends = mine["pick"].to_numpy(), mine["end"].to_numpy()
+        for i in range(len(mine) - 1):
+            if picks[i + 1] - ends[i] > room and picks[i] > 600:
+                return mine.iloc[i]
+    pytest.skip("no move with that much room after it")
+
+
+@pytest.mark.parametrize("after", [-20.0, 10.0], ids=["still-running", "ended-by-now"])
+def test_a_delay_reported_late_keeps_the_crane_at_the_drop_until_the_delayed_end(
+    day, morning, after
+):
+    # a stuck twistlock reported when the move began, re-planned when the service gets to
+    # it: the move may have ended (late) by then, the crane standing at the drop since
+    extra = 60.0
+    move = _move_with_room_after(morning, extra + 60)
+    now = float(move["end"]) + extra + after
+    events = [Event(float(move["pick"]) + 1, "move_delay", move=str(move["move"]), extra=extra)]
+    result = replan(day, morning, events, now, time_limit=1.0)
+    _valid(day, events, now, result)
+    row = result.schedule.set_index("move").loc[str(move["move"])]
+    assert row["end"] == pytest.approx(float(move["end"]) + extra)
+
+
+def test_a_delay_for_a_move_not_under_way_names_its_event(day, morning):
+    later = morning.schedule.sort_values("pick").iloc[-1]
+    events = [Event(NOW, "move_delay", move=str(later["move"]), extra=30.0, source="event 7")]
+    with pytest.raises(ModelError, match="^event 7: .*has not started"):
+        replan(day, morning, events, NOW)

@@ -496,6 +496,8 @@ class DayState:
         ``(crane, from, until)`` periods out of service known by ``now``.
     delays
         Extra seconds per move that took longer than planned.
+    delay_sources
+        Per delayed move, where its (last) delay event came from, for messages.
     notes
         One line per thing worth telling the planner (a move dropped, an event ignored).
     later
@@ -509,6 +511,7 @@ class DayState:
     notes: tuple[str, ...] = ()
     later: int = 0
     cancelled: tuple[str, ...] = ()
+    delay_sources: Mapping[str, str] = field(default_factory=dict)
 
 
 def apply_events(instance: Instance, events: Sequence[Event], now: float) -> DayState:
@@ -554,6 +557,7 @@ def apply_events(instance: Instance, events: Sequence[Event], now: float) -> Day
         now=float(now),
         outages=tuple((str(c), float(a), float(b)) for c, a, b in changes.outages),
         delays=changes.delays,
+        delay_sources=changes.delay_sources,
         notes=tuple(changes.notes),
         later=len(events) - len(known),
         cancelled=tuple(changes.cancelled),
@@ -581,6 +585,7 @@ class _Changes:
         #: event's time: events come in time order, so an ended one never runs again).
         self.running: dict[str, list[list[Any]]] = {}
         self.delays: dict[str, float] = {}
+        self.delay_sources: dict[str, str] = {}
         self.notes: list[str] = []
         self.cancelled: list[str] = []
         #: The last event that changed a move or a train: what the day's own checks
@@ -626,6 +631,7 @@ class _Changes:
         elif e.kind == "move_delay":
             self.move_named(e.move)
             self.delays[str(e.move)] = self.delays.get(str(e.move), 0.0) + float(e.extra or 0.0)
+            self.delay_sources[str(e.move)] = e.where
 
     def _drop(self, move_id: str) -> None:
         del self.moves[move_id]

@@ -86,7 +86,12 @@ def _merge_paths(day: DayState, plan: Plan, rest: Residual, result: Result | Non
         mine = rest.frozen[rest.frozen["crane"] == crane.id]
         last = mine.sort_values("seq").iloc[-1] if len(mine) else None
         cut = rest.cut[crane.id]
-        if last is not None and float(last["end"]) > day.now + 1e-9:  # a move under way
+        if last is not None and crane.id in rest.delayed:  # its move runs late
+            pieces += _path_to_end(before, crane, last)
+            if float(last["end"]) < day.now - 1e-9:  # ended late: standing at the drop
+                standing = {"crane": [crane.id], "t": [day.now], "x": [float(last["drop_x"])]}
+                pieces.append(pd.DataFrame({**standing, "move": [""]}))
+        elif last is not None and float(last["end"]) > day.now + 1e-9:  # a move under way
             pieces += _path_to_end(before, crane, last)
         elif cut < day.now - 1e-9:  # out of service since the cut: standing since then
             pieces += _path_to_stop(before, crane, cut, day.now, rest.positions[crane.id])

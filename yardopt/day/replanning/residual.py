@@ -57,6 +57,9 @@ class Residual:
     lead
         Per crane, the empty travel it did before ``now`` toward a pick it has not
         reached (booked on its first new move).
+    delayed
+        Per crane whose last kept move runs late by a delay this re-plan applies, when
+        the old plan had that move end (the old plan's path after it did not happen).
     """
 
     instance: Instance | None
@@ -68,6 +71,7 @@ class Residual:
     new_moves: tuple[str, ...] = ()
     work_orders: tuple[tuple[str, str], ...] = ()
     lead: Mapping[str, float] = field(default_factory=dict)
+    delayed: Mapping[str, float] = field(default_factory=dict)
 
 
 def residual(
@@ -98,17 +102,17 @@ def residual(
     """
     inst, now = day.instance, day.now
     stops = stopped_by_outages(day, plan)
-    schedule, started = _plan_against_day(day, plan, stops)
+    schedule, started, delayed = _plan_against_day(day, plan, stops)
     _check_outages(day, started)
     frozen_ids = set(started["move"])
-    cranes, cut, positions, lead = _cranes_at_now(day, plan, started, frozen_ids, stops)
+    cranes, cut, positions, lead = _cranes_at_now(day, plan, started, frozen_ids, stops, delayed)
     open_moves = _open_moves(inst, started, frozen_ids, now, slack)
     old = schedule[~schedule["move"].isin(frozen_ids)]
     old = old[old["move"].isin({m.id for m in open_moves})]
     soon = old[(old["pick"] >= now - 1e-9) & (old["pick"] <= now + horizon)]
     work_orders = tuple(zip(soon["move"], soon["crane"], strict=True))
     if not open_moves:
-        return Residual(None, started, (), (), cut, positions, (), (), lead)
+        return Residual(None, started, (), (), cut, positions, (), (), lead, delayed)
     rest = replace(
         inst,
         cranes=tuple(cranes),
@@ -117,7 +121,8 @@ def residual(
         reassign_cost=float(stability),
     )
     warm, order, new_moves = _warm_start(rest, old, positions)
-    return Residual(rest, started, warm, order, cut, positions, new_moves, work_orders, lead)
+    return Residual(rest, started, warm, order, cut, positions, new_moves, work_orders, lead,
+                    delayed)  # fmt: skip
 
 
 # ---------------------------------------------------------------- the plan against the day
@@ -125,7 +130,7 @@ def residual(
 
 def _plan_against_day(
     day: DayState, plan: Plan, stops: Mapping[str, float]
-) -> tuple[pd.DataFrame, pd.DataFrame]:
+) -> tuple[pd.DataFrame, pd.DataFrame, dict[str, float]]:
     """The plan's rows of the day's moves and of those picked before ``now``, and the
     picked ones with the reported delays applied, each checked against the day."""
     inst, now = day.instance, day.now
@@ -142,13 +147,14 @@ def _plan_against_day(
             why = "cancelled" if move_id in day.cancelled else "not in the day"
             raise ModelError("plan", f"move {move_id} was picked before {now:g} s but is {why}")
     schedule = schedule[schedule["move"].isin(moves) | schedule["move"].isin(started["move"])]
-    started = _delayed(started, day.delays)
+    started, delayed = _delayed(started, day.delays, day.delay_sources)
     frozen_ids = set(started["move"])
     for move_id in day.delays:
         if move_id not in frozen_ids:
-            raise ModelError("events", f"move {move_id} is reported delayed but has not started")
+            raise ModelError("events", f"move {move_id} is reported delayed but has not started",
+                             day.delay_sources.get(move_id))  # fmt: skip
     picked_after_release(day, started)
-    return schedule, started
+    return schedule, started, delayed
 
 
 def stopped_by_outages(day: DayState, plan: Plan) -> dict[str, float]:
@@ -194,9 +200,14 @@ def _not_since(started: pd.DataFrame, stopped: Mapping[str, float]) -> pd.DataFr
     return started[keep].copy()
 
 
-def _delayed(started: pd.DataFrame, delays: Mapping[str, float]) -> pd.DataFrame:
+def _delayed(
+    started: pd.DataFrame, delays: Mapping[str, float], sources: Mapping[str, str]
+) -> tuple[pd.DataFrame, dict[str, float]]:
     """The started rows with the reported delays applied: each move ends (and drops)
-    later by its delay less what the plan already holds of it (column ``delay``)."""
+    later by its delay less what the plan already holds of it (column ``delay``); an
+    error names the delay's event (``sources``). Also, per crane whose move this
+    lengthens (its last: a crane gone on is refused), when the move ended before."""
+    delayed: dict[str, float] = {}
     out = started.copy()
     if "delay" not in out:
         out["delay"] = 0.0
@@ -216,11 +227,13 @@ def _delayed(started: pd.DataFrame, delays: Mapping[str, float]) -> pd.DataFrame
                 "events",
                 f"move {move_id} is reported delayed after crane {crane} went on to move "
                 f"{later.iloc[0]['move']}",
+                sources.get(move_id),
             )
+        delayed[str(crane)] = float(out.at[i, "end"])
         for column in ("drop", "end"):  # a stuck twistlock: handling, not travel
             out.at[i, column] = float(out.at[i, column]) + extra
         out.at[i, "delay"] = float(total)
-    return out
+    return out, delayed
 
 
 def _check_outages(day: DayState, started: pd.DataFrame) -> None:
@@ -245,6 +258,7 @@ def _cranes_at_now(
     started: pd.DataFrame,
     frozen_ids: set[str],
     stops: Mapping[str, float],
+    delayed: Mapping[str, float],
 ) -> tuple[list[Crane], dict[str, float], dict[str, float], dict[str, float]]:
     """Every crane as the residual has it (starting where it stands, holding what it is
     busy with), and per crane the cut, its gantry position and its lead travel (see
@@ -262,7 +276,11 @@ def _cranes_at_now(
         stopped = stops.get(crane.id, now)
         if last is not None:  # a move picked before the outage is finished first
             stopped = max(stopped, float(last["end"]))
-        if stopped < now - 1e-9:  # stopped by an outage the old plan did not know
+        if crane.id in delayed and last is not None:  # its move runs late: reported now
+            start, hold, cut[crane.id], lead[crane.id] = _held_late(
+                crane, now, last, delayed[crane.id], out_until, plan.trajectories
+            )
+        elif stopped < now - 1e-9:  # stopped by an outage the old plan did not know
             start, hold, cut[crane.id], lead[crane.id] = _stopped(
                 crane, now, stopped, last, unstarted, out_until, plan.trajectories
             )
@@ -327,6 +345,29 @@ def _crane_at(
         x_now = _gantry_at(trajectories, crane.id, now, None, fallback)
         travelled = now - began + booked
     return (x_now, start[1], start[2]), _stands(now, x_now, out_until), now, travelled
+
+
+def _held_late(
+    crane: Crane,
+    now: float,
+    last: pd.Series,
+    old_end: float,
+    out_until: float,
+    trajectories: pd.DataFrame | None,
+) -> Standing:
+    """A crane whose last move runs late (a stuck twistlock, reported by this
+    re-plan): it is where the old plan had it by the old end at the latest (at the
+    drop, lowering), and stays there until the move's new end; if that has passed,
+    it stands at the drop since, free now. What the old plan had it do after the old
+    end did not happen."""
+    start = (float(last["drop_x"]), float(last["drop_y"]), float(last["drop_z"]))
+    end = float(last["end"])
+    if end <= now + 1e-9:
+        return start, _stands(now, start[0], out_until), now, 0.0
+    x_now = _gantry_at(trajectories, crane.id, min(now, old_end), last, start[0])
+    low = min(float(last["pick_x"]), start[0], x_now)
+    high = max(float(last["pick_x"]), start[0], x_now)
+    return start, Hold(now, max(end, out_until), x_now, start[0], end, low, high), end, 0.0
 
 
 def _stopped(
