@@ -231,11 +231,15 @@ def _check_against_day(service: Service, new: list[Event]) -> None:
         raise Refused(422, str(err), field or None) from None
 
 
-def _due(event: Event) -> float:
-    """When the re-planner takes the event: when it is learnt, and for an outage
-    announced ahead, when it begins (a re-plan is at or after an outage's start)."""
+def _due(event: Event, picks: Mapping[str, float]) -> float:
+    """When the re-planner takes the event: when it is learnt; for an outage announced
+    ahead, when it begins (a re-plan is at or after an outage's start); for a delay
+    reported a little before the plan being worked has its move begin (the plan lags
+    the yard by a few seconds), when the plan has it begin (``picks``)."""
     if event.kind == "crane_down" and event.at is not None:
         return max(event.time, event.at)
+    if event.kind == "move_delay" and event.move is not None and event.move in picks:
+        return max(event.time, picks[event.move] + 1e-3)
     return event.time
 
 
@@ -487,11 +491,21 @@ def _store_events(service: Service, body: Any, who: Access) -> dict[str, Any]:
     with service.writing:  # checked against the log as it is when they are stored
         checked = _events_of(body, service)
         bodies = [fields for _, fields in checked]
-        due = [_due(event) for event, _ in checked]
+        picks = _picks(service, [e.move for e, _ in checked if e.kind == "move_delay"])
+        due = [_due(event, picks) for event, _ in checked]
         ids = store.append_events(service.engine, bodies, who.sender, due=due)
     if service.planner is not None:
         service.planner.wake()
     return {"ids": ids}
+
+
+def _picks(service: Service, moves: list[str | None]) -> dict[str, float]:
+    """When the plan being worked picks ``moves`` (none before the first plan)."""
+    plan = store.load_plan(service.engine) if moves else None
+    if plan is None:
+        return {}
+    rows = plan.schedule[plan.schedule["move"].astype(str).isin(set(moves))]
+    return dict(zip(rows["move"].astype(str), rows["pick"].astype(float), strict=True))
 
 
 def _store_completion(service: Service, crane: str, body: Any, who: Access) -> dict[str, Any]:
