@@ -325,7 +325,7 @@ def test_slack_plans_due_moves_early_and_judges_on_the_real_times(day, morning):
 def _move_with_room_after(plan, room):
     """A move of a crane whose next pick comes at least ``room`` s after it ends."""
     rows = plan.schedule.sort_values(["crane", "seq"])
-    for crane, mine in rows.groupby("crane"):
+    for _, mine in rows.groupby("crane"):
         picks, ends = mine["pick"].to_numpy(), mine["end"].to_numpy()
         for i in range(len(mine) - 1):
             if picks[i + 1] - ends[i] > room and picks[i] > 600:
@@ -352,5 +352,18 @@ def test_a_delay_reported_late_keeps_the_crane_at_the_drop_until_the_delayed_end
 def test_a_delay_for_a_move_not_under_way_names_its_event(day, morning):
     later = morning.schedule.sort_values("pick").iloc[-1]
     events = [Event(NOW, "move_delay", move=str(later["move"]), extra=30.0, source="event 7")]
-    with pytest.raises(ModelError, match="^event 7: .*has not started"):
+    with pytest.raises(ModelError, match=r"^event 7: .*has not started"):
         replan(day, morning, events, NOW)
+
+
+def test_re_plans_seconds_apart_let_a_crane_on_its_way_arrive(day, morning):
+    # a live service re-plans every few seconds when events flood in: a crane on its
+    # way to a pick keeps its trip, its pick does not drift later with every re-plan
+    plan, picks = morning, []
+    for k in range(5):
+        plan = replan(day, plan, [], NOW + 5.0 * k, solver="static", time_limit=None)
+        _valid(day, [], NOW + 5.0 * k, plan)
+        picks.append(plan.schedule.set_index("move")["pick"])
+    first, last = picks[0], picks[-1]
+    later = first[first >= NOW + 25.0].index
+    assert len(later) and (last[later] - first[later]).abs().max() < 0.5
