@@ -11,11 +11,11 @@ sweep resumes where it stopped.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import resource
 import time
 from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +25,8 @@ import numpy as np
 import pandas as pd
 
 from yardopt import api
-from yardopt.errors import ModelError, UnsupportedProblem, YardoptError
+from yardopt.day.sweep import Workers
+from yardopt.errors import ModelError, YardoptError
 from yardopt.io.atomic import atomic_write
 from yardopt.io.cells import csv_text, restored_frame
 from yardopt.io.markdown import markdown_table
@@ -284,7 +285,8 @@ def run_sweep(
     Parameters
     ----------
     workers
-        Local worker processes (ignored with ``cluster``).
+        Local worker processes (ignored with ``cluster``); where the runs go, and a
+        run whose process died run again: :class:`yardopt.day.sweep.Workers`.
     out
         CSV to resume from and to rewrite atomically after each run.
     cluster
@@ -306,17 +308,12 @@ def run_sweep(
         if progress:
             progress(row, len(rows) - len(previous), len(todo))
 
-    if cluster is not None:
-        _on_dask(todo, cluster, record)
-    elif workers <= 1:
-        warm_up()
-        for spec in todo:
-            record(run_one(spec))
-    else:
-        with ProcessPoolExecutor(max_workers=workers, initializer=warm_up) as pool:
-            futures = [pool.submit(run_one, spec) for spec in todo]
-            for future in as_completed(futures):
-                record(future.result())
+    with (
+        Workers(workers=workers, cluster=cluster, setup=warm_up) as where,
+        contextlib.closing(where.completed(run_one, todo)) as finished,
+    ):
+        for row in finished:
+            record(row)
     frame = pd.DataFrame(rows).reindex(columns=list(ROW_COLUMNS))
     order = {s.key(): i for i, s in enumerate(specs)}
     frame["_order"] = [
@@ -327,25 +324,6 @@ def run_sweep(
         for r in frame.itertuples()
     ]
     return frame.sort_values("_order", kind="stable").drop(columns="_order").reset_index(drop=True)
-
-
-def _on_dask(
-    specs: Sequence[RunSpec], cluster: str | Any, record: Callable[[dict[str, Any]], None]
-) -> None:
-    try:
-        from distributed import Client
-        from distributed import as_completed as dask_completed
-    except ImportError:
-        raise UnsupportedProblem("--cluster needs Dask: pip install 'yardopt[cluster]'") from None
-    client: Any = cluster if hasattr(cluster, "submit") else Client(cluster)
-    try:
-        client.run(warm_up)
-        futures = client.map(run_one, list(specs), pure=False)
-        for future in dask_completed(futures):
-            record(future.result())
-    finally:
-        if client is not cluster:
-            client.close()
 
 
 def summarise(runs: pd.DataFrame) -> pd.DataFrame:

@@ -24,6 +24,7 @@ from yardopt.commands.common import (
     save_png,
     say,
 )
+from yardopt.day.sweep import SCHEDULER_VARIABLE, scheduler
 from yardopt.io import atomic_write
 
 
@@ -38,11 +39,22 @@ def add_parser(subparsers: Subparsers) -> None:
     )
     p.add_argument("--time-limit", type=positive_float, default=10.0, help="seconds per run")
     p.add_argument("--iterations", type=count, help="iteration limit per run")
-    p.add_argument("--workers", type=count, default=1, help="parallel runs on this machine")
-    p.add_argument("--cluster", help="Dask scheduler address (or YARDOPT_DASK_SCHEDULER)")
+    add_where_options(p)
     p.add_argument("--out", default="bench_runs.csv", help="run table; resumed if it exists")
     p.add_argument("--markdown", help="write the summary table")
     p.add_argument("--plot", type=png_file, help="write gap-vs-time and convergence figures (PNG)")
+
+
+def add_where_options(p: argparse.ArgumentParser) -> None:
+    """Where a sweep's runs go (``bench``, ``simulate``): processes of this machine or a
+    Dask cluster (:class:`yardopt.day.sweep.Workers`); :func:`cluster_of` reads them."""
+    p.add_argument("--workers", type=count, default=1, help="parallel runs on this machine")
+    p.add_argument("--cluster", help=f"Dask scheduler address (or {SCHEDULER_VARIABLE})")
+
+
+def cluster_of(args: argparse.Namespace) -> str | None:
+    """The Dask scheduler named by ``--cluster`` or the environment, if any."""
+    return scheduler(args.cluster)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -53,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
         if not Path(path).exists():
             raise BadInput(f"{path}: no such file")
     solvers = chosen_solvers(args.solvers)
-    cluster = args.cluster or os.environ.get("YARDOPT_DASK_SCHEDULER")
+    cluster = cluster_of(args)
     cores = max(1, (os.cpu_count() or 1) // max(1, args.workers)) if not cluster else 1
     specs = specs_for(
         paths,

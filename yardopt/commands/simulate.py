@@ -4,7 +4,9 @@ breakdowns) run under dispatch policies, and what each realises compared.
 Every option and output is checked before the first run, and a line on stderr says
 what the runs will cost. Each run goes to ``--out`` as it ends, so the same command
 resumes a sweep that was stopped; Ctrl-C stops it at once (the run under way is
-dropped), shows the finished runs and exits 130.
+dropped), shows the finished runs and exits 130. ``--workers N`` runs the days on N
+processes of this machine, ``--cluster ADDRESS`` on a Dask cluster, as ``yardopt
+bench`` does: a task a drawn day.
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 import yardopt
+from yardopt.commands.bench import add_where_options, cluster_of
 from yardopt.commands.common import (
     BadInput,
     Subparsers,
@@ -80,6 +83,7 @@ def add_parser(subparsers: Subparsers) -> None:
     p.add_argument("--out", default="runs.csv",
                    help="the runs table (CSV), a line a run as it ends; resumed if it "
                    "exists")  # fmt: skip
+    add_where_options(p)
     p.add_argument("--trains-out", help="also write every train's lateness per run (CSV)")
     p.add_argument("--plot", type=png_file, help="write a PNG comparing the policies across runs")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
@@ -167,10 +171,14 @@ def _cost_line(
         limits += sum(p == "replan" for p, _ in todo) * replans * args.replan_time
         asked = args.runs * len(policies)
         resumed = f", {asked - len(todo):,} of them done in {args.out}" if len(todo) < asked else ""
+        cluster, days = cluster_of(args), len({s for _, s in todo})
+        where = (f" on the Dask cluster at {cluster}, a task a day" if cluster and todo else
+                 f" on {args.workers} worker processes, a task a day"
+                 if args.workers > 1 and days > 1 else "")  # fmt: skip
         say(f"simulate: {len(todo):,} runs to do ({args.runs:,} days x {len(policies)} "
               f"policies{resumed}), about {replans:,} re-plans a day; the time limits alone "
               f"(morning plan {args.plan_time:g} s, re-plan {args.replan_time:g} s) come to "
-              f"~{_duration(limits)}", file=sys.stderr)  # fmt: skip
+              f"~{_duration(limits)}{where}", file=sys.stderr)  # fmt: skip
 
     return tell
 
@@ -217,6 +225,8 @@ def run(args: argparse.Namespace) -> int:
         progress=None if args.quiet else _throttled(5.0),
         on_start=_cost_line(args, instance, deviations, policies),
         on_run=_run_line(args),
+        workers=args.workers,
+        cluster=cluster_of(args),
     )
     _report(args, instance, deviations, done)
     if done.interrupted:

@@ -27,12 +27,14 @@ included.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import re
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import asdict, dataclass, field, replace
+from itertools import count, groupby
 from pathlib import Path
 from typing import Any
 
@@ -42,7 +44,7 @@ import pandas as pd
 from yardopt.api import solve
 from yardopt.day.events import Event, apply_events
 from yardopt.day.replanning import Plan, check_day, replan
-from yardopt.day.sweep import Interrupts, RunFile, sigint_deferred
+from yardopt.day.sweep import Interrupts, RunFile, Workers, sigint_deferred, tell
 from yardopt.errors import ModelError
 from yardopt.model import Instance
 from yardopt.result import Result
@@ -498,12 +500,16 @@ def simulate_runs(
     slack: float = 900.0,
     progress: Callable[[str], None] | None = None,
     keep: list[DayRun] | None = None,
+    workers: int = 1,
+    cluster: str | Any | None = None,
 ) -> pd.DataFrame:
     """``runs`` drawn days (seeds ``seed``, ``seed + 1``, ...) under every policy: one
     row per run and policy (:data:`ROW_COLUMNS`). ``static`` and ``replan`` share each
     day's morning plan. ``keep`` collects every :class:`DayRun` (schedules, per-train
     lateness). A Ctrl-C raises ``KeyboardInterrupt``; :func:`run_days` keeps the runs
-    done before it, in a file that a later call resumes from."""
+    done before it, in a file that a later call resumes from. ``workers`` (processes
+    of this machine) and ``cluster`` (a Dask scheduler) run the days elsewhere, a task
+    a day, as :func:`run_days` does."""
 
     def kept(run: DayRun, done: int, todo: int) -> None:
         if keep is not None:
@@ -516,7 +522,7 @@ def simulate_runs(
     done = run_days(instance, policies, deviations, runs, seed, plan_time=plan_time,
                     replan_time=replan_time, iterations=iterations, every=every,
                     stability=stability, slack=slack, progress=progress,
-                    on_run=kept)  # fmt: skip
+                    on_run=kept, workers=workers, cluster=cluster)  # fmt: skip
     if done.interrupted:
         raise KeyboardInterrupt
     return done.table[list(ROW_COLUMNS)]
@@ -552,6 +558,8 @@ def run_days(
     progress: Callable[[str], None] | None = None,
     on_start: Callable[[Sequence[tuple[str, int]]], None] | None = None,
     on_run: Callable[[DayRun, int, int], None] | None = None,
+    workers: int = 1,
+    cluster: str | Any | None = None,
 ) -> Runs:
     """:func:`simulate_runs`, each run written to ``out`` as it ends and resumed from it.
 
@@ -565,6 +573,16 @@ def run_days(
     ones are returned with ``interrupted`` set. ``on_start(todo)`` is told the (policy,
     seed) pairs left to run before the first, ``on_run(run, done, todo)`` of each
     new run.
+
+    With ``cluster`` (a Dask scheduler's address or a ``distributed.Client``) or
+    ``workers`` > 1 (processes of this machine) each drawn day is a task, its runs
+    of every policy in one (static and replan share its morning plan, as here), and
+    its rows are written as the task ends, in the order the days finish; a task whose
+    worker died is run again (:class:`~yardopt.day.sweep.Workers`). With
+    ``iterations`` the rows are those of a run here, number for number, but the
+    latencies (seconds of the machine that ran them). A scheduler that cannot be
+    reached is refused before ``on_start`` (when there are runs to do). A Ctrl-C
+    cancels the days under way.
     """
     policies = list(policies)
     _check_sweep(policies, runs, seed)
@@ -574,43 +592,108 @@ def run_days(
                               "stability": stability, "slack": slack}  # fmt: skip
     check_options(dev, **limits)
     options = options_text(instance, dev, **limits)
-    store = RunFile(Path(out), RUN_COLUMNS) if out is not None else None
-    previous = store.read() if store is not None else pd.DataFrame(columns=list(RUN_COLUMNS))
-    mine = previous[previous["options"] == options]
-    rows = {(str(r["policy"]), int(r["seed"])): r for r in mine.to_dict("records")}
-    asked = [(p, seed + r) for r in range(runs) for p in policies]
-    resumed = sum(key in rows for key in asked)
-    todo = [key for key in asked if key not in rows]
-    interrupted = False
-    if on_start is not None:
-        on_start(todo)
-    with Interrupts() as interrupts:
-        try:
-            mornings: dict[int, Result] = {}  # static and replan share a day's morning
-            for done, (policy, s) in enumerate(todo, 1):
-                shared = mornings.get(s)
-                if policy in ("static", "replan") and shared is None:
-                    known = [e for e in draw(instance, dev, s).events if e.time <= 0]
-                    start = apply_events(instance, known, 0.0).instance
-                    shared = mornings[s] = _morning(start, "fleet", plan_time, iterations, s)
-                    mornings.pop(s - 1, None)
-                    if interrupts.pending():
-                        raise KeyboardInterrupt
-                run = simulate(instance, policy, dev, s, morning=shared, progress=progress,
-                               interrupted=interrupts.pending, **limits)  # fmt: skip
-                row = {**run.row(), "trains": _trains_json(run.trains), "options": options,
-                       "complete": True}  # fmt: skip
-                with sigint_deferred():  # the row kept and written, or neither
-                    rows[(policy, s)] = row
-                    if store is not None:
-                        store.append(row)
-                if on_run is not None:
-                    on_run(run, done, len(todo))
-        except KeyboardInterrupt:
-            interrupted = True
+    # a cluster is connected to before anything is read, said or run: one out of reach
+    # is one line, nothing written
+    elsewhere = cluster is not None or workers > 1
+    where = Workers(workers=workers, cluster=cluster) if elsewhere else None
+    with where or contextlib.nullcontext():
+        store = RunFile(Path(out), RUN_COLUMNS) if out is not None else None
+        previous = store.read() if store is not None else pd.DataFrame(columns=list(RUN_COLUMNS))
+        mine = previous[previous["options"] == options]
+        rows = {(str(r["policy"]), int(r["seed"])): r for r in mine.to_dict("records")}
+        asked = [(p, seed + r) for r in range(runs) for p in policies]
+        resumed = sum(key in rows for key in asked)
+        todo = [key for key in asked if key not in rows]
+        done = count(1)
+
+        def record(run: DayRun) -> None:
+            row = {**run.row(), "trains": _trains_json(run.trains), "options": options,
+                   "complete": True}  # fmt: skip
+            with sigint_deferred():  # the row kept and written, or neither
+                rows[(run.policy, run.seed)] = row
+                if store is not None:
+                    store.append(row)
+            if on_run is not None:
+                on_run(run, next(done), len(todo))
+
+        if on_start is not None:
+            on_start(todo)
+        days = [(s, tuple(p for p, _ in pairs)) for s, pairs in groupby(todo, key=lambda k: k[1])]
+        tasks = [_DayTask(instance, dev, s, day_policies, limits) for s, day_policies in days]
+        # one day on this machine's processes is run here: no pool to start for it
+        interrupted = _run_days(tasks, where if cluster is not None or len(tasks) > 1 else None,
+                                record, progress)  # fmt: skip
     table = pd.DataFrame([rows[k] for k in asked if k in rows], columns=list(RUN_COLUMNS))
     return Runs(table=table, asked=len(asked), resumed=resumed,
                 other=len(previous) - len(mine), interrupted=interrupted)  # fmt: skip
+
+
+def _run_days(
+    tasks: Sequence[_DayTask],
+    where: Workers | None,
+    record: Callable[[DayRun], None],
+    progress: Callable[[str], None] | None,
+) -> bool:
+    """Every day's runs, each recorded as it ends: here, one after the other, or as
+    tasks of ``where``; whether a Ctrl-C stopped them."""
+    with Interrupts() as interrupts:
+        try:
+            if where is None:
+                for t in tasks:
+                    for run in _day_runs(t.instance, t.deviations, t.seed, t.policies, t.limits,
+                                         progress=progress,
+                                         interrupted=interrupts.pending):  # fmt: skip
+                        record(run)
+            else:
+                with contextlib.closing(where.completed(_run_day, tasks, progress)) as ends:
+                    for runs_of_a_day in ends:
+                        for run in runs_of_a_day:
+                            record(run)
+        except KeyboardInterrupt:
+            return True
+    return False
+
+
+@dataclass(frozen=True)
+class _DayTask:
+    """One drawn day's runs, as a task for another process (:func:`_run_day`)."""
+
+    instance: Instance
+    deviations: Deviations
+    seed: int
+    policies: tuple[str, ...]
+    limits: dict[str, Any]
+
+
+def _run_day(task: _DayTask) -> list[DayRun]:
+    """A drawn day under each of its policies, on a worker; its progress goes back to
+    the sweep (:func:`~yardopt.day.sweep.tell`)."""
+    return list(_day_runs(task.instance, task.deviations, task.seed, task.policies,
+                          task.limits, progress=tell, interrupted=None))  # fmt: skip
+
+
+def _day_runs(
+    instance: Instance,
+    dev: Deviations,
+    seed: int,
+    policies: Sequence[str],
+    limits: dict[str, Any],
+    *,
+    progress: Callable[[str], None] | None,
+    interrupted: Callable[[], bool] | None,
+) -> Iterator[DayRun]:
+    """The drawn day of ``seed`` under each policy in turn, static and replan from one
+    morning plan, made when the first of them comes."""
+    shared: Result | None = None
+    for policy in policies:
+        if policy in ("static", "replan") and shared is None:
+            known = [e for e in draw(instance, dev, seed).events if e.time <= 0]
+            start = apply_events(instance, known, 0.0).instance
+            shared = _morning(start, "fleet", limits["plan_time"], limits["iterations"], seed)
+            if interrupted is not None and interrupted():
+                raise KeyboardInterrupt
+        yield simulate(instance, policy, dev, seed, morning=shared, progress=progress,
+                       interrupted=interrupted, **limits)  # fmt: skip
 
 
 def _check_sweep(policies: Sequence[str], runs: int, seed: int) -> None:

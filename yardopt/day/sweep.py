@@ -1,25 +1,36 @@
-"""A sweep of runs kept on disk as it goes, and the Ctrl-C that ends it.
+"""A sweep of runs kept on disk as it goes, where its runs run, and the Ctrl-C that
+ends it.
 
 :class:`RunFile` is a CSV table that grows a line a finished run, so a sweep killed at
 any point leaves the runs it finished and a later one resumes from them;
-:class:`Interrupts` sees every Ctrl-C, also the ones a solve catches for itself;
-:func:`sigint_deferred` holds Ctrl-C off while a run is recorded.
+:class:`Workers` runs a sweep's tasks on a Dask cluster or on processes of this machine
+and gives their results back as they finish (``yardopt bench`` and ``yardopt
+simulate`` share it); :class:`Interrupts` sees every Ctrl-C, also the ones a solve
+catches for itself; :func:`sigint_deferred` holds Ctrl-C off while a run is recorded.
 """
 
 from __future__ import annotations
 
 import contextlib
 import io
+import logging
+import multiprocessing
 import os
+import queue
 import signal
 import threading
-from collections.abc import Iterator, Sequence
+import time
+import uuid
+from collections.abc import Callable, Generator, Iterator, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
-from typing import Any
+from types import TracebackType
+from typing import Any, TypeVar
 
 import pandas as pd
 
-from yardopt.errors import ModelError
+from yardopt.errors import InvalidArgument, ModelError, UnsupportedProblem
 from yardopt.io.atomic import atomic_write
 from yardopt.io.cells import neutral_frame, restored_frame
 
@@ -159,4 +170,291 @@ class Interrupts:
         os.close(self._write)
 
 
-__all__ = ["Interrupts", "RunFile", "sigint_deferred"]
+#: The environment variable that names a Dask scheduler when no address is given.
+SCHEDULER_VARIABLE = "YARDOPT_DASK_SCHEDULER"
+#: How often a task that raised, or whose worker died under it, is run again.
+RETRIES = 2
+#: A task's progress lines go back to the sweep at most this often (seconds).
+TELL_EVERY = 1.0
+
+Item = TypeVar("Item")
+Out = TypeVar("Out")
+
+
+def scheduler(address: str | None) -> str | None:
+    """The Dask scheduler a sweep goes to: ``address``, else the one
+    :data:`SCHEDULER_VARIABLE` names, else none (this machine)."""
+    return address or os.environ.get(SCHEDULER_VARIABLE) or None
+
+
+class Workers:
+    """Where a sweep's tasks run, and their results as each finishes.
+
+    A task is a top-level function of one picklable argument, so that it can go to
+    another process. On a Dask cluster each task is one of the cluster's tasks: one
+    that raises is run again up to ``retries`` times, and one whose worker died under
+    it is run again on another (up to the scheduler's
+    ``distributed.scheduler.allowed-failures``). On processes of this machine a task
+    that raises is run again as well, and a pool one of whose processes died is
+    started again for the tasks left, up to ``retries`` times in a row without a task
+    finishing. Tasks still running when the caller stops reading (Ctrl-C) are
+    cancelled, the pool's processes ended.
+
+    Parameters
+    ----------
+    workers
+        Processes of this machine (fresh ones, started by ``spawn``: a script that
+        asks for them needs the ``if __name__ == "__main__":`` guard); 1 runs every
+        task here, one after the other. Ignored with ``cluster``.
+    cluster
+        A Dask scheduler's address, connected to now (an address that cannot be
+        reached is one line: :class:`~yardopt.errors.InvalidArgument`), or a
+        ``distributed.Client``, used as it is and left open.
+    setup
+        Run once in each worker before its tasks (e.g. compiling kernels).
+    """
+
+    def __init__(
+        self,
+        *,
+        workers: int = 1,
+        cluster: str | Any | None = None,
+        setup: Callable[[], None] | None = None,
+        retries: int = RETRIES,
+    ) -> None:
+        self.workers, self.setup, self.retries = max(1, workers), setup, retries
+        self._client: Any = None
+        self._owned = False
+        if cluster is not None:
+            self._client, self._owned = _connect(cluster)
+            if setup is not None:
+                self._client.run(setup)
+
+    def completed(
+        self,
+        task: Callable[[Item], Out],
+        items: Sequence[Item],
+        progress: Callable[[str], None] | None = None,
+    ) -> Generator[Out, None, None]:
+        """``task(item)`` for every item, each result as it finishes (in the order they
+        finish, here in the items' order). A task's lines through :func:`tell` go to
+        ``progress``, in this process, at most every :data:`TELL_EVERY` seconds a task."""
+        if self._client is not None:
+            return self._on_dask(task, items, progress)
+        if self.workers > 1 and len(items) > 1:
+            return self._on_processes(task, items, progress)
+        return self._in_this_process(task, items, progress)
+
+    def close(self) -> None:
+        """Disconnect from a cluster connected to here."""
+        if self._owned:
+            self._client.close()
+            self._owned = False
+
+    def __enter__(self) -> Workers:
+        return self
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        error: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+    def _in_this_process(
+        self,
+        task: Callable[[Item], Out],
+        items: Sequence[Item],
+        progress: Callable[[str], None] | None,
+    ) -> Generator[Out, None, None]:
+        if self.setup is not None:
+            self.setup()
+        for item in items:
+            yield _told(progress, task, item)
+
+    def _on_dask(
+        self,
+        task: Callable[[Item], Out],
+        items: Sequence[Item],
+        progress: Callable[[str], None] | None,
+    ) -> Generator[Out, None, None]:
+        from distributed import as_completed
+
+        client = self._client
+        topic = f"yardopt-progress-{uuid.uuid4().hex}" if progress is not None else None
+        if progress is not None:
+            client.subscribe_topic(topic, lambda event: progress(str(event[1])))
+        futures = client.map(_on_a_dask_worker, list(items), task=task, topic=topic,
+                             retries=self.retries, pure=False)  # fmt: skip
+        try:
+            for future in as_completed(futures):
+                yield future.result()
+        finally:  # stopped early (Ctrl-C, a task that failed): the rest cancelled
+            with contextlib.suppress(Exception):  # a cluster gone away has nothing to cancel
+                client.cancel(futures)
+                if topic is not None:
+                    client.unsubscribe_topic(topic)
+
+    def _on_processes(
+        self,
+        task: Callable[[Item], Out],
+        items: Sequence[Item],
+        progress: Callable[[str], None] | None,
+    ) -> Generator[Out, None, None]:
+        context = multiprocessing.get_context("spawn")  # no fork of numba's threads
+        lines: Any = context.Queue() if progress is not None else None
+        stop = threading.Event()
+        reader = threading.Thread(target=_pass_on, args=(lines, progress, stop), daemon=True)
+        if progress is not None:
+            reader.start()
+        level = logging.getLogger("yardopt").getEffectiveLevel()  # -q holds there too
+        left = dict(enumerate(items))
+        failed = dict.fromkeys(left, 0)
+        restarts = 0
+        try:
+            while left:
+                pool = ProcessPoolExecutor(min(self.workers, len(left)), mp_context=context,
+                                           initializer=_start_process,
+                                           initargs=(self.setup, lines, level))  # fmt: skip
+                whole = False
+                try:
+                    pending: dict[Future[Out], int] = {
+                        pool.submit(task, item): i for i, item in left.items()
+                    }
+                    broken = False
+                    while pending and not broken:
+                        finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+                        for future in finished:
+                            i = pending.pop(future)
+                            try:
+                                result = future.result()
+                            except BrokenProcessPool:  # a process died: started again
+                                broken = True
+                                continue
+                            except Exception:
+                                failed[i] += 1
+                                if failed[i] > self.retries:
+                                    raise
+                                if not broken:
+                                    pending[pool.submit(task, left[i])] = i
+                                continue
+                            del left[i]
+                            restarts = 0
+                            yield result
+                    if broken:
+                        restarts += 1
+                        if restarts > self.retries:
+                            raise BrokenProcessPool(
+                                f"a worker process died {restarts} times in a row, no task "
+                                "finished in between"
+                            )
+                    whole = True
+                finally:
+                    _end(pool, at_once=not whole)
+        finally:
+            stop.set()
+            if reader.is_alive():
+                reader.join(timeout=1.0)  # the last lines passed on before the caller goes on
+
+
+def _connect(cluster: str | Any) -> tuple[Any, bool]:
+    """A client of ``cluster`` (an address or a client), and whether it was made here."""
+    if hasattr(cluster, "submit"):
+        return cluster, False
+    try:
+        from distributed import Client
+    except ImportError:
+        raise UnsupportedProblem("--cluster needs Dask: pip install 'yardopt[cluster]'") from None
+    try:
+        return Client(cluster), True
+    except (OSError, ValueError, TypeError) as err:  # unreachable, or no address at all
+        text = f"cluster: cannot reach a Dask scheduler at {cluster!r} ({err})"
+        raise InvalidArgument(text.splitlines()[0]) from None
+
+
+_task_local = threading.local()
+
+
+def tell(text: str) -> None:
+    """A line of progress from inside a task, for the sweep's ``progress`` (nothing if
+    none was asked for); at most one a :data:`TELL_EVERY` seconds goes out."""
+    send = getattr(_task_local, "send", None)
+    now = time.monotonic()
+    if send is None or now - getattr(_task_local, "last", -TELL_EVERY) < TELL_EVERY:
+        return
+    _task_local.last = now
+    with contextlib.suppress(Exception):  # a line of progress never fails a task
+        send(text)
+
+
+def _told(progress: Callable[[str], None] | None, task: Callable[[Item], Out], item: Item) -> Out:
+    previous = getattr(_task_local, "send", None)
+    _task_local.send = progress
+    try:
+        return task(item)
+    finally:
+        _task_local.send = previous
+
+
+def _on_a_dask_worker(item: Item, *, task: Callable[[Item], Out], topic: str | None) -> Out:
+    """A task on a Dask worker, its :func:`tell` lines sent to the client as events."""
+    send = None
+    if topic is not None:
+        from distributed import get_worker
+
+        worker = get_worker()
+
+        def send(text: str) -> None:
+            worker.log_event(topic, text)
+
+    return _told(send, task, item)
+
+
+def _start_process(setup: Callable[[], None] | None, lines: Any, level: int) -> None:
+    """A pool's process: Ctrl-C left to the sweep (which ends the process), its tasks'
+    lines to the queue, notices at the sweep's level."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    logging.getLogger("yardopt").setLevel(level)
+    if lines is not None:
+        _task_local.send = lines.put
+    if setup is not None:
+        setup()
+
+
+def _pass_on(lines: Any, progress: Callable[[str], None], stop: threading.Event) -> None:
+    """The pool's progress lines passed on, in this process, until the sweep ends."""
+    while not stop.is_set():
+        try:
+            text = lines.get(timeout=0.2)
+        except queue.Empty:
+            continue
+        except Exception:  # a process ended in the middle of a line: no more lines
+            return
+        with contextlib.suppress(Exception):
+            progress(str(text))
+
+
+def _end(pool: ProcessPoolExecutor, *, at_once: bool) -> None:
+    """A pool shut down: waited for when its tasks are done, else its processes ended
+    now (a run under way is dropped, not waited for)."""
+    if not at_once:
+        pool.shutdown()
+        return
+    processes = list((getattr(pool, "_processes", None) or {}).values())  # no public way
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        with contextlib.suppress(Exception):
+            process.terminate()
+
+
+__all__ = [
+    "RETRIES",
+    "SCHEDULER_VARIABLE",
+    "Interrupts",
+    "RunFile",
+    "Workers",
+    "scheduler",
+    "sigint_deferred",
+    "tell",
+]
