@@ -244,15 +244,19 @@ class Planner:
         assert current is not None
         events = [(e.id, e.fields) for e in store.live_events(self.engine, now)]
         taken, taken_at = time.perf_counter(), time.time()
+        # planned from the day's time it will be committed at: what the cranes begin
+        # while it runs stays as the plan being worked has it (a move the crane has
+        # begun is never moved by a plan that arrives after)
+        at = max(now + self.settings.replan_time * self.clock.speed, current.now)
         self.busy = True
         try:
             job = self._pool.submit(_replanned, current.schedule, current.trajectories,
-                                    events, now, self.settings)  # fmt: skip
+                                    events, at, self.settings)  # fmt: skip
             outcome = job.result()
         finally:
             self.busy = False
         if outcome.refused is not None:
-            self._refuse(outcome.refused, batch, now)
+            self._refuse(outcome.refused, batch, at)
             return None
         if outcome.plan is not None:
             outcome = replace(outcome, plan=replace(outcome.plan, taken_at=taken_at))
