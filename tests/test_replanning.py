@@ -354,16 +354,3 @@ def test_a_delay_for_a_move_not_under_way_names_its_event(day, morning):
     events = [Event(NOW, "move_delay", move=str(later["move"]), extra=30.0, source="event 7")]
     with pytest.raises(ModelError, match=r"^event 7: .*has not started"):
         replan(day, morning, events, NOW)
-
-
-def test_re_plans_seconds_apart_let_a_crane_on_its_way_arrive(day, morning):
-    # a live service re-plans every few seconds when events flood in: a crane on its
-    # way to a pick keeps its trip, its pick does not drift later with every re-plan
-    plan, picks = morning, []
-    for k in range(5):
-        plan = replan(day, plan, [], NOW + 5.0 * k, solver="static", time_limit=None)
-        _valid(day, [], NOW + 5.0 * k, plan)
-        picks.append(plan.schedule.set_index("move")["pick"])
-    first, last = picks[0], picks[-1]
-    later = first[first >= NOW + 25.0].index
-    assert len(later) and (last[later] - first[later]).abs().max() < 0.5

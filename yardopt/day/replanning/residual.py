@@ -328,21 +328,19 @@ def _crane_at(
                 now,
                 arrives - began + booked,
             )
-        if out_until <= now:
-            # on its way: it gets there (one rest-to-rest motion, as the old plan had it),
-            # so the new plan leaves from a crane standing still at the pick; re-planned
-            # from a point on the way, a trip's rest-to-rest time would start again at
-            # every re-plan, and re-plans seconds apart would never let it arrive
-            linear = start[0] + (target[0] - start[0]) * (now - began) / max(arrives - began, 1e-9)
-            x_now = _gantry_at(trajectories, crane.id, now, None, linear)
-            lo, hi = _range_on_way(trajectories, crane.id, now, arrives, x_now, target[0])
+        if trajectories is None and out_until <= now:
+            # one crane on its way: it gets there (one rest-to-rest motion), so the new
+            # plan leaves from a crane standing still
+            x_now = start[0] + (target[0] - start[0]) * (now - began) / max(arrives - began, 1e-9)
+            lo, hi = min(x_now, target[0]), max(x_now, target[0])
             return (
                 target,
                 Hold(now, arrives, x_now, target[0], arrives, lo, hi),
                 now,
                 arrives - began + booked,
             )
-        # stopped on its way by a breakdown
+        # on its way, with others on the rails (they plan around where it is; the
+        # interference model's gantry moves at top speed), or stopped by a breakdown
         fallback = start[0] + (target[0] - start[0]) * (now - began) / max(arrives - began, 1e-9)
         x_now = _gantry_at(trajectories, crane.id, now, None, fallback)
         travelled = now - began + booked
@@ -399,21 +397,6 @@ def _stopped(
     return (x, start[1], start[2]), _stands(now, x, out_until), stopped, travelled
 
 
-def _range_on_way(
-    trajectories: pd.DataFrame | None, crane: str, now: float, arrives: float, x: float, to: float
-) -> tuple[float, float]:
-    """The gantry's range on its way from ``x`` (at ``now``) to ``to`` (at ``arrives``):
-    with others on the rails, as the old plan had it go (making room on the way)."""
-    low, high = min(x, to), max(x, to)
-    if trajectories is not None and len(trajectories):
-        rows = trajectories[trajectories["crane"].astype(str) == crane]
-        t = rows["t"].to_numpy(float)
-        on_way = rows["x"].to_numpy(float)[(t > now) & (t < arrives)]
-        if len(on_way):
-            low, high = min(low, float(on_way.min())), max(high, float(on_way.max()))
-    return low, high
-
-
 def _stands(now: float, x: float, out_until: float) -> Hold:
     """A crane standing at ``x``: free at ``now``, or out of service until ``out_until``."""
     return Hold(now, out_until, x, x, now, x, x) if out_until > now else Hold.free(now, x)
@@ -431,7 +414,7 @@ def _leg_at(schedule: pd.DataFrame, crane: str, now: float) -> Leg | None:
     began, when it gets there, the pick position and the travel an earlier re-plan
     booked on it (``None`` if there is none)."""
     mine = schedule[schedule["crane"].astype(str) == crane]
-    mine = mine[mine["pick"] >= now - 1e-9]
+    mine = mine[(mine["start"] < now - 1e-9) & (mine["pick"] >= now - 1e-9)]
     if not len(mine):
         return None
     row = mine.sort_values("seq").iloc[0]
@@ -439,13 +422,8 @@ def _leg_at(schedule: pd.DataFrame, crane: str, now: float) -> Leg | None:
     target = (float(row["pick_x"]), float(row["pick_y"]), float(row["pick_z"]))
     began, booked = float(row["start"]), 0.0
     if "empty_travel" in row and math.isfinite(float(row["empty_travel"])):
-        travel = float(row["empty_travel"])
-        if travel > arrives - began + 1e-9:
-            # an earlier re-plan kept this trip (the crane on its way then) and booked
-            # what it had travelled on this row: the trip began before the row's start
-            began = arrives - travel
-    if began >= now - 1e-9:
-        return None
+        # travel an earlier re-plan booked on this row, done before the row's start
+        booked = max(0.0, float(row["empty_travel"]) - (arrives - began))
     return began, arrives, target, booked
 
 
