@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+import os
 import re
 import threading
 import time
@@ -90,7 +91,17 @@ def _start_worker(document: str, name: str, quiet: bool) -> None:
     log.addHandler(notices)
     log.setLevel(logging.ERROR if quiet else logging.WARNING)
     _DAY["instance"] = parse_instance(json.loads(document), name=name)
+    threading.Thread(target=_end_with, args=(os.getppid(),), daemon=True).start()
     prepare("fleet")
+
+
+def _end_with(parent: int) -> None:
+    """End this worker when the service's process is gone: killed (SIGKILL, a power
+    cut's restart), it cannot tell its pool, and the pool's queue keeps the worker
+    waiting for ever."""
+    while os.getppid() == parent:
+        time.sleep(1.0)
+    os._exit(0)
 
 
 def _ready() -> bool:
