@@ -21,8 +21,7 @@ appointment systems and trucks' ETAs), a train's ``train_notice`` seconds before
 a stuck twistlock when the move begins. Notices are planned in at the next ``every``
 seconds (a planner's cycle), breakdowns and delays at once. Every policy sees the same
 draws for a seed (common random numbers), so the policies' figures compare run by run.
-The realised day passes the validator against the day as it turned out, outages
-included.
+The realised day passes the validator against the day as it turned out (its outages).
 """
 
 from __future__ import annotations
@@ -575,14 +574,11 @@ def run_days(
     new run.
 
     With ``cluster`` (a Dask scheduler's address or a ``distributed.Client``) or
-    ``workers`` > 1 (processes of this machine) each drawn day is a task, its runs
-    of every policy in one (static and replan share its morning plan, as here), and
-    its rows are written as the task ends, in the order the days finish; a task whose
-    worker died is run again (:class:`~yardopt.day.sweep.Workers`). With
-    ``iterations`` the rows are those of a run here, number for number, but the
-    latencies (seconds of the machine that ran them). A scheduler that cannot be
-    reached is refused before ``on_start`` (when there are runs to do). A Ctrl-C
-    cancels the days under way.
+    ``workers`` > 1 (processes here) each drawn day is a task with all its policies
+    (static and replan share its morning plan), its rows written as it ends; a task
+    whose worker died is run again (:class:`~yardopt.day.sweep.Workers`). With
+    ``iterations`` the rows are a local run's, but the latencies. A scheduler out of
+    reach is refused before ``on_start``. A Ctrl-C cancels the days under way.
     """
     policies = list(policies)
     _check_sweep(policies, runs, seed)
@@ -783,9 +779,7 @@ def summary(runs: pd.DataFrame) -> pd.DataFrame:
     out = []
     for policy, rows in runs.groupby("policy", sort=False):
         row: dict[str, Any] = {"policy": policy, "runs": len(rows)}
-        for key in SUMMARY:
-            if key.startswith("latency"):
-                continue
+        for key in (k for k in SUMMARY if not k.startswith("latency")):
             row[f"{key}_mean"] = float(rows[key].mean())
             row[f"{key}_sd"] = float(rows[key].std(ddof=1)) if len(rows) > 1 else 0.0
         row["replans_mean"] = float(rows["replans"].mean())

@@ -105,9 +105,8 @@ def replan(
         what it builds from the result (:func:`yardopt.day.simulation.simulate` checks the
         realised day).
     trusted
-        The plan is one yardopt made and validated (a committed plan of
-        ``yardopt serve``): it is not validated again before the search, as a
-        :class:`~yardopt.result.Result` is not; a plan from a file always is.
+        The plan is one yardopt made and validated (``yardopt serve``'s): not validated
+        again before the search, as a :class:`~yardopt.result.Result` is not.
 
     Returns
     -------
@@ -133,12 +132,11 @@ def replan(
     given = as_events(events, instance.start)  # a file read once
     day = apply_events(instance, given, now)
     old = Plan.of(plan)
-    # the moves picked before now are validated with the whole merged day below; a plan
-    # yardopt made (a Result) was validated when it was made, so only a plan from a
-    # file is validated first too, to name its fault before a search (on the 2,003-move
-    # day with 500 moves open this took 0.36 s of a 1 s re-plan)
-    made_here = trusted or isinstance(plan, Result)
-    day, old = check_plan(day, old, given, validate=checked and not made_here)
+    # a plan yardopt made (a Result, or trusted) was validated when made; one from a file
+    # is validated first, to name its fault before a search (0.36 s of a 1 s re-plan on
+    # the 2,003-move day); the kept moves are validated with the whole merged day below
+    fresh = checked and not (trusted or isinstance(plan, Result))
+    day, old = check_plan(day, old, given, validate=fresh)
     rest = residual(day, old, stability=stability, horizon=horizon, slack=slack)
     solve_args = {"seed": seed, "max_iterations": max_iterations, "options": options,
                   "callbacks": callbacks}  # fmt: skip
@@ -147,9 +145,7 @@ def replan(
     if checked:
         check_day(day, timeline, paths)
     figures = kpis(timeline)
-    changed = 0
-    if result is not None and result.kpis:
-        changed = int(result.kpis.get("reassigned_moves", 0))
+    changed = int(result.kpis.get("reassigned_moves", 0)) if result and result.kpis else 0
     figures["reassigned_moves"] = changed
     message = _message(day, rest, changed, horizon)
     if result is None:
