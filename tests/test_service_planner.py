@@ -34,15 +34,21 @@ class Given:
         return done
 
 
-@pytest.fixture
-def setting(tmp_path):
+def _day(tmp_path: Any, clock: DayClock) -> tuple[Any, Any, store.StoredPlan]:
+    """A stored day on a fresh database, and a plan of it (not committed)."""
     instance = yardopt.read_instance(INSTANCES / "ten_moves.yaml")
     engine = connect(f"sqlite:///{tmp_path / 'day.db'}")
-    clock = DayClock(time.time(), 1000.0, 1.0)
     store.save_day(engine, instance, clock)
     result = yardopt.solve(instance, "nearest")
     plan = store.StoredPlan(0, time.time(), 0.0, "nearest", "", 0.1, dict(result.kpis),
                             result.schedule, result.trajectories)  # fmt: skip
+    return engine, instance, plan
+
+
+@pytest.fixture
+def setting(tmp_path):
+    clock = DayClock(time.time(), 1000.0, 1.0)
+    engine, instance, plan = _day(tmp_path, clock)
     store.commit_plan(engine, plan, [])
     told: list[str] = []
     planner = Planner(engine, instance, clock, Settings(), on_failure=told.append)
@@ -109,13 +115,8 @@ def test_events_dated_later_wait_until_the_clock_reaches_them(setting):
 
 
 def test_the_first_plan_is_made_when_there_is_none(tmp_path):
-    instance = yardopt.read_instance(INSTANCES / "ten_moves.yaml")
-    engine = connect(f"sqlite:///{tmp_path / 'day.db'}")
     clock = DayClock(time.time(), 0.0, 1.0)
-    store.save_day(engine, instance, clock)
-    result = yardopt.solve(instance, "nearest")
-    plan = store.StoredPlan(0, time.time(), 0.0, "fleet", "", 0.1, dict(result.kpis),
-                            result.schedule, result.trajectories)  # fmt: skip
+    engine, instance, plan = _day(tmp_path, clock)
     pool = Given(Outcome(plan=plan))
     planner = Planner(engine, instance, clock, Settings(plan_time=3.0))
     planner._pool = pool  # type: ignore[assignment]
