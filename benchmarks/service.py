@@ -842,7 +842,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=11, help="the draw's (and searches') seed")
     parser.add_argument("--deviation", default=DEVIATION)
     parser.add_argument("--plan-time", type=float, default=30.0)
-    parser.add_argument("--replan-time", type=float, default=0.8)
+    parser.add_argument("--replan-time", type=float, default=0.7)  # the service's default
     parser.add_argument("--stability", type=float, default=300.0)
     parser.add_argument(
         "--slack",
