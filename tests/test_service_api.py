@@ -162,6 +162,11 @@ def test_a_database_or_an_address_the_service_cannot_use_is_exit_2(tmp_path, cap
             (["--db", f"sqlite:///{tmp_path / 'no' / 'day.db'}"], "--db: cannot open"),
             (["--db", f"sqlite:///{tmp_path / 'day.db'}", "--port", port], "--port"),
             (["--db", "sqlite://"], "must be a file"),
+            (["--db", f"sqlite:///{tmp_path / 'day.db'}", "--stability", "1e12"], "--stability"),
+            (
+                ["--db", f"sqlite:///{tmp_path / 'day.db'}", "--replan-time", "1e12"],
+                "--replan-time",
+            ),
         ]
         for args, problem in cases:
             assert main(["serve", day, *args]) == 2, args

@@ -26,6 +26,7 @@ from yardopt.io import atomic_write
 from yardopt.io.cells import csv_text
 from yardopt.io.gcspet import RAILS
 from yardopt.io.schedule import trajectory_path
+from yardopt.model import MAX_TIME
 from yardopt.objectives import COMPONENTS, OBJECTIVE_HELP
 from yardopt.plan_files import DoesNotApply
 from yardopt.progress import ProgressDisplay
@@ -172,6 +173,30 @@ def add_solve_options(
     parser.add_argument("--iterations", type=count, help="iteration limit")
     parser.add_argument("--seed", type=seed, default=0, help="seed of stochastic solvers")
     parser.add_argument("--objective", help=_objective_help())
+
+
+def add_replan_options(parser: argparse.ArgumentParser) -> None:
+    """The options of the commands that re-plan a day (``replan``, ``serve``): what a
+    work order of the horizon is worth keeping on its crane, the horizon, time in hand."""
+    parser.add_argument("--stability", type=nonnegative_float, default=300.0,
+                        help="seconds of truck waiting a work order of the next hour is "
+                        "worth keeping on its crane (0: free to move)")  # fmt: skip
+    parser.add_argument("--horizon", type=positive_float, default=3600.0,
+                        help="work orders issued this far ahead (s)")  # fmt: skip
+    parser.add_argument("--slack", type=nonnegative_float, default=0.0,
+                        help="plan each due move (a train's) to end this many s early")  # fmt: skip
+
+
+def check_seconds(args: argparse.Namespace, names: Sequence[str]) -> None:
+    """Options in seconds that no plan can hold (beyond :data:`~yardopt.model.MAX_TIME`)
+    refused before any work, each by its name (argparse has checked type and sign)."""
+    for name in names:
+        value = getattr(args, name)
+        if value is not None and value > MAX_TIME:
+            raise BadInput(
+                f"--{name.replace('_', '-')}: {value:g} s is more than {MAX_TIME:,.0f} s "
+                "(about 30 years)"
+            )
 
 
 def add_rails_option(parser: argparse.ArgumentParser) -> None:

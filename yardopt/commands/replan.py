@@ -13,12 +13,12 @@ from yardopt.commands.common import (
     BadInput,
     Subparsers,
     add_command,
+    add_replan_options,
     add_solve_options,
     check_out,
+    check_seconds,
     kpi_table,
-    nonnegative_float,
     note,
-    positive_float,
     progress,
     say,
     write_plan,
@@ -41,17 +41,7 @@ def add_parser(subparsers: Subparsers) -> None:
                    "has a start, else from 0) or a date-time")  # fmt: skip
     p.add_argument("--out", required=True, help="write the whole day's new schedule (.csv/.json)")
     add_solve_options(p, solver="fleet", time_limit=1.0)
-    p.add_argument(
-        "--stability",
-        type=nonnegative_float,
-        default=300.0,
-        help="seconds of truck waiting a work order of the next hour is worth keeping on "
-        "its crane (0: free to move)",
-    )
-    p.add_argument("--horizon", type=positive_float, default=3600.0,
-                   help="work orders issued this far ahead (s)")  # fmt: skip
-    p.add_argument("--slack", type=nonnegative_float, default=0.0,
-                   help="plan each due move (a train's) to end this many s early")  # fmt: skip
+    add_replan_options(p)
     p.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
@@ -90,12 +80,7 @@ def _check_options(args: argparse.Namespace) -> None:
             parse_objective(args.objective)
         except ModelError as err:
             raise BadInput(f"--objective: {err.problem}") from None
-    for name in ("stability", "horizon", "slack"):
-        if getattr(args, name) > MAX_TIME:
-            raise BadInput(
-                f"--{name}: {getattr(args, name):g} s is more than {MAX_TIME:,.0f} s "
-                "(about 30 years)"
-            )
+    check_seconds(args, ("stability", "horizon", "slack"))
 
 
 def _now(text: str, instance: Instance) -> float:

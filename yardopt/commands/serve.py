@@ -20,7 +20,8 @@ from yardopt.commands.common import (
     BadInput,
     Subparsers,
     add_command,
-    nonnegative_float,
+    add_replan_options,
+    check_seconds,
     positive_float,
     say,
     seed,
@@ -73,24 +74,7 @@ def add_parser(subparsers: Subparsers) -> None:
         help="seconds for each re-plan, the whole call",
     )
     p.add_argument("--seed", type=seed, default=0, help="the searches' seed")
-    p.add_argument(
-        "--stability",
-        type=nonnegative_float,
-        default=300.0,
-        help="seconds of truck waiting a work order of the next hour is worth keeping on its crane",
-    )
-    p.add_argument(
-        "--horizon",
-        type=positive_float,
-        default=3600.0,
-        help="work orders issued this far ahead (s)",
-    )
-    p.add_argument(
-        "--slack",
-        type=nonnegative_float,
-        default=0.0,
-        help="plan each due move (a train's) to end this many s early",
-    )
+    add_replan_options(p)
     p.add_argument("--add-token", metavar="NAME", help="make a token, print it and exit")
     p.add_argument("--role", help="the new token's role: planner, viewer or crane:CRANE")
     p.add_argument("--revoke-token", metavar="NAME", help="end a token and exit")
@@ -111,6 +95,10 @@ def run(args: argparse.Namespace) -> int:
         return _tokens(args)
     if args.role is not None:
         raise BadInput("--role: goes with --add-token")
+    # every option refused before anything is stored: a time no plan can hold would
+    # make every re-plan refuse its events
+    check_seconds(args, ("stability", "horizon", "slack", "plan_time", "replan_time"))
+    _check_port(args.host, args.port)
     engine = connect(args.db)
     instance, day_clock = _day(args, engine)
     _serve(args, engine, instance, day_clock)
@@ -200,7 +188,6 @@ def _serve(
     from yardopt.service.app import Service, create_app
     from yardopt.service.planner import Planner, Settings
 
-    _check_port(args.host, args.port)
     settings = Settings(
         plan_time=args.plan_time,
         replan_time=args.replan_time,
