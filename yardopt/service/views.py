@@ -15,10 +15,6 @@ import pandas as pd
 from yardopt.model import Instance, clock
 from yardopt.service.store import StoredPlan
 
-#: Seconds a job's end may be before ``now`` and still be listed as a work order when
-#: no crane has reported it done (a report a little late).
-DONE_BY_PLAN = 0.0
-
 
 def clock_text(start: dt.datetime | None, seconds: float) -> str:
     """A time of the day for people: the date-time from the day's start (ISO), else
@@ -66,7 +62,7 @@ def status(row: Any, now: float, done: Mapping[str, tuple[str, float]]) -> str:
     if row.move in done:
         return "done"
     if row.pick < now - 1e-9:
-        return "under_way" if row.end > now + DONE_BY_PLAN else "done"
+        return "under_way" if row.end > now else "done"
     return "planned"
 
 
@@ -122,7 +118,7 @@ def work_orders_json(
     out: list[dict[str, Any]] = []
     for row in rows.itertuples(index=False):
         move_id = str(row.move)
-        if move_id in done or float(row.end) <= now + DONE_BY_PLAN:
+        if move_id in done or float(row.end) <= now:
             continue
         train = _text(row.train)
         out.append({
