@@ -89,8 +89,7 @@ def _merge_paths(day: DayState, plan: Plan, rest: Residual, result: Result | Non
         if last is not None and crane.id in rest.delayed:  # its move runs late
             pieces += _path_to_end(before, crane, last)
             if float(last["end"]) < day.now - 1e-9:  # ended late: standing at the drop
-                standing = {"crane": [crane.id], "t": [day.now], "x": [float(last["drop_x"])]}
-                pieces.append(pd.DataFrame({**standing, "move": [""]}))
+                pieces.append(_standing(crane, [day.now], float(last["drop_x"])))
         elif last is not None and float(last["end"]) > day.now + 1e-9:  # a move under way
             pieces += _path_to_end(before, crane, last)
         elif cut < day.now - 1e-9:  # out of service since the cut: standing since then
@@ -106,9 +105,10 @@ def _merge_paths(day: DayState, plan: Plan, rest: Residual, result: Result | Non
             marks = after["move"].fillna("").astype(str) != ""  # a move picked at the cut
             pieces.append(after[(after["t"] > since + 1e-9) | (at_cut & marks)])
         else:  # nothing left to plan: the crane stays where it is
-            pieces.append(pd.DataFrame({"crane": [crane.id], "t": [cut], "x": [
-                float(last["drop_x"]) if last is not None and float(last["end"]) > day.now
-                else rest.positions[crane.id]], "move": [""]}))  # fmt: skip
+            x = rest.positions[crane.id]
+            if last is not None and float(last["end"]) > day.now:  # where it puts the box
+                x = float(last["drop_x"])
+            pieces.append(_standing(crane, [cut], x))
     out = pd.concat([p for p in pieces if len(p)], ignore_index=True)
     out["move"] = out["move"].fillna("").astype(str).replace("nan", "")
     return out[["crane", "t", "x", "move"]]
@@ -131,9 +131,7 @@ def _path_to_stop(
     at ``x`` until ``now`` (what the old plan had it do in between did not happen)."""
     head = before[before["t"] <= stopped + 1e-9]  # with the end of a move finished then
     times = [stopped, now] if not len(head) or head["t"].iloc[-1] < stopped - 1e-9 else [now]
-    standing = pd.DataFrame({"crane": [crane.id] * len(times), "t": times,
-                             "x": [x] * len(times), "move": [""] * len(times)})  # fmt: skip
-    return [head, standing]
+    return [head, _standing(crane, times, x)]
 
 
 def _path_to_now(
@@ -151,7 +149,13 @@ def _path_to_now(
         return [head]
     t, x = before["t"].to_numpy(float), before["x"].to_numpy(float)
     x_now = float(np.interp(now, t, x)) if len(t) else rest.positions[crane.id]
-    return [head, pd.DataFrame({"crane": [crane.id], "t": [now], "x": [x_now], "move": [""]})]
+    return [head, _standing(crane, [now], x_now)]
+
+
+def _standing(crane: Crane, times: list[float], x: float) -> pd.DataFrame:
+    """Trajectory points of a crane standing at ``x`` at ``times`` (no move marked)."""
+    n = len(times)
+    return pd.DataFrame({"crane": [crane.id] * n, "t": times, "x": [x] * n, "move": [""] * n})
 
 
 __all__ = ["day_columns", "merge"]
