@@ -43,8 +43,8 @@ from solvers.fleet_kernels import (
     current_levels,
     full_timing,
     initial_clearance,
-    late_acceptance,
 )
+from solvers.fleet_windows import BestPlan, Walk, Windows, parallel_walks
 from solvers.levels import LATENESS, N_COMPONENTS, read_only
 from yardopt.errors import ScheduleError, UnsupportedProblem
 from yardopt.objectives import OBJECTIVES, Cost
@@ -146,6 +146,15 @@ class Engine:
             np.zeros(N_COMPONENTS),  # components
         )
         self.levels_count = problem.objective.matrix().shape[0]
+
+    def twin(self) -> Engine:
+        """An engine of the same problem with a plan of its own: the problem's arrays
+        shared (read only), the plan and the trial's scratch copied."""
+        twin = object.__new__(Engine)
+        twin.problem, twin.P, twin.levels_count = self.problem, self.P, self.levels_count
+        twin.S = tuple(v.copy() for v in self.S)
+        twin.T = tuple(v.copy() for v in self.T)
+        return twin
 
     def load(self, order: Sequence[int] | np.ndarray, crane_of: np.ndarray) -> bool:
         """Make ``order`` (every move once) on ``crane_of`` the current plan; False when
@@ -320,6 +329,11 @@ class Fleet(SolverBase):
         How often (in places re-timed) a long re-timing looks whether its trial can
         still be accepted, and gives it up when not (0: never; see
         :func:`solvers.fleet_kernels.trial_levels`).
+    threads
+        Walks searched side by side, each on a thread, on windows of the list apart
+        in the day (:mod:`solvers.fleet_windows`), where the list holds two windows a
+        walk; 1: one walk. The plan depends on this number and the steps, not on the
+        machine's cores.
     keep_warm_start
         Search from the warm start even where a constructed start is better
         lexicographically; the constructed starts are still compared with the search's
@@ -360,6 +374,7 @@ class Fleet(SolverBase):
         span: int = 400,
         dwell: int = 5,
         every: int = 2,
+        threads: int = 2,
     ) -> None:
         for label, value in (("history", history), ("window", window)):
             if value is not None and (not isinstance(value, int) or value < 1):
@@ -370,6 +385,8 @@ class Fleet(SolverBase):
             raise UnsupportedProblem("fleet: restart_after must be >= 0")
         if not 0 <= kick <= 1:
             raise UnsupportedProblem("fleet: kick must lie in [0, 1]")
+        if not isinstance(threads, int) or threads < 1:
+            raise UnsupportedProblem("fleet: threads must be a whole number >= 1")
         for label, value in (("span", span), ("dwell", dwell), ("every", every)):
             if not isinstance(value, int) or value < 0 or (label == "dwell" and value < 1):
                 raise UnsupportedProblem(f"fleet: {label} must be a whole number >= "
@@ -383,6 +400,7 @@ class Fleet(SolverBase):
         self.span = span
         self.dwell = dwell
         self.every = every
+        self.threads = threads
 
     @classmethod
     def prepare(cls) -> None:
@@ -461,11 +479,13 @@ class Fleet(SolverBase):
     def _window(self, problem: Problem) -> int:
         return min(max(1, problem.n_moves - 1), self.window or max(12, 6 * problem.n_cranes))
 
-    def solve(self, context: SolveContext) -> Result:
-        problem = context.problem
-        rng = context.rng()
-        engine = Engine(problem)
-        candidates: list[tuple[Routes, Any]] = [(r, None) for r in self.starts(problem)]
+    def _start(
+        self, context: SolveContext, engine: Engine
+    ) -> tuple[tuple[Cost, Any], tuple[Cost, Any] | None]:
+        """The plan the search begins from (its cost and ``(order, crane_of)``), and a
+        start built afresh to compare with at the end when a kept warm start was
+        searched instead (``None`` otherwise)."""
+        candidates: list[tuple[Routes, Any]] = [(r, None) for r in self.starts(context.problem)]
         fresh: tuple[Cost, tuple[np.ndarray, np.ndarray]] | None = None
         if context.warm_start is not None:
             warm = (context.warm_start, context.warm_order)
@@ -477,57 +497,127 @@ class Fleet(SolverBase):
         found_start = self._best_of(engine, candidates)
         if found_start is None:
             raise UnsupportedProblem("fleet: no starting plan respects the precedences")
-        best_cost, best_plan = found_start
-        engine.load(*best_plan)
-        context.offer(best_cost, 0)
-        current = engine.levels()
-        best = current.copy()
-        best_order, best_crane = best_plan[0].copy(), best_plan[1].copy()
-        size = self.history or default_history(
-            problem.n_moves, context.time_left(), context.iterations_left()
-        )
-        history = np.tile(current, (size, 1))
-        window = self._window(problem)
-        cursor, steps = 0, 0
-        patience = (
-            self.restart_after
-            if self.restart_after is not None
-            else max(20_000, 1000 * problem.n_moves)
-        )
-        last_best, restarts = 0, 0
+        return found_start, fresh
+
+    def _patience(self, problem: Problem) -> int:
+        if self.restart_after is not None:
+            return self.restart_after
+        return max(20_000, 1000 * problem.n_moves)
+
+    def _restart(self, walk: Walk, order: np.ndarray, crane_of: np.ndarray,
+                 rng: np.random.Generator) -> None:  # fmt: skip
+        """Load the best plan with a kick as ``walk``'s current one, its best kept."""
+        walk.engine.load(order, crane_of)
+        self._kick(walk.engine, rng)
+        walk.current[:] = walk.engine.levels()
+        walk.forget()
+        walk.dirty[:] = 0, walk.engine.problem.n_moves - 1
+
+    def _search_serial(self, context: SolveContext, walk: Walk, window: int) -> tuple[int, int]:
+        """The sweep with one walk (its best is the run's); returns the steps and the
+        restarts."""
+        problem = context.problem
+        steps, last_best, restarts = 0, 0, 0
+        patience = self._patience(problem)
         sweep = Sweep(problem.n_moves, self.span, self.dwell)
         repairs_lateness = bool(problem.objective.matrix()[0, LATENESS] > 0)
-        dirty = np.array([problem.n_moves, -1], np.int64)  # the current list is the best
         while problem.n_moves > 1 and not context.stopped(steps):
             left = context.iterations_left()
             chunk = self.chunk if left is None else max(1, min(self.chunk, left))
-            uniforms = rng.random((chunk, 5))
             # a train late: the steps go to the late moves wherever they are in the day
             # (no sweep, lateness weighing a thousand times a truck's wait); measured on
             # 20,000 moves x 6 cranes, 60 s: no move late after 10 s of search instead
             # of 30 s, and 8 % less truck waiting at the end
-            repairing = repairs_lateness and engine.S[9][0] > 0
+            repairing = repairs_lateness and walk.engine.S[9][0] > 0
             lo, hi = (0, problem.n_moves) if repairing else (sweep.lo, sweep.hi)
-            cursor, found = late_acceptance(
-                engine.P, engine.S, engine.T, problem.eligible, window, uniforms,
-                engine.focus(1000.0 if repairing else 10.0), lo, hi, history, cursor,
-                current, best, best_order, best_crane, dirty, self.every,
-            )  # fmt: skip
+            found = walk.walk(chunk, lo, hi, window, 1000.0 if repairing else 10.0, self.every)
             steps += chunk
             if sweep.advance(chunk):
-                # the history was the last window's: acceptance starts afresh here
-                history[:] = current
+                walk.forget()  # the history was the last window's
             if found:
-                context.offer(Cost(best, problem.objective.level_names), steps)
+                context.offer(Cost(walk.best, problem.objective.level_names), steps)
                 last_best = steps
             elif patience and steps - last_best >= patience:
-                engine.load(best_order, best_crane)
-                self._kick(engine, rng)
-                dirty[:] = 0, problem.n_moves - 1
-                current[:] = engine.levels()
-                history[:] = current
+                self._restart(walk, walk.best_order, walk.best_crane, walk.rng)
                 last_best, restarts = steps, restarts + 1
-        if fresh is not None and fresh[0] < Cost(best, problem.objective.level_names):
+        return steps, restarts
+
+    def _search_windows(
+        self, context: SolveContext, walks: list[Walk], window: int
+    ) -> tuple[BestPlan, int, int]:
+        """The sweep with several walks side by side on windows apart in the day
+        (:class:`solvers.fleet_windows.Windows`), joined after every round; while a
+        train is late, one walk over the whole list, as the serial search repairs.
+        Returns the best plan, the steps (of all walks) and the restarts."""
+        problem = context.problem
+        lead, kept = walks[0], BestPlan(walks[0])
+        windows = Windows(walks, self.span)
+        repairs_lateness = bool(problem.objective.matrix()[0, LATENESS] > 0)
+        patience = self._patience(problem)
+        steps = last_best = restarts = turn = spent = 0
+        try:
+            while not context.stopped(steps):
+                left = context.iterations_left()
+                improved = False
+                if repairs_lateness and lead.current[0] > 0:
+                    chunk = self.chunk if left is None else max(1, min(self.chunk, left))
+                    if lead.walk(chunk, 0, problem.n_moves, window, 1000.0, self.every):
+                        improved |= kept.take(lead.best, lead.best_order, lead.best_crane)
+                    steps += chunk
+                    order, crane_of = lead.engine.S[0].copy(), lead.engine.S[2].copy()
+                else:
+                    chunk = self.chunk if left is None else min(self.chunk, left // len(walks))
+                    if chunk < 1:
+                        break
+                    taken, found = windows.round(turn, chunk, window, self.every)
+                    steps += chunk * len(taken)
+                    spent += chunk
+                    if spent >= self.dwell * self.span:  # on to the next windows
+                        turn, spent = turn + 1, 0
+                    for w in found:
+                        improved |= kept.take(walks[w].best, walks[w].best_order,
+                                              walks[w].best_crane)  # fmt: skip
+                    if len(found) > 1:  # the windows' best plans together
+                        best_order, best_crane = windows.join(taken, current=False)
+                        lead.engine.load(best_order, best_crane)
+                        improved |= kept.take(lead.engine.levels(), best_order, best_crane)
+                    order, crane_of = windows.join(taken, current=True)
+                windows.reload(order, crane_of)
+                improved |= kept.take(lead.current, order, crane_of)
+                if improved:
+                    context.offer(Cost(kept.best, problem.objective.level_names), steps)
+                    last_best = steps
+                elif patience and steps - last_best >= patience:
+                    self._restart(lead, kept.best_order, kept.best_crane, lead.rng)
+                    windows.reload(lead.engine.S[0].copy(), lead.engine.S[2].copy())
+                    last_best, restarts = steps, restarts + 1
+        finally:
+            windows.close()
+        return kept, steps, restarts
+
+    def solve(self, context: SolveContext) -> Result:
+        problem = context.problem
+        engine = Engine(problem)
+        (best_cost, best_plan), fresh = self._start(context, engine)
+        engine.load(*best_plan)
+        context.offer(best_cost, 0)
+        size = self.history or default_history(
+            problem.n_moves, context.time_left(), context.iterations_left()
+        )
+        walk = Walk(engine, size, context.rng())
+        window = self._window(problem)
+        threads = parallel_walks(problem.n_moves, self.span, self.threads)
+        if threads > 1:
+            walks = [walk] + [
+                Walk(engine.twin(), size, np.random.default_rng((context.seed, w)))
+                for w in range(1, threads)
+            ]
+            best, steps, restarts = self._search_windows(context, walks, window)
+        else:
+            steps, restarts = self._search_serial(context, walk, window)
+            best = walk
+        best_levels, best_order, best_crane = best.best, best.best_order, best.best_crane
+        if fresh is not None and fresh[0] < Cost(best_levels, problem.objective.level_names):
             # the kept warm start's search ends worse than a start built afresh (a
             # train it could not get on time, say): the fresh start it is
             best_order, best_crane = fresh[1]
@@ -536,7 +626,7 @@ class Fleet(SolverBase):
         routes, order = engine.plan()
         message = (
             f"late acceptance over the dispatch list, window {window}, history {size}, "
-            f"{steps} steps, {restarts} restarts"
+            f"{threads} walk{'s' if threads > 1 else ''}, {steps} steps, {restarts} restarts"
         )
         if self._routes_alone_win(context, routes, order, steps):
             assert context.warm_start is not None

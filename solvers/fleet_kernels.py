@@ -294,7 +294,7 @@ def commit(P, S, T, p, q, seg, seg_crane, met):
     rebuild(S, p, met)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def full_timing(P, S, T):
     """Time the whole current list from scratch (after loading a plan)."""
     due, truck, arrival, reassign = P[5], P[6], P[7], P[19]
@@ -325,7 +325,7 @@ def full_timing(P, S, T):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def current_levels(P, S, out):
     comp = np.zeros(N_COMPONENTS)
     totals, pre_max = S[9], S[10]
@@ -441,7 +441,7 @@ def _propose(S, eligible, window, u, focus, lo, hi, seg, seg_crane):
     return p, q
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def late_acceptance(
     P, S, T, eligible, window, uniforms, focus, lo, hi, history, cursor, current, best,
     best_order, best_crane, dirty, every,
