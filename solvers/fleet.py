@@ -332,8 +332,12 @@ class Fleet(SolverBase):
     threads
         Walks searched side by side, each on a thread, on windows of the list apart
         in the day (:mod:`solvers.fleet_windows`), where the list holds two windows a
-        walk; 1: one walk. The plan depends on this number and the steps, not on the
-        machine's cores.
+        walk; 1 (the default): one walk. The plan depends on this number and the
+        steps, not on the machine's cores. Not the default because it measured worse:
+        at the same 15 M steps on 5,000 moves x 4 cranes two walks left 12 % more
+        truck waiting than one (648,933 s against 578,992 s), for a wall time only
+        1.13x shorter on 2 cores; ahead of convergence (1 M steps) they were 14 %
+        better (see ``docs/scheduling.md``).
     keep_warm_start
         Search from the warm start even where a constructed start is better
         lexicographically; the constructed starts are still compared with the search's
@@ -374,7 +378,7 @@ class Fleet(SolverBase):
         span: int = 400,
         dwell: int = 5,
         every: int = 2,
-        threads: int = 2,
+        threads: int = 1,
     ) -> None:
         for label, value in (("history", history), ("window", window)):
             if value is not None and (not isinstance(value, int) or value < 1):
@@ -564,7 +568,7 @@ class Fleet(SolverBase):
                     if lead.walk(chunk, 0, problem.n_moves, window, 1000.0, self.every):
                         improved |= kept.take(lead.best, lead.best_order, lead.best_crane)
                     steps += chunk
-                    order, crane_of = lead.engine.S[0].copy(), lead.engine.S[2].copy()
+                    windows.spread()
                 else:
                     chunk = self.chunk if left is None else min(self.chunk, left // len(walks))
                     if chunk < 1:
@@ -581,15 +585,14 @@ class Fleet(SolverBase):
                         best_order, best_crane = windows.join(taken, current=False)
                         lead.engine.load(best_order, best_crane)
                         improved |= kept.take(lead.engine.levels(), best_order, best_crane)
-                    order, crane_of = windows.join(taken, current=True)
-                windows.reload(order, crane_of)
-                improved |= kept.take(lead.current, order, crane_of)
+                    windows.settle(taken)
+                improved |= kept.take(lead.current, lead.engine.S[0], lead.engine.S[2])
                 if improved:
                     context.offer(Cost(kept.best, problem.objective.level_names), steps)
                     last_best = steps
                 elif patience and steps - last_best >= patience:
                     self._restart(lead, kept.best_order, kept.best_crane, lead.rng)
-                    windows.reload(lead.engine.S[0].copy(), lead.engine.S[2].copy())
+                    windows.spread()
                     last_best, restarts = steps, restarts + 1
         finally:
             windows.close()

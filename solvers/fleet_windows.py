@@ -20,7 +20,9 @@ long-horizon model are, so a seam is never left unvalidated.
 The kernels release the GIL, so the walks run on threads of one process: no copy of the
 travel matrices, no start-up. The plan depends on the number of walks and the steps,
 never on the machine's cores or clock (each walk has its own generator, from the run's
-seed and its index).
+seed and its index). Side by side is an option (``Fleet(threads=2)``), not the default:
+at convergence the joined walks measured worse than one walk given the same steps
+(``docs/scheduling.md``).
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from solvers.fleet_kernels import late_acceptance
-from solvers.levels import lex_less
+from solvers.levels import lex_leq, lex_less
 
 
 class Walk:
@@ -80,16 +82,30 @@ class Walk:
         best as well when ``as_best`` (else the best is kept, and the whole list marked
         as possibly different from it)."""
         self.engine.load(order, crane_of)
+        self._restart_at(as_best)
+
+    def restart_here(self) -> None:
+        """The current plan as the start of a new round: a fresh history, the best."""
+        self._restart_at(as_best=True)
+
+    def copy_plan(self, other: Walk) -> None:
+        """Make ``other``'s current plan, timed, this walk's current and best one (a
+        copy of its state: no second timing of the same plan)."""
+        for mine, theirs in zip(self.engine.S, other.engine.S, strict=True):
+            mine[...] = theirs
+        self._restart_at(as_best=True)
+
+    def _restart_at(self, as_best: bool) -> None:
         self.current[:] = self.engine.levels()
         self.forget()
-        n = order.size
+        order, crane_of = self.engine.S[0], self.engine.S[2]
         if as_best:
             self.best[:] = self.current
             self.best_order[:] = order
             self.best_crane[:] = crane_of
-            self.dirty[:] = n, -1
+            self.dirty[:] = order.size, -1
         else:
-            self.dirty[:] = 0, n - 1
+            self.dirty[:] = 0, order.size - 1
 
 
 class BestPlan:
@@ -179,12 +195,44 @@ class Windows:
         ]
         return taken, [w for w, job in enumerate(jobs) if job.result()]
 
-    def reload(self, order: np.ndarray, crane_of: np.ndarray) -> None:
-        """Every walk starts afresh from ``order`` on ``crane_of`` (timed on each walk's
-        engine at once)."""
-        jobs = [self.pool.submit(walk.reload, order, crane_of, as_best=True) for walk in self.walks]
-        for job in jobs:
-            job.result()
+    def spread(self) -> None:
+        """Every walk starts afresh from the first walk's current plan (copied, not
+        timed again)."""
+        first = self.walks[0]
+        first.restart_here()
+        for walk in self.walks[1:]:
+            walk.copy_plan(first)
+
+    def settle(self, taken: list[tuple[int, int]]) -> None:
+        """After a round, the plan every walk starts the next one from: the walks'
+        plans joined (:meth:`join`) where that is no worse, lexicographically, than
+        the best walk's own plan, else that walk's plan.
+
+        A walk judged its changes against the other windows as they were; joined, what
+        one window's changes leave for the next can cost more than the next one's
+        changes saved: this check keeps a round from handing on a join worse than a
+        plan one walk holds. It does not close the distance to one walk at
+        convergence (5,000 moves x 4 cranes, 15 M steps: 648,933 s of truck waiting
+        with it and without it, one walk 578,992 s), which is why ``threads`` is 1 by
+        default."""
+        own = 0
+        for w in range(1, len(self.walks)):
+            if lex_less(self.walks[w].current, self.walks[own].current):
+                own = w
+        kept = self.walks[own]
+        levels = kept.current.copy()
+        order, crane_of = self.join(taken, current=True)
+        if own == 0:
+            back = kept.engine.S[0].copy(), kept.engine.S[2].copy()
+        first = self.walks[0]
+        first.reload(order, crane_of, as_best=True)
+        if not lex_leq(first.current, levels):
+            if own == 0:
+                first.reload(*back, as_best=True)
+            else:
+                first.copy_plan(kept)
+        for walk in self.walks[1:]:
+            walk.copy_plan(first)
 
     def join(self, taken: list[tuple[int, int]], *, current: bool) -> tuple[np.ndarray, np.ndarray]:
         """The walks' plans put together: each window's places (and their moves'

@@ -3,6 +3,8 @@ of the joined plan (checked by the validator), the same plan for the same budget
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -48,7 +50,7 @@ def test_a_rounds_windows_never_overlap(n, span, walks, turn):
     assert 1 <= len(taken) <= walks
     assert all(w in windows for w in taken)
     spans = sorted(taken)
-    assert all(a[1] <= b[0] for a, b in zip(spans, spans[1:], strict=False))
+    assert all(a[1] <= b[0] for a, b in itertools.pairwise(spans))
     if parallel_walks(n, span, walks) == walks and span % 2 == 0:
         assert len(taken) == walks  # two windows a walk: each gets one
 
@@ -122,9 +124,9 @@ def test_windows_side_by_side_give_a_day_the_validator_accepts_at_every_seam(day
 
 
 def test_the_same_budget_gives_the_same_plan_with_walks_side_by_side(day):
+    options = {"span": 20, "threads": 2}
     runs = [
-        yardopt.solve(day, "fleet", max_iterations=20_000, seed=5,
-                      options={"span": 20, "threads": 2})  # fmt: skip
+        yardopt.solve(day, "fleet", max_iterations=20_000, seed=5, options=options)
         for _ in range(2)
     ]
     assert runs[0].routes == runs[1].routes and runs[0].order == runs[1].order
