@@ -66,7 +66,7 @@ def test_exact_agrees_with_held_karp_on_closed_tours(n, seed):
 
 
 @needs_shared
-@pytest.mark.parametrize(("name", "optimum"), [("br17", 39), ("ftv33", 1286)])
+@pytest.mark.parametrize(("name", "optimum"), [("br17", 39), ("ftv33", 1286), ("p43", 5620)])
 def test_exact_proves_small_records(name, optimum):
     inst = read_tsplib(ATSP / f"{name}.atsp")
     result = yardopt.solve(inst.problem(), "exact", time_limit=60, options=ONE_WORKER)

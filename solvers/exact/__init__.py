@@ -46,6 +46,10 @@ class CpSatExact(SolverBase):
     linearization
         CP-SAT's ``linearization_level`` for the one-crane model (1, its default; 2 adds
         the circuit's cuts to the LP, which measured slower here on 2 workers).
+    twins
+        Visit twin nodes (the same costs to and from every other node) in index order
+        in the one-crane model of an additive objective: a symmetry every optimum
+        survives (:mod:`solvers.exact.twins`).
     """
 
     name: ClassVar[str] = "exact"
@@ -68,7 +72,9 @@ class CpSatExact(SolverBase):
         workers: int | None = None,
         linearization: int = 1,
         lp_seconds: float = 10.0,
+        twins: bool = True,
     ) -> None:
+        self.twins = twins
         self.linearization = linearization
         self.lp_seconds = lp_seconds
         self.prune = prune
@@ -114,4 +120,5 @@ class CpSatExact(SolverBase):
             workers=self.workers,
             linearization=self.linearization,
             lp_seconds=self.lp_seconds,
+            twins=self.twins,
         )

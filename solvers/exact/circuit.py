@@ -20,6 +20,7 @@ from ortools.sat.python import cp_model
 
 from solvers.aco import AntColony
 from solvers.exact.common import solve_levels, waiting_and_lateness
+from solvers.exact.twins import order_twins, ordered_route, twin_groups
 from yardopt.result import Result
 from yardopt.solver import SolveContext
 from yardopt.stop import Deadline, NoImprovement
@@ -44,6 +45,13 @@ def hint_tour(context: SolveContext, seconds: float, end: Deadline) -> tuple[int
     return AntColony().solve(context.sub("aco", stop)).routes[0]
 
 
+def path_bounded(problem: Problem) -> bool:
+    """Whether the objective is at least the path's arc costs (``cost``: travel plus
+    service), so the subtour LP bounds it and its reduced costs prune arcs: additive
+    objectives, and the makespan with releases (waiting is never negative)."""
+    return additive(problem) or problem.objective.only("makespan")
+
+
 def additive(problem: Problem) -> bool:
     objective = problem.objective
     return (
@@ -52,6 +60,11 @@ def additive(problem: Problem) -> bool:
         or (objective.only("makespan") and not problem.has_release_times)
     )
 
+
+#: The most arcs a model orders twins on: the order is one constraint per arc (p43's
+#: 1,806 arcs, without pruning: proven in 17 s instead of open at 60 s; rbg323's 104,006:
+#: no solution in 60 s instead of a proof in 16 s, both on 2 workers).
+TWIN_ARCS = 10_000
 
 #: Seconds to build the CP-SAT model per arc (measured, 2-core x86_64, OR-Tools 9.15:
 #: 4.7 s for the 202,950 arcs of 450 moves with truck arrivals, the timed model; about a
@@ -69,6 +82,7 @@ def solve_circuit(
     workers: int,
     linearization: int,
     lp_seconds: float,
+    twins: bool = True,
 ) -> Result:
     problem = context.problem
     budget = max(end.time_left(), 0.0)
@@ -83,10 +97,16 @@ def solve_circuit(
         context.offer(problem.objective_value((hint,)))
     keep = ~np.eye(n, dtype=bool)
     message = []
-    lp_bound = None
-    if prune and hint is not None and additive(problem):
-        tour = np.array([0, *hint])
-        upper = int(cost[tour, np.roll(tour, -1)].sum())
+    groups = twin_groups(cost) if twins and additive(problem) else []
+    # the model's hint: the same tour with its twins in the order the model demands
+    ordered = ordered_route(hint, groups) if hint is not None else None
+    lp_bound = upper = None
+    if prune and hint is not None and path_bounded(problem):
+        if additive(problem):
+            tour = np.array([0, *hint])
+            upper = int(cost[tour, np.roll(tour, -1)].sum())
+        else:
+            upper = int(np.ceil(problem.objective_value((hint,))[0] - 1e-6))
         lp_time = min(lp_seconds, LP_SHARE * budget)
         value, reduced, cuts = subtour_lp(cost, time_limit=lp_time, stop_at=upper)
         lp_bound = int(np.ceil(value - 1e-6))  # costs are integers
@@ -99,7 +119,9 @@ def solve_circuit(
                 stop_reason="completed",
             )
         keep &= value + reduced <= upper + 1e-6
-        keep[tour, np.roll(tour, -1)] = True
+        for route in (hint, ordered):
+            tour = np.array([0, *route])
+            keep[tour, np.roll(tour, -1)] = True
         message.append(
             f"subtour LP bound {lp_bound} ({len(cuts)} cuts); {int(keep.sum())} of "
             f"{n * (n - 1)} arcs kept by reduced costs"
@@ -115,7 +137,13 @@ def solve_circuit(
         )
         why = "interrupted" if context.interrupted else "time_limit"
         return context.result((hint,), message="; ".join(message), stop_reason=why)
-    model, components, extract = _circuit_model(problem, cost, keep, hint)
+    if n_arcs > TWIN_ARCS:
+        groups = []  # the twins' order costs more than it saves on a model this large
+    model, components, extract = _circuit_model(problem, cost, keep, ordered, groups, upper)
+    if groups:
+        message.append(
+            f"{sum(map(len, groups))} twins in {len(groups)} groups visited in index order"
+        )
     outcome = solve_levels(
         model, problem.objective, components, context, end=end, workers=workers,
         extract=extract, linearization=linearization, floor=lp_bound,
@@ -137,20 +165,28 @@ def solve_circuit(
 
 
 def _circuit_model(
-    problem: Problem, cost: np.ndarray, keep: np.ndarray, hint: tuple[int, ...] | None
+    problem: Problem,
+    cost: np.ndarray,
+    keep: np.ndarray,
+    hint: tuple[int, ...] | None,
+    groups: list[list[int]],
+    upper: int | None,
 ) -> tuple[cp_model.CpModel, dict[str, Any], Callable[[cp_model.CpSolver], tuple[int, ...]]]:
     """The circuit over the ``keep`` arcs, the objective's components over it (the arcs'
-    costs, or pick times chained along them), the hint, and how to read a route."""
+    costs, or pick times chained along them), the twins' order (:mod:`solvers.exact.twins`),
+    the hint, and how to read a route."""
     model = cp_model.CpModel()
     arcs: dict[tuple[int, int], Any] = {}
     for i, j in zip(*np.nonzero(keep), strict=True):
         arcs[int(i), int(j)] = model.NewBoolVar(f"x{i}_{j}")
     model.AddCircuit([(i, j, lit) for (i, j), lit in arcs.items()])
+    if groups:
+        order_twins(model, arcs, problem.n_nodes, groups)
     if additive(problem):
         name = next(iter(problem.objective.uses))
         components = {name: sum(int(cost[i, j]) * lit for (i, j), lit in arcs.items())}
     else:
-        components = _timing(model, problem, arcs)
+        components = _timing(model, problem, arcs, upper)
     if hint is not None:
         successor = dict(zip([0, *hint], [*hint, 0], strict=True))
         for (i, j), lit in arcs.items():
@@ -168,12 +204,20 @@ def _circuit_model(
 
 
 def _timing(
-    model: cp_model.CpModel, problem: Problem, arcs: dict[tuple[int, int], Any]
+    model: cp_model.CpModel,
+    problem: Problem,
+    arcs: dict[tuple[int, int], Any],
+    upper: int | None,
 ) -> dict[str, Any]:
-    """Pick times chained along the chosen arcs; the components as expressions."""
+    """Pick times chained along the chosen arcs; the components as expressions. An
+    ``upper`` bound on the makespan (the hint's, for that objective alone) caps the
+    times: the enforced chains' linear relaxations are that much tighter."""
     travel = problem.travel_matrix(0)
     service, release = problem.service[0], problem.release
     horizon = int(release.max() + service.sum() + travel.max(axis=0).sum() + 1)
+    if upper is not None and problem.objective.only("makespan"):
+        # no plan as good as the hint ends later than it
+        horizon = min(horizon, upper)
     pick = [model.NewIntVar(0, 0, "t0")] + [
         model.NewIntVar(int(release[j]), horizon, f"t{j}") for j in range(1, problem.n_nodes)
     ]
