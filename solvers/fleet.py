@@ -33,6 +33,7 @@ when crossing a border pays for the waiting it causes.
 
 from __future__ import annotations
 
+import copy
 from collections.abc import Sequence
 from typing import Any, ClassVar
 
@@ -44,7 +45,7 @@ from solvers.fleet_kernels import (
     full_timing,
     initial_clearance,
 )
-from solvers.fleet_windows import BestPlan, Walk, Windows, parallel_walks
+from solvers.fleet_windows import BestPlan, PlanEngine, Walk, Windows, parallel_walks
 from solvers.levels import LATENESS, N_COMPONENTS, read_only
 from yardopt.errors import ScheduleError, UnsupportedProblem
 from yardopt.objectives import OBJECTIVES, Cost
@@ -152,8 +153,7 @@ class Engine:
         shared (read only), the plan and the trial's scratch copied."""
         twin = object.__new__(Engine)
         twin.problem, twin.P, twin.levels_count = self.problem, self.P, self.levels_count
-        twin.S = tuple(v.copy() for v in self.S)
-        twin.T = tuple(v.copy() for v in self.T)
+        twin.S, twin.T = copy.deepcopy(self.S), copy.deepcopy(self.T)
         return twin
 
     def load(self, order: Sequence[int] | np.ndarray, crane_of: np.ndarray) -> bool:
@@ -209,30 +209,52 @@ class Engine:
         return tuple(tuple(r) for r in routes), tuple(order)
 
 
-def default_history(n_moves: int, seconds: float | None, steps: int | None) -> int:
-    """Late acceptance's history for ``n_moves`` moves, given the run's budget (its
-    ``seconds`` or ``steps`` left, ``None``: no such limit): ``5 n`` within 50..500, and
-    within 50..2,000 for a day of up to 2,500 moves searched long (at least 10,000 steps
-    or 20 ms a move).
+#: Steps a move must get for the long history to pay: between 1,500 (3 M steps on the
+#: 2,003-move day, where the short one is well ahead) and 3,000 (6 M, where the long one
+#: is); see :func:`default_history`.
+LONG_STEPS_PER_MOVE = 2_500
+
+#: How much slower a step is with the long history than with the short one (the same
+#: runs: 67.5 s against 43.3 s for 6 M steps, 89.4 s against 60.4 s for 10 M).
+LONG_STEP_COST = 1.5
+
+#: The part of a time-limited search spent with the short history to measure its pace
+#: (at least :data:`CALIBRATION_SECONDS`), before the history is chosen.
+CALIBRATION_SHARE = 0.05
+CALIBRATION_SECONDS = 1.0
+
+
+def default_history(n_moves: int, steps: float | None) -> int:
+    """Late acceptance's history for ``n_moves`` moves, given the steps the search will
+    make (``None``: not known): ``5 n`` within 50..500, and within 50..2,000 for a day of
+    up to 2,500 moves that gets at least :data:`LONG_STEPS_PER_MOVE` steps a move.
 
     A longer history explores more and converges later, and it takes more steps, each
-    costing more: it pays only where a move gets many steps. Measured at 60 s on this
-    project's machine: the 2,003-move day on 4 cranes waits its trucks 287.8 s on
-    average with 500, 230.7 s with 1,000, 210.0 s with 2,000; the 5,000-move day on 6
-    cranes 133.7 s with 500 and 191.4 s with 1,000 (5.8 M steps against 9.9 M). With the
-    same 10 M steps, 2,000 against 500: 144.5 against 153.7 s on the 804-move day, 145.9
-    against 156.1 s on a 1,455-move one. In 1 s re-plans of 500 open moves, 2,000
-    waited the trucks 2.4 to 6 times as long as 500 (benchmarks/replan.py). (Before
-    the history started afresh when a train was got on time, a history of 4,000 let
-    truck waiting drift ninefold on the 804-move day while lateness was repaired.) The
-    sweep restarts the history at each window (every ``dwell x span`` steps), so
-    longer than that changes nothing. A run with an iteration limit is judged by its
-    steps alone, so it stays the same on any machine.
+    costing more: it pays only where a move gets many steps. Measured on the 2,003-move
+    day on 4 cranes with the same steps: 500 is better up to about 4.5 M steps (3 M:
+    363,952 s of truck waiting; 2,000 still at 866,072 s after 2 M and 440,393-592,149 s
+    after 3-4 M in 60 s runs), 2,000 from 6 M on (278,025 against 335,565 s; 242,420
+    against 324,056 s at 10 M; 230,250 s after 52.6 M in 300 s). With 10 M steps, 2,000
+    against 500: 144.5 against 153.7 s mean truck wait on the 804-move day, 145.9
+    against 156.1 s on a 1,455-move one; on the 5,000-move day on 6 cranes 500 against
+    1,000: 133.7 against 191.4 s (5.8 M against 9.9 M steps in 60 s). In 1 s re-plans of
+    500 open moves, 2,000 waited the trucks 2.4 to 6 times as long as 500
+    (benchmarks/replan.py). (Before the history started afresh when a train was got on
+    time, a history of 4,000 let truck waiting drift ninefold on the 804-move day while
+    lateness was repaired.) The sweep restarts the history at each window (every
+    ``dwell x span`` steps), so longer than that changes nothing. A run with an
+    iteration limit is judged by its steps alone, so it stays the same on any machine;
+    a time-limited one by the steps it forecasts (:func:`forecast_steps`), so that a
+    slow or loaded machine does not get the long history it cannot use.
     """
-    long = (steps is not None and steps >= 10_000 * n_moves) or (
-        steps is None and seconds is not None and seconds >= 0.02 * n_moves
-    )
+    long = steps is not None and steps >= LONG_STEPS_PER_MOVE * n_moves
     return int(max(50, min(2000 if long and n_moves <= 2500 else 500, 5 * n_moves)))
+
+
+def forecast_steps(steps: int, seconds: float, seconds_left: float) -> float:
+    """The steps a search with the long history will still make in ``seconds_left``,
+    from ``steps`` made in ``seconds`` with the short one."""
+    return steps / max(seconds, 1e-9) * max(seconds_left, 0.0) / LONG_STEP_COST
 
 
 class Sweep:
@@ -310,7 +332,10 @@ class Fleet(SolverBase):
     Parameters
     ----------
     history
-        Late acceptance's history length (default: :func:`default_history`).
+        Late acceptance's history length (default: :func:`default_history`, by the
+        iteration limit; under a time limit the short one until the steps forecast
+        for the rest of the time, at the pace of the last 5 % of it, ask for the long
+        one).
     window
         How many places a move moves at most in one step (default: ``max(12, 6 K)``).
     chunk
@@ -460,7 +485,7 @@ class Fleet(SolverBase):
         context.offer(alone, steps)
         return True
 
-    def _kick(self, engine: Engine, rng: np.random.Generator) -> None:
+    def _kick(self, engine: PlanEngine, rng: np.random.Generator) -> None:
         """Relocate a few moves at random (within a wide window, to any eligible crane);
         a draw that breaks a precedence is drawn again."""
         problem = engine.problem
@@ -517,11 +542,18 @@ class Fleet(SolverBase):
         walk.forget()
         walk.dirty[:] = 0, walk.engine.problem.n_moves - 1
 
-    def _search_serial(self, context: SolveContext, walk: Walk, window: int) -> tuple[int, int]:
+    def _search_serial(
+        self, context: SolveContext, walk: Walk, window: int, *, calibrate: bool
+    ) -> tuple[int, int]:
         """The sweep with one walk (its best is the run's); returns the steps and the
-        restarts."""
+        restarts. ``calibrate``: the walk's (short) history until the steps forecast
+        for the rest of the time, at the pace of the last period, ask for the long one
+        (:func:`default_history`), looked at every period (5 % of the time, at least
+        :data:`CALIBRATION_SECONDS`)."""
         problem = context.problem
         steps, last_best, restarts = 0, 0, 0
+        period = max(CALIBRATION_SECONDS, CALIBRATION_SHARE * (context.time_left() or 0.0))
+        mark = (context.elapsed(), 0)  # the pace is measured afresh each period
         patience = self._patience(problem)
         sweep = Sweep(problem.n_moves, self.span, self.dwell)
         repairs_lateness = bool(problem.objective.matrix()[0, LATENESS] > 0)
@@ -536,6 +568,17 @@ class Fleet(SolverBase):
             lo, hi = (0, problem.n_moves) if repairing else (sweep.lo, sweep.hi)
             found = walk.walk(chunk, lo, hi, window, 1000.0 if repairing else 10.0, self.every)
             steps += chunk
+            if calibrate and context.elapsed() - mark[0] >= period:
+                # the pace of the last period (a train's repair, without the look-ahead,
+                # is slower than what follows), until the rest is long enough
+                pace = forecast_steps(
+                    steps - mark[1], context.elapsed() - mark[0], context.time_left() or 0.0
+                )
+                size = default_history(problem.n_moves, pace)
+                if size > walk.history.shape[0]:
+                    walk.resize(size)
+                    calibrate = False
+                mark = (context.elapsed(), steps)
             if sweep.advance(chunk):
                 walk.forget()  # the history was the last window's
             if found:
@@ -604,9 +647,7 @@ class Fleet(SolverBase):
         (best_cost, best_plan), fresh = self._start(context, engine)
         engine.load(*best_plan)
         context.offer(best_cost, 0)
-        size = self.history or default_history(
-            problem.n_moves, context.time_left(), context.iterations_left()
-        )
+        size = self.history or default_history(problem.n_moves, context.iterations_left())
         walk = Walk(engine, size, context.rng())
         window = self._window(problem)
         threads = parallel_walks(problem.n_moves, self.span, self.threads)
@@ -615,9 +656,13 @@ class Fleet(SolverBase):
                 Walk(engine.twin(), size, np.random.default_rng((context.seed, w)))
                 for w in range(1, threads)
             ]
+            best: Walk | BestPlan
             best, steps, restarts = self._search_windows(context, walks, window)
         else:
-            steps, restarts = self._search_serial(context, walk, window)
+            timed = self.history is None and context.iterations_left() is None
+            steps, restarts = self._search_serial(
+                context, walk, window, calibrate=timed and context.time_left() is not None
+            )
             best = walk
         best_levels, best_order, best_crane = best.best, best.best_order, best.best_crane
         if fresh is not None and fresh[0] < Cost(best_levels, problem.objective.level_names):
@@ -628,7 +673,8 @@ class Fleet(SolverBase):
         engine.load(best_order, best_crane)
         routes, order = engine.plan()
         message = (
-            f"late acceptance over the dispatch list, window {window}, history {size}, "
+            f"late acceptance over the dispatch list, window {window}, "
+            f"history {walk.history.shape[0]}, "
             f"{threads} walk{'s' if threads > 1 else ''}, {steps} steps, {restarts} restarts"
         )
         if self._routes_alone_win(context, routes, order, steps):

@@ -27,12 +27,33 @@ at convergence the joined walks measured worse than one walk given the same step
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
+from typing import Any, Protocol
 
 import numpy as np
 
 from solvers.fleet_kernels import late_acceptance
 from solvers.levels import lex_leq, lex_less
+from yardopt.timing.problem import Problem
+
+
+class PlanEngine(Protocol):
+    """What a walk needs of :class:`solvers.fleet.Engine` (which this module, below
+    it, does not import): the problem, the compiled kernels' arrays, the current plan's
+    levels, loading a plan, and where the plan costs."""
+
+    @property
+    def problem(self) -> Problem: ...
+    @property
+    def P(self) -> tuple[Any, ...]: ...
+    @property
+    def S(self) -> tuple[np.ndarray, ...]: ...
+    @property
+    def T(self) -> tuple[np.ndarray, ...]: ...
+    def levels(self) -> np.ndarray: ...
+    def load(self, order: Sequence[int] | np.ndarray, crane_of: np.ndarray) -> bool: ...
+    def focus(self, late_weight: float) -> np.ndarray: ...
 
 
 class Walk:
@@ -48,7 +69,7 @@ class Walk:
         The walk's random numbers.
     """
 
-    def __init__(self, engine, size: int, rng: np.random.Generator) -> None:
+    def __init__(self, engine: PlanEngine, size: int, rng: np.random.Generator) -> None:
         self.engine = engine
         self.rng = rng
         self.current = engine.levels()
@@ -72,6 +93,12 @@ class Walk:
             self.best, self.best_order, self.best_crane, self.dirty, every,
         )  # fmt: skip
         return bool(found)
+
+    def resize(self, size: int) -> None:
+        """A history of ``size`` plans, started afresh at the current one."""
+        if size != self.history.shape[0]:
+            self.history = np.tile(self.current, (size, 1))
+            self.cursor = 0
 
     def forget(self) -> None:
         """Start the history afresh at the current plan (a new window, a restart)."""

@@ -202,19 +202,44 @@ def test_bad_sweep_options_are_refused(option, value):
 
 
 @pytest.mark.parametrize(
-    ("moves", "seconds", "steps", "history"),
+    ("moves", "steps", "history"),
     [
-        (2003, 59.0, None, 2000),  # a day searched a minute: the long history
-        (2003, 29.0, None, 500),  # under 20 ms a move
-        (500, 0.6, None, 500),  # a re-plan of a second
-        (5000, 59.0, None, 500),  # over 2,500 moves
-        (10, None, 20, 50),
-        (800, None, 10_000_000, 2000),  # an iteration budget: the steps decide
-        (800, 1e9, 100, 500),
-        (800, None, None, 500),  # no limit given: the short one
+        (2003, 6_000_000, 2000),  # a day searched long: the long history
+        (2003, 4_000_000, 500),  # under 2,500 steps a move
+        (500, 100_000, 500),  # a re-plan of a second
+        (5000, 100_000_000, 500),  # over 2,500 moves
+        (10, 20, 50),
+        (800, 10_000_000, 2000),
+        (800, 100, 500),
+        (800, None, 500),  # nothing known: the short one
     ],
 )
-def test_the_history_is_long_only_for_a_long_search_of_a_day(moves, seconds, steps, history):
+def test_the_history_is_long_only_for_a_long_search_of_a_day(moves, steps, history):
     from solvers.fleet import default_history
 
-    assert default_history(moves, seconds, steps) == history
+    assert default_history(moves, steps) == history
+
+
+def test_a_time_limited_search_forecasts_its_steps_at_the_long_history_s_pace():
+    from solvers.fleet import LONG_STEP_COST, forecast_steps
+
+    # 100,000 steps in 1 s with the short history: 59 s more at 1 / 1.5 of that pace
+    assert forecast_steps(100_000, 1.0, 59.0) == pytest.approx(100_000 * 59 / LONG_STEP_COST)
+    assert forecast_steps(100_000, 1.0, -1.0) == 0.0
+
+
+@pytest.mark.parametrize(("forecast", "history"), [(1e12, 2000), (0.0, 500)])
+def test_a_time_limited_run_chooses_its_history_after_calibrating(monkeypatch, forecast, history):
+    """Under a time limit the history is chosen by the steps forecast after the
+    calibration (here forced either way, so that the machine's pace does not enter);
+    an iteration budget decides by its steps alone, with no calibration."""
+    import solvers.fleet as fleet
+
+    monkeypatch.setattr(fleet, "forecast_steps", lambda *args: forecast)
+    monkeypatch.setattr(fleet, "CALIBRATION_SECONDS", 0.2)
+    day = yardopt.generate.day(5, 20, 120, 2, 12.0, seed=3)
+    assert day.n_moves >= 400  # 5 n above the long history
+    timed = yardopt.solve(day, "fleet", time_limit=3, seed=0)
+    assert f"history {history}," in timed.message
+    budget = yardopt.solve(day, "fleet", max_iterations=20_000, seed=0)
+    assert "history 500," in budget.message

@@ -119,6 +119,7 @@ def solve_circuit(
                 stop_reason="completed",
             )
         keep &= value + reduced <= upper + 1e-6
+        assert ordered is not None  # the hint's, relabelled
         for route in (hint, ordered):
             tour = np.array([0, *route])
             keep[tour, np.roll(tour, -1)] = True
