@@ -171,14 +171,19 @@ def test_a_kept_warm_start_never_ends_worse_than_a_fresh_start():
     ],
 )
 def test_the_sweep_covers_every_place_in_half_overlapping_windows(n, span, windows):
+    assert sweep_spans(n, span, len(windows)) == windows
+
+
+def sweep_spans(n: int, span: int, count: int) -> list[tuple[int, int]]:
+    """The first ``count`` windows a sweep of ``n`` places in windows of ``span`` visits."""
     from solvers.fleet import Sweep
 
     sweep = Sweep(n, span, dwell=1)
     seen = []
-    for _ in windows:
+    for _ in range(count):
         seen.append((sweep.lo, sweep.hi))
         sweep.advance(max(1, sweep.span))
-    assert seen == windows
+    return seen
 
 
 def test_a_large_day_is_searched_in_windows_the_same_for_the_same_budget():

@@ -11,9 +11,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import yardopt
-from solvers.fleet import Engine, Fleet, Sweep
+from solvers.fleet import Engine, Fleet
 from solvers.fleet_windows import Walk, Windows, parallel_walks, round_windows, sweep_windows
 from tests.conftest import DATA
+from tests.test_fleet import sweep_spans
 from yardopt.day.events import apply_events
 from yardopt.day.replanning import replan
 from yardopt.timing.validate import schedule_problems
@@ -28,13 +29,9 @@ def day():
 @given(n=st.integers(1, 3000), span=st.integers(0, 900))
 def test_the_windows_are_the_sweeps(n, span):
     windows = sweep_windows(n, span)
-    sweep = Sweep(n, span, dwell=1)
-    seen = []
-    for _ in windows:
-        seen.append((sweep.lo, sweep.hi))
-        sweep.advance(max(1, sweep.span))
-    assert seen == windows
-    assert (sweep.lo, sweep.hi) == windows[0]  # and back to the first
+    seen = sweep_spans(n, span, len(windows) + 1)
+    assert seen[:-1] == windows
+    assert seen[-1] == windows[0]  # and back to the first
     assert windows[-1][1] == n
 
 
