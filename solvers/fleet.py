@@ -218,8 +218,9 @@ LONG_STEPS_PER_MOVE = 2_500
 #: runs: 67.5 s against 43.3 s for 6 M steps, 89.4 s against 60.4 s for 10 M).
 LONG_STEP_COST = 1.5
 
-#: The part of a time-limited search spent with the short history to measure its pace
-#: (at least :data:`CALIBRATION_SECONDS`), before the history is chosen.
+#: How often (a share of the time limit, at least :data:`CALIBRATION_SECONDS`) a
+#: time-limited search on the short history measures its pace, to see whether the rest
+#: of the time is long enough for the long history.
 CALIBRATION_SHARE = 0.05
 CALIBRATION_SECONDS = 1.0
 
