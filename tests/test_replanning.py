@@ -354,3 +354,38 @@ def test_a_delay_for_a_move_not_under_way_names_its_event(day, morning):
     events = [Event(NOW, "move_delay", move=str(later["move"]), extra=30.0, source="event 7")]
     with pytest.raises(ModelError, match=r"^event 7: .*has not started"):
         replan(day, morning, events, NOW)
+
+
+def _standing_before_a_pick(instance, plan, before):
+    """A crane, and a stretch before ``before`` inside one of its moves' way to the pick
+    (``start`` to ``pick``) in which it stands still (by the plan's path, if it has one)."""
+    schedule = plan.schedule
+    for crane in (c.id for c in instance.cranes):
+        rows = schedule[(schedule["crane"] == crane) & (schedule["pick"] < before)]
+        for row in rows.itertuples(index=False):
+            if plan.trajectories is None:
+                if row.pick - row.start > 40:
+                    return crane, row.start + 5, row.start + 15
+                continue
+            path = plan.trajectories[plan.trajectories["crane"] == crane].sort_values("t")
+            t, x = path["t"].to_numpy(float), path["x"].to_numpy(float)
+            for i in range(len(t) - 1):
+                still = abs(x[i + 1] - x[i]) < 1e-9 and t[i + 1] - t[i] > 20
+                if still and row.start < t[i] and t[i + 1] < row.pick - 1:
+                    return crane, t[i] + 5, t[i + 1] - 5
+    raise AssertionError("no such stretch in the plan")
+
+
+@pytest.mark.parametrize("cranes", ["two", "one"])
+def test_a_short_outage_on_the_way_to_a_pick_over_before_the_replan(day, morning, one_crane,
+                                                                   cranes):  # fmt: skip
+    # the service met this: crane_down then crane_up seconds later, both re-planned
+    # after a restart; the crane stood (waiting at its next pick) all through the outage
+    instance, plan = (day, morning) if cranes == "two" else one_crane
+    crane, began, back = _standing_before_a_pick(instance, plan, NOW - 10)
+    events = [
+        Event(began, "crane_down", crane=crane, at=began, until=NOW + 3600),
+        Event(back, "crane_up", crane=crane),
+    ]
+    result = replan(instance, plan, events, NOW, time_limit=1.0)
+    _valid(instance, events, NOW, result)

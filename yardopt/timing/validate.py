@@ -231,6 +231,10 @@ def _outage_problems(
             if row.pick < since - tol:  # picked before the outage: it is finished
                 stops = max(stops, float(row.end))
                 continue
+            if trajectories is not None and row.pick >= until - tol:
+                # on its way to a pick after the outage: it may have stood still all
+                # through it (waiting at the pick for a truck, say); the path says
+                continue
             problems.append(
                 f"crane {crane} move {row.move}: works from {row.start:g} s to {row.end:g} s, "
                 f"while it is out of service from {since:g} to {until:g} s"

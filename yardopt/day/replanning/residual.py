@@ -179,10 +179,10 @@ def stopped_by_outages(day: DayState, plan: Plan) -> dict[str, float]:
             inside = np.concatenate([[stop, until], t[(t > stop) & (t < until)]])
             if len(t):
                 works = works or bool(np.ptp(np.interp(inside, t, x)) > 1e-6)
-        elif paths is None:  # one crane: empty travel toward a pick in the outage
+        elif paths is None:  # one crane, no path: any way to a pick through the outage
+            # (the validator, without a path either, cannot tell standing from travel)
             start = rows["start"].to_numpy(float)
-            works = works or bool(((start < until - 1e-9) & (pick > stop + 1e-9)
-                                   & (start >= stop - 1e-9)).any())  # fmt: skip
+            works = works or bool(((start < until - 1e-9) & (pick > stop + 1e-9)).any())
         if works:
             out[k] = min(out.get(k, math.inf), a)
     return out
