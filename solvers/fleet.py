@@ -45,7 +45,14 @@ from solvers.fleet_kernels import (
     full_timing,
     initial_clearance,
 )
-from solvers.fleet_windows import BestPlan, PlanEngine, Walk, Windows, parallel_walks
+from solvers.fleet_windows import (
+    BestPlan,
+    PlanEngine,
+    Walk,
+    Windows,
+    parallel_walks,
+    sweep_windows,
+)
 from solvers.levels import LATENESS, N_COMPONENTS, read_only
 from yardopt.errors import ScheduleError, UnsupportedProblem
 from yardopt.objectives import OBJECTIVES, Cost
@@ -272,24 +279,28 @@ class Sweep:
     """
 
     def __init__(self, n_moves: int, span: int, dwell: int) -> None:
-        self.n_moves = n_moves
+        self.windows = sweep_windows(n_moves, span)
         self.span = n_moves if span <= 0 else min(span, n_moves)
         self.dwell = dwell
-        self.lo = 0
+        self.index = 0
         self.spent = 0
 
     @property
+    def lo(self) -> int:
+        return self.windows[self.index][0]
+
+    @property
     def hi(self) -> int:
-        return min(self.lo + self.span, self.n_moves)
+        return self.windows[self.index][1]
 
     def advance(self, steps: int) -> bool:
         """Count ``steps`` in the current window; True when the search moves on."""
-        if self.span >= self.n_moves:
+        if len(self.windows) == 1:
             return False
         self.spent += steps
         if self.spent < self.dwell * self.span:
             return False
-        self.lo = 0 if self.hi >= self.n_moves else self.lo + max(1, self.span // 2)
+        self.index = (self.index + 1) % len(self.windows)
         self.spent = 0
         return True
 

@@ -34,7 +34,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from solvers.fleet_kernels import late_acceptance
-from solvers.levels import lex_leq, lex_less
+from solvers.levels import lex_less
 from yardopt.timing.problem import Problem
 
 
@@ -104,35 +104,27 @@ class Walk:
         """Start the history afresh at the current plan (a new window, a restart)."""
         self.history[:] = self.current
 
-    def reload(self, order: np.ndarray, crane_of: np.ndarray, *, as_best: bool) -> None:
-        """Make ``order`` on ``crane_of`` the current plan, with a fresh history; the
-        best as well when ``as_best`` (else the best is kept, and the whole list marked
-        as possibly different from it)."""
+    def reload(self, order: np.ndarray, crane_of: np.ndarray) -> None:
+        """Make ``order`` on ``crane_of`` the current and the best plan, with a fresh
+        history."""
         self.engine.load(order, crane_of)
-        self._restart_at(as_best)
-
-    def restart_here(self) -> None:
-        """The current plan as the start of a new round: a fresh history, the best."""
-        self._restart_at(as_best=True)
+        self.restart_here()
 
     def copy_plan(self, other: Walk) -> None:
         """Make ``other``'s current plan, timed, this walk's current and best one (a
         copy of its state: no second timing of the same plan)."""
         for mine, theirs in zip(self.engine.S, other.engine.S, strict=True):
             mine[...] = theirs
-        self._restart_at(as_best=True)
+        self.restart_here()
 
-    def _restart_at(self, as_best: bool) -> None:
+    def restart_here(self) -> None:
+        """The current plan as the start of a new round: a fresh history, the best."""
         self.current[:] = self.engine.levels()
         self.forget()
-        order, crane_of = self.engine.S[0], self.engine.S[2]
-        if as_best:
-            self.best[:] = self.current
-            self.best_order[:] = order
-            self.best_crane[:] = crane_of
-            self.dirty[:] = order.size, -1
-        else:
-            self.dirty[:] = 0, order.size - 1
+        self.best[:] = self.current
+        self.best_order[:] = self.engine.S[0]
+        self.best_crane[:] = self.engine.S[2]
+        self.dirty[:] = self.engine.S[0].size, -1
 
 
 class BestPlan:
@@ -231,33 +223,17 @@ class Windows:
             walk.copy_plan(first)
 
     def settle(self, taken: list[tuple[int, int]]) -> None:
-        """After a round, the plan every walk starts the next one from: the walks'
-        plans joined (:meth:`join`) where that is no worse, lexicographically, than
-        the best walk's own plan, else that walk's plan.
+        """After a round, every walk starts the next one from the walks' current plans
+        joined (:meth:`join`), timed once on the first walk's engine and copied.
 
         A walk judged its changes against the other windows as they were; joined, what
         one window's changes leave for the next can cost more than the next one's
-        changes saved: this check keeps a round from handing on a join worse than a
-        plan one walk holds. It does not close the distance to one walk at
-        convergence (5,000 moves x 4 cranes, 15 M steps: 648,933 s of truck waiting
-        with it and without it, one walk 578,992 s), which is why ``threads`` is 1 by
-        default."""
-        own = 0
-        for w in range(1, len(self.walks)):
-            if lex_less(self.walks[w].current, self.walks[own].current):
-                own = w
-        kept = self.walks[own]
-        levels = kept.current.copy()
-        order, crane_of = self.join(taken, current=True)
-        if own == 0:
-            back = kept.engine.S[0].copy(), kept.engine.S[2].copy()
+        changes saved. Keeping the join only where it was no worse than the best walk's
+        own plan was tried and changed nothing measurable (5,000 moves x 4 cranes, 15 M
+        steps: 648,933 s of truck waiting with and without it, one walk 578,992 s);
+        that distance at convergence is why ``threads`` is 1 by default."""
         first = self.walks[0]
-        first.reload(order, crane_of, as_best=True)
-        if not lex_leq(first.current, levels):
-            if own == 0:
-                first.reload(*back, as_best=True)
-            else:
-                first.copy_plan(kept)
+        first.reload(*self.join(taken, current=True))
         for walk in self.walks[1:]:
             walk.copy_plan(first)
 

@@ -98,3 +98,23 @@ def test_the_option_turns_it_off(twins):
     result = yardopt.solve(problem, "exact", options={**ONE_WORKER, "twins": twins, "prune": False})
     assert ("twins" in result.message) == twins
     assert result.cost == yardopt.solve(problem, "held_karp").cost
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.integers(3, 25), st.integers(0, 2**32 - 1))
+def test_twin_groups_are_the_pairs_a_comparison_of_every_pair_finds(n, seed):
+    # few distinct costs, so that twins (and near-twins) are common
+    matrix = np.random.default_rng(seed).integers(0, 3, (n, n))
+    pairs = set()
+    for i in range(1, n):
+        for j in range(i + 1, n):
+            other = [k for k in range(n) if k not in (i, j)]
+            if (
+                matrix[i, j] == matrix[j, i]
+                and (matrix[i, other] == matrix[j, other]).all()
+                and (matrix[other, i] == matrix[other, j]).all()
+            ):
+                pairs.add((i, j))
+    groups = twin_groups(matrix)
+    found = {(a, b) for g in groups for k, a in enumerate(g) for b in g[k + 1 :]}
+    assert found == pairs

@@ -22,27 +22,44 @@ def twin_groups(cost: np.ndarray) -> list[list[int]]:
     """Groups of at least two twin nodes (node 0, the crane's start, in none), each in
     index order.
 
-    Being twins is transitive (``i ~ j`` and ``j ~ k`` give equal rows, columns and
-    mutual costs for ``i`` and ``k``), so comparing with a group's first member is
-    enough.
+    Twins have the same row and the same column as multisets (each one's cost to the
+    other stands where the other has its diagonal), so only nodes with equal sorted
+    rows and columns are compared: ``O(n^2 log n)``, where comparing every pair took 1 s
+    at 450 nodes on the solve's clock. Being twins is transitive (``i ~ j`` and
+    ``j ~ k`` give equal rows, columns and mutual costs for ``i`` and ``k``), so
+    comparing with a group's first member is enough.
     """
     n = cost.shape[0]
-    groups: list[list[int]] = []
+    plain = np.array(cost, copy=True)
+    np.fill_diagonal(plain, 0)
+    signature = np.concatenate([np.sort(plain, axis=1), np.sort(plain.T, axis=1)], axis=1)
+    alike: dict[bytes, list[int]] = {}
     for i in range(1, n):
-        for group in groups:
-            j = group[0]
-            other = np.ones(n, dtype=bool)
-            other[[i, j]] = False
-            if (
-                cost[i, j] == cost[j, i]
-                and np.array_equal(cost[i, other], cost[j, other])
-                and np.array_equal(cost[other, i], cost[other, j])
-            ):
-                group.append(i)
-                break
-        else:
-            groups.append([i])
-    return [g for g in groups if len(g) > 1]
+        alike.setdefault(signature[i].tobytes(), []).append(i)
+    groups: list[list[int]] = []
+    for candidates in alike.values():
+        found: list[list[int]] = []
+        for i in candidates:
+            for group in found:
+                if _twins(cost, i, group[0]):
+                    group.append(i)
+                    break
+            else:
+                found.append([i])
+        groups += [g for g in found if len(g) > 1]
+    return sorted(groups)
+
+
+def _twins(cost: np.ndarray, i: int, j: int) -> bool:
+    """Whether ``i`` and ``j`` have the same costs to and from every other node and the
+    same cost between them."""
+    other = np.ones(cost.shape[0], dtype=bool)
+    other[[i, j]] = False
+    return bool(
+        cost[i, j] == cost[j, i]
+        and np.array_equal(cost[i, other], cost[j, other])
+        and np.array_equal(cost[other, i], cost[other, j])
+    )
 
 
 def ordered_route(route: Sequence[int], groups: list[list[int]]) -> tuple[int, ...]:
