@@ -18,6 +18,7 @@ kink of the acceleration so no step straddles a discontinuity.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from itertools import pairwise
@@ -106,21 +107,25 @@ def simulate(
     settle = period if settle is None else settle
     t_end = profile.duration + settle
 
-    def rhs(t: float, y: np.ndarray) -> list[float]:
+    def rhs(t: float, y: np.ndarray, acc: float) -> list[float]:
         theta, omega = y
         length, rate, _ = cable(t)
-        acc = float(profile.acceleration(t))
-        return [omega, -(acc * np.cos(theta) + g * np.sin(theta) + 2 * rate * omega) / length]
+        return [omega, -(acc * math.cos(theta) + g * math.sin(theta) + 2 * rate * omega) / length]
 
     knots = _segments(t_end, profile.times, cable_knots, np.array([profile.duration]))
     dt = period / samples_per_period
     times, states = [], []
     state = np.array([theta0, omega0], dtype=float)
     for start, stop in pairwise(knots):
+        # the segments split at every knot of the profile, so its acceleration is one
+        # number on each (looked up once: the lookup per right-hand side was 60 % of
+        # the integration's time), the one inside the segment also at its ends
+        acc = float(profile.acceleration(0.5 * (start + stop)))
         grid = np.arange(start, stop, dt)
         grid = np.append(grid[grid < stop], stop)
         sol = solve_ivp(
-            rhs, (start, stop), state, method="DOP853", t_eval=grid, rtol=rtol, atol=atol
+            rhs, (start, stop), state, method="DOP853", t_eval=grid, rtol=rtol, atol=atol,
+            args=(acc,),
         )
         if not sol.success:  # pragma: no cover - DOP853 on this smooth system
             raise RuntimeError(f"pendulum integration failed: {sol.message}")
