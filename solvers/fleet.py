@@ -580,9 +580,10 @@ class Fleet(SolverBase):
             lo, hi = (0, problem.n_moves) if repairing else (sweep.lo, sweep.hi)
             found = walk.walk(chunk, lo, hi, window, 1000.0 if repairing else 10.0, self.every)
             steps += chunk
-            if calibrate and context.elapsed() - mark[0] >= period:
-                # the pace of the last period (a train's repair, without the look-ahead,
-                # is slower than what follows), until the rest is long enough
+            if calibrate and (steps == chunk or context.elapsed() - mark[0] >= period):
+                # the pace of the first chunk, then of the last period (a train's repair,
+                # without the look-ahead, is slower than what follows), until the rest
+                # is long enough
                 pace = forecast_steps(
                     steps - mark[1], context.elapsed() - mark[0], context.time_left() or 0.0
                 )

@@ -248,3 +248,16 @@ def test_a_time_limited_run_chooses_its_history_after_calibrating(monkeypatch, f
     assert f"history {history}," in timed.message
     budget = yardopt.solve(day, "fleet", max_iterations=20_000, seed=0)
     assert "history 500," in budget.message
+
+
+def test_a_time_limited_run_takes_the_long_history_after_its_first_chunk(monkeypatch):
+    """A forecast that asks for the long history after the first chunk is taken then,
+    not a period later (a warm start searched on the short history for the first 5 %
+    of a 30 s re-plan ended 10 % worse: benchmarks/README.md); here no period ends
+    within the run, so only the first chunk can decide."""
+    import solvers.fleet as fleet
+
+    monkeypatch.setattr(fleet, "forecast_steps", lambda *args: 1e12)
+    monkeypatch.setattr(fleet, "CALIBRATION_SECONDS", 1e9)
+    day = yardopt.generate.day(5, 20, 120, 2, 12.0, seed=3)
+    assert "history 2000," in yardopt.solve(day, "fleet", time_limit=1, seed=0).message
