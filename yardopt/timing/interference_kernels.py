@@ -191,9 +191,8 @@ def _extent(leg, x, t, horizon, side):
     iv = t - 1 if side == 0 else t
     if iv < 0 or iv >= horizon:
         return np.nan
-    if not np.isnan(leg[iv]):
-        return leg[iv]
-    return x[t]
+    edge = leg[iv]
+    return x[t] if np.isnan(edge) else edge
 
 
 @njit(cache=True)
@@ -245,26 +244,32 @@ def _lowest_forward(k, lower, pin, leg_lo, leg_hi, low, safety, speed, horizon, 
     lowest one and through its pins, at most ``speed`` down per tick. Returns the grid
     point where that fails, or -1."""
     g = lower[k]
+    # the neighbour's rows taken once: a row view made inside the loop costs a reference
+    # count per grid point (4 of them), 3.8x the pass's time at a day's 860,000 points
+    # (and each value read once into a local: the writes to g could alias the rows)
+    left_leg, left_x = leg_hi[max(k - 1, 0)], lower[max(k - 1, 0)]
+    own_leg, own_pin, floor = leg_lo[k], pin[k], low[k]
     for t in range(horizon + 1):
-        bound = low[k]
+        bound = floor
         ok = True
         if k > 0:
             for side in range(2):
-                other = _extent(leg_hi[k - 1], lower[k - 1], t, horizon, side)
+                other = _extent(left_leg, left_x, t, horizon, side)
                 if np.isnan(other):
                     continue
-                iv = t - 1 if side == 0 else t
-                if not np.isnan(leg_lo[k, iv]):  # in a move: its range must clear
-                    if leg_lo[k, iv] < other + safety - tol:
+                own = own_leg[t - 1 if side == 0 else t]
+                if not np.isnan(own):  # in a move: its range must clear
+                    if own < other + safety - tol:
                         ok = False
                 else:
                     bound = max(bound, other + safety)
-        if not np.isnan(pin[k, t]):
-            if not ok or bound > pin[k, t] + tol:
+        here = own_pin[t]
+        if not np.isnan(here):
+            if not ok or bound > here + tol:
                 return t
-            if t > 0 and g[t - 1] - speed > pin[k, t] + tol:
+            if t > 0 and g[t - 1] - speed > here + tol:
                 return t
-            g[t] = pin[k, t]
+            g[t] = here
         else:
             if not ok:
                 return t
@@ -280,15 +285,16 @@ def _lowest(k, lower, pin, leg_lo, leg_hi, low, high, safety, speed, horizon, to
     failed = _lowest_forward(k, lower, pin, leg_lo, leg_hi, low, safety, speed, horizon, tol)
     if failed >= 0:
         return failed, True
-    g = lower[k]
+    g, own_pin, ceiling = lower[k], pin[k], high[k] + tol
     for t in range(horizon - 1, -1, -1):
         reach = g[t + 1] - speed
-        if np.isnan(pin[k, t]):
+        here = own_pin[t]
+        if np.isnan(here):
             g[t] = max(g[t], reach)
-        elif reach > pin[k, t] + tol:
+        elif reach > here + tol:
             return t, False
     for t in range(horizon + 1):
-        if np.isnan(pin[k, t]) and g[t] > high[k] + tol:
+        if np.isnan(own_pin[t]) and g[t] > ceiling:
             return t, True
     return -1, True
 
@@ -298,27 +304,30 @@ def _room_left(k, x, pin, leg_lo, high, safety, speed, horizon, upper, neg_lo, n
     """Into ``upper``: the highest crane ``k`` may be at each grid point, below its
     right neighbour's trajectory (already placed in ``x``) and within its speed."""
     n_cranes = x.shape[0]
-    if k < n_cranes - 1:  # mirrored, so _extent gives the right neighbour's low edge
+    right = k < n_cranes - 1
+    own_leg, own_pin, ceiling = leg_lo[k], pin[k], high[k]  # rows once (_lowest_forward)
+    if right:  # mirrored, so _extent gives the right neighbour's low edge
+        right_leg, right_x = leg_lo[k + 1], x[k + 1]
         for iv in range(horizon):
-            neg_lo[iv] = -leg_lo[k + 1, iv]
+            neg_lo[iv] = -right_leg[iv]
         for t in range(horizon + 1):
-            neg_x[t] = -x[k + 1, t]
+            neg_x[t] = -right_x[t]
     for t in range(horizon + 1):
-        upper[t] = high[k]
-        if k < n_cranes - 1:
+        room = ceiling
+        if right:
             for side in range(2):
                 iv = t - 1 if side == 0 else t
-                if iv < 0 or iv >= horizon or not np.isnan(leg_lo[k, iv]):
+                if iv < 0 or iv >= horizon or not np.isnan(own_leg[iv]):
                     continue
                 other = -_extent(neg_lo, neg_x, t, horizon, side)
-                upper[t] = min(upper[t], other - safety)
-        if not np.isnan(pin[k, t]):
-            upper[t] = pin[k, t]
+                room = min(room, other - safety)
+        here = own_pin[t]
+        upper[t] = room if np.isnan(here) else here
     for t in range(1, horizon + 1):
-        if np.isnan(pin[k, t]):
+        if np.isnan(own_pin[t]):
             upper[t] = min(upper[t], upper[t - 1] + speed)
     for t in range(horizon - 1, -1, -1):
-        if np.isnan(pin[k, t]):
+        if np.isnan(own_pin[t]):
             upper[t] = min(upper[t], upper[t + 1] + speed)
 
 
@@ -326,19 +335,23 @@ def _room_left(k, x, pin, leg_lo, high, safety, speed, horizon, upper, neg_lo, n
 def _move_toward_pins(k, x, lower, upper, pin, start_x, speed, horizon, target):
     """Crane ``k``'s trajectory (into ``x[k]``): as directly as it can toward its next
     pin, inside ``[lower[k], upper]``."""
+    own_pin, own_x, floor = pin[k], x[k], lower[k]  # rows once (_lowest_forward)
     nxt = np.nan  # after its last move a crane stays where it is
     for t in range(horizon, -1, -1):
-        if not np.isnan(pin[k, t]):
-            nxt = pin[k, t]
+        here = own_pin[t]
+        if not np.isnan(here):
+            nxt = here
         target[t] = nxt
-    x[k, 0] = start_x[k]
+    own_x[0] = start_x[k]
     for t in range(1, horizon + 1):
-        if not np.isnan(pin[k, t]):
-            x[k, t] = pin[k, t]
+        here = own_pin[t]
+        if not np.isnan(here):
+            own_x[t] = here
         else:
-            goal = x[k, t - 1] if np.isnan(target[t]) else target[t]
-            step = min(max(goal - x[k, t - 1], -speed), speed)
-            x[k, t] = min(max(x[k, t - 1] + step, lower[k, t]), upper[t])
+            was = own_x[t - 1]
+            goal = was if np.isnan(target[t]) else target[t]
+            step = min(max(goal - was, -speed), speed)
+            own_x[t] = min(max(was + step, floor[t]), upper[t])
 
 
 @njit(cache=True)
