@@ -124,7 +124,13 @@ def simulate(
         grid = np.arange(start, stop, dt)
         grid = np.append(grid[grid < stop], stop)
         sol = solve_ivp(
-            rhs, (start, stop), state, method="DOP853", t_eval=grid, rtol=rtol, atol=atol,
+            rhs,
+            (start, stop),
+            state,
+            method="DOP853",
+            t_eval=grid,
+            rtol=rtol,
+            atol=atol,
             args=(acc,),
         )
         if not sol.success:  # pragma: no cover - DOP853 on this smooth system
