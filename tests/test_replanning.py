@@ -6,6 +6,7 @@ outages), besides the check ``replan`` makes itself.
 
 from __future__ import annotations
 
+import importlib
 import time
 
 import pandas as pd
@@ -239,6 +240,24 @@ def test_the_solver_runs_on_the_calls_one_clock(day, morning):
     # the search's times count from the call's start, not from a clock of its own
     assert result.history and result.history[0][0] >= 0.5
     assert result.history[-1][0] <= 1.5 * 1.1 + 1 and result.runtime >= 0.5
+
+
+def test_the_merge_s_share_is_forecast_from_the_time_the_day_took_to_get_ready(
+    day, morning, monkeypatch
+):
+    """The reserve kept back for merging and validating the whole day is the seconds
+    spent getting the day ready for the solver (events, plan, residual) times
+    MERGE_PER_READY, so a loaded machine keeps back more, and never less than that."""
+    module = importlib.import_module("yardopt.day.replanning.replan")
+    kept: list[float] = []
+    solve = module.solve
+    monkeypatch.setattr(
+        module, "solve", lambda *a, **k: kept.append(k["reserve"]) or solve(*a, **k)
+    )
+    began = time.perf_counter()
+    replan(day, morning, [], NOW, time_limit=1.0)
+    wall = time.perf_counter() - began
+    assert len(kept) == 1 and 0 < kept[0] < module.MERGE_PER_READY * wall
 
 
 def test_the_plan_file_round_trips(tmp_path, day, morning):

@@ -51,6 +51,43 @@ def test_the_limit_holds_on_a_big_instance(solver):
     pytest.skip(f"{solver} takes neither big instance")
 
 
+def test_the_check_s_forecast_counts_the_time_on_the_rails_and_the_moves():
+    from yardopt.api import CHECK_SECONDS_PER_MOVE, check_seconds
+
+    short, long = (
+        yardopt.build_problem(day(4, 20, 80, 3, hours, seed=5)) for hours in (12.0, 48.0)
+    )
+    assert check_seconds(long, validated=False) > 2 * check_seconds(short, validated=False) > 0
+    assert check_seconds(short) == pytest.approx(
+        check_seconds(short, validated=False) + CHECK_SECONDS_PER_MOVE * short.n_moves
+    )
+    alone = yardopt.build_problem(mixed(60, seed=1))  # one crane, no rails to realise
+    assert alone.rails is None
+    assert check_seconds(alone) == pytest.approx(CHECK_SECONDS_PER_MOVE * alone.n_moves)
+
+
+def test_the_check_s_share_is_kept_whole_even_where_the_search_then_gets_none(monkeypatch):
+    """The limit holds before the search gets time: with a limit shorter than the
+    check's forecast the search is left no time at all (it keeps its start)."""
+    from yardopt.api import check_seconds
+
+    seen: list[tuple[float, float | None]] = []
+    solve = Fleet.solve
+
+    def watched(self, context):
+        seen.append((context.reserve, context.time_left()))
+        return solve(self, context)
+
+    monkeypatch.setattr(Fleet, "solve", watched)
+    instance = _instances()[0]
+    forecast = check_seconds(yardopt.build_problem(instance))
+    assert forecast > 0.3
+    yardopt.api.prepare("fleet")  # compiling (a solve of its own) is outside the limit
+    yardopt.solve(instance, "fleet", time_limit=0.3, seed=0)
+    reserve, left = seen[-1]
+    assert left is not None and left <= 1e-9 and 0 < reserve <= 0.3
+
+
 # ------------------------------------------------------------------ the one clock
 class FakeClock:
     """A clock that moves only when told."""

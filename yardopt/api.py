@@ -23,15 +23,20 @@ from yardopt.sources import Source, as_source
 from yardopt.stop import StoppingCriterion, make_stop
 from yardopt.timing.bounds import DEFAULT_BOUND_SECONDS, component_bounds
 from yardopt.timing.interference import prepare as prepare_timing
-from yardopt.timing.problem import Problem, Routes
+from yardopt.timing.problem import NO_DUE, Problem, Routes
 
 log = logging.getLogger("yardopt")
 
 #: Share of the time limit the lower bounds may take.
 BOUND_SHARE = 0.1
-#: Seconds per move kept back from the search for the independent evaluation and the
-#: validator of a yard plan (measured: about 1 s per 1,000 moves with six cranes).
-CHECK_SECONDS_PER_MOVE = 1e-3
+#: Seconds kept back from the search for the independent evaluation of a yard plan on
+#: rails, per grid point and crane of the time it spans (the trajectories are realised
+#: on the 0.1 s grid), and for the validator, per move. Fitted with a fifth to spare on
+#: the generated days of benchmarks/day.py, 2 cores: evaluation alone 0.13-0.17 us a
+#: point (500 open moves of the 804- and 2,003-move days), evaluated and validated 0.45 /
+#: 0.73 / 2.2 s for the whole 804 / 2,003 / 5,000-move days (2.6 / 3.5 / 10.4 M points).
+CHECK_SECONDS_PER_POINT = 2e-7
+CHECK_SECONDS_PER_MOVE = 1.2e-4
 
 
 def available_solvers() -> dict[str, type[Solver]]:
@@ -190,7 +195,9 @@ def _solve_checked(source: Source, engine: Solver, context: SolveContext) -> Res
     problem = context.problem
     left = context.time_left()
     if left is not None and source.kind == "yard":
-        context.reserve += min(0.25 * left, CHECK_SECONDS_PER_MOVE * problem.n_moves)
+        # all of it, where that leaves the search no time: the limit holds (a share
+        # of a quarter, before, let a 1 s re-plan of 500 moves end 0.1-0.3 s late)
+        context.reserve += min(left, check_seconds(problem, getattr(source, "checked", True)))
     values, methods = _bounds(problem, left)
     context.bound = level_bounds(problem.objective, values)  # shown with the progress
     log.info(
@@ -203,6 +210,31 @@ def _solve_checked(source: Source, engine: Solver, context: SolveContext) -> Res
     result = engine.solve(context)
     result = _with_bounds(problem, result, values, methods)
     return source.attach(problem, result)
+
+
+def check_seconds(problem: Problem, validated: bool = True) -> float:
+    """The seconds a yard plan's evaluation (and with ``validated`` its validation)
+    is forecast to take: the grid points of the time the plan spans on every crane on
+    rails (from the first crane free to the last release or due time, at least the
+    work shared out), and the moves.
+
+    Examples
+    --------
+    >>> import yardopt
+    >>> from yardopt.sources import YardSource
+    >>> day = yardopt.generate.day(2, 10, 20, 2, 4.0, seed=0)
+    >>> 0 < check_seconds(YardSource(day).problem(None)) < 1
+    True
+    """
+    moves = CHECK_SECONDS_PER_MOVE * problem.n_moves if validated else 0.0
+    if problem.rails is None or problem.n_moves == 0:
+        return moves
+    first = int(np.min(problem.ready)) if np.size(problem.ready) else 0
+    due = problem.due[1:]
+    last = max(int(problem.release[1:].max()), int(due[due < NO_DUE].max(initial=0)))
+    shared = int(problem.service[:, 1:].min(axis=0).sum()) // problem.n_cranes
+    points = max(last - first, shared) * problem.n_cranes
+    return CHECK_SECONDS_PER_POINT * points + moves
 
 
 def _check_arguments(seed: Any, callbacks: Any, reserve: Any) -> None:

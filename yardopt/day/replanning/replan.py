@@ -27,13 +27,14 @@ from yardopt.sources import YardSource
 from yardopt.timing.evaluate import kpis
 from yardopt.timing.validate import schedule_problems
 
-#: Seconds per move of the day kept back from the solver for merging and validating the
-#: whole day. Measured on 2 cores, load 3-4: the generated 804-move day re-planned
-#: after a breakdown with 497 moves open, the merge 0.07 s and the day's check 0.16 s,
-#: 0.29 ms a move, 0.17 ms on the 2,003-move day (0.86 ms before the validator's
-#: linear-time pass); with 1 ms
-#: kept back a 1 s re-plan of that day searched not at all).
-MERGE_SECONDS_PER_MOVE = 2.5e-4
+#: Seconds kept back from the solver for merging and validating the whole day, per
+#: second the day took to get ready for the solver (its events applied, the plan read
+#: against it, the residual built: the same rows, walked as often). Measured on 2
+#: cores, 500 moves open: 0.24 s ready and 0.30 s merged and validated on the 2,003-move
+#: day, 0.13 and 0.16 s on the 804-move day (1.25-1.28 times), kept with a fifth to
+#: spare. A measurement, not a constant a move: on a loaded machine both take longer
+#: (a fixed 0.25 ms a move let a 1 s re-plan end 1.13-1.36 s with the other core busy).
+MERGE_PER_READY = 1.5
 #: The objective of a re-plan unless the caller names another.
 DEFAULT_OBJECTIVE = "replan"
 
@@ -130,6 +131,7 @@ def replan(
         stability=stability, horizon=horizon, slack=slack,
     )  # fmt: skip
     given = as_events(events, instance.start)  # a file read once
+    readying = time.perf_counter()
     day = apply_events(instance, given, now)
     old = Plan.of(plan)
     # a plan yardopt made (a Result, or trusted) was validated when made; one from a file
@@ -138,9 +140,11 @@ def replan(
     fresh = checked and not (trusted or isinstance(plan, Result))
     day, old = check_plan(day, old, given, validate=fresh)
     rest = residual(day, old, stability=stability, horizon=horizon, slack=slack)
+    ready = time.perf_counter() - readying
     solve_args = {"seed": seed, "max_iterations": max_iterations, "options": options,
                   "callbacks": callbacks}  # fmt: skip
-    result = _solve_rest(rest, solver, time_limit, started, checked, objective, solve_args)
+    result = _solve_rest(rest, solver, (time_limit, started, ready), checked, objective,
+                         solve_args)  # fmt: skip
     timeline, paths = merge(day, old, rest, result)
     if checked:
         check_day(day, timeline, paths)
@@ -178,15 +182,16 @@ def check_day(day: DayState, timeline: pd.DataFrame, paths: pd.DataFrame | None)
 def _solve_rest(
     rest: Residual,
     solver: str,
-    time_limit: float | None,
-    started: float,
+    clock: tuple[float | None, float, float],
     checked: bool,
     objective: str | None,
     solve_args: Mapping[str, Any],
 ) -> Result | None:
-    """The residual planned by ``solver`` on the call's clock, warm-started from the old
-    plan (with its dispatch order where the solver takes one); ``None`` with nothing
-    left to plan."""
+    """The residual planned by ``solver`` on the call's clock (``clock``: the time
+    limit, when it started, and the seconds the day took to get ready, which forecast
+    the merge's and the validation's), warm-started from the old plan (with its
+    dispatch order where the solver takes one); ``None`` with nothing left to plan."""
+    time_limit, started, ready = clock
     if rest.instance is None:
         return None
     # the whole day is validated after the merge (check_day), the residual alone not
@@ -194,7 +199,7 @@ def _solve_rest(
     # the price of moved work orders only where there are work orders to keep
     chosen = objective or (DEFAULT_OBJECTIVE if rest.instance.work_orders else "terminal")
     share = 1.0 if checked else 0.2  # merging alone, without the validation
-    reserve = share * MERGE_SECONDS_PER_MOVE * (rest.instance.n_moves + len(rest.frozen))
+    reserve = share * MERGE_PER_READY * ready
     declared = available_solvers().get(solver)
     takes = None if declared is None else declared.capabilities
     # an unknown solver is left to yardopt.solve, which names the installed ones
@@ -269,4 +274,4 @@ def _message(day: DayState, rest: Residual, changed: int, horizon: float) -> str
     return message
 
 
-__all__ = ["DEFAULT_OBJECTIVE", "MERGE_SECONDS_PER_MOVE", "check_day", "replan"]
+__all__ = ["DEFAULT_OBJECTIVE", "MERGE_PER_READY", "check_day", "replan"]
