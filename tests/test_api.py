@@ -93,3 +93,16 @@ def test_solve_takes_a_path(ten_moves):
 
     path = Path(__file__).parents[1] / "instances" / "ten_moves.yaml"
     assert yardopt.solve(str(path), "nearest").cost == yardopt.solve(ten_moves, "nearest").cost
+
+
+def test_a_solver_is_prepared_once_a_process(monkeypatch):
+    """Its kernels stay loaded: the warm-up solves run at the first call only (they
+    took 8-20 ms of every later call, outside the limit but inside the user's wait)."""
+    from solvers.fleet import Fleet
+
+    yardopt.api.prepare("fleet")
+    calls: list[int] = []
+    monkeypatch.setattr(Fleet, "prepare", classmethod(lambda cls: calls.append(1)))
+    yardopt.api.prepare("fleet")
+    yardopt.solve(yardopt.generate.day(2, 10, 20, 2, 4.0, seed=0), "fleet", max_iterations=10)
+    assert calls == []

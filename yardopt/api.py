@@ -56,12 +56,21 @@ def choose_solver(problem: Problem) -> str:
     return "fleet"
 
 
+#: The solvers (and ``"timing"``) whose kernels this process has loaded: a kernel once
+#: loaded stays, so each is prepared once a process (its warm-up solves took 8-20 ms of
+#: every call after the first, outside the limit but not outside the user's wait).
+_LOADED: set[str] = set()
+
+
 def prepare(solver: str) -> None:
     """Load or compile what a solver needs, and the timing of cranes on shared rails,
     once, outside any time limit; the first time after installing a version this
     compiles and says so (logger ``yardopt``, level WARNING)."""
     solver_cls = registry.get(solver)
     for family, run in (("timing", _prepare_timing), (solver_cls.kernels, solver_cls.prepare)):
+        key = family if family is not None else f"solver {solver}"
+        if key in _LOADED:
+            continue
         if family is not None and kernel_cache.needs_compiling(family):
             log.warning(
                 "compiling %s kernels, once, about %d s",
@@ -72,6 +81,7 @@ def prepare(solver: str) -> None:
             kernel_cache.mark_compiled(family)
         else:
             run()
+        _LOADED.add(key)
 
 
 def _prepare_timing() -> None:
