@@ -79,6 +79,8 @@ def test_the_check_s_share_is_kept_whole_even_where_the_search_then_gets_none(mo
         return solve(self, context)
 
     monkeypatch.setattr(Fleet, "solve", watched)
+    # a pace of its own: what this process's other checks took is not this test's
+    monkeypatch.setattr(yardopt.api, "CHECK_PACE", yardopt.api.CheckPace())
     instance = _instances()[0]
     forecast = check_seconds(yardopt.build_problem(instance))
     assert forecast > 0.3
@@ -178,3 +180,21 @@ def test_the_exact_solvers_hint_and_model_keep_to_the_limit_together(name):
     wall = time.perf_counter() - started
     assert wall <= LIMIT * 1.1 + 2, f"exact took {wall:.1f} s on {name}"
     assert result.runtime <= wall + 1e-6
+
+
+def test_the_check_s_pace_follows_the_median_of_the_last_checks():
+    from yardopt.api import CheckPace
+
+    pace = CheckPace()
+    assert pace.reserve(1.0) == pytest.approx(CheckPace.SPARE)  # nothing measured yet
+    pace.took(1.0, 4.0)  # the process's first check, loading its kernels
+    for _ in range(2):
+        pace.took(1.0, 0.5)
+    assert pace.ratio == pytest.approx(0.5)  # one slow check moves it little
+    for _ in range(3):
+        pace.took(1.0, 2.0)  # a machine loaded for a while moves it
+    assert pace.ratio == pytest.approx(2.0)
+    pace.took(0.001, 100.0)  # too short to measure
+    pace.took(1.0, 1e9)  # bounded
+    assert pace.ratio == pytest.approx(2.0)
+    assert max(pace.ratios) == CheckPace.HIGHEST

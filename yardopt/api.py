@@ -6,6 +6,7 @@ import inspect
 import logging
 import math
 import time
+from collections import deque
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
 from typing import Any
@@ -205,10 +206,13 @@ def _solve_checked(source: Source, engine: Solver, context: SolveContext) -> Res
     and the independent check are inside the one clock (a share kept for each)."""
     problem = context.problem
     left = context.time_left()
-    if left is not None and source.kind == "yard":
+    forecast = 0.0
+    if source.kind == "yard":
+        forecast = check_seconds(problem, getattr(source, "checked", True))
+    if left is not None and forecast > 0:
         # all of it, where that leaves the search no time: the limit holds (a share
         # of a quarter, before, let a 1 s re-plan of 500 moves end 0.1-0.3 s late)
-        context.reserve += min(left, check_seconds(problem, getattr(source, "checked", True)))
+        context.reserve += min(left, CHECK_PACE.reserve(forecast))
     values, methods = _bounds(problem, left)
     context.bound = level_bounds(problem.objective, values)  # shown with the progress
     log.info(
@@ -220,7 +224,48 @@ def _solve_checked(source: Source, engine: Solver, context: SolveContext) -> Res
     )
     result = engine.solve(context)
     result = _with_bounds(problem, result, values, methods)
-    return source.attach(problem, result)
+    began = time.perf_counter()
+    checked = source.attach(problem, result)
+    CHECK_PACE.took(forecast, time.perf_counter() - began)
+    return checked
+
+
+class CheckPace:
+    """How long this process's checks take against :func:`check_seconds`' forecast,
+    so that the share kept for them follows the machine: the median ratio of the last
+    :data:`KEPT` checks (one slow check, such as the first of a process loading its
+    kernels, moves it little; a machine loaded for a while moves it). A process that
+    re-plans all day (``simulate``, ``serve``) keeps back what its checks really take:
+    on the 804-move day after a breakdown, 500 moves open, a check forecast at 0.40 s
+    took 0.26 s; five 1 s re-plans in one process ended at 0.82-0.85 s with 40,000-44,000
+    steps of search on the forecast alone, at 0.84-1.01 s with 22,000-62,000 steps on
+    the pace."""
+
+    #: Checks remembered; the ratio's bounds; the spare kept on top of it.
+    KEPT, LOWEST, HIGHEST, SPARE = 5, 0.25, 4.0, 1.1
+    #: Forecasts shorter than this (seconds) are not measured: their noise is the clock's.
+    SHORTEST = 0.02
+
+    def __init__(self) -> None:
+        self.ratios: deque[float] = deque(maxlen=self.KEPT)
+
+    @property
+    def ratio(self) -> float:
+        """What checks take against their forecast (1 before any is measured)."""
+        return float(np.median(self.ratios)) if self.ratios else 1.0
+
+    def reserve(self, forecast: float) -> float:
+        """The seconds to keep for a check forecast at ``forecast`` seconds."""
+        return forecast * self.ratio * self.SPARE
+
+    def took(self, forecast: float, seconds: float) -> None:
+        """A check forecast at ``forecast`` seconds took ``seconds``."""
+        if forecast >= self.SHORTEST:
+            self.ratios.append(min(max(seconds / forecast, self.LOWEST), self.HIGHEST))
+
+
+#: The pace of this process's checks (:class:`CheckPace`).
+CHECK_PACE = CheckPace()
 
 
 def check_seconds(problem: Problem, validated: bool = True) -> float:
