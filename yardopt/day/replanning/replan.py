@@ -33,7 +33,8 @@ from yardopt.timing.validate import schedule_problems
 #: cores, 500 moves open: 0.24 s ready and 0.30 s merged and validated on the 2,003-move
 #: day, 0.13 and 0.16 s on the 804-move day (1.25-1.28 times), kept with a fifth to
 #: spare. A measurement, not a constant a move: on a loaded machine both take longer
-#: (a fixed 0.25 ms a move let a 1 s re-plan end 1.13-1.36 s with the other core busy).
+#: (with a fixed 0.25 ms a move, and the check's share of a quarter of the time left,
+#: 1 s re-plans ended at 1.13-1.36 s with the other core busy).
 MERGE_PER_READY = 1.5
 #: The objective of a re-plan unless the caller names another.
 DEFAULT_OBJECTIVE = "replan"
