@@ -221,6 +221,12 @@ class Engine:
 #: is); see :func:`default_history`.
 LONG_STEPS_PER_MOVE = 2_500
 
+#: The short history's length, and below how many steps a move it is shortened, a place
+#: per how many steps a move (:func:`default_history`).
+SHORT_HISTORY = 500
+FEW_STEPS_PER_MOVE = 1_000
+STEPS_PER_PLACE = 6
+
 #: How much slower a step is with the long history than with the short one (the same
 #: runs: 67.5 s against 43.3 s for 6 M steps, 89.4 s against 60.4 s for 10 M).
 LONG_STEP_COST = 1.5
@@ -254,9 +260,26 @@ def default_history(n_moves: int, steps: float | None) -> int:
     iteration limit is judged by its steps alone, so it stays the same on any machine;
     a time-limited one by the steps it forecasts (:func:`forecast_steps`), so that a
     slow or loaded machine does not get the long history it cannot use.
+
+    Below :data:`FEW_STEPS_PER_MOVE` steps a move (a window of the sweep visited a few
+    times only) a shorter history descends faster: a place of it per
+    :data:`STEPS_PER_PLACE` steps a move, at least 50. Measured with the same steps
+    (seed 0): the 20,000-move week on 6 cranes at 1.2 M steps (60 a move) 1,196.3 /
+    1,383.4 / 1,522.3 / 1,649.0 s mean truck wait with 50 / 100 / 200 / 500 (`nearest`
+    1,798.2 s); 5,000 moves x 4 cranes at 3 M (600 a move) 538.4 / 450.2 / 334.7 /
+    357.6 s with 20 / 50 / 100 / 500; but the 5,000-move day on 6 cranes at 7 M (1,400 a
+    move) 143.6 s with 240 against 136.0 s with 500, and the 2,003-move day at 7 M
+    296.9 s with 390 against 294.6 s with 500.
     """
-    long = steps is not None and steps >= LONG_STEPS_PER_MOVE * n_moves
-    return int(max(50, min(2000 if long and n_moves <= 2500 else 500, 5 * n_moves)))
+    cap = 5 * n_moves
+    if steps is None:
+        return int(max(50, min(SHORT_HISTORY, cap)))
+    per_move = steps / max(n_moves, 1)
+    if per_move >= LONG_STEPS_PER_MOVE and n_moves <= 2500:
+        return int(max(50, min(2000, cap)))
+    if per_move < FEW_STEPS_PER_MOVE:  # a run that visits each window a few times only
+        return int(max(50, min(SHORT_HISTORY, cap, per_move / STEPS_PER_PLACE)))
+    return int(max(50, min(SHORT_HISTORY, cap)))
 
 
 def forecast_steps(steps: int, seconds: float, seconds_left: float) -> float:
@@ -561,7 +584,8 @@ class Fleet(SolverBase):
         restarts. ``calibrate``: the walk's (short) history until the steps forecast
         for the rest of the time, at the pace of the last period, ask for the long one
         (:func:`default_history`), looked at every period (5 % of the time, at least
-        :data:`CALIBRATION_SECONDS`)."""
+        :data:`CALIBRATION_SECONDS`); a forecast after the first chunk of few steps a
+        move shortens it."""
         problem = context.problem
         steps, last_best, restarts = 0, 0, 0
         period = max(CALIBRATION_SECONDS, CALIBRATION_SHARE * (context.time_left() or 0.0))
@@ -588,9 +612,12 @@ class Fleet(SolverBase):
                     steps - mark[1], context.elapsed() - mark[0], context.time_left() or 0.0
                 )
                 size = default_history(problem.n_moves, pace)
-                if size > walk.history.shape[0]:
+                if size > max(SHORT_HISTORY, walk.history.shape[0]):
                     walk.resize(size)
                     calibrate = False
+                elif steps == chunk:  # few steps a move: shorter, at the short one's pace
+                    short = default_history(problem.n_moves, pace * LONG_STEP_COST)
+                    walk.resize(min(short, walk.history.shape[0]))
                 mark = (context.elapsed(), steps)
             if sweep.advance(chunk):
                 walk.forget()  # the history was the last window's

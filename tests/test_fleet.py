@@ -211,11 +211,14 @@ def test_bad_sweep_options_are_refused(option, value):
     [
         (2003, 6_000_000, 2000),  # a day searched long: the long history
         (2003, 4_000_000, 500),  # under 2,500 steps a move
-        (500, 100_000, 500),  # a re-plan of a second
+        (500, 100_000, 50),  # a re-plan of a second: few steps a move, a short one
         (5000, 100_000_000, 500),  # over 2,500 moves
+        (5000, 7_000_000, 500),  # 1,400 steps a move
+        (5000, 3_000_000, 100),  # 600 steps a move: one place per 6
+        (20000, 1_200_000, 50),  # a week at 60 s: at least 50
         (10, 20, 50),
         (800, 10_000_000, 2000),
-        (800, 100, 500),
+        (800, 100, 50),
         (800, None, 500),  # nothing known: the short one
     ],
 )
@@ -233,7 +236,7 @@ def test_a_time_limited_search_forecasts_its_steps_at_the_long_history_s_pace():
     assert forecast_steps(100_000, 1.0, -1.0) == 0.0
 
 
-@pytest.mark.parametrize(("forecast", "history"), [(1e12, 2000), (0.0, 500)])
+@pytest.mark.parametrize(("forecast", "history"), [(1e12, 2000), (0.0, 50)])
 def test_a_time_limited_run_chooses_its_history_after_calibrating(monkeypatch, forecast, history):
     """Under a time limit the history is chosen by the steps forecast after the
     calibration (here forced either way, so that the machine's pace does not enter);
@@ -247,7 +250,7 @@ def test_a_time_limited_run_chooses_its_history_after_calibrating(monkeypatch, f
     timed = yardopt.solve(day, "fleet", time_limit=3, seed=0)
     assert f"history {history}," in timed.message
     budget = yardopt.solve(day, "fleet", max_iterations=20_000, seed=0)
-    assert "history 500," in budget.message
+    assert "history 50," in budget.message  # about 50 steps a move
 
 
 def test_a_time_limited_run_takes_the_long_history_after_its_first_chunk(monkeypatch):
