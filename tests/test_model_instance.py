@@ -129,6 +129,19 @@ def inst():
             lambda i: {"moves": (dataclasses.replace(i.moves[0], weight=50.0), i.moves[1])},
             "moves[0].weight: 50 t exceeds every crane's capacity",
         ),
+        (  # all moves are checked at once: the first that fails is named, by its rule
+            lambda i: {"moves": (i.moves[0], dataclasses.replace(i.moves[1], weight=50.0))},
+            "moves[1].weight: 50 t exceeds every crane's capacity",
+        ),
+        (
+            lambda i: {
+                "moves": (
+                    i.moves[0],
+                    dataclasses.replace(i.moves[1], cranes=("RMG1", "R9"), weight=50.0),
+                )
+            },
+            "moves[1].cranes: no crane 'R9' in the instance",
+        ),
         (
             lambda i: {"cranes": (dataclasses.replace(i.cranes[0], reach=Reach(0, 200, 0, 15)),)},
             "moves[0].origin: lane L1 x 40 at (40, 20) is outside every crane's reach",

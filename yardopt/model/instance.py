@@ -122,35 +122,68 @@ class Instance:
         return tuple(sorted((picked[p], dropped[p]) for p in picked.keys() & dropped.keys()))
 
     def _check_cranes_serve(self, picks: np.ndarray, drops: np.ndarray) -> None:
-        """Every move has a crane it may use that can lift its box and reach both ends."""
-        crane_ids = {c.id for c in self.cranes}
+        """Every move has a crane it may use that can lift its box and reach both ends:
+        all moves at once, and the first that fails again alone, for its message (one
+        move at a time took 25 ms of each build of a 2,003-move day, twice a re-plan)."""
+        weight = np.array([m.weight for m in self.moves], float)
+        capacity = np.array([c.capacity for c in self.cranes], float)
+        capable = weight[None, :] <= capacity[:, None]  # (K, n)
+        index = {c.id: k for k, c in enumerate(self.cranes)}
+        named = np.ones(len(self.moves), bool)  # every crane it names exists
         for i, move in enumerate(self.moves):
-            unknown = [c for c in move.cranes if c not in crane_ids]
-            if unknown:
-                raise ModelError(f"moves[{i}].cranes", f"no crane {unknown[0]!r} in the instance")
-            capable = [
-                c
-                for c in self.cranes
-                if move.weight <= c.capacity and (not move.cranes or c.id in move.cranes)
-            ]
-            if not capable:
+            if move.cranes:
+                allowed = np.zeros(len(self.cranes), bool)
+                for c in move.cranes:
+                    if c in index:
+                        allowed[index[c]] = True
+                    else:
+                        named[i] = False
+                capable[:, i] &= allowed
+        served = named & capable.any(axis=0)
+        for point in (picks, drops):
+            inside = np.array(
+                [
+                    (c.reach.x_min <= point[:, 0]) & (point[:, 0] <= c.reach.x_max)
+                    & (c.reach.y_min <= point[:, 1]) & (point[:, 1] <= c.reach.y_max)
+                    for c in self.cranes
+                ]
+            )  # fmt: skip
+            low = np.array([point[:, 2] <= c.travel_height for c in self.cranes])
+            served &= (capable & inside).any(axis=0) & (capable & low).any(axis=0)
+        failing = np.flatnonzero(~served)
+        if failing.size:
+            self._check_crane_serves(int(failing[0]), picks, drops)
+
+    def _check_crane_serves(self, i: int, picks: np.ndarray, drops: np.ndarray) -> None:
+        """Move ``i`` has a crane it may use that can lift its box and reach both ends
+        (each rule in turn, the first broken named)."""
+        move = self.moves[i]
+        crane_ids = {c.id for c in self.cranes}
+        unknown = [c for c in move.cranes if c not in crane_ids]
+        if unknown:
+            raise ModelError(f"moves[{i}].cranes", f"no crane {unknown[0]!r} in the instance")
+        capable = [
+            c
+            for c in self.cranes
+            if move.weight <= c.capacity and (not move.cranes or c.id in move.cranes)
+        ]
+        if not capable:
+            raise ModelError(
+                f"moves[{i}].weight", f"{move.weight:g} t exceeds every crane's capacity"
+            )
+        for end, point in (("origin", picks[i]), ("destination", drops[i])):
+            if not any(c.reach.contains(point[0], point[1]) for c in capable):
                 raise ModelError(
-                    f"moves[{i}].weight", f"{move.weight:g} t exceeds every crane's capacity"
+                    f"moves[{i}].{end}",
+                    f"{getattr(move, end)} at ({point[0]:g}, {point[1]:g}) is outside every "
+                    "crane's reach",
                 )
-            for end, point in (("origin", picks[i]), ("destination", drops[i])):
-                if not any(c.reach.contains(point[0], point[1]) for c in capable):
-                    raise ModelError(
-                        f"moves[{i}].{end}",
-                        f"{getattr(move, end)} at "
-                        f"({point[0]:g}, {point[1]:g}) is outside every crane's "
-                        "reach",
-                    )
-                if not any(point[2] <= c.travel_height for c in capable):
-                    raise ModelError(
-                        f"moves[{i}].{end}",
-                        f"{getattr(move, end)} at height "
-                        f"{point[2]:g} m is above the cranes' travel height",
-                    )
+            if not any(point[2] <= c.travel_height for c in capable):
+                raise ModelError(
+                    f"moves[{i}].{end}",
+                    f"{getattr(move, end)} at height {point[2]:g} m is above the cranes' "
+                    "travel height",
+                )
 
     def _check_yard_state(self) -> None:
         """A yard state stands below the lift height of every crane that reaches it, and
