@@ -131,8 +131,7 @@ def replan(
         now=now, time_limit=time_limit, max_iterations=max_iterations, seed=seed,
         stability=stability, horizon=horizon, slack=slack,
     )  # fmt: skip
-    given = as_events(events, instance.start)  # a file read once
-    readying = time.perf_counter()
+    given, readying = as_events(events, instance.start), time.perf_counter()  # read once
     day = apply_events(instance, given, now)
     old = Plan.of(plan)
     # a plan yardopt made (a Result, or trusted) was validated when made; one from a file
@@ -141,11 +140,10 @@ def replan(
     fresh = checked and not (trusted or isinstance(plan, Result))
     day, old = check_plan(day, old, given, validate=fresh)
     rest = residual(day, old, stability=stability, horizon=horizon, slack=slack)
-    ready = time.perf_counter() - readying
+    clock = (time_limit, started, time.perf_counter() - readying)
     solve_args = {"seed": seed, "max_iterations": max_iterations, "options": options,
                   "callbacks": callbacks}  # fmt: skip
-    result = _solve_rest(rest, solver, (time_limit, started, ready), checked, objective,
-                         solve_args)  # fmt: skip
+    result = _solve_rest(rest, solver, clock, checked, objective, solve_args)
     timeline, paths = merge(day, old, rest, result)
     if checked:
         check_day(day, timeline, paths)
