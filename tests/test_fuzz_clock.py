@@ -15,7 +15,7 @@ from pathlib import Path
 import pandas as pd
 import pytest
 import yaml
-from hypothesis import HealthCheck, assume, event, given, settings
+from hypothesis import HealthCheck, assume, event, example, given, settings
 from hypothesis import strategies as st
 
 from yardopt.errors import ModelError
@@ -154,13 +154,17 @@ def test_any_value_is_seconds_in_range_or_one_line(value, start, field):
 
 @settings(max_examples=200, deadline=None)
 @given(value=VALUES, tz=st.sampled_from([None, *ZONES]))
+# the first instant of 1970 an hour east of the instance's zone is 1969 there (found by CI)
+@example(
+    value=dt.datetime(1970, 1, 1, tzinfo=zoneinfo.ZoneInfo("Africa/Kinshasa")), tz="Africa/Abidjan"
+)
 def test_any_start_is_a_date_time_in_range_or_one_line(value, tz):
     try:
         start = clock.parse_start(value, "start", None if tz is None else zoneinfo.ZoneInfo(tz))
     except ModelError as err:
         _one_line(err, "start")
         return
-    assert clock.FIRST_YEAR <= start.replace(tzinfo=None).year <= clock.LAST_YEAR + 1
+    assert clock.FIRST_YEAR <= start.replace(tzinfo=None).year <= clock.LAST_YEAR
     clock.with_clock(pd.DataFrame({"end": [0.0, MAX_TIME]}), start)  # pandas holds it
 
 

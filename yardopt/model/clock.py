@@ -84,16 +84,23 @@ def parse_start(value: Any, path: str, tz: dt.tzinfo | None = None) -> dt.dateti
             ) from None
     else:
         raise ModelError(path, f"must be a date-time such as 2026-05-04T06:00, got {value!r}")
+    _in_years(moment, path)
+    if moment.tzinfo is None:
+        return moment if tz is None else _localise(moment, tz, path)
+    _refuse_skipped(moment.replace(tzinfo=None), moment.tzinfo, path)
+    # in the instance's zone too: 1970-01-01T00:00+01:00 is 1969 on UTC's clock
+    return moment if tz is None else _in_years(moment.astimezone(tz), path)
+
+
+def _in_years(moment: dt.datetime, path: str) -> dt.datetime:
+    """``moment``, if its year is :data:`FIRST_YEAR` to :data:`LAST_YEAR`."""
     if not FIRST_YEAR <= moment.year <= LAST_YEAR:
         raise ModelError(
             path,
             f"{_shown(moment)} is not in the years {FIRST_YEAR} to {LAST_YEAR} "
             "(a typing error in the year?)",
         )
-    if moment.tzinfo is None:
-        return moment if tz is None else _localise(moment, tz, path)
-    _refuse_skipped(moment.replace(tzinfo=None), moment.tzinfo, path)
-    return moment if tz is None else moment.astimezone(tz)
+    return moment
 
 
 def start_of(document: Any) -> dt.datetime | None:
