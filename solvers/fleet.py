@@ -584,8 +584,10 @@ class Fleet(SolverBase):
         restarts. ``calibrate``: the walk's (short) history until the steps forecast
         for the rest of the time, at the pace of the last period, ask for the long one
         (:func:`default_history`), looked at every period (5 % of the time, at least
-        :data:`CALIBRATION_SECONDS`); a forecast after the first chunk of few steps a
-        move shortens it."""
+        :data:`CALIBRATION_SECONDS`); the short one is sized by each forecast too
+        (shorter while it forecasts few steps a move: a train's repair at the start
+        is slow). Resizing starts the history afresh, as each window of the sweep
+        does."""
         problem = context.problem
         steps, last_best, restarts = 0, 0, 0
         period = max(CALIBRATION_SECONDS, CALIBRATION_SHARE * (context.time_left() or 0.0))
@@ -612,12 +614,12 @@ class Fleet(SolverBase):
                     steps - mark[1], context.elapsed() - mark[0], context.time_left() or 0.0
                 )
                 size = default_history(problem.n_moves, pace)
-                if size > max(SHORT_HISTORY, walk.history.shape[0]):
+                if size > SHORT_HISTORY:  # the long one, for the rest of the run
                     walk.resize(size)
                     calibrate = False
-                elif steps == chunk:  # few steps a move: shorter, at the short one's pace
-                    short = default_history(problem.n_moves, pace * LONG_STEP_COST)
-                    walk.resize(min(short, walk.history.shape[0]))
+                else:  # the short one by the run's steps, made and forecast at its pace
+                    short = default_history(problem.n_moves, steps + pace * LONG_STEP_COST)
+                    walk.resize(min(short, SHORT_HISTORY))
                 mark = (context.elapsed(), steps)
             if sweep.advance(chunk):
                 walk.forget()  # the history was the last window's

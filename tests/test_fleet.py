@@ -264,3 +264,20 @@ def test_a_time_limited_run_takes_the_long_history_after_its_first_chunk(monkeyp
     monkeypatch.setattr(fleet, "CALIBRATION_SECONDS", 1e9)
     day = yardopt.generate.day(5, 20, 120, 2, 12.0, seed=3)
     assert "history 2000," in yardopt.solve(day, "fleet", time_limit=1, seed=0).message
+
+
+def test_a_short_history_cut_after_a_slow_first_chunk_grows_back_with_the_pace(monkeypatch):
+    """The first chunk's forecast (a train's repair at the start is slow) may ask for a
+    history of 50; a later period forecasting 1,200 steps a move gets the short one's
+    500 back rather than keeping 50 for the whole run."""
+    import solvers.fleet as fleet
+
+    day = yardopt.generate.day(5, 20, 120, 2, 12.0, seed=3)
+    moves = yardopt.build_problem(day).n_moves
+    forecasts = iter([0.0])  # then 1,200 steps a move at the short one's pace
+    monkeypatch.setattr(
+        fleet, "forecast_steps",
+        lambda *args: next(forecasts, 1200 * moves / fleet.LONG_STEP_COST),
+    )  # fmt: skip
+    monkeypatch.setattr(fleet, "CALIBRATION_SECONDS", 0.2)
+    assert "history 500," in yardopt.solve(day, "fleet", time_limit=2, seed=0).message
