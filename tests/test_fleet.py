@@ -239,12 +239,13 @@ def test_a_time_limited_search_forecasts_its_steps_at_the_long_history_s_pace():
 @pytest.mark.parametrize(("forecast", "history"), [(1e12, 2000), (0.0, 50)])
 def test_a_time_limited_run_chooses_its_history_after_calibrating(monkeypatch, forecast, history):
     """Under a time limit the history is chosen by the steps forecast after the
-    calibration (here forced either way, so that the machine's pace does not enter);
-    an iteration budget decides by its steps alone, with no calibration."""
+    calibration (here forced either way, and only the first chunk's check within the
+    run, so that the machine's pace does not enter: the short one counts the steps
+    made too); an iteration budget decides by its steps alone, with no calibration."""
     import solvers.fleet as fleet
 
     monkeypatch.setattr(fleet, "forecast_steps", lambda *args: forecast)
-    monkeypatch.setattr(fleet, "CALIBRATION_SECONDS", 0.2)
+    monkeypatch.setattr(fleet, "CALIBRATION_SECONDS", 1e9)
     day = yardopt.generate.day(5, 20, 120, 2, 12.0, seed=3)
     assert day.n_moves >= 400  # 5 n above the long history
     timed = yardopt.solve(day, "fleet", time_limit=3, seed=0)
