@@ -116,11 +116,16 @@ def travel_units_into(
 
 def prepare() -> None:
     """Compile (or load from the cache) the matrix kernels on a tiny matrix, for both
-    kinds of tables (kinematic axes, swing-control duration tables)."""
-    points = np.array([[0.0, 0.0, 1.0], [5.0, 2.0, 3.0]])
+    kinds of tables (kinematic axes, swing-control duration tables), and for points
+    that are read-only (an instance's own arrays are: numba compiles those apart, and
+    loading them inside a re-plan's first second took 0.06 s of it)."""
+    writable = np.array([[0.0, 0.0, 1.0], [5.0, 2.0, 3.0]])
+    frozen = writable.copy()
+    frozen.flags.writeable = False
     axes = np.array([1.0, 0.5, 1.0, 0.5])
     for tables in (np.zeros((0, 3)), np.array([[0.0, 1.0, 0.0, 1.0], [0.0, 1.0, 0.0, 1.0]])):
-        for unit in (0.0, 0.1):
-            travel_matrix(points, points, axes, tables, 10.0, 1.0, 0.5, 1e-3, unit)
-        out = np.zeros((3, 3), np.int32)
-        travel_units_into(points, points, axes, tables, 10.0, 1.0, 0.5, 1e-3, 0.1, out[1:, 1:])
+        for points in (writable, frozen):
+            for unit in (0.0, 0.1):
+                travel_matrix(points, points, axes, tables, 10.0, 1.0, 0.5, 1e-3, unit)
+            out = np.zeros((3, 3), np.int32)
+            travel_units_into(points, points, axes, tables, 10.0, 1.0, 0.5, 1e-3, 0.1, out[1:, 1:])
