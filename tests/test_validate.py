@@ -2,14 +2,25 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pandas as pd
 import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
-from tests.conftest import DATA
-from yardopt import ScheduleError, check_schedule, evaluate, schedule_problems
+from tests.conftest import DATA, INSTANCES
+from yardopt import ScheduleError, check_schedule, evaluate, read_instance, schedule_problems
 from yardopt.io.gcspet import read_sched
-from yardopt.timing.validate import gcspet_problems, trajectory_problems
+from yardopt.motion import models_for
+from yardopt.timing.validate import (
+    TOLERANCE,
+    _check_crane_rows,
+    _crane_rows_hold,
+    gcspet_problems,
+    trajectory_problems,
+)
 
 
 @pytest.fixture
@@ -177,3 +188,37 @@ def test_trajectories_of_a_crane_the_instance_lacks_are_caught():
     ghost = paths[paths["crane"] == paths["crane"].iloc[0]].assign(crane="RMG9")
     problems = schedule_problems(day, result.schedule, trajectories=pd.concat([paths, ghost]))
     assert "trajectories: unknown crane RMG9" in problems
+
+
+# ------------------------------------------------------------------ the column check
+
+MUTABLE = ("start", "arrive", "pick", "drop", "end", "pick_x", "drop_y", "from_x", "from_y")
+
+
+@functools.cache
+def _good_ten_moves() -> pd.DataFrame:
+    order = ["M02", "M01", "M03", "M04", "M05", "M06", "M07", "M08", "M09", "M10"]
+    return evaluate(read_instance(INSTANCES / "ten_moves.yaml"), [order]).timeline
+
+
+@settings(max_examples=150, deadline=None)
+@example(row=4, column="from_x", by=40.0, seq=False)  # leaves from elsewhere: too far
+@example(row=4, column="from_x", by=1e-7, seq=False)  # within a millimetre: its last drop
+@given(
+    row=st.integers(0, 9),
+    column=st.sampled_from(MUTABLE),
+    by=st.sampled_from([-50.0, -3.0, -1e-3, -1e-7, 1e-7, 1e-3, 2.0, 40.0]),
+    seq=st.booleans(),
+)
+def test_the_column_check_agrees_with_the_row_loop(row, column, by, seq):
+    """The whole-column check passes a crane's rows exactly when the row loop finds
+    nothing (the loop names what is broken)."""
+    ten_moves = read_instance(INSTANCES / "ten_moves.yaml")
+    rows = _shift(_good_ten_moves(), row, [column], by)
+    if seq:  # a sequence number off too
+        rows.loc[row, "seq"] = 10
+    model = models_for(ten_moves)[0]
+    rows = rows.sort_values("seq")
+    holds = _crane_rows_hold(ten_moves, 0, rows, model, TOLERANCE, None)
+    assert holds == (not _check_crane_rows(ten_moves, 0, rows, model, TOLERANCE, None))
+    assert holds == (not schedule_problems(ten_moves, rows))

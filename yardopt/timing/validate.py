@@ -294,8 +294,105 @@ def _check_crane(
     tol: float,
     trajectories: pd.DataFrame | None = None,
 ) -> list[str]:
-    crane = instance.cranes[k]
+    """Every rule one crane's rows break: checked on whole columns first, and row by
+    row (:func:`_check_crane_rows`, which names each broken rule) only where a rule
+    is broken. The row loop took 0.16 s of each 1 s re-plan of the 804-move day."""
     rows = rows.sort_values("seq")
+    if _crane_rows_hold(instance, k, rows, model, tol, trajectories):
+        return []
+    return _check_crane_rows(instance, k, rows, model, tol, trajectories)
+
+
+#: The columns of a move's times, in the order the crane goes through them.
+TIMES = ("start", "arrive", "pick", "drop", "end")
+
+
+def _crane_rows_hold(
+    instance: Instance,
+    k: int,
+    rows: pd.DataFrame,
+    model: TravelTimeModel,
+    tol: float,
+    trajectories: pd.DataFrame | None,
+) -> bool:
+    """Whether one crane's rows (sorted by ``seq``) keep every rule
+    :func:`_check_crane_rows` checks, the same comparisons on whole columns; a row
+    that leaves from elsewhere than its last drop (``from_*`` more than 1 mm away) is
+    checked alone, as there."""
+    crane = instance.cranes[k]
+    n = len(rows)
+    if n == 0:
+        return True
+    if not np.array_equal(rows["seq"].to_numpy(), np.arange(n)):
+        return False
+    index = np.array([instance.move_index(str(m)) for m in rows["move"]], dtype=np.int64)
+    picks, drops = instance.picks[index], instance.drops[index]
+    claimed = (rows[["pick_x", "pick_y", "pick_z"]].to_numpy(float),
+               rows[["drop_x", "drop_y", "drop_z"]].to_numpy(float))  # fmt: skip
+    times = rows[list(TIMES)].to_numpy(float)
+    if not (
+        instance.can_serve(crane)[index].all()
+        and np.abs(claimed[0] - picks).max() <= 1e-3
+        and np.abs(claimed[1] - drops).max() <= 1e-3
+        and np.isfinite(times).all()
+    ):
+        return False
+    start, arrive, pick, drop, end = times.T
+    free_at = np.concatenate([[crane.ready], end[:-1]])
+    if (start < free_at - tol).any():
+        return False
+    positions = np.vstack([np.asarray(crane.start, float)[None, :], drops[:-1]])
+    origins = _origins(rows)
+    if origins is None:
+        return False
+    # a row that leaves from elsewhere than its last drop (a re-plan caught it on its way)
+    elsewhere = np.isfinite(origins).all(axis=1) & ~(np.abs(origins - positions) <= 1e-3).all(
+        axis=1
+    )
+    for j in np.flatnonzero(elsewhere):
+        row = next(rows.iloc[[j]].itertuples(index=False))
+        origin = (float(origins[j, 0]), float(origins[j, 1]), float(origins[j, 2]))
+        position = tuple(float(v) for v in positions[j])
+        if _reached(crane, model, position, float(free_at[j]), origin, row, trajectories,
+                    "", tol):  # fmt: skip
+            return False
+        positions[j] = origin
+    empty = np.atleast_1d(model.duration(crane, positions, picks, loaded=False))
+    loaded = np.atleast_1d(model.duration(crane, picks, drops, loaded=True))
+    release = np.array([instance.window(int(i))[0] for i in index], dtype=float)
+    return not (
+        (arrive - start < empty - tol).any()
+        or (pick < arrive - tol).any()
+        or (pick < release - tol).any()
+        or (drop - pick < crane.lock_time + loaded - tol).any()
+        or (end - drop < crane.unlock_time - tol).any()
+    )
+
+
+def _origins(rows: pd.DataFrame) -> np.ndarray | None:
+    """Each row's ``from_*`` (NaN where it says none, as :func:`_origin` reads it);
+    ``None`` where a cell is not a number (the row loop names it)."""
+    columns = [f"from_{axis}" for axis in "xyz"]
+    if not all(c in rows.columns for c in columns):
+        return np.full((len(rows), 3), np.nan)
+    frame = rows[columns]
+    values = frame.apply(pd.to_numeric, errors="coerce").to_numpy(float)
+    if (np.isnan(values) & frame.notna().to_numpy()).any():
+        return None
+    return values
+
+
+def _check_crane_rows(
+    instance: Instance,
+    k: int,
+    rows: pd.DataFrame,
+    model: TravelTimeModel,
+    tol: float,
+    trajectories: pd.DataFrame | None = None,
+) -> list[str]:
+    """Every rule one crane's rows (sorted by ``seq``) break, row by row, one line
+    each."""
+    crane = instance.cranes[k]
     problems: list[str] = []
     if list(rows["seq"]) != list(range(len(rows))):
         problems.append(f"crane {crane.id}: seq is not 0..{len(rows) - 1}")
