@@ -178,7 +178,13 @@ def planner_columns(instance: Instance, timeline: pd.DataFrame) -> pd.DataFrame:
 def reassignments(instance: Instance, timeline: pd.DataFrame) -> dict[str, float]:
     """Work orders (:attr:`Instance.work_orders`) a plan gives to another crane: how
     many, and their price in seconds (``reassign_cost`` each)."""
-    crane_of = dict(zip(timeline["move"].astype(str), timeline["crane"].astype(str), strict=True))
+    crane_of = dict(
+        zip(
+            timeline["move"].astype(str).to_numpy(object),
+            timeline["crane"].astype(str).to_numpy(object),
+            strict=True,
+        )
+    )
     moved = sum(1 for m, c in instance.work_orders if crane_of.get(m, c) != c)
     return {"reassigned_moves": int(moved), "reassigned": moved * instance.reassign_cost}
 

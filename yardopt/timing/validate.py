@@ -69,17 +69,17 @@ def schedule_problems(
     if missing:
         return [f"schedule lacks column(s) {', '.join(missing)}"]
     problems: list[str] = []
-    ids = [str(m) for m in schedule["move"]]
+    ids = [str(m) for m in schedule["move"].to_numpy(object)]
     known = {m.id for m in instance.moves}
     counts = pd.Series(ids).value_counts()
     problems += [f"move {m} appears {c} times" for m, c in counts.items() if c > 1]
     problems += [f"unknown move {m}" for m in sorted(set(ids) - known)]
     problems += [f"move {m} is missing" for m in sorted(known - set(ids))]
     cranes = {c.id: k for k, c in enumerate(instance.cranes)}
-    used = sorted(set(map(str, schedule["crane"])))
+    used = sorted(set(map(str, schedule["crane"].to_numpy(object))))
     problems += [f"unknown crane {c}" for c in used if c not in cranes]
     if trajectories is not None and "crane" in trajectories:
-        moving = sorted(set(map(str, trajectories["crane"])))
+        moving = sorted(set(map(str, trajectories["crane"].to_numpy(object))))
         problems += [f"trajectories: unknown crane {c}" for c in moving if c not in cranes]
     problems += _number_problems(schedule)
     problems += _text_problems(instance, schedule)
@@ -129,7 +129,11 @@ def _text_problems(instance: Instance, schedule: pd.DataFrame) -> list[str]:
     problems = []
     moves = {m.id: m for m in instance.moves}
     for column in (c for c in TEXTS if c in schedule):
-        for move_id, text in zip(schedule["move"].astype(str), schedule[column], strict=True):
+        for move_id, text in zip(
+            schedule["move"].astype(str).to_numpy(object),
+            schedule[column].to_numpy(object),
+            strict=True,
+        ):
             move = moves.get(move_id)
             if move is None:
                 continue
@@ -152,9 +156,9 @@ def _precedence_problems(instance: Instance, schedule: pd.DataFrame, tol: float)
         if m.destination.kind != "lane":
             drops[m.destination.label] = m.id
     # each move once by now (schedule_problems said so first): a lookup, not a search
-    moves = schedule["move"].astype(str)
-    end = dict(zip(moves, schedule["end"], strict=True))
-    pick = dict(zip(moves, schedule["pick"], strict=True))
+    moves = schedule["move"].astype(str).to_numpy(object)
+    end = dict(zip(moves, schedule["end"].to_numpy(), strict=True))
+    pick = dict(zip(moves, schedule["pick"].to_numpy(), strict=True))
     problems = []
     for place, first in picks.items():
         second = drops.get(place)
@@ -325,7 +329,9 @@ def _crane_rows_hold(
         return True
     if not np.array_equal(rows["seq"].to_numpy(), np.arange(n)):
         return False
-    index = np.array([instance.move_index(str(m)) for m in rows["move"]], dtype=np.int64)
+    index = np.array(
+        [instance.move_index(str(m)) for m in rows["move"].to_numpy(object)], dtype=np.int64
+    )
     picks, drops = instance.picks[index], instance.drops[index]
     claimed = (rows[["pick_x", "pick_y", "pick_z"]].to_numpy(float),
                rows[["drop_x", "drop_y", "drop_z"]].to_numpy(float))  # fmt: skip
@@ -530,7 +536,7 @@ def trajectory_problems(
     """
     problems: list[str] = []
     tol = tolerance
-    ids = [str(j) for j in jobs["job"]]
+    ids = [str(j) for j in jobs["job"].to_numpy(object)]
     info = {str(r.job): r for r in jobs.itertuples(index=False)}
     order = list(paths)
     seen: dict[str, tuple[str, float, float]] = {}

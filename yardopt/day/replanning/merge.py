@@ -49,7 +49,7 @@ def day_columns(instance: Instance, rows: pd.DataFrame) -> pd.DataFrame:
     if not len(out):
         return out
     index = {m.id: i for i, m in enumerate(instance.moves)}
-    where = [index[str(m)] for m in out["move"]]
+    where = [index[str(m)] for m in out["move"].to_numpy(object)]
     windows = [instance.window(i) for i in where]
     moves = [instance.moves[i] for i in where]
     release = np.array([w[0] for w in windows])
@@ -140,7 +140,7 @@ def _path_to_now(
     """A crane free at ``now``: its old path up to and with ``now``. A move that ends at
     ``now`` keeps its end point; one the old plan picks at ``now`` is the new plan's (its
     pick point goes)."""
-    done = set(rest.frozen["move"].astype(str)) if len(rest.frozen) else set()
+    done = set(rest.frozen["move"].astype(str).to_numpy(object)) if len(rest.frozen) else set()
     at_now = (before["t"] - now).abs() <= 1e-9
     marked = before["move"].fillna("").astype(str)
     keep = (before["t"] < now - 1e-9) | (at_now & ((marked == "") | marked.isin(done)))

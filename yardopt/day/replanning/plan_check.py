@@ -164,7 +164,9 @@ def _rows_fit_the_day(day: DayState, schedule: pd.DataFrame) -> None:
     cranes = {c.id: c for c in inst.cranes}
     known = {m.id: i for i, m in enumerate(inst.moves)}
     out = set(day.cancelled)
-    for pos, (move_id, crane_id) in enumerate(zip(moves, schedule["crane"], strict=True)):
+    for pos, (move_id, crane_id) in enumerate(
+        zip(moves.to_numpy(object), schedule["crane"].to_numpy(object), strict=True)
+    ):
         if crane_id not in cranes:
             raise ModelError(f"{_row(schedule, pos)}.crane", f"no crane {crane_id!r} in the day")
         if move_id not in known and move_id not in out:
@@ -282,11 +284,11 @@ def _trajectories(
     for column in ("t", "x"):
         paths[column] = _finite(paths, column, lambda pos: f"trajectories row {pos + 2}")
     cranes = {c.id for c in day.instance.cranes}
-    unknown = sorted(set(paths["crane"]) - cranes)
+    unknown = sorted(set(paths["crane"].to_numpy(object)) - cranes)
     if unknown:
         raise ModelError("trajectories.crane", f"no crane {unknown[0]!r} in the day")
     now = day.now
-    picked = set(schedule["move"][schedule["pick"] < now - PICKED])
+    picked = set(schedule["move"][schedule["pick"] < now - PICKED].to_numpy(object))
     for crane, rows in paths.groupby("crane", sort=False):
         t, node = rows["t"].to_numpy(float), rows["move"].to_numpy(str)
         busy = (node[:-1] == node[1:]) & ~np.isin(node[:-1], ("", "-1"))
@@ -315,7 +317,9 @@ def picked_after_release(day: DayState, started: pd.DataFrame) -> None:
     """
     inst = day.instance
     known = {m.id for m in inst.moves}
-    for move_id, pick in zip(started["move"], started["pick"].astype(float), strict=True):
+    for move_id, pick in zip(
+        started["move"].to_numpy(object), started["pick"].to_numpy(float), strict=True
+    ):
         if move_id not in known:
             continue  # a move taken out by an event: the residual says which
         release = inst.window(inst.move_index(move_id))[0]
@@ -370,7 +374,7 @@ def without_gone_trains(day: DayState, schedule: pd.DataFrame, events: Sequence[
             last[e.train] = e  # the events apply in time order: the last one holds
     gone = {t for t, e in last.items() if e.begins <= e.time + 1e-9}
     inst = day.instance
-    picked = set(schedule["move"][schedule["pick"] < now - PICKED])
+    picked = set(schedule["move"][schedule["pick"] < now - PICKED].to_numpy(object))
     dropped: list[str] = []
     notes = list(day.notes)
     waiting: dict[str, int] = {}

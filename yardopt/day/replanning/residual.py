@@ -104,13 +104,15 @@ def residual(
     stops = stopped_by_outages(day, plan)
     schedule, started, delayed = _plan_against_day(day, plan, stops)
     _check_outages(day, started)
-    frozen_ids = set(started["move"])
+    frozen_ids = set(started["move"].to_numpy(object))
     cranes, cut, positions, lead = _cranes_at_now(day, plan, started, frozen_ids, stops, delayed)
     open_moves = _open_moves(inst, started, frozen_ids, now, slack)
     old = schedule[~schedule["move"].isin(frozen_ids)]
     old = old[old["move"].isin({m.id for m in open_moves})]
     soon = old[(old["pick"] >= now - 1e-9) & (old["pick"] <= now + horizon)]
-    work_orders = tuple(zip(soon["move"], soon["crane"], strict=True))
+    work_orders = tuple(
+        zip(soon["move"].to_numpy(object), soon["crane"].to_numpy(object), strict=True)
+    )
     if not open_moves:
         return Residual(None, started, (), (), cut, positions, (), (), lead, delayed)
     rest = replace(
@@ -137,18 +139,18 @@ def _plan_against_day(
     schedule = plan.schedule.copy()
     schedule["move"] = schedule["move"].astype(str)
     schedule["crane"] = schedule["crane"].astype(str)
-    unknown = sorted(set(schedule["crane"]) - {c.id for c in inst.cranes})
+    unknown = sorted(set(schedule["crane"].to_numpy(object)) - {c.id for c in inst.cranes})
     if unknown:
         raise ModelError("plan", f"crane {unknown[0]} is not in the day")
     moves = {m.id for m in inst.moves}
     started = _not_since(schedule[schedule["pick"] < now - 1e-9], stops)
-    for move_id in started["move"]:
+    for move_id in started["move"].to_numpy(object):
         if move_id not in moves:
             why = "cancelled" if move_id in day.cancelled else "not in the day"
             raise ModelError("plan", f"move {move_id} was picked before {now:g} s but is {why}")
     schedule = schedule[schedule["move"].isin(moves) | schedule["move"].isin(started["move"])]
     started, delayed = _delayed(started, day.delays, day.delay_sources)
-    frozen_ids = set(started["move"])
+    frozen_ids = set(started["move"].to_numpy(object))
     for move_id in day.delays:
         if move_id not in frozen_ids:
             raise ModelError("events", f"move {move_id} is reported delayed but has not started",
@@ -455,7 +457,7 @@ def _open_moves(
     """The moves not picked before ``now``: one waiting for a box still on a spreader
     (a slot emptied by a move under way) not before that move ends; each due ``slack``
     seconds early."""
-    ends = dict(zip(started["move"], started["end"].astype(float), strict=True))
+    ends = dict(zip(started["move"].to_numpy(object), started["end"].to_numpy(float), strict=True))
     waits: dict[str, float] = {}
     for first, second in instance.precedences:
         before, after = instance.moves[first].id, instance.moves[second].id
@@ -491,9 +493,11 @@ def _warm_start(
     """The old plan over the open moves (``old``: its rows of them): per crane its
     order, the dispatch order, and the new moves (each appended on the nearest crane
     that may do it)."""
-    warm = {c.id: list(old[old["crane"] == c.id].sort_values("seq")["move"]) for c in rest.cranes}
-    order = list(old.sort_values(["pick", "crane"])["move"])
-    planned = set(old["move"])
+    warm = {
+        c.id: old[old["crane"] == c.id].sort_values("seq")["move"].tolist() for c in rest.cranes
+    }
+    order = old.sort_values(["pick", "crane"])["move"].tolist()
+    planned = set(old["move"].to_numpy(object))
     new_moves = tuple(m.id for m in rest.moves if m.id not in planned)
     for move_id in new_moves:
         crane_id = _crane_for(rest, rest.move_index(move_id), positions)
