@@ -34,11 +34,12 @@ BOUND_SHARE = 0.1
 #: rails, per grid point and crane of the time it spans (the trajectories are realised
 #: on the 0.1 s grid), and for the validator, per move. Fitted with a fifth or more to
 #: spare, 2 cores: evaluation alone 0.13-0.17 us a point (500 open moves of the 804- and
-#: 2,003-move days of benchmarks/day.py), evaluated and validated 0.45 / 0.73 / 2.2 s for
-#: the whole 804 / 2,003 / 5,000-move days (2.6 / 3.5 / 10.4 M points) and 12.5 s for
-#: the 20,000-move week on 6 cranes of benchmarks/scale.py (50 M points).
+#: 2,003-move days of benchmarks/day.py), 0.34 / 0.51 / 1.61 s for the whole 804 / 2,003
+#: / 5,000-move days (2.6 / 3.5 / 10.4 M points) and 9.0 s for the 20,000-move week on 6
+#: cranes of benchmarks/scale.py (50 M points); the validator 0.046-0.069 ms a move on
+#: the same days since it checks a crane's rows on whole columns (0.25 ms before).
 CHECK_SECONDS_PER_POINT = 2e-7
-CHECK_SECONDS_PER_MOVE = 2.5e-4
+CHECK_SECONDS_PER_MOVE = 1e-4
 
 
 def available_solvers() -> dict[str, type[Solver]]:
