@@ -352,9 +352,8 @@ def _crane_rows_hold(
     if origins is None:
         return False
     # a row that leaves from elsewhere than its last drop (a re-plan caught it on its way)
-    elsewhere = np.isfinite(origins).all(axis=1) & ~(np.abs(origins - positions) <= 1e-3).all(
-        axis=1
-    )
+    near = (np.abs(origins - positions) <= 1e-3).all(axis=1)
+    elsewhere = np.isfinite(origins).all(axis=1) & ~near
     for j in np.flatnonzero(elsewhere):
         row = next(rows.iloc[[j]].itertuples(index=False))
         origin = (float(origins[j, 0]), float(origins[j, 1]), float(origins[j, 2]))
@@ -389,15 +388,11 @@ def _origins(rows: pd.DataFrame) -> np.ndarray | None:
 
 
 def _check_crane_rows(
-    instance: Instance,
-    k: int,
-    rows: pd.DataFrame,
-    model: TravelTimeModel,
-    tol: float,
-    trajectories: pd.DataFrame | None = None,
-) -> list[str]:
+    instance: Instance, k: int, rows: pd.DataFrame, model: TravelTimeModel, tol: float,
+    trajectories: pd.DataFrame | None,
+) -> list[str]:  # fmt: skip
     """Every rule one crane's rows (sorted by ``seq``) break, row by row, one line
-    each."""
+    each (the arguments :func:`_check_crane`'s)."""
     crane = instance.cranes[k]
     problems: list[str] = []
     if list(rows["seq"]) != list(range(len(rows))):
