@@ -595,7 +595,14 @@ class Fleet(SolverBase):
         patience = self._patience(problem)
         sweep = Sweep(problem.n_moves, self.span, self.dwell)
         repairs_lateness = bool(problem.objective.matrix()[0, LATENESS] > 0)
-        while problem.n_moves > 1 and not context.stopped(steps):
+        # a start with a train late gets one chunk of repair even where the clock ran
+        # out before the search began: else the plan kept is a start built afresh for
+        # its lateness alone (a 1 s re-plan after a breakdown, the day's checks slow:
+        # 397,150 s of truck waiting where one chunk of 2,000 steps, 10-40 ms, left
+        # 103,598 s and the old plan re-timed 121,033 s with a train late)
+        must = repairs_lateness and walk.engine.S[9][0] > 0 and context.iterations_left() != 0
+        while problem.n_moves > 1 and (must or not context.stopped(steps)):
+            must = False
             left = context.iterations_left()
             chunk = self.chunk if left is None else max(1, min(self.chunk, left))
             # a train late: the steps go to the late moves wherever they are in the day

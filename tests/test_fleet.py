@@ -161,6 +161,29 @@ def test_a_kept_warm_start_never_ends_worse_than_a_fresh_start():
     assert result.cost <= fresh
 
 
+def test_a_late_start_gets_one_chunk_of_repair_though_the_clock_ran_out():
+    """Where the time is up before the search begins, a start with a train late is
+    still repaired for one chunk (else a start built for its lateness alone is kept);
+    an iteration limit of 0 still means none."""
+    from tests.conftest import DATA
+
+    day = yardopt.read_instance(DATA / "day_small.yaml")
+    plan = yardopt.solve(day, "nearest")
+    problem = yardopt.build_problem(day)
+    index = {m: i + 1 for i, m in enumerate(problem.move_ids)}
+    backwards = [
+        respect_precedence([index[m] for m in reversed(r)], problem.precedence)
+        for r in plan.sequences.values()
+    ]
+    assert problem.objective_value(backwards)[0] > 0  # a train late
+    yardopt.api.prepare("fleet")  # compiling is outside the limit
+    options = {"keep_warm_start": True, "chunk": 300}
+    timed = yardopt.solve(day, "fleet", time_limit=1e-3, warm_start=backwards, options=options)
+    assert timed.iterations == 300 and timed.stop_reason == "time_limit"
+    none = yardopt.solve(day, "fleet", max_iterations=0, warm_start=backwards, options=options)
+    assert none.iterations == 0
+
+
 @pytest.mark.parametrize(
     ("n", "span", "windows"),
     [
