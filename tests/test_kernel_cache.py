@@ -52,3 +52,23 @@ def test_a_kernel_is_recompiled_when_a_module_it_takes_from_changes(tmp_path, mo
     before = kernel_cache._source_hash(str(kernel))
     callee.write_text("y = 2\n")
     assert kernel_cache._source_hash(str(kernel)) != before
+
+
+def test_two_versions_of_the_kernels_keep_apart(tmp_path, monkeypatch):
+    """Each version of the sources has a folder of its own, so that two versions used
+    in turn do not overwrite each other's compiled code."""
+    from numba.core import caching
+
+    from yardopt import kernel_cache
+    from yardopt.timing import interference_kernels
+
+    monkeypatch.setenv("YARDOPT_CACHE_DIR", str(tmp_path))
+    kernel_cache.install()
+    func = interference_kernels.realise_kernel.py_func
+    source = interference_kernels.__file__
+    locator = caching._yardopt_locator.from_function(func, source)
+    folders = {locator.get_cache_path()}
+    monkeypatch.setattr(kernel_cache, "_source_hash", lambda path: "f" * 64)
+    folders.add(caching._yardopt_locator.from_function(func, source).get_cache_path())
+    assert len(folders) == 2
+    assert all(str(tmp_path) in f and "yardopt.timing.interference_kernels" in f for f in folders)

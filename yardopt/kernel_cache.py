@@ -6,8 +6,11 @@ modification time is unchanged; ``pip install`` writes new files, so every reins
 (and every fresh virtual environment) compiled everything again, for up to a minute,
 inside the first solve. yardopt's kernels are cached instead in one folder per user
 (``YARDOPT_CACHE_DIR``, else ``$XDG_CACHE_HOME/yardopt``, else ``~/.cache/yardopt``),
-named by module and checked against a hash of the source file's contents: the same
-yardopt compiles once, whichever copy of it runs.
+named by module and by a hash of the kernel sources' contents: the same yardopt
+compiles once, whichever copy of it runs, and two versions side by side (a release and
+a checkout) each keep their own (sharing one folder, each overwrote the other's index,
+so that switching compiled everything again, 60-80 s unannounced, as the marker below
+still said compiled).
 
 :func:`needs_compiling` tells whether a solver's kernels are already compiled (a
 marker written once they are), so the first run can say what it is doing.
@@ -70,7 +73,8 @@ def install() -> None:
             self._py_file = py_file
             self._lineno = py_func.__code__.co_firstlineno
             module = getattr(py_func, "__module__", "") or Path(py_file).stem
-            self._cache_path = str(cache_dir() / "numba" / module)
+            version = _source_hash(py_file)[:16]  # a folder per version of the sources
+            self._cache_path = str(cache_dir() / "numba" / module / version)
 
         def get_source_stamp(self) -> Any:
             return _source_hash(self._py_file)
