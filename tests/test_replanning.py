@@ -14,6 +14,7 @@ import pytest
 
 import yardopt
 from tests.conftest import DATA
+from yardopt.api import CheckPace
 from yardopt.day.events import Event, apply_events
 from yardopt.day.replanning import Plan, read_plan, replan, residual
 from yardopt.errors import InvalidArgument, ModelError
@@ -247,8 +248,11 @@ def test_the_merge_s_share_is_forecast_from_the_time_the_day_took_to_get_ready(
 ):
     """The reserve kept back for merging and validating the whole day is the seconds
     spent getting the day ready for the solver (events, plan, residual) times
-    MERGE_PER_READY, so a loaded machine keeps back more, and never less than that."""
+    MERGE_PER_READY (and the spare), so a loaded machine keeps back more; the merge's
+    own time is measured against that forecast for the next re-plans."""
     module = importlib.import_module("yardopt.day.replanning.replan")
+    pace = CheckPace()  # this test's own: what the process's other merges took is not
+    monkeypatch.setattr(module, "MERGE_PACE", pace)
     kept: list[float] = []
     solve = module.solve
     monkeypatch.setattr(
@@ -257,7 +261,10 @@ def test_the_merge_s_share_is_forecast_from_the_time_the_day_took_to_get_ready(
     began = time.perf_counter()
     replan(day, morning, [], NOW, time_limit=1.0)
     wall = time.perf_counter() - began
-    assert len(kept) == 1 and 0 < kept[0] < module.MERGE_PER_READY * wall
+    assert len(kept) == 1 and 0 < kept[0] < module.MERGE_PER_READY * CheckPace.SPARE * wall
+    assert len(pace.ratios) == (1 if kept[0] >= CheckPace.SPARE * CheckPace.SHORTEST else 0)
+    replan(day, morning, [], NOW, time_limit=1.0, checked=False)  # no validation: not measured
+    assert len(pace.ratios) <= 1
 
 
 def test_the_plan_file_round_trips(tmp_path, day, morning):

@@ -13,7 +13,7 @@ from typing import Any
 
 import pandas as pd
 
-from yardopt.api import available_solvers, solve
+from yardopt.api import CheckPace, available_solvers, solve
 from yardopt.day.events import DayState, Event, apply_events, as_events, shown
 from yardopt.day.replanning.merge import merge
 from yardopt.day.replanning.plan_check import check_plan
@@ -29,13 +29,19 @@ from yardopt.timing.validate import schedule_problems
 
 #: Seconds kept back from the solver for merging and validating the whole day, per
 #: second the day took to get ready for the solver (its events applied, the plan read
-#: against it, the residual built: the same rows, walked as often). Measured on 2
-#: cores, 500 moves open: 0.24 s ready and 0.30 s merged and validated on the 2,003-move
-#: day, 0.13 and 0.16 s on the 804-move day (1.25-1.28 times), kept with a fifth to
-#: spare. A measurement, not a constant a move: on a loaded machine both take longer
-#: (with a fixed 0.25 ms a move, and the check's share of a quarter of the time left,
-#: 1 s re-plans ended at 1.13-1.36 s with the other core busy).
-MERGE_PER_READY = 1.5
+#: against it, the residual built: the same rows, walked as often), before this
+#: process has measured any: 1.0-1.2 times on 2 cores, 500 moves open (0.16-0.25 s
+#: ready, 0.19-0.22 s merged and validated on the 2,003-move day; 0.09-0.16 and
+#: 0.10-0.15 s on the 804-move day), kept with a tenth to spare. A measurement, not a
+#: constant a move: on a loaded machine both take longer. Then :data:`MERGE_PACE`
+#: follows what this process's merges really took (1.5 before the validator checked
+#: whole columns kept 0.17 s of a 1 s re-plan back that the merge never used: the
+#: search got 0-8,000 steps).
+MERGE_PER_READY = 1.1
+#: The pace of this process's merges and whole-day validations against
+#: :data:`MERGE_PER_READY` times the ready time (a process that re-plans all day,
+#: ``simulate`` and ``serve``, keeps back what they really take).
+MERGE_PACE = CheckPace()
 #: The objective of a re-plan unless the caller names another.
 DEFAULT_OBJECTIVE = "replan"
 
@@ -144,9 +150,7 @@ def replan(
     solve_args = {"seed": seed, "max_iterations": max_iterations, "options": options,
                   "callbacks": callbacks}  # fmt: skip
     result = _solve_rest(rest, solver, clock, checked, objective, solve_args)
-    timeline, paths = merge(day, old, rest, result)
-    if checked:
-        check_day(day, timeline, paths)
+    timeline, paths = _merged(day, old, rest, result, checked, clock[2])
     figures = kpis(timeline)
     changed = int(result.kpis.get("reassigned_moves", 0)) if result and result.kpis else 0
     figures["reassigned_moves"] = changed
@@ -162,6 +166,19 @@ def replan(
         message=f"{message}; {result.message}" if result.message else message,
         runtime=time.perf_counter() - started,
     )
+
+
+def _merged(
+    day: DayState, old: Plan, rest: Residual, result: Result | None, checked: bool, ready: float
+) -> tuple[pd.DataFrame, pd.DataFrame | None]:
+    """The whole day again (:func:`merge`), validated where ``checked`` (the time both
+    took measured against the ready time's forecast, :data:`MERGE_PACE`)."""
+    began = time.perf_counter()
+    timeline, paths = merge(day, old, rest, result)
+    if checked:
+        check_day(day, timeline, paths)
+        MERGE_PACE.took(MERGE_PER_READY * ready, time.perf_counter() - began)
+    return timeline, paths
 
 
 def check_day(day: DayState, timeline: pd.DataFrame, paths: pd.DataFrame | None) -> None:
@@ -198,7 +215,7 @@ def _solve_rest(
     # the price of moved work orders only where there are work orders to keep
     chosen = objective or (DEFAULT_OBJECTIVE if rest.instance.work_orders else "terminal")
     share = 1.0 if checked else 0.2  # merging alone, without the validation
-    reserve = share * MERGE_PER_READY * ready
+    reserve = share * MERGE_PACE.reserve(MERGE_PER_READY * ready)
     declared = available_solvers().get(solver)
     takes = None if declared is None else declared.capabilities
     # an unknown solver is left to yardopt.solve, which names the installed ones
@@ -273,4 +290,4 @@ def _message(day: DayState, rest: Residual, changed: int, horizon: float) -> str
     return message
 
 
-__all__ = ["DEFAULT_OBJECTIVE", "MERGE_PER_READY", "check_day", "replan"]
+__all__ = ["DEFAULT_OBJECTIVE", "MERGE_PACE", "MERGE_PER_READY", "check_day", "replan"]
