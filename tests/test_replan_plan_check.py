@@ -8,6 +8,7 @@ whose train is reported gone is dropped with a note, never planned onto the wago
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 import pandas as pd
@@ -170,6 +171,22 @@ def test_an_edited_plan_is_refused_naming_the_row_and_the_field(day, plan, what,
     with pytest.raises(ModelError, match=problem) as caught:
         replan(day, Plan(schedule, trajectories), [], NOW, solver="nearest")
     assert "\n" not in str(caught.value)
+
+
+def test_a_row_on_a_crane_that_cannot_lift_its_move_is_refused(day, plan):
+    """A move the day gives to one crane alone, on the other in the plan: refused naming
+    the row's crane (every move checked at once per crane)."""
+    schedule = plan.schedule.copy()
+    i = _open(schedule)
+    move_id, crane = str(schedule.at[i, "move"]), str(schedule.at[i, "crane"])
+    moves = tuple(replace(m, cranes=(crane,)) if m.id == move_id else m for m in day.moves)
+    restricted = replace(day, moves=moves)
+    other = _other(schedule, i)
+    schedule.at[i, "crane"] = other
+    with pytest.raises(
+        ModelError, match=rf"\.crane: crane {other} cannot reach or lift move {move_id}"
+    ):
+        replan(restricted, Plan(schedule, plan.trajectories), [], NOW, solver="nearest")
 
 
 def test_the_plan_as_written_passes_unchanged(day, plan):

@@ -164,6 +164,8 @@ def _rows_fit_the_day(day: DayState, schedule: pd.DataFrame) -> None:
     cranes = {c.id: c for c in inst.cranes}
     known = {m.id: i for i, m in enumerate(inst.moves)}
     out = set(day.cancelled)
+    # every move at once per crane (crane_can_serve a row took 26 ms of a 2,003-move day)
+    able = {c.id: inst.can_serve(c) for c in inst.cranes}
     for pos, (move_id, crane_id) in enumerate(
         zip(moves.to_numpy(object), schedule["crane"].to_numpy(object), strict=True)
     ):
@@ -174,7 +176,7 @@ def _rows_fit_the_day(day: DayState, schedule: pd.DataFrame) -> None:
                 f"{_row(schedule, pos)}.move",
                 f"no move {move_id!r} in the day (a plan of another day?)",
             )
-        if move_id in known and not inst.crane_can_serve(cranes[crane_id], known[move_id]):
+        if move_id in known and not able[crane_id][known[move_id]]:
             raise ModelError(
                 f"{_row(schedule, pos)}.crane",
                 f"crane {crane_id} cannot reach or lift move {move_id}",
