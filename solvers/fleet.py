@@ -271,15 +271,14 @@ def default_history(n_moves: int, steps: float | None) -> int:
     move) 143.6 s with 240 against 136.0 s with 500, and the 2,003-move day at 7 M
     296.9 s with 390 against 294.6 s with 500.
     """
-    cap = 5 * n_moves
-    if steps is None:
-        return int(max(50, min(SHORT_HISTORY, cap)))
-    per_move = steps / max(n_moves, 1)
-    if per_move >= LONG_STEPS_PER_MOVE and n_moves <= 2500:
-        return int(max(50, min(2000, cap)))
-    if per_move < FEW_STEPS_PER_MOVE:  # a run that visits each window a few times only
-        return int(max(50, min(SHORT_HISTORY, cap, per_move / STEPS_PER_PLACE)))
-    return int(max(50, min(SHORT_HISTORY, cap)))
+    longest: float = SHORT_HISTORY
+    if steps is not None:
+        per_move = steps / max(n_moves, 1)
+        if per_move >= LONG_STEPS_PER_MOVE and n_moves <= 2500:
+            longest = 2000
+        elif per_move < FEW_STEPS_PER_MOVE:  # a run that visits each window a few times
+            longest = min(SHORT_HISTORY, per_move / STEPS_PER_PLACE)
+    return int(max(50, min(longest, 5 * n_moves)))
 
 
 def forecast_steps(steps: int, seconds: float, seconds_left: float) -> float:

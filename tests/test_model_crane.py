@@ -7,7 +7,10 @@ from __future__ import annotations
 import ast
 import dataclasses
 
+import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from yardopt import AxisLimits, Crane, HoistLimits, ModelError, Reach
 from yardopt.model.crane import MOTION_PROFILES, Hold
@@ -123,3 +126,17 @@ def test_reach_contains_its_edges():
     reach = Reach(0.0, 10.0, -1.0, 1.0)
     assert reach.contains(0.0, -1.0) and reach.contains(10.0, 1.0)
     assert not reach.contains(10.01, 0.0) and not reach.contains(5.0, 1.5)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.tuples(st.sampled_from([-1.0, 0.0, 50.0, 100.0, 100.5]),
+                  st.sampled_from([-0.1, 0.0, 12.0, 30.0, 31.0])),
+        min_size=1, max_size=8,
+    )
+)  # fmt: skip
+def test_covers_is_contains_for_every_point_at_once(points):
+    reach = Reach(0.0, 100.0, 0.0, 30.0)
+    array = np.array([(x, y, 0.0) for x, y in points])
+    assert reach.covers(array).tolist() == [reach.contains(x, y) for x, y in points]

@@ -232,7 +232,8 @@ def _solve_checked(source: Source, engine: Solver, context: SolveContext) -> Res
 
 
 class CheckPace:
-    """How long this process's checks take against :func:`check_seconds`' forecast,
+    """How long this process's checks take against :func:`check_seconds`' forecast
+    (and a re-plan's merges against theirs, ``yardopt.day.replanning.replan.MERGE_PACE``),
     so that the share kept for them follows the machine: the median ratio of the last
     :data:`KEPT` checks (one slow check, such as the first of a process loading its
     kernels, moves it little; a machine loaded for a while moves it). A process that

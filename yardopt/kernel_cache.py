@@ -73,11 +73,11 @@ def install() -> None:
             self._py_file = py_file
             self._lineno = py_func.__code__.co_firstlineno
             module = getattr(py_func, "__module__", "") or Path(py_file).stem
-            version = _source_hash(py_file)[:16]  # a folder per version of the sources
-            self._cache_path = str(cache_dir() / "numba" / module / version)
+            self._stamp = _source_hash(py_file)  # read once: the folder and the stamp
+            self._cache_path = str(cache_dir() / "numba" / module / self._stamp[:16])
 
         def get_source_stamp(self) -> Any:
-            return _source_hash(self._py_file)
+            return self._stamp
 
         @classmethod
         def from_function(cls, py_func: Any, py_file: str) -> Any:

@@ -6,6 +6,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from yardopt.errors import ModelError
 from yardopt.model.checks import (
     MAX_ACCELERATION,
@@ -92,6 +94,11 @@ class Reach:
 
     def contains(self, x: float, y: float) -> bool:
         return self.x_min <= x <= self.x_max and self.y_min <= y <= self.y_max
+
+    def covers(self, points: np.ndarray) -> np.ndarray:
+        """:meth:`contains` of every ``(x, y, ...)`` row of ``points`` at once."""
+        x, y = points[:, 0], points[:, 1]
+        return (self.x_min <= x) & (x <= self.x_max) & (self.y_min <= y) & (y <= self.y_max)
 
 
 @dataclass(frozen=True)

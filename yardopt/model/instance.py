@@ -141,13 +141,7 @@ class Instance:
                 capable[:, i] &= allowed
         served = named & capable.any(axis=0)
         for point in (picks, drops):
-            inside = np.array(
-                [
-                    (c.reach.x_min <= point[:, 0]) & (point[:, 0] <= c.reach.x_max)
-                    & (c.reach.y_min <= point[:, 1]) & (point[:, 1] <= c.reach.y_max)
-                    for c in self.cranes
-                ]
-            )  # fmt: skip
+            inside = np.array([c.reach.covers(point) for c in self.cranes])
             low = np.array([point[:, 2] <= c.travel_height for c in self.cranes])
             served &= (capable & inside).any(axis=0) & (capable & low).any(axis=0)
         failing = np.flatnonzero(~served)
@@ -382,11 +376,8 @@ class Instance:
         for i, move in enumerate(self.moves):
             if move.cranes and crane.id not in move.cranes:
                 able[i] = False
-        reach = crane.reach
         for p in (self.picks, self.drops):
-            able &= (reach.x_min <= p[:, 0]) & (p[:, 0] <= reach.x_max)
-            able &= (reach.y_min <= p[:, 1]) & (p[:, 1] <= reach.y_max)
-            able &= p[:, 2] <= crane.travel_height
+            able &= crane.reach.covers(p) & (p[:, 2] <= crane.travel_height)
         return able
 
     def crane_can_serve(self, crane: Crane, move_index: int) -> bool:
